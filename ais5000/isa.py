@@ -1,0 +1,310 @@
+"""The one instruction table of the AIS-5000 model.
+
+Every instruction is one :class:`Instruction` record: mnemonic, opcode, the kinds of its
+operands and the encoding field each fills, its cost in cycles, the name of its semantics
+and a one-line description.  The executors dispatch from it, the assembler encodes from it,
+the disassembler decodes from it and ``docs/isa.md`` is generated from it
+(``python -m ais5000.isa > docs/isa.md``).
+
+Instruction word (64 bits), two formats:
+
+``array``       opcode[63:56] dst[55:52] s1[51:48] s2[47:44] s3[43:40] tt[39:32]
+                ix_en[31] ix[30:27] base[23:0] (signed)
+``controller``  opcode[63:56] ra[55:52] rb[51:48] rc[47:44] cmp_imm[43]
+                target[39:24] imm[23:0] (signed)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+# --- operand codes ------------------------------------------------------------------
+
+#: PE registers, in encoding order.
+PE_REGISTERS = ("a", "b", "c", "d", "e")
+#: PE source operand codes: registers, neighbour reads, constants and memory.
+SOURCE_CODES = {"a": 0, "b": 1, "c": 2, "d": 3, "e": 4, "left": 5, "right": 6,
+                "0": 7, "1": 8, "mem": 9}
+SOURCE_NAMES = {v: k for k, v in SOURCE_CODES.items()}
+SRC_A, SRC_B, SRC_C, SRC_D, SRC_E, SRC_LEFT, SRC_RIGHT, SRC_ZERO, SRC_ONE, SRC_MEM = range(10)
+
+CONTROLLER_REGISTERS = 16
+CALL_STACK_DEPTH = 16
+
+# --- encoding formats ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Field:
+    name: str
+    hi: int
+    lo: int
+    signed: bool = False
+
+    @property
+    def width(self) -> int:
+        return self.hi - self.lo + 1
+
+    @property
+    def min(self) -> int:
+        return -(1 << (self.width - 1)) if self.signed else 0
+
+    @property
+    def max(self) -> int:
+        return (1 << (self.width - 1)) - 1 if self.signed else (1 << self.width) - 1
+
+
+OPCODE = Field("opcode", 63, 56)
+
+FORMATS: dict[str, tuple[Field, ...]] = {
+    "array": (Field("dst", 55, 52), Field("s1", 51, 48), Field("s2", 47, 44),
+              Field("s3", 43, 40), Field("tt", 39, 32), Field("ix_en", 31, 31),
+              Field("ix", 30, 27), Field("base", 23, 0, signed=True)),
+    "controller": (Field("ra", 55, 52), Field("rb", 51, 48), Field("rc", 47, 44),
+                   Field("cmp_imm", 43, 43), Field("target", 39, 24),
+                   Field("imm", 23, 0, signed=True)),
+}
+
+#: Column order of a decoded program (one int64 row per instruction), shared by both
+#: executors: opcode, then the fields of both formats (unused ones are 0).
+DECODED_COLUMNS = ("opcode", "dst", "s1", "s2", "s3", "tt", "ix_en", "ix", "base",
+                   "ra", "rb", "rc", "cmp_imm", "target", "imm")
+COL = {name: i for i, name in enumerate(DECODED_COLUMNS)}
+
+# --- operand kinds ------------------------------------------------------------------
+# An operand is "kind:field".  Kinds:
+#   preg   a PE register a b c d e                         -> field = register code
+#   psrc   a PE register, left, right, 0, 1 or [memory]   -> field = source code (9 = memory)
+#   mem    a memory operand [expr], [expr + rN], [rN]      -> fields base, ix_en, ix
+#   tt     an 8-bit truth table                            -> field tt
+#   bit    0 or 1                                           -> field tt
+#   creg   a controller register r0..r15                   -> field
+#   imm    an integer expression                           -> field imm
+#   reg_or_imm  a controller register, or an expression    -> field rb, or imm with cmp_imm=1
+#   label  a code address (label or expression)            -> field target
+
+OPERAND_KINDS = ("preg", "psrc", "mem", "tt", "bit", "creg", "imm", "reg_or_imm", "label")
+
+
+@dataclass(frozen=True)
+class Instruction:
+    mnemonic: str
+    opcode: int
+    format: str
+    operands: tuple[str, ...]
+    cycles: int
+    semantics: str
+    summary: str
+
+    @property
+    def unit(self) -> str:
+        return "array" if self.format == "array" else "controller"
+
+    @property
+    def operand_kinds(self) -> tuple[str, ...]:
+        return tuple(op.split(":")[0] for op in self.operands)
+
+    @property
+    def operand_fields(self) -> tuple[str, ...]:
+        return tuple(op.split(":")[1] if ":" in op else "" for op in self.operands)
+
+
+# Two-input Boolean functions of the array: name -> (truth of (s1, s2) in order 00 01 10 11).
+BOOLEAN2 = {
+    "and": (0, 0, 0, 1), "or": (0, 1, 1, 1), "xor": (0, 1, 1, 0), "andn": (0, 0, 1, 0),
+    "orn": (1, 0, 1, 1), "nand": (1, 1, 1, 0), "nor": (1, 0, 0, 0), "xnor": (1, 0, 0, 1),
+}
+
+_TABLE: list[tuple] = [
+    # mnemonic, format, operands, cycles, semantics, summary
+    ("ld", "array", ("preg:dst", "psrc:s1"), 1, "load", "x <- src"),
+    ("st", "array", ("mem:", "psrc:s1"), 1, "store", "memory <- x where E = 1"),
+    ("not", "array", ("preg:dst", "psrc:s1"), 1, "not", "x <- not s"),
+    ("and", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 and s2"),
+    ("or", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 or s2"),
+    ("xor", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 xor s2"),
+    ("andn", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 and not s2"),
+    ("orn", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 or not s2"),
+    ("nand", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- not (s1 and s2)"),
+    ("nor", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- not (s1 or s2)"),
+    ("xnor", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- not (s1 xor s2)"),
+    ("lut", "array", ("preg:dst", "tt:tt", "psrc:s1", "psrc:s2", "psrc:s3"), 1, "lut",
+     "x <- bit (s1*4 + s2*2 + s3) of the truth table tt"),
+    ("fadd", "array", ("psrc:s1", "psrc:s2"), 1, "fadd",
+     "a <- s1 xor s2 xor c ; c <- majority(s1, s2, c)"),
+    ("gor", "array", (), 1, "gor", "F <- OR over all PEs of A"),
+    ("edge", "array", ("bit:tt",), 1, "edge", "value the end PEs read for left / right"),
+    ("li", "controller", ("creg:ra", "imm:imm"), 1, "li", "rd <- constant"),
+    ("mov", "controller", ("creg:ra", "creg:rb"), 1, "mov", "rd <- rs"),
+    ("addi", "controller", ("creg:ra", "creg:rb", "imm:imm"), 1, "addi", "rd <- rs + constant"),
+    ("add", "controller", ("creg:ra", "creg:rb", "creg:rc"), 1, "add", "rd <- rs + rt"),
+    ("sub", "controller", ("creg:ra", "creg:rb", "creg:rc"), 1, "sub", "rd <- rs - rt"),
+    ("b", "controller", ("label:target",), 1, "jump", "jump"),
+    ("beq", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+     "branch if rs == (rt or constant)"),
+    ("bne", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+     "branch if rs != (rt or constant)"),
+    ("blt", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+     "branch if rs < (rt or constant)"),
+    ("bge", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+     "branch if rs >= (rt or constant)"),
+    ("bf", "controller", ("label:target",), 1, "branch_flag", "branch if F = 1"),
+    ("bnf", "controller", ("label:target",), 1, "branch_flag", "branch if F = 0"),
+    ("loop", "controller", ("creg:ra", "label:target"), 1, "loop",
+     "rd <- rd - 1; branch if rd != 0"),
+    ("call", "controller", ("label:target",), 1, "call", "push the return address; jump"),
+    ("ret", "controller", (), 1, "ret", "pop the return address; jump there"),
+    ("halt", "controller", (), 1, "halt", "stop the machine"),
+    ("sync", "controller", (), 1, "sync",
+     "pause and hand control to the host (it reads or writes PE memory and controller "
+     "registers through the port, then resumes at the next instruction)"),
+]
+
+INSTRUCTIONS: tuple[Instruction, ...] = tuple(
+    Instruction(m, opcode, fmt, ops, cyc, sem, summ)
+    for opcode, (m, fmt, ops, cyc, sem, summ) in enumerate(_TABLE, start=1)
+)
+BY_MNEMONIC: dict[str, Instruction] = {i.mnemonic: i for i in INSTRUCTIONS}
+BY_OPCODE: dict[int, Instruction] = {i.opcode: i for i in INSTRUCTIONS}
+
+# Opcode constants for the executors (numba folds module-level ints into constants).
+OP = {i.mnemonic: i.opcode for i in INSTRUCTIONS}
+OP_LD, OP_ST, OP_NOT = OP["ld"], OP["st"], OP["not"]
+OP_AND, OP_OR, OP_XOR, OP_ANDN = OP["and"], OP["or"], OP["xor"], OP["andn"]
+OP_ORN, OP_NAND, OP_NOR, OP_XNOR = OP["orn"], OP["nand"], OP["nor"], OP["xnor"]
+OP_LUT, OP_FADD, OP_GOR, OP_EDGE = OP["lut"], OP["fadd"], OP["gor"], OP["edge"]
+OP_LI, OP_MOV, OP_ADDI, OP_ADD, OP_SUB = OP["li"], OP["mov"], OP["addi"], OP["add"], OP["sub"]
+OP_B, OP_BEQ, OP_BNE, OP_BLT, OP_BGE = OP["b"], OP["beq"], OP["bne"], OP["blt"], OP["bge"]
+OP_BF, OP_BNF, OP_LOOP, OP_CALL, OP_RET, OP_HALT = (
+    OP["bf"], OP["bnf"], OP["loop"], OP["call"], OP["ret"], OP["halt"])
+OP_SYNC = OP["sync"]
+
+#: Memory-operand-bearing instructions: any psrc operand may be [memory]; st always is.
+def uses_memory(fields: dict) -> bool:
+    spec = BY_OPCODE[fields["opcode"]]
+    if spec.format != "array":
+        return False
+    if spec.mnemonic == "st":
+        return True
+    return any(fields[f] == SRC_MEM for k, f in zip(spec.operand_kinds, spec.operand_fields)
+               if k == "psrc")
+
+
+# --- encode / decode ----------------------------------------------------------------
+
+
+class EncodingError(ValueError):
+    """A field value does not fit its encoding field."""
+
+
+def encode(mnemonic: str, **fields: int) -> int:
+    """Encode one instruction from its field values into a 64-bit word.
+
+    >>> hex(encode("halt"))
+    '0x1f00000000000000'
+    """
+    spec = BY_MNEMONIC[mnemonic]
+    word = spec.opcode << OPCODE.lo
+    known = {f.name: f for f in FORMATS[spec.format]}
+    for name, value in fields.items():
+        if name not in known:
+            raise EncodingError(f"{mnemonic} has no field {name!r}")
+        f = known[name]
+        if not f.min <= value <= f.max:
+            raise EncodingError(
+                f"{name} = {value} does not fit the {f.width}-bit field "
+                f"({f.min}..{f.max})")
+        word |= (value & ((1 << f.width) - 1)) << f.lo
+    return word
+
+
+def decode(word: int) -> dict[str, int]:
+    """Decode a 64-bit word to a dict of all decoded columns (unused ones 0)."""
+    word = int(word)
+    opcode = (word >> OPCODE.lo) & 0xFF
+    if opcode not in BY_OPCODE:
+        raise EncodingError(f"unknown opcode {opcode:#04x} in word {word:#018x}")
+    spec = BY_OPCODE[opcode]
+    out = {name: 0 for name in DECODED_COLUMNS}
+    out["opcode"] = opcode
+    for f in FORMATS[spec.format]:
+        v = (word >> f.lo) & ((1 << f.width) - 1)
+        if f.signed and v >= 1 << (f.width - 1):
+            v -= 1 << f.width
+        out[f.name] = v
+    return out
+
+
+def format_memory(fields: dict, names: dict[int, str] | None = None) -> str:
+    base = fields["base"]
+    if fields["ix_en"]:
+        r = f"r{fields['ix']}"
+        if base == 0:
+            return f"[{r}]"
+        return f"[{base} + {r}]" if base > 0 else f"[{r} - {-base}]"
+    return f"[{base}]"
+
+
+def format_instruction(fields: dict, labels: dict[int, str] | None = None) -> str:
+    """Disassemble one decoded instruction to assembly text that assembles back to it."""
+    spec = BY_OPCODE[fields["opcode"]]
+    parts = []
+    for kind, fname in zip(spec.operand_kinds, spec.operand_fields):
+        if kind == "preg":
+            parts.append(PE_REGISTERS[fields[fname]] if fields[fname] < 5 else f"?{fields[fname]}")
+        elif kind == "psrc":
+            code = fields[fname]
+            parts.append(format_memory(fields) if code == SRC_MEM
+                         else SOURCE_NAMES.get(code, f"?{code}"))
+        elif kind == "mem":
+            parts.append(format_memory(fields))
+        elif kind == "tt":
+            parts.append(f"0x{fields[fname]:02x}")
+        elif kind == "bit":
+            parts.append(str(fields[fname]))
+        elif kind == "creg":
+            parts.append(f"r{fields[fname]}")
+        elif kind == "imm":
+            parts.append(str(fields[fname]))
+        elif kind == "reg_or_imm":
+            parts.append(str(fields["imm"]) if fields["cmp_imm"] else f"r{fields['rb']}")
+        elif kind == "label":
+            t = fields[fname]
+            parts.append(labels[t] if labels and t in labels else str(t))
+    return spec.mnemonic + (" " + ", ".join(parts) if parts else "")
+
+
+def isa_markdown() -> str:
+    """The reference table of docs/isa.md, generated from this table."""
+    lines = [
+        "<!-- Generated by `python -m ais5000.isa > docs/isa.md` from ais5000/isa.py; "
+        "do not edit by hand. -->",
+        "# Instruction set reference (model v1)",
+        "",
+        "Every instruction takes the number of cycles shown; there is no overlap between",
+        "array and controller instructions in model v1. At most one memory operand per",
+        "instruction. Operand kinds: `preg` a b c d e; `psrc` a b c d e left right 0 1 or",
+        "`[memory]`; `mem` `[expr]`, `[expr + rN]`, `[rN]`; `tt` an 8-bit truth table;",
+        "`bit` 0 or 1; `creg` r0..r15; `imm` a constant expression; `reg_or_imm` a",
+        "controller register or a constant; `label` a code address.",
+        "",
+        "| opcode | mnemonic | operands | cycles | unit | semantics | effect |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for i in INSTRUCTIONS:
+        ops = ", ".join(i.operand_kinds) or "-"
+        lines.append(f"| 0x{i.opcode:02x} | `{i.mnemonic}` | {ops} | {i.cycles} | {i.unit} "
+                     f"| {i.semantics} | {i.summary} |")
+    lines += ["", "## Encoding", ""]
+    lines.append(f"- `opcode` bits {OPCODE.hi}..{OPCODE.lo}")
+    for fmt, fields in FORMATS.items():
+        desc = ", ".join(f"`{f.name}` {f.hi}..{f.lo}{' (signed)' if f.signed else ''}"
+                         for f in fields)
+        lines.append(f"- format `{fmt}`: {desc}")
+    lines += ["", "Source operand codes: " + ", ".join(
+        f"`{k}` = {v}" for k, v in SOURCE_CODES.items()) + ".", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    print(isa_markdown(), end="")

@@ -1,0 +1,103 @@
+"""An assembled program: what the assembler produces and the machine loads."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import isa
+
+
+@dataclass(frozen=True)
+class SourceLocation:
+    """Where an instruction came from: file, line (1-based), column, and the line's text."""
+
+    file: str
+    line: int
+    column: int = 1
+    text: str = ""
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}"
+
+
+@dataclass(frozen=True)
+class Plane:
+    """A block of PE memory reserved by ``.plane NAME, rows[, bits]``.
+
+    ``address`` is row 0 of bit plane 0; bit plane j starts at ``address + j * (rows + 2)``;
+    each bit plane has a zero guard row at ``-1`` and at ``rows``.
+    """
+
+    name: str
+    address: int
+    rows: int
+    bits: int = 1
+
+    def plane_address(self, bit: int) -> int:
+        return self.address + bit * (self.rows + 2)
+
+    @property
+    def end(self) -> int:
+        """One past the last address used, guard rows included."""
+        return self.address - 1 + self.bits * (self.rows + 2)
+
+
+@dataclass
+class Program:
+    """Machine code plus everything the host needs to run it.
+
+    Attributes
+    ----------
+    words : np.ndarray of uint64, one encoded instruction each.
+    locations : one :class:`SourceLocation` per instruction.
+    labels : label name -> instruction address.
+    planes : plane name -> :class:`Plane`.
+    inputs, outputs : plane names marked ``.input`` / ``.output``, in declaration order.
+    params : the value each ``.param`` took.
+    symbols : every constant (``.equ``, ``.param``, ``.plane``) by name.
+    name : a short name for messages (file name or ``<source>``).
+    """
+
+    words: np.ndarray
+    locations: list[SourceLocation]
+    labels: dict[str, int] = field(default_factory=dict)
+    planes: dict[str, Plane] = field(default_factory=dict)
+    inputs: list[str] = field(default_factory=list)
+    outputs: list[str] = field(default_factory=list)
+    params: dict[str, int] = field(default_factory=dict)
+    symbols: dict[str, int] = field(default_factory=dict)
+    name: str = "<source>"
+
+    def __post_init__(self) -> None:
+        self.words = np.asarray(self.words, dtype=np.uint64)
+        if len(self.locations) != len(self.words):
+            raise ValueError("one source location per instruction is required")
+        self._decoded: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.words)
+
+    @property
+    def decoded(self) -> np.ndarray:
+        """(n, len(isa.DECODED_COLUMNS)) int64 array of decoded fields, cached."""
+        if self._decoded is None:
+            rows = [[isa.decode(int(w))[c] for c in isa.DECODED_COLUMNS] for w in self.words]
+            arr = np.array(rows, dtype=np.int64).reshape(len(self.words), len(isa.DECODED_COLUMNS))
+            self._decoded = arr
+        return self._decoded
+
+    def fields(self, pc: int) -> dict[str, int]:
+        return isa.decode(int(self.words[pc]))
+
+    @property
+    def mem_required(self) -> int:
+        """One past the highest PE-memory address any plane uses (0 if none)."""
+        return max((p.end for p in self.planes.values()), default=0)
+
+    def disassemble_at(self, pc: int) -> str:
+        inverse = {}
+        for name, addr in self.labels.items():
+            inverse.setdefault(addr, name)
+        return isa.format_instruction(self.fields(pc), inverse)
