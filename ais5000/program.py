@@ -101,3 +101,46 @@ class Program:
         for name, addr in self.labels.items():
             inverse.setdefault(addr, name)
         return isa.format_instruction(self.fields(pc), inverse)
+
+    # --- object files ------------------------------------------------------------------
+    OBJECT_FORMAT = "ais5000-object"
+    OBJECT_VERSION = 1
+
+    def to_dict(self) -> dict:
+        """A JSON-ready dict (the ``ais5000 asm -o`` object file format, version 1)."""
+        return {
+            "format": self.OBJECT_FORMAT,
+            "version": self.OBJECT_VERSION,
+            "name": self.name,
+            "words": [f"{int(w):016x}" for w in self.words],
+            "locations": [[loc.file, loc.line, loc.column, loc.text] for loc in self.locations],
+            "labels": dict(self.labels),
+            "planes": {n: [p.address, p.rows, p.bits] for n, p in self.planes.items()},
+            "inputs": list(self.inputs),
+            "outputs": list(self.outputs),
+            "params": dict(self.params),
+            "symbols": dict(self.symbols),
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Program":
+        """Rebuild a program from :meth:`to_dict` output; ValueError if it is not one."""
+        if not isinstance(d, dict) or d.get("format") != cls.OBJECT_FORMAT:
+            raise ValueError("not an ais5000 object file")
+        if d.get("version") != cls.OBJECT_VERSION:
+            raise ValueError(f"object file version {d.get('version')} is not supported "
+                             f"(this build reads version {cls.OBJECT_VERSION})")
+        try:
+            words = np.array([int(w, 16) for w in d["words"]], dtype=np.uint64)
+            for w in words:
+                isa.decode(int(w))
+            locs = [SourceLocation(str(f), int(ln), int(c), str(t))
+                    for f, ln, c, t in d["locations"]]
+            planes = {n: Plane(n, int(a), int(r), int(b)) for n, (a, r, b) in d["planes"].items()}
+            return cls(words=words, locations=locs, labels={k: int(v) for k, v in d["labels"].items()},
+                       planes=planes, inputs=list(d["inputs"]), outputs=list(d["outputs"]),
+                       params={k: int(v) for k, v in d["params"].items()},
+                       symbols={k: int(v) for k, v in d.get("symbols", {}).items()},
+                       name=str(d.get("name", "<object>")))
+        except (KeyError, TypeError, ValueError, isa.EncodingError) as exc:
+            raise ValueError(f"malformed ais5000 object file ({exc})") from None
