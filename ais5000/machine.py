@@ -1,0 +1,305 @@
+"""The AIS-5000 machine: load a program, move planes through the host port, run it.
+
+Two executors, chosen once before a run: the fast one (:mod:`ais5000.fast`, numba) and the
+traced one (:mod:`ais5000.semantics`, NumPy, one trace line per instruction).  They give the
+same states and the same cycle counts.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable, TextIO
+
+import numpy as np
+
+from . import fast, isa
+from .program import Program, SourceLocation
+from .semantics import SEMANTICS, Step, Stop
+from .state import (S_CYCLES, S_INSTRUCTIONS, S_PC, MachineState, pack_plane, unpack_plane)
+
+#: Clock of the modelled hardware (machine.md: 10 MHz, an assumption).
+CLOCK_HZ = 10_000_000
+#: Default cycle budget of one run: 2e9 cycles = 200 s of hardware time.
+DEFAULT_MAX_CYCLES = 2_000_000_000
+
+
+class MachineFault(RuntimeError):
+    """The machine stopped on a fault; names the pc, the source file and line, the cycle."""
+
+    def __init__(self, kind: str, message: str, pc: int, location: SourceLocation | None,
+                 cycle: int):
+        where = f" ({location})" if location is not None else ""
+        super().__init__(f"machine fault: {message} at pc {pc}{where}, cycle {cycle}")
+        self.kind = kind
+        self.pc = pc
+        self.location = location
+        self.cycle = cycle
+
+
+@dataclass
+class RunStats:
+    """What one call of :meth:`Machine.run` did, and the machine's totals after it."""
+
+    stop: str            # "halt" or "sync"
+    cycles: int          # compute cycles of this call
+    instructions: int    # instructions of this call
+    wall_s: float
+    total_cycles: int
+    total_instructions: int
+    io_cycles: int       # host-port cycles so far (not part of compute cycles)
+    executor: str
+
+    @property
+    def hw_s(self) -> float:
+        """Hardware time of this call's compute cycles at the modelled clock."""
+        return self.cycles / CLOCK_HZ
+
+
+_STOP_NAMES = {
+    fast.STOP_ADDRESS: "address", fast.STOP_PC: "pc", fast.STOP_STACK_OVER: "stack",
+    fast.STOP_STACK_UNDER: "stack", fast.STOP_OPCODE: "opcode", fast.STOP_BUDGET: "budget",
+}
+
+_COSTS = fast.cost_table()
+
+
+class Machine:
+    """An AIS-5000 linear array of ``pes`` bit-serial PEs with ``mem_bits`` bits each.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ais5000 import Machine
+    >>> from asm import assemble
+    >>> prog = assemble(".plane P, 2\\n.input P\\n.output P\\nld a, [P]\\nnot a, a\\n"
+    ...                 "st [P], a\\nhalt\\n")
+    >>> m = Machine(pes=8)
+    >>> m.load(prog)
+    >>> m.write_plane(prog.planes["P"].address, np.array([[1, 0, 1, 0, 0, 0, 0, 0]], bool))
+    >>> stats = m.run()
+    >>> m.read_plane(prog.planes["P"].address, 1, 8).astype(int).tolist()
+    [[0, 1, 0, 1, 1, 1, 1, 1]]
+    >>> stats.cycles
+    4
+    """
+
+    def __init__(self, pes: int = 1024, mem_bits: int = 32768):
+        self.state = MachineState(pes, mem_bits)
+        self.program: Program | None = None
+        self._plan_key = None
+        self._tmp = np.zeros((2, self.state.words), dtype=np.uint64)
+
+    # --- configuration -------------------------------------------------------------
+    pes = property(lambda self: self.state.pes)
+    mem_bits = property(lambda self: self.state.mem_bits)
+    cycles = property(lambda self: self.state.cycles)
+    instructions = property(lambda self: self.state.instructions)
+    io_cycles = property(lambda self: self.state.io_cycles)
+    halted = property(lambda self: self.state.halted)
+    pc = property(lambda self: self.state.pc)
+    flag = property(lambda self: self.state.flag)
+
+    def load(self, program: Program) -> None:
+        """Load a program: controller and PE registers reset, PE memory kept."""
+        if program.mem_required > self.mem_bits:
+            raise ValueError(f"{program.name} needs {program.mem_required} bits of PE memory "
+                             f"but the machine has {self.mem_bits}")
+        self.program = program
+        self.state.reset_registers()
+
+    def reset(self) -> None:
+        """Everything to its reset state: memory zeroed, registers reset, counters 0."""
+        self.state = MachineState(self.pes, self.mem_bits)
+
+    # --- controller registers ------------------------------------------------------
+    def get_register(self, n: int) -> int:
+        return int(self.state.ctrl[n])
+
+    def set_register(self, n: int, value: int) -> None:
+        self.state.ctrl[n] = np.int64(value)
+
+    # --- host port -----------------------------------------------------------------
+    def _check_rows(self, address: int, rows: int) -> None:
+        if rows < 0 or address < 0 or address + rows > self.mem_bits:
+            raise ValueError(f"host port: rows {address}..{address + rows - 1} are outside "
+                             f"PE memory 0..{self.mem_bits - 1}")
+
+    def write_plane(self, address: int, bits: np.ndarray) -> None:
+        """Write a (rows, width) bool plane at ``address`` (row y at address + y).
+
+        PEs past ``width`` get 0. Costs one I/O cycle per row (the byte-wide port writes one
+        address in all PE groups per cycle).
+        """
+        bits = np.asarray(bits)
+        if bits.ndim != 2:
+            raise ValueError(f"host port: a plane is 2-D (rows, width), not shape {bits.shape}")
+        rows, width = bits.shape
+        if width > self.pes:
+            raise ValueError(f"host port: plane is {width} wide but the machine has "
+                             f"{self.pes} PEs")
+        self._check_rows(address, rows)
+        self.state.mem[address:address + rows] = pack_plane(bits.astype(bool), self.pes)
+        self.state.io_cycles += rows
+
+    def read_plane(self, address: int, rows: int, width: int | None = None) -> np.ndarray:
+        """Read ``rows`` rows from ``address`` as a (rows, width) bool array; 1 I/O cycle a row."""
+        width = self.pes if width is None else width
+        if not 0 <= width <= self.pes:
+            raise ValueError(f"host port: width {width} outside 0..{self.pes}")
+        self._check_rows(address, rows)
+        self.state.io_cycles += rows
+        return unpack_plane(self.state.mem[address:address + rows], width)
+
+    def write_planes(self, address: int, stride: int, values: np.ndarray, bits: int) -> None:
+        """Write an integer image as ``bits`` bit planes, plane j at address + j * stride."""
+        values = np.asarray(values)
+        for j in range(bits):
+            self.write_plane(address + j * stride, ((values >> j) & 1).astype(bool))
+
+    def read_planes(self, address: int, stride: int, rows: int, width: int,
+                    bits: int) -> np.ndarray:
+        """Read ``bits`` bit planes into an integer image (least significant plane first)."""
+        dtype = np.uint8 if bits <= 8 else np.uint16 if bits <= 16 else np.uint32
+        out = np.zeros((rows, width), dtype=dtype)
+        for j in range(bits):
+            out |= self.read_plane(address + j * stride, rows, width).astype(dtype) << j
+        return out
+
+    # --- running -------------------------------------------------------------------
+    def run(self, max_cycles: int | None = None, *, trace: TextIO | Callable[[str], None] | None = None,
+            executor: str | None = None) -> RunStats:
+        """Run from the current pc until ``halt`` or ``sync``.
+
+        Parameters
+        ----------
+        max_cycles : the cycle budget of this call (default :data:`DEFAULT_MAX_CYCLES`);
+            running past it is a :class:`MachineFault`.
+        trace : a text file or a callable that receives one line per instruction; selects
+            the traced executor.
+        executor : "fast" or "traced" (default: traced if ``trace`` is given, else fast).
+
+        After ``sync`` the host may use the port and the controller registers, then call
+        ``run`` again to continue with the next instruction.
+        """
+        if self.program is None:
+            raise ValueError("no program loaded")
+        if self.state.halted:
+            raise ValueError("the machine has halted; load a program again to rerun it")
+        budget = DEFAULT_MAX_CYCLES if max_cycles is None else int(max_cycles)
+        executor = executor or ("traced" if trace is not None else "fast")
+        start_cycles, start_instr = self.state.cycles, self.state.instructions
+        t0 = time.perf_counter()
+        if executor == "fast":
+            stop = self._run_fast(budget)
+        elif executor == "traced":
+            stop = self._run_traced(budget, trace)
+        else:
+            raise ValueError(f"executor must be 'fast' or 'traced', not {executor!r}")
+        wall = time.perf_counter() - t0
+        if stop == "halt":
+            self.state.halted = True
+        return RunStats(stop=stop, cycles=self.state.cycles - start_cycles,
+                        instructions=self.state.instructions - start_instr, wall_s=wall,
+                        total_cycles=self.state.cycles,
+                        total_instructions=self.state.instructions,
+                        io_cycles=self.state.io_cycles, executor=executor)
+
+    def _fault(self, kind: str, message: str) -> MachineFault:
+        pc = self.state.pc
+        loc = None
+        if self.program is not None and 0 <= pc < len(self.program):
+            loc = self.program.locations[pc]
+        return MachineFault(kind, message, pc, loc, self.state.cycles)
+
+    def _run_fast(self, budget: int) -> str:
+        s = self.state
+        key = (id(self.program), s.mem_bits)
+        if self._plan_key != key:
+            self._plan = fast.plan(self.program.decoded, s.mem_bits)
+            self._plan_key = key
+        code = fast.run_kernel(self._plan, _COSTS, s.bank, s.mem_bits, s.ctrl, s.stack,
+                               s.scalars, s.pes, budget, self._tmp)
+        if code == fast.STOP_HALT:
+            return "halt"
+        if code == fast.STOP_SYNC:
+            return "sync"
+        raise self._fault(_STOP_NAMES[code], self._fault_message(code, budget))
+
+    def _fault_message(self, code: int, budget: int) -> str:
+        s = self.state
+        pc = s.pc
+        n = len(self.program)
+        if code == fast.STOP_PC:
+            return f"pc {pc} outside the program (0..{n - 1})"
+        if code == fast.STOP_BUDGET:
+            return f"cycle budget of {budget} cycles exceeded (the program did not halt)"
+        f = self.program.fields(pc)
+        if code == fast.STOP_ADDRESS:
+            addr = f["base"] + (int(s.ctrl[f["ix"]]) if f["ix_en"] else 0)
+            return f"address {addr} out of range 0..{s.mem_bits - 1}"
+        if code == fast.STOP_STACK_OVER:
+            return f"call stack overflow (depth {isa.CALL_STACK_DEPTH})"
+        if code == fast.STOP_STACK_UNDER:
+            return "ret with an empty call stack"
+        return f"bad instruction {self.program.words[pc]:#018x}"
+
+    def _run_traced(self, budget: int, trace) -> str:
+        s = self.state
+        prog = self.program
+        n = len(prog)
+        emit = None
+        if trace is not None:
+            emit = trace if callable(trace) else (lambda line: trace.write(line + "\n"))
+        fields_cache = [prog.fields(i) for i in range(n)]
+        labels = {}
+        for name, addr in prog.labels.items():
+            labels.setdefault(addr, name)
+        end = s.cycles + budget
+        cpu = Step(s, n)
+        while True:
+            pc = s.pc
+            if not 0 <= pc < n:
+                raise self._fault("pc", f"pc {pc} outside the program (0..{n - 1})")
+            f = fields_cache[pc]
+            spec = isa.BY_OPCODE[f["opcode"]]
+            if s.cycles + spec.cycles > end:
+                raise self._fault("budget", f"cycle budget of {budget} cycles exceeded "
+                                            "(the program did not halt)")
+            cpu.next_pc = pc + 1
+            stop = None
+            try:
+                wrote = SEMANTICS[spec.semantics](cpu, f)
+            except Stop as st:
+                if st.reason not in ("halt", "sync"):
+                    raise self._fault(st.reason, st.message) from None
+                stop = st.reason
+                wrote = stop
+                cpu.next_pc = pc if stop == "halt" else pc + 1
+            if emit is not None:
+                loc = prog.locations[pc]
+                emit(f"cycle={s.cycles:<9d} pc={pc:<5d} {loc.file}:{loc.line:<4d} "
+                     f"{isa.format_instruction(f, labels):<28s} | {wrote}")
+            s.scalars[S_CYCLES] += spec.cycles
+            s.scalars[S_INSTRUCTIONS] += 1
+            s.scalars[S_PC] = cpu.next_pc
+            if stop is not None:
+                return stop
+
+    # --- state ---------------------------------------------------------------------
+    def copy(self) -> "Machine":
+        other = Machine.__new__(Machine)
+        other.state = self.state.copy()
+        other.program = self.program
+        other._plan_key = None
+        other._tmp = np.zeros((2, other.state.words), dtype=np.uint64)
+        return other
+
+    def save_state(self, path) -> None:
+        self.state.save(path)
+
+    def load_state(self, path) -> None:
+        state = MachineState.load(path)
+        self.state = state
+        self._plan_key = None
+        self._tmp = np.zeros((2, state.words), dtype=np.uint64)
