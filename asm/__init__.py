@@ -1,0 +1,104 @@
+"""The AIS-5000 assembler: source text to :class:`ais5000.Program`, and back.
+
+The language is docs/asm.md (core v1 of design/asm.md plus ``.rept`` and ``.word``); the
+grammar is ``asm/grammar.lark``; every mnemonic, operand kind and encoding field comes from
+the one instruction table :mod:`ais5000.isa`.
+
+Examples
+--------
+>>> import asm
+>>> program = asm.assemble('''
+... .param ROWS
+... .plane SRC, ROWS
+... .input SRC
+...         li   r1, 0
+... row:    ld   a, [SRC + r1]
+...         addi r1, r1, 1
+...         blt  r1, ROWS, row
+...         halt
+... ''', params={"ROWS": 4})
+>>> len(program), program.labels["row"], program.planes["SRC"].address
+(5, 1, 1)
+"""
+
+from __future__ import annotations
+
+import os
+
+from ais5000.program import Program
+
+from . import assembler as _assembler
+from .disasm import disassemble, listing
+from .errors import AsmError
+
+__all__ = ["AsmError", "Program", "assemble", "assemble_file", "declared_params",
+           "disassemble", "listing"]
+
+
+def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
+    """Assemble source text into a program.
+
+    Parameters
+    ----------
+    source : str
+        The program text.
+    params : dict of str to int, optional
+        Values for the ``.param`` names the program declares (``ROWS`` ...).  A name the
+        program does not declare is an error.
+    path : str or path-like, optional
+        Where the text came from: used in messages and locations, and as the folder that
+        ``.include`` paths are relative to (without it, the current folder).
+
+    Returns
+    -------
+    Program
+        Words, one source location per word, labels, planes, inputs, outputs, params and
+        symbols.
+
+    Raises
+    ------
+    AsmError
+        For any error in the source or the params; nothing else for bad input.
+
+    Examples
+    --------
+    >>> import asm
+    >>> asm.assemble("  halt").words.tolist() == [asm.assemble("HALT ; stop").words[0]]
+    True
+    """
+    if not isinstance(source, str):
+        raise TypeError(f"source must be str, not {type(source).__name__}")
+    return _assembler.assemble(source, params=params, path=path)
+
+
+def assemble_file(path, *, params: dict | None = None) -> Program:
+    """Assemble the source file at ``path`` (see :func:`assemble`).
+
+    Examples
+    --------
+    >>> import asm, tempfile, os
+    >>> folder = tempfile.mkdtemp()
+    >>> with open(os.path.join(folder, "stop.asm"), "w") as f:
+    ...     _ = f.write("halt\\n")
+    >>> asm.assemble_file(os.path.join(folder, "stop.asm")).name
+    'stop.asm'
+    """
+    text = _assembler.read_source(path)
+    return _assembler.assemble(text, params=params, path=os.fspath(path))
+
+
+def declared_params(source: str, *, path=None) -> dict[str, int | None]:
+    """The ``.param`` names a source declares, with their defaults (None: no default).
+
+    Includes and macros are expanded; a default that depends on a parameter without a
+    value is None.  The host uses this to fill ``ROWS``/``COLS`` from an input's shape.
+
+    Examples
+    --------
+    >>> import asm
+    >>> asm.declared_params(".param ROWS\\n.param BITS, 8\\n.param TWICE, 2 * ROWS")
+    {'ROWS': None, 'BITS': 8, 'TWICE': None}
+    """
+    if not isinstance(source, str):
+        raise TypeError(f"source must be str, not {type(source).__name__}")
+    return _assembler.declared_params(source, path=path)
