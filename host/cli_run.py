@@ -1,0 +1,229 @@
+"""Subcommands ``run``, ``trace`` and ``demo``."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import io as hio
+from .errors import UserError
+from .runner import load_program, run_program
+
+
+def parse_assignments(items: list[str] | None, what: str, *, integer: bool = False) -> dict:
+    """Parse ``NAME=VALUE`` items; a malformed one is a UserError naming it."""
+    out: dict = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name or not value:
+            raise UserError(f"{what} {item!r} is malformed: write NAME=VALUE")
+        if integer:
+            try:
+                value = int(value, 0)
+            except ValueError:
+                raise UserError(f"{what} {item!r}: {value!r} is not an integer") from None
+        if name in out:
+            raise UserError(f"{what} {name} is given twice")
+        out[name] = value
+    return out
+
+
+def _add_program_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("program", metavar="FILE",
+                   help="an .asm source, an object file from 'ais5000 asm', or a bundled "
+                        "program name")
+    p.add_argument("--input", "-i", action="append", metavar="NAME=PATH",
+                   help="load the .input plane NAME from a PNG or .npy file")
+    p.add_argument("--param", "-p", action="append", metavar="K=V",
+                   help="value of a .param (ROWS and COLS default to the input's shape)")
+    p.add_argument("--pes", type=int, default=1024, help="number of PEs (default 1024)")
+    p.add_argument("--mem-bits", type=int, default=None, help="bits of memory per PE")
+    p.add_argument("--max-cycles", type=int, default=None,
+                   help="cycle budget (default 2e9); running past it is a fault")
+    p.add_argument("--threshold", type=int, default=None, metavar="T",
+                   help="turn grey images given for binary planes into planes: pixel >= T")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("run", help="run a program on the emulated machine",
+                       description="Assemble (if needed) and run a program; inputs and outputs "
+                                   "are PNG or .npy files.")
+    _add_program_args(p)
+    p.add_argument("--output", "-o", action="append", metavar="NAME=PATH",
+                   help="write the .output plane NAME to a PNG or .npy file")
+    p.add_argument("--stats", action="store_true", help="print cycles and hardware time")
+    p.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    p.add_argument("--trace", metavar="PATH", default=None,
+                   help="write one trace line per instruction to PATH (traced executor)")
+    p.set_defaults(func=cmd_run)
+
+    t = sub.add_parser("trace", help="run a program and print one line per instruction",
+                       description="Run with the traced executor: one greppable line per "
+                                   "instruction (cycle, pc, file:line, disassembly, what it "
+                                   "wrote).")
+    _add_program_args(t)
+    t.add_argument("--limit", type=int, default=None, metavar="N",
+                   help="stop after N instructions")
+    t.set_defaults(func=cmd_trace)
+
+    from .demos import DEMOS
+
+    d = sub.add_parser("demo", help="run a demo on built-in data",
+                       description="Run a demo on built-in data. Demos: " + ", ".join(DEMOS))
+    d.add_argument("name", nargs="?", default=next(iter(DEMOS)), metavar="NAME",
+                   help=f"which demo (default {next(iter(DEMOS))}): {', '.join(DEMOS)}")
+    d.add_argument("--out", default=".", metavar="DIR", help="folder for the PNG (default .)")
+    d.add_argument("--pes", type=int, default=1024, help="number of PEs (default 1024)")
+    d.add_argument("--json", action="store_true", help="print the result as JSON")
+    d.set_defaults(func=cmd_demo)
+
+
+def _prepare_inputs(args) -> tuple[dict, object]:
+    files = parse_assignments(args.input, "--input")
+    params = parse_assignments(args.param, "--param", integer=True)
+    arrays = {name: hio.load_array(path) for name, path in files.items()}
+    shape = next((a.shape for a in arrays.values() if a.ndim == 2), None)
+    program = load_program(args.program, params=params, shape=shape)
+    for name, arr in list(arrays.items()):
+        plane = program.planes.get(name)
+        if plane is None or plane.bits != 1 or arr.dtype == bool:
+            continue
+        if args.threshold is not None:
+            arrays[name] = arr >= args.threshold
+        elif arr.size and set(np.unique(arr).tolist()) <= {0, 255}:
+            arrays[name] = arr == 255
+        elif arr.size and set(np.unique(arr).tolist()) <= {0, 1}:
+            arrays[name] = arr == 1
+        else:
+            raise UserError(f"input {name} ({files[name]}): a binary plane is expected but the "
+                            f"image has values {arr.min()}..{arr.max()}; threshold it with "
+                            f"--threshold T (pixels >= T become 1), e.g. --threshold 128")
+    return arrays, program
+
+
+def cmd_run(args) -> int:
+    outputs = parse_assignments(args.output, "--output")
+    arrays, program = _prepare_inputs(args)
+    for name in outputs:
+        if name not in program.outputs:
+            raise UserError(f"--output {name}: the program has no such output (outputs: "
+                            f"{', '.join(program.outputs) or 'none'})")
+    trace_file = None
+    if args.trace:
+        trace_file = open(args.trace + ".tmp", "w", encoding="utf-8")
+    try:
+        result = run_program(program, arrays, pes=args.pes, mem_bits=args.mem_bits,
+                             max_cycles=args.max_cycles, trace=trace_file)
+    finally:
+        if trace_file is not None:
+            trace_file.close()
+    if trace_file is not None:
+        Path(args.trace + ".tmp").replace(args.trace)
+    for name, path in outputs.items():
+        hio.save_array(path, result.outputs[name])
+    stats = {k: v for k, v in result.stats.items()}
+    if args.json:
+        print(json.dumps({"program": program.name, "stats": stats,
+                          "outputs": outputs}, indent=2))
+    elif args.stats or not outputs:
+        print(format_stats(stats))
+    return 0
+
+
+def format_stats(stats: dict) -> str:
+    return (f"cycles {stats['cycles']}  instructions {stats['instructions']}  "
+            f"io_cycles {stats['io_cycles']}  hardware {stats['hw_s'] * 1e3:.3f} ms at 10 MHz "
+            f"(+{stats['io_hw_s'] * 1e3:.3f} ms I/O)  emulator {stats['wall_s'] * 1e3:.1f} ms")
+
+
+class _TraceLimit(Exception):
+    pass
+
+
+def cmd_trace(args) -> int:
+    arrays, program = _prepare_inputs(args)
+    count = 0
+    out = sys.stdout
+
+    def emit(line: str) -> None:
+        nonlocal count
+        if args.limit is not None and count >= args.limit:
+            raise _TraceLimit()
+        out.write(line + "\n")
+        count += 1
+
+    try:
+        result = run_program(program, arrays, pes=args.pes, mem_bits=args.mem_bits,
+                             max_cycles=args.max_cycles, trace=emit)
+    except _TraceLimit:
+        print(f"trace stopped after {count} instructions (--limit)", file=sys.stderr)
+        return 0
+    print(format_stats(result.stats), file=sys.stderr)
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from .demos import DEMOS
+
+    if args.name not in DEMOS:
+        raise UserError(f"no demo named {args.name!r} (demos: {', '.join(DEMOS)})")
+    module, _, func = DEMOS[args.name].partition(":")
+    return int(getattr(importlib.import_module(module), func)(args) or 0)
+
+
+def demo_erode(args) -> int:
+    """Erode scikit-image's horse silhouette with a 3x3 square on the emulated array."""
+    from scipy import ndimage
+    from skimage import data
+
+    horse = ~data.horse()  # the silhouette is False in skimage's image
+    result = run_program("erode3_square", {"SRC": horse}, pes=args.pes)
+    eroded = result.outputs["DST"]
+    reference = ndimage.binary_erosion(horse, np.ones((3, 3), bool), border_value=0)
+    equal = bool((eroded == reference).all())
+    out = Path(args.out)
+    if not out.is_dir():
+        raise UserError(f"--out {out}: no such folder")
+    png = out / "ais5000-demo-erode.png"
+    _demo_picture(png, horse, eroded, result.stats)
+    st = result.stats
+    if args.json:
+        print(json.dumps({"demo": "erode", "image": list(horse.shape), "equal_to_scipy": equal,
+                          "png": str(png), "stats": st}, indent=2))
+    else:
+        print(f"horse silhouette {horse.shape[0]}x{horse.shape[1]}, 3x3 square erosion on "
+              f"{args.pes} PEs")
+        print(format_stats(st))
+        print(f"cycles per row {st['cycles'] / horse.shape[0]:.2f}; equal to "
+              f"scipy.ndimage.binary_erosion: {'yes' if equal else 'NO'}")
+        print(f"wrote {png}")
+    return 0 if equal else 1
+
+
+def _demo_picture(path: Path, before: np.ndarray, after: np.ndarray, stats: dict) -> None:
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4))
+    axes[0].imshow(before, cmap="gray")
+    axes[0].set_title("input")
+    axes[1].imshow(after, cmap="gray")
+    axes[1].set_title(f"eroded: {stats['cycles']} cycles, {stats['hw_s'] * 1e3:.2f} ms at 10 MHz")
+    axes[2].imshow(before & ~after, cmap="magma")
+    axes[2].set_title("removed pixels")
+    for ax in axes:
+        ax.set_axis_off()
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80)
+    plt.close(fig)
+    hio.atomic_write_bytes(path, buf.getvalue())
