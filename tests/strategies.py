@@ -97,6 +97,63 @@ def pond_point_sets(draw, max_rows: int = POND_MAX_ROWS, max_cols: int = POND_MA
 
 
 # --- mrm ----------------------------------------------------------------------------------
+MRM_MAX_MODEL = 6        # naive matching is O(M^2 N^2) assignments: keep instances small
+MRM_MAX_DATA = 9
+
+
+@st.composite
+def mrm_instances(draw, max_model: int = MRM_MAX_MODEL, max_data: int = MRM_MAX_DATA,
+                  attributes: bool = False, kinds: bool = False):
+    """(model, data): a model, and data holding a noisy similar copy of part of it plus
+    clutter; positions on a coarse grid now and then so that ties and near-ties occur."""
+    from host.mrm import Attribute, FeatureSet, Transform
+
+    m = draw(st.integers(2, max_model))
+    n = draw(st.integers(2, max_data))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    coarse = draw(st.booleans())
+    model_xy = rng.uniform(0, 60, (m, 2))
+    if coarse:
+        model_xy = np.round(model_xy / 5) * 5
+    model_xy = np.unique(model_xy, axis=0)
+    while len(model_xy) < 2:
+        model_xy = np.unique(np.vstack([model_xy, rng.uniform(0, 60, (2, 2))]), axis=0)
+    m = len(model_xy)
+    T = Transform(rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-np.pi, np.pi),
+                  float(np.exp(rng.uniform(np.log(0.5), np.log(2)))))
+    keep = rng.permutation(m)[:min(m, n, int(rng.integers(0, m + 1)))]
+    real = T.inverse().apply(model_xy[keep]) + rng.normal(0, draw(st.sampled_from([0, 0.3, 2])),
+                                                          (len(keep), 2))
+    clutter = rng.uniform(-40, 100, (n - len(keep), 2))
+    data_xy = np.vstack([real, clutter])
+    mk = dk = None
+    if kinds:
+        labels = np.array(["vertex", "segment"])
+        mk = labels[rng.integers(0, 2, m)].tolist()
+        dk = [mk[i] for i in keep] + labels[rng.integers(0, 2, n - len(keep))].tolist()
+    ma = da = info = None
+    if attributes:
+        info = [Attribute("length", "length", 0.5), Attribute("slope", "slope", 4.0),
+                Attribute("count", "plain", 1.0)]
+        ma = np.column_stack([rng.uniform(1, 20, m), rng.uniform(0, np.pi, m),
+                              rng.integers(1, 4, m).astype(float)])
+        ma[rng.random(m) < 0.2, 0] = np.nan
+        ma[0, 0] = 5.0
+        da = np.column_stack([rng.uniform(1, 20, n), rng.uniform(0, np.pi, n),
+                              rng.integers(1, 4, n).astype(float)])
+        da[:len(keep)] = ma[keep]
+        da[:len(keep), 0] /= T.s
+        da[:len(keep), 1] = np.mod(da[:len(keep), 1] - T.theta, np.pi)
+        da[rng.random(n) < 0.2, 1] = np.nan
+        da[0, 1] = 1.0
+        if np.isnan(da[:, 0]).all():
+            da[0, 0] = 3.0
+    model = FeatureSet(model_xy, attributes=ma, kinds=mk, attribute_info=info)
+    if len(np.unique(data_xy, axis=0)) < n:      # coincident points are rejected: nudge
+        data_xy = data_xy + rng.normal(0, 1e-3, data_xy.shape)
+    data = FeatureSet(data_xy, attributes=da, kinds=dk, attribute_info=info)
+    return model, data
 
 
 # --- classifier ---------------------------------------------------------------------------
