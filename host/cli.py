@@ -17,6 +17,7 @@ from .errors import UserError
 #: The modules that add subcommands, in the order they appear in ``--help``.
 SUBCOMMAND_MODULES = [
     "host.cli_run",
+    "host.cli_asm",
 ]
 
 
