@@ -48,6 +48,69 @@ def grey_images(draw, max_rows: int = MAX_ROWS, max_cols: int = 1024, min_rows: 
     return img
 
 
+@st.composite
+def machine_programs(draw, mem_bits: int = 32, max_body: int = 24):
+    """Random terminating programs built straight from the instruction table.
+
+    Index registers r1..r3 get small values first; a body of random array and controller
+    instructions (with forward branches on F) runs 1..4 times under ``loop r15``; then
+    ``halt`` (or ``sync``). Memory operands stay inside ``mem_bits``.
+    """
+    from ais5000 import Program, SourceLocation, isa
+
+    E = isa.encode
+    words = [E("li", ra=r, imm=draw(st.integers(0, 7))) for r in (1, 2, 3)]
+    words.append(E("li", ra=15, imm=draw(st.integers(1, 4))))
+    body_start = len(words)
+    array_ops = [i.mnemonic for i in isa.INSTRUCTIONS if i.unit == "array"]
+    n = draw(st.integers(1, max_body))
+    for _ in range(n):
+        kind = draw(st.sampled_from(["array"] * 4 + ["controller", "flag"]))
+        if kind == "controller":
+            m = draw(st.sampled_from(["li", "mov", "addi", "add", "sub"]))
+            ra, rb, rc = (draw(st.integers(4, 7)) for _ in range(3))
+            imm = draw(st.integers(-100, 100))
+            fields = {"li": dict(ra=ra, imm=imm), "mov": dict(ra=ra, rb=rb),
+                      "addi": dict(ra=ra, rb=rb, imm=imm), "add": dict(ra=ra, rb=rb, rc=rc),
+                      "sub": dict(ra=ra, rb=rb, rc=rc)}[m]
+            words.append(E(m, **fields))
+            continue
+        if kind == "flag":
+            words.append(E("gor"))
+            m = draw(st.sampled_from(["bf", "bnf"]))
+            words.append(E(m, target=len(words) + 2))
+            continue
+        m = draw(st.sampled_from(array_ops))
+        spec = isa.BY_MNEMONIC[m]
+        fields = {}
+        memory_used = m == "st"
+        for kind_, fname in zip(spec.operand_kinds, spec.operand_fields):
+            if kind_ == "preg":
+                fields[fname] = draw(st.integers(0, 4))
+            elif kind_ == "psrc":
+                code = draw(st.integers(0, 9 if not memory_used else 8))
+                if code == 9:
+                    memory_used = True
+                if m == "st" and code == 9:
+                    code = 0
+                fields[fname] = code
+            elif kind_ in ("tt",):
+                fields[fname] = draw(st.integers(0, 255))
+            elif kind_ == "bit":
+                fields[fname] = draw(st.integers(0, 1))
+        if memory_used:
+            if draw(st.booleans()):
+                fields.update(ix_en=1, ix=draw(st.integers(1, 3)),
+                              base=draw(st.integers(0, mem_bits - 8)))
+            else:
+                fields["base"] = draw(st.integers(0, mem_bits - 1))
+        words.append(E(m, **fields))
+    words.append(E("loop", ra=15, target=body_start))
+    words.append(E(draw(st.sampled_from(["halt", "halt", "sync"]))))
+    locations = [SourceLocation("<generated>", i + 1) for i in range(len(words))]
+    return Program(words=words, locations=locations)
+
+
 # --- morphology -------------------------------------------------------------------------
 
 

@@ -1,0 +1,212 @@
+"""One test per instruction: its effect and its cycle count, on both executors.
+
+Each test shows the assembly it runs. ``COVERED`` records which mnemonic each test covers;
+``test_every_instruction_of_the_table_has_a_test`` fails when the table grows without one.
+"""
+
+import numpy as np
+import pytest
+
+import asm
+from ais5000 import Machine, isa
+
+COVERED: set[str] = set()
+EXECUTORS = ["fast", "traced"]
+PES = 72  # two words, the second one partly used: exercises the padding bits
+
+
+def covers(*mnemonics):
+    COVERED.update(mnemonics)
+    return lambda f: f
+
+
+def bits(pattern: str) -> np.ndarray:
+    """A row of PES bits from a short pattern, repeated."""
+    p = np.array([c == "1" for c in pattern], bool)
+    return np.resize(p, PES)
+
+
+ROW1 = bits("1100101")
+ROW2 = bits("1010011001")
+ROW3 = bits("0110")
+
+
+def run(source: str, executor: str, planes: dict | None = None, pes: int = PES):
+    program = asm.assemble(".plane P, 4\n.plane Q, 4\n" + source)
+    m = Machine(pes=pes, mem_bits=64)
+    m.load(program)
+    for name, rows in (planes or {}).items():
+        m.write_plane(program.planes[name].address, np.array(rows))
+    stats = m.run(executor=executor)
+    return m, program, stats
+
+
+def read(m, program, name, row=0):
+    return m.read_plane(program.planes[name].address + row, 1, m.pes)[0]
+
+
+def reg(m, name):
+    from ais5000.state import REGISTER_NAMES, unpack_plane
+    k = REGISTER_NAMES.index(name.upper())
+    return unpack_plane(m.state.regs[k:k + 1], m.pes)[0]
+
+
+@covers("ld", "halt")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_ld_loads_a_register_from_memory_in_one_cycle(executor):
+    m, p, st = run("ld b, [P]\nhalt", executor, {"P": [ROW1]})
+    assert (reg(m, "b") == ROW1).all()
+    assert st.cycles == 2 and st.stop == "halt"
+
+
+@covers("st")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_st_writes_only_where_e_is_one(executor):
+    m, p, st = run("ld e, [Q]\nld a, [P]\nst [Q + 1], a\nhalt", executor,
+                   {"P": [ROW1], "Q": [ROW2]})
+    assert (read(m, p, "Q", 1) == (ROW1 & ROW2)).all()
+    assert st.cycles == 4
+
+
+@covers("not")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_not_inverts_every_pe(executor):
+    m, p, st = run("ld a, [P]\nnot d, a\nst [Q], d\nhalt", executor, {"P": [ROW1]})
+    assert (read(m, p, "Q") == ~ROW1).all()
+    assert st.cycles == 4
+
+
+@covers("and", "or", "xor", "andn", "orn", "nand", "nor", "xnor")
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("mnemonic", sorted(isa.BOOLEAN2))
+def test_two_input_boolean_functions_follow_their_truth_table(executor, mnemonic):
+    m, p, st = run(f"ld a, [P]\n{mnemonic} c, a, [P + 1]\nst [Q], c\nhalt", executor,
+                   {"P": [ROW1, ROW2]})
+    t = isa.BOOLEAN2[mnemonic]
+    expected = np.where(ROW1, np.where(ROW2, t[3], t[2]), np.where(ROW2, t[1], t[0])).astype(bool)
+    assert (read(m, p, "Q") == expected).all()
+    assert st.cycles == 4
+
+
+@covers("lut")
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("table", [0x80, 0xFE, 0x96, 0xE8, 0x00, 0xFF, 0x1B, 0xCA])
+def test_lut_takes_bit_s1_s2_s3_of_the_truth_table(executor, table):
+    m, p, st = run(f"ld b, [P]\nld c, [P + 1]\nld d, [P + 2]\nlut a, {table}, b, c, d\n"
+                   "st [Q], a\nhalt", executor, {"P": [ROW1, ROW2, ROW3]})
+    index = ROW1 * 4 + ROW2 * 2 + ROW3
+    expected = ((table >> index) & 1).astype(bool)
+    assert (read(m, p, "Q") == expected).all()
+    assert st.cycles == 6
+
+
+@covers("fadd")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_fadd_is_one_full_adder_step_with_carry_in_c(executor):
+    m, p, st = run("ld c, [P + 2]\nld b, [P + 1]\nfadd [P], b\nst [Q], a\nst [Q + 1], c\nhalt",
+                   executor, {"P": [ROW1, ROW2, ROW3]})
+    total = ROW1.astype(int) + ROW2 + ROW3
+    assert (read(m, p, "Q") == (total & 1).astype(bool)).all()
+    assert (read(m, p, "Q", 1) == (total >= 2)).all()
+    assert st.cycles == 6
+
+
+@covers("gor", "bf", "bnf")
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("pe", [None, 0, 63, 64, PES - 1])
+def test_gor_latches_the_wired_or_of_a_and_bf_bnf_branch_on_it(executor, pe):
+    row = np.zeros(PES, bool)
+    if pe is not None:
+        row[pe] = True
+    m, p, st = run("ld a, [P]\ngor\nbf set\nli r1, 0\nbnf done\nset: li r1, 1\ndone: halt",
+                   executor, {"P": [row]})
+    assert m.get_register(1) == (0 if pe is None else 1)
+    assert m.flag == (0 if pe is None else 1)
+    # ld gor bf (li bnf | li) halt
+    assert st.cycles == (6 if pe is None else 5)
+
+
+@covers("edge")
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("value", [0, 1])
+def test_edge_sets_what_the_end_pes_read_as_left_and_right(executor, value):
+    m, p, st = run(f"edge {value}\nld a, [P]\nld b, left\nld d, right\nst [Q], b\nst [Q + 1], d\n"
+                   "halt", executor, {"P": [ROW1]})
+    left = np.concatenate(([bool(value)], ROW1[:-1]))
+    right = np.concatenate((ROW1[1:], [bool(value)]))
+    assert (read(m, p, "Q") == left).all()
+    assert (read(m, p, "Q", 1) == right).all()
+    assert st.cycles == 7
+
+
+@covers("li", "mov", "addi", "add", "sub")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_controller_arithmetic(executor):
+    m, p, st = run("li r1, 40\nmov r2, r1\naddi r3, r2, -5\nadd r4, r1, r3\nsub r5, r3, r4\n"
+                   "li r6, -8388608\nhalt", executor)
+    assert [m.get_register(k) for k in range(1, 7)] == [40, 40, 35, 75, -40, -8388608]
+    assert st.cycles == 7
+
+
+@covers("b")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_b_jumps(executor):
+    m, p, st = run("b over\nli r1, 1\nover: halt", executor)
+    assert m.get_register(1) == 0
+    assert st.cycles == 2
+
+
+@covers("beq", "bne", "blt", "bge")
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("mnemonic,x,y,taken", [
+    ("beq", 3, 3, True), ("beq", 3, 4, False), ("bne", 3, 4, True), ("bne", 3, 3, False),
+    ("blt", -2, 3, True), ("blt", 3, 3, False), ("bge", 3, 3, True), ("bge", 2, 3, False)])
+@pytest.mark.parametrize("form", ["register", "constant"])
+def test_compare_and_branch(executor, mnemonic, x, y, taken, form):
+    operand = "r2" if form == "register" else str(y)
+    m, p, st = run(f"li r1, {x}\nli r2, {y}\n{mnemonic} r1, {operand}, yes\nli r3, 1\nhalt\n"
+                   "yes: li r3, 2\nhalt", executor)
+    assert m.get_register(3) == (2 if taken else 1)
+    assert st.cycles == 5
+
+
+@covers("loop")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_loop_decrements_and_branches_until_zero(executor):
+    m, p, st = run("li r1, 5\nagain: addi r2, r2, 1\nloop r1, again\nhalt", executor)
+    assert m.get_register(2) == 5 and m.get_register(1) == 0
+    assert st.cycles == 1 + 5 * 2 + 1
+
+
+@covers("call", "ret")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_call_and_ret(executor):
+    m, p, st = run("call sub\ncall sub\nhalt\nsub: addi r1, r1, 1\nret", executor)
+    assert m.get_register(1) == 2
+    assert st.cycles == 2 * 3 + 1
+
+
+@covers("sync")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_sync_pauses_for_the_host_and_resumes_at_the_next_instruction(executor):
+    program = asm.assemble("li r1, 7\nsync\naddi r1, r1, 1\nhalt")
+    m = Machine(pes=8, mem_bits=8)
+    m.load(program)
+    first = m.run(executor=executor)
+    assert first.stop == "sync" and first.cycles == 2 and m.get_register(1) == 7
+    m.set_register(1, 100)
+    second = m.run(executor=executor)
+    assert second.stop == "halt" and second.cycles == 2 and m.get_register(1) == 101
+    assert m.cycles == 4
+
+
+def test_every_instruction_of_the_table_has_a_test():
+    assert COVERED == set(isa.BY_MNEMONIC)
+
+
+def test_every_instruction_has_semantics_and_a_positive_cost():
+    from ais5000.semantics import SEMANTICS
+    for ins in isa.INSTRUCTIONS:
+        assert ins.semantics in SEMANTICS, ins.mnemonic
+        assert ins.cycles >= 1, ins.mnemonic
+        assert ins.summary, ins.mnemonic
