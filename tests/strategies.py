@@ -111,6 +111,220 @@ def machine_programs(draw, mem_bits: int = 32, max_body: int = 24):
     return Program(words=words, locations=locations)
 
 
+# --- asm ----------------------------------------------------------------------------------
+# Assembly programs generated from the instruction table (so a new instruction is covered
+# as soon as it is in the table), and sources for fuzzing the assembler.
+from ais5000 import isa as _isa  # noqa: E402
+
+MAX_ASM_INSTRUCTIONS = 40
+MAX_ASM_PLANES = 4
+MAX_ASM_PLANE_ROWS = 64
+MAX_ASM_MUTATIONS = 4
+
+_ASM_FIELDS = {f.name: f for fields in _isa.FORMATS.values() for f in fields}
+_ASM_PE_SOURCES = [name for name, code in _isa.SOURCE_CODES.items()
+                   if code != _isa.SRC_MEM and not name.isdigit()]
+
+
+@st.composite
+def _asm_cased(draw, word: str) -> str:
+    """``word`` in lower, upper or mixed case (mnemonics and registers ignore case)."""
+    how = draw(st.sampled_from(["lower", "upper", "mixed"]))
+    if how == "lower":
+        return word.lower()
+    if how == "upper":
+        return word.upper()
+    flips = draw(st.lists(st.booleans(), min_size=len(word), max_size=len(word)))
+    return "".join(c.upper() if f else c.lower() for c, f in zip(word, flips))
+
+
+def _asm_number_text(value: int, style: str) -> str:
+    sign, mag = ("-", -value) if value < 0 else ("", value)
+    if style == "hex":
+        return f"{sign}0x{mag:x}"
+    if style == "bin":
+        return f"{sign}0b{mag:b}"
+    return str(value)
+
+
+@st.composite
+def asm_expressions(draw, value: int, depth: int = 2) -> str:
+    """Text of an integer expression that folds to ``value`` (compound parts in parens)."""
+    forms = ["dec", "hex", "bin"] + (["sum", "diff", "prod", "inv", "or", "shift"] if depth else [])
+    form = draw(st.sampled_from(forms))
+    if form in ("dec", "hex", "bin"):
+        return _asm_number_text(value, form)
+    sub = lambda v: draw(asm_expressions(v, depth - 1))  # noqa: E731
+    if form == "sum":
+        k = draw(st.integers(-50, 50))
+        return f"({sub(value - k)}) + ({sub(k)})"
+    if form == "diff":
+        k = draw(st.integers(-50, 50))
+        return f"({sub(value + k)}) - ({sub(k)})"
+    if form == "prod" and value % 3 == 0:
+        return f"({sub(value // 3)}) * 3"
+    if form == "inv":
+        return f"~({sub(~value)})"
+    if form == "or" and value >= 0:
+        low = value & 0xF
+        return f"({sub(value - low)}) | {low}"
+    if form == "shift" and value >= 0 and value % 4 == 0:
+        return f"({sub(value // 4)}) << 2"
+    return str(value)
+
+
+def _asm_field_values(name: str):
+    f = _ASM_FIELDS[name]
+    return st.one_of(st.integers(max(f.min, -20), min(f.max, 40)), st.integers(f.min, f.max))
+
+
+@st.composite
+def asm_memory_operands(draw, planes: dict[str, int]) -> str:
+    """``[address]``, ``[address + rN]``, ``[rN + address]`` or ``[rN]`` text."""
+    index = draw(st.none() | st.integers(0, _isa.CONTROLLER_REGISTERS - 1))
+    base = draw(_asm_field_values("base"))
+    use_plane = planes and draw(st.booleans())
+    if use_plane:
+        name = draw(st.sampled_from(sorted(planes)))
+        offset = base - planes[name]
+        base_text = f"{name} + ({draw(asm_expressions(offset))})"
+    else:
+        base_text = draw(asm_expressions(base))
+    if index is None:
+        return f"[{base_text}]"
+    reg = draw(_asm_cased(f"r{index}"))
+    if base == 0 and not use_plane and draw(st.booleans()):
+        return f"[{reg}]"
+    if draw(st.booleans()):
+        return f"[({base_text}) + {reg}]"
+    return f"[{reg} + ({base_text})]"
+
+
+@st.composite
+def asm_operands(draw, kind: str, field: str, *, planes: dict[str, int], labels: list[str],
+                 memory_allowed: bool) -> tuple[str, bool]:
+    """Text for one operand of ``kind``; returns (text, whether it is a memory operand)."""
+    if kind == "preg":
+        return draw(_asm_cased(draw(st.sampled_from(_isa.PE_REGISTERS)))), False
+    if kind == "psrc":
+        choices = ["name", "const"] + (["mem"] if memory_allowed else [])
+        pick = draw(st.sampled_from(choices))
+        if pick == "mem":
+            return draw(asm_memory_operands(planes)), True
+        if pick == "const":
+            return draw(asm_expressions(draw(st.integers(0, 1)), depth=1)), False
+        return draw(_asm_cased(draw(st.sampled_from(_ASM_PE_SOURCES)))), False
+    if kind == "mem":
+        return draw(asm_memory_operands(planes)), True
+    if kind == "tt":
+        return draw(asm_expressions(draw(st.integers(0, 255)))), False
+    if kind == "bit":
+        return draw(asm_expressions(draw(st.integers(0, 1)), depth=1)), False
+    if kind == "creg":
+        return draw(_asm_cased(f"r{draw(st.integers(0, _isa.CONTROLLER_REGISTERS - 1))}")), False
+    if kind == "imm":
+        return draw(asm_expressions(draw(_asm_field_values(field)))), False
+    if kind == "reg_or_imm":
+        if draw(st.booleans()):
+            return f"r{draw(st.integers(0, _isa.CONTROLLER_REGISTERS - 1))}", False
+        return draw(asm_expressions(draw(_asm_field_values("imm")))), False
+    if kind == "label":
+        if labels and draw(st.booleans()):
+            return draw(st.sampled_from(labels)), False
+        return draw(asm_expressions(draw(_asm_field_values(field)))), False
+    raise AssertionError(f"strategies.py has no generator for operand kind {kind!r}")
+
+
+@st.composite
+def asm_programs(draw, max_instructions: int = MAX_ASM_INSTRUCTIONS) -> str:
+    """A valid source: planes, labels and instructions drawn from the instruction table."""
+    lines: list[str] = []
+    planes: dict[str, int] = {}
+    next_free = 0
+    for k in range(draw(st.integers(0, MAX_ASM_PLANES))):
+        rows = draw(st.integers(1, MAX_ASM_PLANE_ROWS))
+        bits = draw(st.sampled_from([1, 1, 2, 8]))
+        planes[f"P{k}"] = next_free + 1
+        next_free += bits * (rows + 2)
+        lines.append(f".plane P{k}, {rows}" + (f", {bits}" if bits > 1 else ""))
+        if draw(st.booleans()):
+            lines.append(f".{draw(st.sampled_from(['input', 'output']))} P{k}")
+    count = draw(st.integers(1, max_instructions))
+    label_at = sorted(set(draw(st.lists(st.integers(0, count), max_size=6))))
+    labels = [f"lab{i}" for i in range(len(label_at))]
+    for pc in range(count + 1):
+        for name, at in zip(labels, label_at):
+            if at == pc:
+                lines.append(f"{name}:")
+        if pc == count:
+            break
+        spec = draw(st.sampled_from(_isa.INSTRUCTIONS))
+        operands: list[str] = []
+        has_memory = False
+        for kind, field in zip(spec.operand_kinds, spec.operand_fields):
+            text, is_memory = draw(asm_operands(kind, field, planes=planes, labels=labels,
+                                                memory_allowed=not has_memory))
+            has_memory = has_memory or is_memory
+            operands.append(text)
+        mnemonic = draw(_asm_cased(spec.mnemonic))
+        comment = draw(st.sampled_from(["", "   ; a comment", ";"]))
+        lines.append(f"        {mnemonic} {', '.join(operands)}{comment}".rstrip())
+    return "\n".join(lines) + draw(st.sampled_from(["", "\n"]))
+
+
+_ASM_FUZZ_NAMES = ([i.mnemonic for i in _isa.INSTRUCTIONS] + list(_isa.PE_REGISTERS)
+                   + ["left", "right", "r0", "r1", "r15", "r16", "row", "SRC", "ROWS", "M", "p",
+                      "x.y", "_", "."])
+
+
+def asm_grammar_sources():
+    """Sources drawn from asm/grammar.lark (hypothesis.extra.lark), tokens spaced apart."""
+    from hypothesis.extra.lark import from_lark
+
+    import asm.parser
+
+    names = st.one_of(st.sampled_from(_ASM_FUZZ_NAMES),
+                      st.from_regex(r"[A-Za-z_.][A-Za-z0-9_.]{0,6}", fullmatch=True))
+    numbers = st.one_of(st.integers(0, 300).map(str), st.integers(0, 2**30).map(hex),
+                        st.integers(0, 64).map(bin), st.sampled_from(["0", "1", "255"]))
+    return from_lark(asm.parser.grammar(), explicit={
+        "NAME": names.map(lambda s: f" {s} "),
+        "NUMBER": numbers.map(lambda s: f" {s} "),
+        "WS": st.just(" "),
+        "COMMENT": st.sampled_from(["; note", ";"]),
+        "STRING": st.sampled_from(['"missing.inc"', '""', '"."']),
+    })
+
+
+_ASM_MUTATION_ALPHABET = "[](),:;.+-*/%<>&|~\"\n \t0123456789abcxrR_."
+
+
+@st.composite
+def asm_mutated_sources(draw) -> str:
+    """A valid program with a few random edits: deletions, insertions, duplicated lines."""
+    text = draw(asm_programs(max_instructions=12))
+    for _ in range(draw(st.integers(1, MAX_ASM_MUTATIONS))):
+        how = draw(st.sampled_from(["delete", "insert", "duplicate", "directive"]))
+        at = draw(st.integers(0, len(text)))
+        if how == "delete":
+            text = text[:at] + text[at + draw(st.integers(1, 6)):]
+        elif how == "insert":
+            text = text[:at] + draw(st.text(_ASM_MUTATION_ALPHABET, min_size=1, max_size=6)) \
+                + text[at:]
+        elif how == "duplicate":
+            lines = text.split("\n")
+            k = draw(st.integers(0, len(lines) - 1))
+            lines.insert(k, lines[k])
+            text = "\n".join(lines)
+        else:
+            snippet = draw(st.sampled_from([
+                ".equ X, 3", ".param ROWS", ".param ROWS, 2", ".plane Q, ROWS", ".input Q",
+                ".rept 2", ".endr", ".macro M p", ".endm", "M 1", "M", ".include \"nope.inc\"",
+                ".word 0x1f00000000000000", ".rept 3, I\n ld a, [I]\n.endr"]))
+            text = text[:at] + "\n" + snippet + "\n" + text[at:]
+    return text
+
+
 # --- morphology -------------------------------------------------------------------------
 
 
