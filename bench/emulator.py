@@ -1,0 +1,154 @@
+"""Emulator speed: emulated cycles per wall second, as a ratio to the 10 MHz hardware.
+
+Run: ``python bench/emulator.py`` (add ``--quick`` for a short run).
+
+(a) a 512-row 3x3 square erosion, repeated in an outer loop on the array;
+(b) a mixed program: bit-serial 8-bit addition (fadd), a global-OR test of the carry and a
+    data-dependent branch that saturates, per row;
+for the fast and the traced executor, at 128, 1024 and 8192 PEs, plus the one-time JIT
+warm-up (compiling the fast executor with an empty numba cache, in a subprocess).
+All figures come from one run, side by side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import asm  # noqa: E402
+from ais5000 import CLOCK_HZ, Machine  # noqa: E402
+
+EROSION = """
+.param ROWS
+.param REPS
+.plane SRC, ROWS
+.plane DST, ROWS
+        li   r2, REPS
+again:  li   r1, ROWS
+row:    ld   a, [SRC - 2 + r1]
+        and  a, a, [SRC - 1 + r1]
+        and  a, a, [SRC + r1]
+        lut  a, 0x80, left, a, right
+        st   [DST - 1 + r1], a
+        loop r1, row
+        loop r2, again
+        halt
+"""
+
+MIXED = """
+.param ROWS
+.param REPS
+.plane X, ROWS, 8
+.plane Y, ROWS, 8
+.plane S, ROWS, 8
+.equ P, ROWS + 2
+.macro ADDBIT j
+        ld   b, [X + j * P + r1]
+        fadd b, [Y + j * P + r1]
+        st   [S + j * P + r1], a
+.endm
+.macro SATBIT j
+        ld   a, [S + j * P + r1]
+        or   a, a, b
+        st   [S + j * P + r1], a
+.endm
+        li   r2, REPS
+again:  li   r1, 0
+row:    ld   c, 0
+        ADDBIT 0
+        ADDBIT 1
+        ADDBIT 2
+        ADDBIT 3
+        ADDBIT 4
+        ADDBIT 5
+        ADDBIT 6
+        ADDBIT 7
+        ld   a, c
+        gor
+        bnf  next                 ; no PE overflowed: nothing to saturate
+        ld   b, c
+        SATBIT 0
+        SATBIT 1
+        SATBIT 2
+        SATBIT 3
+        SATBIT 4
+        SATBIT 5
+        SATBIT 6
+        SATBIT 7
+next:   addi r1, r1, 1
+        blt  r1, ROWS, row
+        loop r2, again
+        halt
+"""
+
+
+def measure(source: str, params: dict, pes: int, executor: str, planes: dict) -> tuple[int, float]:
+    program = asm.assemble(source, params=params)
+    m = Machine(pes=pes, mem_bits=max(32768, program.mem_required))
+    m.load(program)
+    rng = np.random.default_rng(0)
+    for name, bits in planes.items():
+        plane = program.planes[name]
+        for j in range(bits):
+            m.write_plane(plane.plane_address(j), rng.random((plane.rows, pes)) < 0.7)
+    stats = m.run(executor=executor)
+    return stats.cycles, stats.wall_s
+
+
+def warm_up_seconds() -> float:
+    """Seconds to import, compile and run the fast executor once with an empty numba cache."""
+    code = ("import time; t=time.perf_counter(); import asm; from ais5000 import Machine; "
+            "m=Machine(pes=64, mem_bits=64); m.load(asm.assemble('halt')); m.run(); "
+            "print(time.perf_counter()-t)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache,
+                   PYTHONPATH=str(Path(__file__).resolve().parent.parent))
+        cold = float(subprocess.check_output([sys.executable, "-c", code], env=env))
+        warm = float(subprocess.check_output([sys.executable, "-c", code], env=env))
+    return cold, warm
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions")
+    args = ap.parse_args()
+    reps = 10 if args.quick else 60
+    cold, warm = warm_up_seconds()
+    print(f"JIT warm-up: first run with an empty numba cache {cold:.2f} s; "
+          f"with the cache {warm:.2f} s (import included)")
+    print()
+    print(f"{'program':28s} {'executor':8s} {'pes':>5s} {'cycles':>11s} {'wall s':>8s} "
+          f"{'cycles/s':>10s} {'x 10 MHz':>9s}")
+    cases = [("(a) 3x3 erosion, 512 rows", EROSION, {"ROWS": 512}, {"SRC": 1}),
+             ("(b) mixed: add8 + saturate", MIXED, {"ROWS": 512}, {"X": 8, "Y": 8})]
+    for title, source, params, planes in cases:
+        for pes in (128, 1024, 8192):
+            for executor in ("fast", "traced"):
+                if executor == "traced" and pes != 1024:
+                    continue
+                r = reps if executor == "fast" else 1
+                if pes == 8192:
+                    r = max(1, r // 8)
+                p = dict(params, REPS=r)
+                if executor == "traced":
+                    p["ROWS"] = 16
+                measure(source, dict(p, REPS=1), pes, executor, planes)  # warm caches
+                cycles, wall = measure(source, p, pes, executor, planes)
+                rate = cycles / wall
+                print(f"{title:28s} {executor:8s} {pes:5d} {cycles:11d} {wall:8.3f} "
+                      f"{rate:10.3g} {rate / CLOCK_HZ:9.2f}")
+    print()
+    print("x 10 MHz = emulated cycles per wall second / 1e7 (the modelled hardware's clock)")
+
+
+if __name__ == "__main__":
+    main()
