@@ -373,6 +373,7 @@ class Evolution:
     params: dict
     default_class: int
     species_members: dict[str, list[int]] = field(default_factory=dict)
+    incorrect: list[int] = field(default_factory=list)
 
     @property
     def codes(self) -> np.ndarray:
@@ -387,9 +388,29 @@ class Evolution:
         return population_votes(self.codes, self.fitnesses, messages)
 
     def classify(self, messages) -> np.ndarray:
-        """Predicted class of every message (its class bit is ignored): the class with the
-        larger vote, :attr:`default_class` where no member matches."""
-        v = self.votes(messages)
+        """Predicted class of every message (its class bit is ignored).
+
+        The population's concept is its *accurate* members: those that misclassify no
+        training message and classify at least one.  A message takes the class with the
+        larger summed fitness of the accurate members that match it; a message no accurate
+        member matches takes the class the accurate members predict less (they are
+        detectors of the other one).  Without accurate members every member votes, and
+        :attr:`default_class` decides where none matches or the votes tie.
+        """
+        codes, fit = self.codes, self.fitnesses
+        inc = np.asarray(self.incorrect) if self.incorrect else None
+        accurate = None
+        if inc is not None:
+            accurate = (inc == 0) & (fit > MESSAGE_LENGTH)
+        if accurate is not None and accurate.any():
+            v = population_votes(codes[accurate], fit[accurate], messages)
+            pred_cls = codes[accurate, CLASS_POSITION]
+            weight1 = fit[accurate][pred_cls == 1].sum()
+            weight0 = fit[accurate][pred_cls == 0].sum()
+            rest = 0 if weight1 >= weight0 else 1
+            pred = np.where(v[:, 1] > v[:, 0], 1, np.where(v[:, 0] > v[:, 1], 0, rest))
+            return pred.astype(np.int8)
+        v = population_votes(codes, fit, messages)
         pred = np.where(v[:, 1] > v[:, 0], 1, 0)
         none = (v[:, 0] == 0) & (v[:, 1] == 0)
         tie = (v[:, 0] == v[:, 1]) & ~none
@@ -406,7 +427,7 @@ class Evolution:
                 "population": [[c, f] for c, f in self.population],
                 "history": self.history.to_dict(), "params": self.params,
                 "default_class": self.default_class,
-                "species_members": self.species_members}
+                "species_members": self.species_members, "incorrect": self.incorrect}
 
 
 def population_votes(codes: np.ndarray, fit: np.ndarray, messages) -> np.ndarray:
@@ -695,7 +716,8 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
     default = 1 if ms.frac1 > 0.5 else 0
     return Evolution(best=strings[ib], best_fitness=float(fit[ib]),
                      population=list(zip(strings, fit.tolist())), history=hist,
-                     params=params, default_class=default, species_members=members)
+                     params=params, default_class=default, species_members=members,
+                     incorrect=incorrect.astype(int).tolist())
 
 
 def classifies_all(classifier: str, messages) -> bool:
@@ -706,3 +728,95 @@ def classifies_all(classifier: str, messages) -> bool:
     _, matched, _, incorrect = ms.score(codes)
     pred = codes[0, CLASS_POSITION]
     return bool(incorrect[0] == 0 and matched[0][ms.cls == pred].all())
+
+
+# --- one population per message order (the seed's first system) --------------------------
+@dataclass
+class OrderedEvolution:
+    """One :class:`Evolution` per message order, as the seed's first experiments.
+
+    Attributes
+    ----------
+    orders : list of Evolution
+        ``orders[k - 1]`` evolved on the k-th message of every training image.
+    default_class : int
+        The majority class of the training images.
+    """
+
+    orders: list[Evolution]
+    default_class: int
+    weights: list[float] = field(default_factory=list)
+
+    def classify_images(self, image_messages: Sequence[Sequence[str]]) -> np.ndarray:
+        """The class of every image: each order's population classifies that order's
+        message (:meth:`Evolution.classify`) and votes ``+w`` for class 1, ``-w`` for class
+        0, with ``w = max(0, 2 * a - 1)`` from its training accuracy ``a`` (an order that
+        does no better than chance has no say); the sign of the sum decides, and a tie
+        gives :attr:`default_class`."""
+        total = np.zeros(len(image_messages))
+        for k, evo in enumerate(self.orders):
+            idx = [n for n, m in enumerate(image_messages) if len(m) > k]
+            if not idx:
+                continue
+            w = self.weights[k] if self.weights else 1.0
+            pred = evo.classify([image_messages[n][k] for n in idx])
+            total[idx] += w * (2.0 * pred - 1.0)
+        pred = np.where(total > 0, 1, np.where(total < 0, 0, self.default_class))
+        return pred.astype(np.int8)
+
+    def accuracy(self, image_messages: Sequence[Sequence[str]], labels) -> float:
+        """Fraction of images whose label :meth:`classify_images` reproduces."""
+        labels = np.asarray(labels)
+        return float((self.classify_images(image_messages) == labels).mean())
+
+
+def evolve_orders(image_messages: Sequence[Sequence[str]], *, orders: int | None = None,
+                  seed: int = 0, progress: Callable[[int, int], None] | None = None,
+                  **kwargs) -> OrderedEvolution:
+    """Evolve one population per message order: population k sees the k-th message (in
+    arrival order) of every training image that has one.
+
+    Parameters
+    ----------
+    image_messages : sequence of sequences of str
+        The encoded messages of every training image, in arrival order.
+    orders : int, optional
+        How many orders to evolve (default: the most messages any image has).
+    seed : int
+        Population k uses seed ``seed * 1000 + k``.
+    progress : callable(done, total), optional
+        Called after every generation of every order (total = orders * generations).
+    **kwargs
+        Passed to :func:`evolve` (population, generations, crowding, ...).
+
+    Returns
+    -------
+    OrderedEvolution
+    """
+    if len(image_messages) == 0:
+        raise UserError("no training images")
+    n_orders = max(len(m) for m in image_messages) if orders is None else int(orders)
+    if n_orders < 1:
+        raise UserError("no messages in the training images")
+    labels = []
+    for k, msgs in enumerate(image_messages):
+        if not msgs:
+            raise UserError(f"training image {k} has no message")
+        bits = message_matrix(list(msgs))
+        if (bits[:, CLASS_POSITION] != bits[0, CLASS_POSITION]).any():
+            raise UserError(f"training image {k}: its messages disagree on the class bit")
+        labels.append(int(bits[0, CLASS_POSITION]))
+    gens = int(kwargs.get("generations", 300))
+    runs = []
+    for k in range(n_orders):
+        msgs = [m[k] for m in image_messages if len(m) > k]
+        cb = None
+        if progress is not None:
+            cb = (lambda g, total, k=k: progress(k * gens + g, n_orders * gens))
+        runs.append(evolve(msgs, seed=seed * 1000 + k, progress=cb, **kwargs))
+    weights = []
+    for k, evo in enumerate(runs):
+        msgs = [m[k] for m in image_messages if len(m) > k]
+        weights.append(max(0.0, 2.0 * evo.accuracy(msgs) - 1.0))
+    default = 1 if np.mean(labels) > 0.5 else 0
+    return OrderedEvolution(runs, default, weights)

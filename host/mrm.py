@@ -162,10 +162,17 @@ class FeatureSet:
         if len(set(names)) != len(names):
             raise UserError(f"attribute names repeat: {names}")
         if _check_columns and n > 0:
+            empty = np.isnan(attributes).all(axis=0)
             for c in range(k):
-                if np.isnan(attributes[:, c]).all():
+                group = info[c].group
+                if group is None and empty[c]:
                     raise UserError(f"attribute column {names[c]!r} has no values "
                                     "(all NaN); drop it")
+                # one column of a set of angles may be empty (no vertex has that many)
+                if group is not None and all(empty[q] for q in range(k)
+                                             if info[q].group == group):
+                    raise UserError(f"attribute group {group!r} has no values (all NaN); "
+                                    "drop it")
         if kinds is None:
             kinds = ["feature"] * n
         kinds = [str(x) for x in kinds]
@@ -426,11 +433,17 @@ class _Problem:
                 raise UserError(f"weights must be finite and >= 0, got {w.tolist()}")
         self.weights = w
         for c, a in enumerate(info):
-            if w[c] > 0 and (np.isnan(model.attributes[:, c]).all()
-                             or np.isnan(data.attributes[:, c]).all()):
-                side = "model" if np.isnan(model.attributes[:, c]).all() else "data"
-                raise UserError(f"attribute column {a.name!r} has no values in the {side}; "
-                                "drop it or give it weight 0")
+            if a.group is not None:
+                cols_g = [q for q, b in enumerate(info) if b.group == a.group]
+                m_empty = np.isnan(model.attributes[:, cols_g]).all()
+                d_empty = np.isnan(data.attributes[:, cols_g]).all()
+            else:
+                m_empty = np.isnan(model.attributes[:, c]).all()
+                d_empty = np.isnan(data.attributes[:, c]).all()
+            if w[c] > 0 and (m_empty or d_empty):
+                side = "model" if m_empty else "data"
+                raise UserError(f"attribute {a.group or a.name!r} has no values in the "
+                                f"{side}; drop it or give it weight 0")
         # columns by role (weight-0 columns are dropped: they cost nothing)
         self.cols = {r: [c for c, a in enumerate(info) if a.role == r and a.group is None
                          and w[c] > 0] for r in ROLES}
