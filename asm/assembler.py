@@ -312,7 +312,7 @@ class Assembler:
                 self.call_macro(self.macros[mnemonic], st)
             else:
                 known = list(isa.BY_MNEMONIC) + list(self.macros)
-                close = difflib.get_close_matches(mnemonic, known, n=1)
+                close = difflib.get_close_matches(mnemonic, known, n=1, cutoff=0.5)
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 raise error_at(st, f"unknown mnemonic '{st.mnemonic}'{hint}")
         elif isinstance(st, n.Word):
