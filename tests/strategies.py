@@ -349,8 +349,8 @@ def pond_point_sets(draw, max_rows: int = POND_MAX_ROWS, max_cols: int = POND_MA
     Returns an (n, 2) int64 array in random (not line-scan) order and (rows, cols).
     """
     rows = draw(st.integers(1, max_rows))
-    cols = draw(st.integers(1, max_cols))
-    n = draw(st.integers(min_points, min(max_points, rows * cols)))
+    cols = draw(st.integers(min(max_cols, max(1, -(-min_points // rows))), max_cols))
+    n = draw(st.integers(min(min_points, rows * cols), min(max_points, rows * cols)))
     seed = draw(st.integers(0, 2**32 - 1))
     rng = np.random.default_rng(seed)
     flat = rng.choice(rows * cols, size=n, replace=False)
@@ -369,7 +369,10 @@ def pond_point_sets(draw, max_rows: int = POND_MAX_ROWS, max_cols: int = POND_MA
             else:
                 xy[idx, 1] = rows - 1
         _, first = np.unique(xy[:, 1] * cols + xy[:, 0], return_index=True)
-        xy = xy[np.sort(first)]
+        if len(first) >= min_points:
+            xy = xy[np.sort(first)]
+        else:
+            xy = np.stack([flat % cols, flat // cols], axis=1).astype(np.int64)
     return xy, (rows, cols)
 
 
@@ -434,3 +437,30 @@ def mrm_instances(draw, max_model: int = MRM_MAX_MODEL, max_data: int = MRM_MAX_
 
 
 # --- classifier ---------------------------------------------------------------------------
+CLASSIFIER_LENGTH = 42
+MAX_TRAINING_MESSAGES = 40
+
+
+@st.composite
+def classifier_messages(draw, min_size: int = 1, max_size: int = MAX_TRAINING_MESSAGES,
+                        both_classes: bool = False):
+    """42-bit message strings (class bit last); with ``both_classes`` both classes occur."""
+    n = draw(st.integers(max(min_size, 2 if both_classes else 1), max_size))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    bits = (rng.random((n, CLASSIFIER_LENGTH)) < draw(st.sampled_from([0.2, 0.5]))).astype(int)
+    if both_classes:
+        bits[0, -1], bits[1, -1] = 0, 1
+    return ["".join(map(str, row)) for row in bits]
+
+
+@st.composite
+def classifier_strings(draw, dont_care: float | None = None):
+    """Classifier strings over 0 1 #, the class position 0 or 1; often very general, so
+    that they match some messages."""
+    p = dont_care if dont_care is not None else draw(st.sampled_from([0.3, 0.8, 0.95, 1.0]))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    cond = np.where(rng.random(CLASSIFIER_LENGTH - 1) < p, "#",
+                    np.where(rng.random(CLASSIFIER_LENGTH - 1) < 0.5, "0", "1"))
+    return "".join(cond) + draw(st.sampled_from("01"))

@@ -241,18 +241,27 @@ def reference_messages(points, shape=None, *, metric: str = "octagonal",
     check_metric(metric)
     xy, _ = as_points(points, shape)
     n = len(xy)
+    ii, jj = np.triu_indices(n, k=1)
+    dx = xy[jj, 0] - xy[ii, 0]
+    dy = xy[jj, 1] - xy[ii, 1]
+    t = meeting_step(dx, dy, metric)
+    keep = np.ones(len(ii), dtype=bool) if horizon is None else t <= horizon
+    ii, jj, dx, dy, t = ii[keep], jj[keep], dx[keep], dy[keep], t[keep]
+    mx = (xy[ii, 0] + xy[jj, 0]) // 2
+    my = (xy[ii, 1] + xy[jj, 1]) // 2
     out = []
-    for i in range(n):
-        for j in range(i + 1, n):
-            dx = int(xy[j, 0] - xy[i, 0])
-            dy = int(xy[j, 1] - xy[i, 1])
-            t = int(meeting_step(dx, dy, metric))
-            if horizon is not None and t > horizon:
-                continue
-            mx = (int(xy[i, 0]) + int(xy[j, 0])) // 2
-            my = (int(xy[i, 1]) + int(xy[j, 1])) // 2
-            reach = tau(mx - xy[:, 0], my - xy[:, 1], metric)
-            covered = reach <= t - 1
-            covered[[i, j]] = False
-            out.append(Message(t, i, j, mx, my, int(covered.sum()), theta_degrees(dx, dy)))
+    # waves: for every pair, the other sources r with tau(midpoint - p_r) <= t - 1
+    chunk = max(1, 4_000_000 // max(n, 1))
+    for lo in range(0, len(ii), chunk):
+        sl = slice(lo, lo + chunk)
+        reach = tau(mx[sl, None] - xy[None, :, 0], my[sl, None] - xy[None, :, 1], metric)
+        covered = reach <= (t[sl, None] - 1)
+        rows = np.arange(len(covered))
+        covered[rows, ii[sl]] = False
+        covered[rows, jj[sl]] = False
+        waves = covered.sum(axis=1)
+        for k in range(len(covered)):
+            q = lo + k
+            out.append(Message(int(t[q]), int(ii[q]), int(jj[q]), int(mx[q]), int(my[q]),
+                               int(waves[k]), theta_degrees(int(dx[q]), int(dy[q]))))
     return arrival_order(out)
