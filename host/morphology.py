@@ -1,0 +1,424 @@
+"""Mathematical morphology on the emulated AIS-5000: the public wrappers.
+
+Every function takes NumPy images, runs an array program on the emulated machine (one PE
+per image column) and returns the array it computed; ``return_stats=True`` returns
+``(array, stats)`` with the machine's cycle counts (``cycles``, ``io_cycles``, ``hw_s`` at
+10 MHz, ``wall_s``, ``strips``, ``passes`` where the program iterates).
+
+Results equal SciPy's / scikit-image's (see :mod:`host.reference`):
+
+=================  ====================================================  =================
+function           equals                                                border
+=================  ====================================================  =================
+erode, dilate      ``scipy.ndimage.binary_erosion`` / ``binary_dilation``  value 0
+opening, closing   ``scipy.ndimage.binary_opening`` / ``binary_closing``   value 0 (scipy,
+                                                                          not skimage's
+                                                                          ``mode='ignore'``)
+hit_or_miss        ``scipy.ndimage.binary_hit_or_miss``                    scipy's
+reconstruct        ``skimage.morphology.reconstruction`` (dilation)        none needed
+distance           ``scipy.ndimage.distance_transform_cdt``               border is not
+                                                                          background
+grey_erode/dilate  ``scipy.ndimage.grey_erosion`` / ``grey_dilation``      mode 'reflect'
+thin               ``skimage.morphology.thin``                             value 0
+=================  ====================================================  =================
+
+Images wider than the machine are processed in column strips with overlapping halos as
+wide as the operation's reach, so the result is the same as one pass on a wide machine.
+
+Examples
+--------
+>>> import numpy as np
+>>> from host import morphology
+>>> img = np.zeros((7, 7), bool); img[1:6, 1:6] = True
+>>> morphology.erode(img, "square:3", pes=8).sum()
+9
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+
+import numpy as np
+
+import asm
+
+from . import morphgen
+from .errors import UserError
+from .footprints import Footprint, as_footprint
+from .runner import run_program
+
+DEFAULT_PES = 1024
+
+_SUM_STATS = ("cycles", "instructions", "io_cycles", "wall_s", "hw_s", "io_hw_s")
+
+
+# --- input checks -------------------------------------------------------------------------
+def _image2d(image, what: str) -> np.ndarray:
+    if not isinstance(image, np.ndarray):
+        try:
+            image = np.asarray(image)
+        except Exception:  # noqa: BLE001
+            raise UserError(f"{what}: expected a 2-D NumPy array") from None
+    if image.ndim != 2:
+        raise UserError(f"{what}: expected a 2-D image, got {image.ndim} dimension(s) "
+                        f"(shape {image.shape})")
+    if image.shape[0] == 0 or image.shape[1] == 0:
+        raise UserError(f"{what}: the image is empty (shape {image.shape})")
+    return image
+
+
+def binary_image(image, what: str = "image") -> np.ndarray:
+    """Check a binary image (bool, or integers that are all 0 or 1) and return it as bool."""
+    image = _image2d(image, what)
+    if image.dtype == bool:
+        return image
+    if not (np.issubdtype(image.dtype, np.integer) or np.issubdtype(image.dtype, np.floating)):
+        raise UserError(f"{what}: dtype {image.dtype} is not an image type; pass bool or 0/1 "
+                        "integers")
+    values = np.unique(image)
+    if not np.isin(values, (0, 1)).all():
+        bad = values[~np.isin(values, (0, 1))][0]
+        raise UserError(f"{what}: the image has values other than 0 and 1 (e.g. {bad}); "
+                        "threshold it first, e.g. image > 127")
+    return image.astype(bool)
+
+
+def grey_image(image, what: str = "image") -> np.ndarray:
+    """Check an 8-bit grey image (uint8, or bool) and return it as uint8."""
+    image = _image2d(image, what)
+    if image.dtype == np.uint8:
+        return image
+    if image.dtype == bool:
+        return image.astype(np.uint8)
+    raise UserError(f"{what}: grey operations take uint8 images, not {image.dtype}; convert "
+                    "first, e.g. np.clip(image, 0, 255).astype(np.uint8)")
+
+
+def _pes(pes) -> int:
+    if not isinstance(pes, (int, np.integer)) or pes < 8 or pes > 8192 or pes % 8:
+        raise UserError(f"pes must be a multiple of 8 from 8 to 8192, not {pes!r}")
+    return int(pes)
+
+
+# --- running, with strips -----------------------------------------------------------------
+@functools.lru_cache(maxsize=256)
+def _assembled(source: str, rows: int):
+    return asm.assemble(source, params={"ROWS": rows}, path="<morphology>")
+
+
+def _merge(total: dict | None, stats: dict) -> dict:
+    if total is None:
+        total = {k: stats[k] for k in _SUM_STATS if k in stats}
+        total.update(pes=stats.get("pes"), strips=0, runs=0)
+    else:
+        for k in _SUM_STATS:
+            total[k] = total.get(k, 0) + stats.get(k, 0)
+    total["runs"] += 1
+    return total
+
+
+def _run(source: str, inputs: dict, outputs: list[str], pes: int):
+    first = next(a for n, a in inputs.items() if n != "VALID")
+    rows = first.shape[0]
+    program = _assembled(source, rows)
+    if "VALID" in program.inputs and "VALID" not in inputs:
+        inputs = dict(inputs, VALID=np.ones((1, first.shape[1]), bool))
+    result = run_program(program, inputs, pes=pes)
+    return [result.outputs[n] for n in outputs], result.stats
+
+
+def strip_bounds(width: int, pes: int, halo: int) -> list[tuple[int, int, int, int]]:
+    """Column strips for an image ``width`` wide on ``pes`` PEs with ``halo`` columns of
+    overlap each side: (input start, input stop, output start, output stop) per strip."""
+    if width <= pes:
+        return [(0, width, 0, width)]
+    core = pes - 2 * halo
+    if core < 1:
+        raise UserError(f"the operation reaches {halo} columns each side, too far for strips "
+                        f"on {pes} PEs; use more PEs")
+    out = []
+    c0 = 0
+    while c0 < width:
+        c1 = min(width, c0 + core)
+        i0, i1 = max(0, c0 - halo), min(width, c1 + halo)
+        out.append((i0, i1, c0, c1))
+        c0 = c1
+    return out
+
+
+def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], pes: int,
+                halo: int, *, pad_value: dict | None = None):
+    """Run a local program over column strips; returns (outputs, stats)."""
+    width = next(a for n, a in inputs.items() if n != "VALID").shape[1]
+    total = None
+    results = {n: None for n in outputs}
+    for i0, i1, c0, c1 in strip_bounds(width, pes, halo):
+        part = {}
+        if pad_value:
+            part["VALID"] = np.zeros((1, pes), bool)
+            part["VALID"][0, :i1 - i0] = True
+        for n, a in inputs.items():
+            piece = a[:, i0:i1]
+            if pad_value and n in pad_value and piece.shape[1] < pes:
+                padded = np.full((a.shape[0], pes), pad_value[n], dtype=a.dtype)
+                padded[:, :piece.shape[1]] = piece
+                piece = padded
+            part[n] = np.ascontiguousarray(piece)
+        outs, stats = _run(source, part, outputs, pes)
+        total = _merge(total, stats)
+        total["strips"] += 1
+        for n, o in zip(outputs, outs):
+            if results[n] is None:
+                results[n] = np.zeros((o.shape[0], width), dtype=o.dtype)
+            results[n][:, c0:c1] = o[:, c0 - i0:c1 - i0]
+    return [results[n] for n in outputs], total
+
+
+def _finish(array, stats, return_stats: bool, t0: float):
+    stats["wall_s"] = time.perf_counter() - t0
+    return (array, stats) if return_stats else array
+
+
+def _footprint(footprint) -> Footprint:
+    return as_footprint(footprint)
+
+
+# --- binary operations -------------------------------------------------------------------
+def _binary(operation: str, image, footprint, pes, return_stats, miss=None):
+    t0 = time.perf_counter()
+    image = binary_image(image)
+    pes = _pes(pes)
+    fp = _footprint(footprint)
+    mfp = None
+    if operation == "hit_or_miss":
+        if miss is None:
+            miss_arr = ~fp.array
+            mfp = as_footprint(miss_arr, name=f"not {fp.name}") if miss_arr.any() else None
+        else:
+            marr = np.asarray(miss.array if isinstance(miss, Footprint) else
+                              as_footprint(miss).array)
+            mfp = as_footprint(marr, name="miss") if marr.any() else None
+    src = morphgen.binary_program(operation, fp, mfp)
+    reach = fp.radius[1] * (2 if operation in ("opening", "closing") else 1)
+    if mfp is not None:
+        reach = max(reach, mfp.radius[1])
+    (out,), stats = _run_strips(src.text(), {"SRC": image}, ["DST"], pes, reach)
+    stats["cycles_formula"] = tuple(src.cost)
+    return _finish(out, stats, return_stats, t0)
+
+
+def erode(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
+    """Binary erosion, equal to ``scipy.ndimage.binary_erosion(image, fp, border_value=0)``.
+
+    Parameters
+    ----------
+    image : (H, W) bool or 0/1 integer array.
+    footprint : a spec (``"square:5"``, ``"disk:3"``, ...), a file name, a 0/1 array with
+        odd sides up to 15 x 15, or a :class:`host.footprints.Footprint`.
+    pes : PEs of the emulated machine; wider images run in strips.
+    return_stats : also return the run's statistics.
+
+    Returns
+    -------
+    out : (H, W) bool array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.ones((5, 5), bool)
+    >>> erode(img, "cross:3", pes=8).astype(int).sum()
+    9
+    """
+    return _binary("erode", image, footprint, pes, return_stats)
+
+
+def dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
+    """Binary dilation, equal to ``scipy.ndimage.binary_dilation(image, fp)``.
+
+    Parameters and returns as :func:`erode`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.zeros((5, 5), bool); img[2, 2] = True
+    >>> int(dilate(img, "square:3", pes=8).sum())
+    9
+    """
+    return _binary("dilate", image, footprint, pes, return_stats)
+
+
+def opening(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
+    """Binary opening (dilation of the erosion), equal to ``scipy.ndimage.binary_opening``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.zeros((6, 6), bool); img[1:5, 1:5] = True; img[0, 0] = True
+    >>> int(opening(img, "square:3", pes=8).sum())
+    16
+    """
+    return _binary("opening", image, footprint, pes, return_stats)
+
+
+def closing(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
+    """Binary closing (erosion of the dilation), equal to ``scipy.ndimage.binary_closing``
+    with border_value 0: next to the image border it is not extensive (scikit-image's
+    ``binary_closing`` uses ``mode='ignore'`` and differs there).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.zeros((7, 7), bool); img[2:5, 2:5] = True; img[3, 3] = False
+    >>> bool(closing(img, "square:3", pes=8)[3, 3])
+    True
+    """
+    return _binary("closing", image, footprint, pes, return_stats)
+
+
+def hit_or_miss(image, hit="cross:3", miss=None, *, pes: int = DEFAULT_PES,
+                return_stats: bool = False):
+    """Hit-or-miss transform, equal to ``scipy.ndimage.binary_hit_or_miss(image, hit, miss)``.
+
+    ``hit`` must be set in the image and ``miss`` clear (``miss`` defaults to the
+    complement of ``hit`` in its bounding box, as in SciPy). Pixels outside the image count
+    as clear for ``miss`` and as clear (so no hit) for ``hit``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.zeros((5, 5), bool); img[2, 2] = True
+    >>> int(hit_or_miss(img, [[1]], [[0, 1, 0], [1, 0, 1], [0, 1, 0]], pes=8).sum())
+    1
+    """
+    return _binary("hit_or_miss", image, hit, pes, return_stats, miss=miss)
+
+
+# --- reconstruction ---------------------------------------------------------------------
+def _connectivity(footprint) -> str:
+    fp = _footprint(footprint)
+    if fp.array.shape == (3, 3) and fp.array.all():
+        return "square3"
+    if fp.array.shape == (3, 3) and (fp.array == morphgen_cross()).all():
+        return "cross3"
+    raise UserError(f"reconstruct: footprint {fp.name!r} is not supported; use square:3 "
+                    "(8-connected) or cross:3 (4-connected)")
+
+
+def morphgen_cross() -> np.ndarray:
+    return np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
+
+
+def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
+                return_stats: bool = False):
+    """Binary reconstruction by dilation of ``marker`` under ``mask``, equal to
+    ``skimage.morphology.reconstruction(marker, mask, method='dilation', footprint=fp)``.
+
+    The array dilates the marker by the 3x3 footprint and ANDs it with the mask, pass after
+    pass, until the global OR of what a pass added is 0. Wider images run in strips; the
+    strips are swept again until a sweep changes nothing, which gives the same fixed point.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> mask = np.zeros((5, 8), bool); mask[1:4, 1:3] = True; mask[1:4, 5:7] = True
+    >>> marker = np.zeros_like(mask); marker[2, 1] = True
+    >>> reconstruct(marker, mask, pes=8).sum()
+    6
+    """
+    t0 = time.perf_counter()
+    marker = binary_image(marker, "marker")
+    mask = binary_image(mask, "mask")
+    pes = _pes(pes)
+    if marker.shape != mask.shape:
+        raise UserError(f"reconstruct: marker {marker.shape} and mask {mask.shape} differ in "
+                        "shape")
+    if (marker & ~mask).any():
+        raise UserError("reconstruct: the marker must lie under the mask (marker <= mask), "
+                        "as skimage.morphology.reconstruction requires; use marker & mask")
+    src = morphgen.reconstruct_program(_connectivity(footprint)).text()
+    width = marker.shape[1]
+    strips = strip_bounds(width, pes, 1)
+    total = None
+    current = marker.copy()
+    sweeps = 0
+    while True:
+        sweeps += 1
+        before = current.copy()
+        for i0, i1, c0, c1 in strips:
+            (out,), stats = _run(src, {"MARKER": np.ascontiguousarray(current[:, i0:i1]),
+                                       "MASK": np.ascontiguousarray(mask[:, i0:i1])},
+                                 ["DST"], pes)
+            total = _merge(total, stats)
+            total["strips"] += 1
+            # the whole strip's result is valid: reconstruction inside a strip never adds
+            # a pixel the full reconstruction lacks
+            current[:, i0:i1] |= out
+        if len(strips) == 1 or (current == before).all():
+            break
+    total["sweeps"] = sweeps
+    return _finish(current, total, return_stats, t0)
+
+
+# --- distance transforms ----------------------------------------------------------------
+_METRIC_STEPS = {"chessboard": ["square3"], "taxicab": ["cross3"],
+                 "octagonal": ["square3", "cross3"]}
+
+
+def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
+             return_stats: bool = False):
+    """Distance of every foreground pixel to the nearest background (0) pixel.
+
+    ``chessboard`` and ``taxicab`` equal ``scipy.ndimage.distance_transform_cdt``;
+    ``octagonal`` alternates 3x3 square and cross steps, square first (Pebble_Pond's
+    convention). As in SciPy the image border is not background, and an image with no 0
+    pixel gives -1 everywhere. The array counts bit-serially how many successive erosions
+    (border value 1) keep each pixel, stopping when the global OR says the set is empty.
+
+    Returns
+    -------
+    out : (H, W) int32 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.ones((5, 5), bool); img[0, 0] = False
+    >>> int(distance(img, "taxicab", pes=8)[4, 4])
+    8
+    """
+    t0 = time.perf_counter()
+    image = binary_image(image)
+    pes = _pes(pes)
+    if metric not in _METRIC_STEPS:
+        raise UserError(f"distance: unknown metric {metric!r} (chessboard, taxicab, "
+                        "octagonal)")
+    h, w = image.shape
+    if image.all():
+        stats = {k: 0 for k in _SUM_STATS}
+        stats.update(strips=0, runs=0, pes=pes)
+        return _finish(np.full(image.shape, -1, np.int32), stats, return_stats, t0)
+    # a distance never exceeds the longest path inside the image
+    bits = max(1, int(h + w).bit_length())
+    src = morphgen.distance_program(_METRIC_STEPS[metric], bits).text()
+    if w <= pes:
+        (out,), stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, 0,
+                                    pad_value={"SRC": True})
+        result = out.astype(np.int32)
+    else:
+        # a strip with halo h is exact where its value is <= h: the strip's own edges
+        # (treated as background) are h + 1 or more columns away from its core
+        max_halo = max(1, (pes - 8) // 2)
+        halo = min(16, max_halo)
+        while True:
+            parts, stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, halo,
+                                       pad_value={"SRC": True})
+            result = parts[0].astype(np.int32)
+            if result.max() <= halo:
+                break
+            if halo == max_halo:
+                raise UserError(f"distance: the image is too wide for exact strips on {pes} "
+                                f"PEs (distances reach {result.max()}, more than the widest "
+                                f"halo, {halo}); use more PEs")
+            halo = min(2 * halo, max_halo)
+        stats["halo"] = halo
+    return _finish(result, stats, return_stats, t0)
