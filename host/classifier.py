@@ -554,7 +554,8 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
     seed : int
         Seed of the one random generator: equal seeds give equal runs.
     offspring : int, optional
-        New classifiers per generation (even); default ``population // 10`` (at least 2).
+        New classifiers per generation (even); default about a tenth of the population, rounded
+        down to even (at least 2).
     crowding_factor : int
         Size of a crowding pool; ``offspring * crowding_factor`` must not exceed
         ``population`` (the pools are drawn disjoint).
@@ -604,7 +605,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
     if population < 2:
         raise UserError(f"population {population} is too small: selection needs at least 2")
     if offspring is None:
-        offspring = max(2, population // 10)
+        offspring = max(2, 2 * (population // 20))
     offspring = int(offspring)
     if offspring < 2 or offspring % 2:
         raise UserError(f"offspring {offspring}: must be an even number >= 2 (pairs of parents)")

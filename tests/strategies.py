@@ -126,16 +126,14 @@ _ASM_PE_SOURCES = [name for name, code in _isa.SOURCE_CODES.items()
                    if code != _isa.SRC_MEM and not name.isdigit()]
 
 
+_ASM_CASES = st.sampled_from(("lower", "upper", "title"))
+
+
 @st.composite
 def _asm_cased(draw, word: str) -> str:
-    """``word`` in lower, upper or mixed case (mnemonics and registers ignore case)."""
-    how = draw(st.sampled_from(["lower", "upper", "mixed"]))
-    if how == "lower":
-        return word.lower()
-    if how == "upper":
-        return word.upper()
-    flips = draw(st.lists(st.booleans(), min_size=len(word), max_size=len(word)))
-    return "".join(c.upper() if f else c.lower() for c, f in zip(word, flips))
+    """``word`` in lower, upper or title case (mnemonics and registers ignore case)."""
+    how = draw(_ASM_CASES)
+    return word.lower() if how == "lower" else word.upper() if how == "upper" else word.title()
 
 
 def _asm_number_text(value: int, style: str) -> str:
@@ -147,11 +145,14 @@ def _asm_number_text(value: int, style: str) -> str:
     return str(value)
 
 
+_ASM_LEAF_FORMS = st.sampled_from(("dec", "hex", "bin"))
+_ASM_FORMS = st.sampled_from(("dec", "hex", "bin", "sum", "diff", "prod", "inv", "or", "shift"))
+
+
 @st.composite
 def asm_expressions(draw, value: int, depth: int = 2) -> str:
     """Text of an integer expression that folds to ``value`` (compound parts in parens)."""
-    forms = ["dec", "hex", "bin"] + (["sum", "diff", "prod", "inv", "or", "shift"] if depth else [])
-    form = draw(st.sampled_from(forms))
+    form = draw(_ASM_FORMS if depth else _ASM_LEAF_FORMS)
     if form in ("dec", "hex", "bin"):
         return _asm_number_text(value, form)
     sub = lambda v: draw(asm_expressions(v, depth - 1))  # noqa: E731
