@@ -422,3 +422,63 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
             halo = min(2 * halo, max_halo)
         stats["halo"] = halo
     return _finish(result, stats, return_stats, t0)
+
+
+# --- grey erosion and dilation ------------------------------------------------------------
+def _grey(op: str, image, footprint, pes, return_stats):
+    t0 = time.perf_counter()
+    image = grey_image(image)
+    pes = _pes(pes)
+    fp = _footprint(footprint)
+    ry, rx = fp.radius
+    # scipy.ndimage's default mode 'reflect' (d c b a | a b c d | d c b a) is NumPy's
+    # 'symmetric'; the host pads by the footprint's radius and crops the result
+    padded = np.pad(image, ((ry, ry), (rx, rx)), mode="symmetric")
+    src = morphgen.grey_program(fp, op)
+    (out,), stats = _run_strips(src.text(), {"SRC": padded}, ["DST"], pes, rx)
+    stats["cycles_formula"] = tuple(src.cost)
+    h, w = image.shape
+    return _finish(np.ascontiguousarray(out[ry:ry + h, rx:rx + w]), stats, return_stats, t0)
+
+
+def grey_erode(image, footprint="square:3", *, pes: int = DEFAULT_PES,
+               return_stats: bool = False):
+    """Grey-level erosion by a flat footprint, equal to
+    ``scipy.ndimage.grey_erosion(image, footprint=fp)`` (mode 'reflect').
+
+    The host pads the image by the footprint's radius with SciPy's 'reflect' rule, the
+    array computes the minimum with bit-serial compare-and-select passes, and the host
+    crops. The padded image must fit the machine (else it runs in strips).
+
+    Parameters
+    ----------
+    image : (H, W) uint8 array.
+    footprint : as in :func:`erode`.
+
+    Returns
+    -------
+    out : (H, W) uint8 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.array([[5, 1, 7], [9, 4, 3]], np.uint8)
+    >>> grey_erode(img, "square:3", pes=8).tolist()
+    [[1, 1, 1], [1, 1, 1]]
+    """
+    return _grey("min", image, footprint, pes, return_stats)
+
+
+def grey_dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES,
+                return_stats: bool = False):
+    """Grey-level dilation by a flat footprint, equal to
+    ``scipy.ndimage.grey_dilation(image, footprint=fp)`` (mode 'reflect').
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.array([[5, 1, 7], [9, 4, 3]], np.uint8)
+    >>> grey_dilate(img, "cross:3", pes=8).tolist()
+    [[9, 7, 7], [9, 9, 7]]
+    """
+    return _grey("max", image, footprint, pes, return_stats)
