@@ -114,6 +114,9 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
     instructions = scal[5]
     end = cycles + max_cycles
     t = tmp[0]
+    arow = bank[ra_]
+    lrow = bank[rleft]
+    rrow = bank[rright]
     code = STOP_HALT
     while True:
         if pc < 0 or pc >= n:
@@ -147,17 +150,19 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
             nbr = prog[pc, P_NBR]
             if nbr & 1:
                 # left: A of PE c-1; PE 0 reads the edge value
-                for w in range(1, nw):
-                    bank[rleft, w] = (bank[ra_, w] << ONE) | (bank[ra_, w - 1] >> SH63)
-                v = bank[ra_, 0] << ONE
-                bank[rleft, 0] = v | ONE if edge else v
+                for w in range(nw - 1):
+                    u = np.uint64(w)
+                    lrow[u + ONE] = (arow[u + ONE] << ONE) | (arow[u] >> SH63)
+                v = arow[0] << ONE
+                lrow[0] = v | ONE if edge else v
             if nbr & 2:
                 # right: A of PE c+1; PE pes-1 reads the edge value
                 for w in range(nw - 1):
-                    bank[rright, w] = (bank[ra_, w] >> ONE) | (bank[ra_, w + 1] << SH63)
-                bank[rright, nw - 1] = bank[ra_, nw - 1] >> ONE
-                v = bank[rright, last_w] & ~last_bit
-                bank[rright, last_w] = v | last_bit if edge else v
+                    u = np.uint64(w)
+                    rrow[u] = (arow[u] >> ONE) | (arow[u + ONE] << SH63)
+                rrow[nw - 1] = arow[nw - 1] >> ONE
+                v = rrow[last_w] & ~last_bit
+                rrow[last_w] = v | last_bit if edge else v
             # The result goes to tmp first, then to its row: the loops then never read and
             # write the same row, which keeps them vectorised.
             if op == OP_LD:
