@@ -93,6 +93,8 @@ def _prepare_inputs(args) -> tuple[dict, object]:
         plane = program.planes.get(name)
         if plane is None or plane.bits != 1 or arr.dtype == bool:
             continue
+        if not np.issubdtype(arr.dtype, np.integer):
+            continue  # the runner refuses it with a message naming the dtype
         if args.threshold is not None:
             arrays[name] = arr >= args.threshold
         elif arr.size and set(np.unique(arr).tolist()) <= {0, 255}:

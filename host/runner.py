@@ -84,6 +84,12 @@ def load_program(program, *, params: Mapping[str, int] | None = None,
         for name, value in zip(SHAPE_PARAMS, shape):
             if name in declared and name not in params:
                 params[name] = int(value)
+    else:
+        for name in SHAPE_PARAMS:
+            if declared.get(name, 0) is None and name not in params:
+                raise UserError(f"{name} comes from the input images' shape and no input image "
+                                f"was given: supply the program's inputs, or set {name} "
+                                f"(--param {name}=N, params={{'{name}': N}})")
     return asm.assemble(source, params=params, path=path)
 
 
