@@ -63,8 +63,11 @@ def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
     Examples
     --------
     >>> import asm
-    >>> asm.assemble("  halt").words.tolist() == [asm.assemble("HALT ; stop").words[0]]
-    True
+    >>> program = asm.assemble("start: li r1, 3\\n  loop r1, start\\n  HALT ; stop")
+    >>> [hex(int(w)) for w in program.words]
+    ['0x1010000000000003', '0x1c10000000000000', '0x1f00000000000000']
+    >>> program.locations[1]
+    SourceLocation(file='<source>', line=2, column=3, text='  loop r1, start')
     """
     if not isinstance(source, str):
         raise TypeError(f"source must be str, not {type(source).__name__}")

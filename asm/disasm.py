@@ -57,7 +57,7 @@ def disassemble(program: Program) -> str:
     --------
     >>> import asm
     >>> p = asm.assemble("top: addi r1, r1, 1\\n bne r1, 3, top\\n halt")
-    >>> print(asm.disassemble(p).split("\\n", 2)[2])  # doctest: +NORMALIZE_WHITESPACE
+    >>> print(asm.disassemble(p).split("\\n", 1)[1])  # doctest: +NORMALIZE_WHITESPACE
     L0:     ; top
             addi r1, r1, 1      ; <source>:1
             bne r1, 3, L0       ; <source>:2

@@ -43,3 +43,12 @@ def test_the_error_example_of_the_reference_is_what_the_assembler_prints():
         assert str(exc) == block.rstrip("\n")
     else:
         raise AssertionError("the example assembled")
+
+
+@pytest.mark.parametrize("module", ["asm", "asm.errors", "asm.disasm"])
+def test_the_docstring_examples_of_the_asm_package_run(module):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0
