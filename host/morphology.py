@@ -482,3 +482,43 @@ def grey_dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES,
     [[9, 7, 7], [9, 9, 7]]
     """
     return _grey("max", image, footprint, pes, return_stats)
+
+
+# --- thinning ------------------------------------------------------------------------------
+@functools.lru_cache(maxsize=4)
+def _thin_source() -> tuple[str, tuple[int, int], int]:
+    from skimage.morphology._skeletonize import G123_LUT, G123P_LUT
+
+    src = morphgen.thin_program([G123_LUT, G123P_LUT])
+    return src.text(), tuple(src.cost)
+
+
+def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
+    """Thinning, equal to ``skimage.morphology.thin(image)``.
+
+    Guo and Hall's two parallel sub-iterations: scikit-image's two 256-entry deletion
+    tables (``G123_LUT``, ``G123P_LUT``, read from scikit-image at run time) become Boolean
+    functions of the 8 neighbours evaluated by luts on the array, row by row; iterations
+    repeat until one removes nothing, which the global OR reports. The image must fit the
+    machine's width (thinning's reach is unbounded, so there are no strips).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.zeros((5, 7), bool); img[1:4, 1:6] = True
+    >>> thin(img, pes=8).astype(int).sum()
+    3
+    """
+    t0 = time.perf_counter()
+    image = binary_image(image)
+    pes = _pes(pes)
+    if image.shape[1] > pes:
+        raise UserError(f"thin: the image is {image.shape[1]} columns wide but the machine "
+                        f"has {pes} PEs; thinning has no bounded reach, so it needs the "
+                        "whole width on the array (use --pes)")
+    text, cost = _thin_source()
+    (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
+    stats = _merge(None, stats)
+    stats["strips"] = 1
+    stats["cycles_formula"] = cost
+    return _finish(out, stats, return_stats, t0)
