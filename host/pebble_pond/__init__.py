@@ -12,8 +12,16 @@ Conventions: ``design/pebble_pond.md`` and ``docs/pebble_pond.md``.
 from .encoding import FIELDS, MESSAGE_BITS, decode, encode, field_range
 from .reference import (METRICS, Message, arrival_order, as_points, meeting_step,
                         reference_messages, schedule, tau, theta_degrees)
+from .array import PondResult, max_sources, memory_needed, program_for, run
+from .products import (CocircularityEvent, cocircularity_events, compare_with_euclidean,
+                       euclidean_gabriel_graph, gabriel_graph, graph_agreement,
+                       meeting_histogram, nearest_neighbours, voronoi_labels)
 
 __all__ = [
+    "CocircularityEvent", "PondResult", "cocircularity_events", "compare_with_euclidean",
+    "euclidean_gabriel_graph", "gabriel_graph", "graph_agreement", "max_sources",
+    "meeting_histogram", "memory_needed", "nearest_neighbours", "program_for", "run",
+    "voronoi_labels",
     "FIELDS", "MESSAGE_BITS", "METRICS", "Message", "arrival_order", "as_points", "decode",
     "encode", "field_range", "meeting_step", "reference_messages", "schedule", "tau",
     "theta_degrees",

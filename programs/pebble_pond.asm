@@ -1,0 +1,277 @@
+; pebble_pond: Pebble_Pond wavefront messages (design/pebble_pond.md, docs/pebble_pond.md).
+;
+; One wave plane per source.  Step t (from 1): first the pair tests, on the waves of step
+; t-1 looking one dilation ahead; then every wave is dilated by the t-th structuring
+; element (3x3 square or 3x3 cross) in place.
+;
+; Pair test.  For sources i < j, let my = floor((y_i + y_j) / 2).  The first overlap of the
+; two waves always contains a pixel of row my (tested for every offset and schedule in
+; tests/test_pebble_pond_array.py), and overlaps only grow, so "the waves of i and j have
+; met by step t" is exactly "rows my of the two waves dilated once more share a pixel":
+; two one-row lookahead dilations, an and, a gor.  Row my of a pair comes from the table
+; PMY, bit-serially (bit b of pair p in PE p mod COLS of row PMY + b*PROWS + p / COLS),
+; ACTIVE holds one bit per pair still to meet, laid out the same way.
+;
+; Waves count.  At a meeting, still on the waves of step t-1, the controller probes pixel
+; (mx, my) of every other wave (and with the one-hot column row of mx, gor) and counts.
+; Then it syncs: the host reads r5, r6 (plane bases of i and j), r12 (t) and r9 (waves).
+;
+; Dilation.  Only rows y_k - t .. y_k + t of source k's wave can change (clipped to the
+; image); y_k comes from the table SRCY.  Square: 4 cycles a row plus 2 per 3 rows; cross:
+; 5 cycles a row plus 2 per 3 rows (rows in groups of three rotate B, C, D).
+;
+; Registers: r12 t, r13 meetings so far, r14 kind of step t (1 square, 0 cross), r7 the
+; parity of t; r5/r6 plane bases of i/j; r10/r11 table row / one-hot row of the current
+; pair or source; r8 my; r2/r3 row my of waves i/j; r9 the waves count.
+.param ROWS
+.param COLS
+.param NSRC
+.param NPAIRS
+.param HORIZON
+.param METRIC            ; 0 octagonal square first, 1 octagonal cross first, 2 chessboard, 3 city-block
+.param MYBITS            ; bits of a row number (ROWS - 1)
+.param MXBITS            ; bits of a column number (COLS - 1)
+.param PROWS             ; rows of a packed pair table: ceil(NPAIRS / COLS), at least 1
+.param SROWS             ; rows of a packed source table: ceil(NSRC / COLS), at least 1
+.param STEPSYNC, 0       ; 1: sync after every step (the host may read the waves)
+
+.equ STRIDE, ROWS + 1    ; planes share one zero guard row
+.plane WAVES, NSRC * STRIDE - 1
+.equ WAVES_END, WAVES + NSRC * STRIDE
+.plane ONEHOT, COLS      ; row c: 1 in PE c only
+.plane ACTIVE, PROWS
+.plane PMY, PROWS * MYBITS
+.plane PMX, PROWS * MXBITS
+.plane SRCY, SROWS * MYBITS
+
+; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, column r11
+.macro READBITS DST, TABLE, NB, PR
+        li   DST, 0
+.rept NB, k
+        ld   a, [TABLE + k * PR + r10]
+        and  a, a, [r11]
+        gor
+        bnf  skip
+        addi DST, DST, 1 << k
+skip:
+.endr
+.endm
+
+; advance r10 / r11 to the next entry of a packed table
+.macro NEXT_ENTRY
+        addi r11, r11, 1
+        blt  r11, ONEHOT + COLS, same_row
+        li   r11, ONEHOT
+        addi r10, r10, 1
+same_row:
+.endm
+
+start:  edge 1                      ; the one-hot rows: a 1 enters at PE 0, moves right
+        ld   a, 0
+        ld   a, left
+        edge 0
+        li   r1, ONEHOT
+        li   r15, COLS
+onehot: st   [r1], a
+        ld   a, left
+        addi r1, r1, 1
+        loop r15, onehot
+        li   r12, 0
+        li   r13, 0
+        li   r7, 0
+        beq  r13, NPAIRS, done
+step:   addi r12, r12, 1
+        li   r0, 1
+        sub  r7, r0, r7             ; r7 = t mod 2
+        call kind
+        call detect
+        beq  r13, NPAIRS, done
+        beq  r12, HORIZON, done
+        call dilate_all
+        li   r0, STEPSYNC
+        beq  r0, 0, step
+        sync                        ; waves of step t for the host
+step_sync_done:
+        b    step
+done:   halt
+
+; r14 <- 1 when step t dilates by the square, 0 by the cross
+kind:   li   r0, METRIC
+        li   r14, 1
+        beq  r0, 2, kind_done
+        li   r14, 0
+        beq  r0, 3, kind_done
+        mov  r14, r7                ; octagonal, square first: square on odd t
+        beq  r0, 0, kind_done
+        li   r14, 1                 ; cross first: square on even t
+        sub  r14, r14, r7
+kind_done:
+        ret
+
+; --- the pair tests of step t ---------------------------------------------------------
+detect: li   r5, WAVES
+        li   r6, WAVES + STRIDE
+        li   r10, 0
+        li   r11, ONEHOT
+        bge  r6, WAVES_END, detect_done
+pair:   ld   a, [ACTIVE + r10]
+        and  a, a, [r11]
+        gor
+        bnf  pair_next              ; met already
+        READBITS r8, PMY, MYBITS, PROWS
+        add  r2, r5, r8
+        add  r3, r6, r8
+        beq  r14, 0, look_cross
+        ld   a, [r2 - 1]            ; square: rows my-1, my, my+1, then left and right
+        or   a, a, [r2]
+        or   a, a, [r2 + 1]
+        lut  b, 0xfe, left, a, right
+        ld   a, [r3 - 1]
+        or   a, a, [r3]
+        or   a, a, [r3 + 1]
+        lut  a, 0xfe, left, a, right
+        b    look_test
+look_cross:
+        ld   a, [r2]                ; cross: row my with left and right, then rows my-1, my+1
+        lut  a, 0xfe, left, a, right
+        or   a, a, [r2 - 1]
+        or   b, a, [r2 + 1]
+        ld   a, [r3]
+        lut  a, 0xfe, left, a, right
+        or   a, a, [r3 - 1]
+        or   a, a, [r3 + 1]
+look_test:
+        and  a, a, b
+        gor
+        bnf  pair_next
+        call meet
+pair_next:
+        NEXT_ENTRY
+        addi r6, r6, STRIDE
+        blt  r6, WAVES_END, pair
+        addi r5, r5, STRIDE
+        addi r6, r5, STRIDE
+        blt  r6, WAVES_END, pair
+detect_done:
+        ret
+
+; --- a meeting: clear the pair's ACTIVE bit, count the waves at the midpoint, report -----
+meet:   ld   a, [ACTIVE + r10]
+        andn a, a, [r11]
+        st   [ACTIVE + r10], a
+        addi r13, r13, 1
+        READBITS r4, PMX, MXBITS, PROWS
+        addi r4, r4, ONEHOT         ; r4: the one-hot row of column mx
+        li   r9, 0
+        li   r1, WAVES
+        add  r1, r1, r8             ; row my of wave 0
+        li   r15, NSRC
+count:  ld   a, [r1]
+        and  a, a, [r4]
+        gor
+        bnf  count_next
+        addi r9, r9, 1
+count_next:
+        addi r1, r1, STRIDE
+        loop r15, count
+        ld   a, [r2]                ; not i itself
+        and  a, a, [r4]
+        gor
+        bnf  not_i
+        addi r9, r9, -1
+not_i:  ld   a, [r3]                ; nor j
+        and  a, a, [r4]
+        gor
+        bnf  not_j
+        addi r9, r9, -1
+not_j:  sync                        ; the host reads r5, r6, r12, r9
+        ret
+
+; --- dilate every wave by the element of step t ----------------------------------------
+dilate_all:
+        li   r5, WAVES
+        li   r10, 0
+        li   r11, ONEHOT
+dilate_next:
+        READBITS r1, SRCY, MYBITS, SROWS
+        mov  r2, r5
+        call dilate
+        NEXT_ENTRY
+        addi r5, r5, STRIDE
+        blt  r5, WAVES_END, dilate_next
+        ret
+
+; dilate the wave of a source at row r1 whose plane starts at r2, rows y-t .. y+t only
+dilate: sub  r3, r1, r12            ; lo = y - t, at least 0
+        bge  r3, 0, lo_ok
+        li   r3, 0
+lo_ok:  add  r4, r1, r12            ; hi = y + t, at most ROWS - 1
+        blt  r4, ROWS, hi_ok
+        li   r4, ROWS - 1
+hi_ok:  add  r1, r2, r3             ; r1: address of row lo
+        add  r3, r2, r4
+        addi r3, r3, 1              ; r3: one past row hi
+        addi r4, r3, -2             ; groups of three rows while r1 < r4
+        beq  r14, 0, cross
+        ld   b, [r1 - 1]            ; square: B = old row y-1, C = old row y
+        ld   c, [r1]
+        bge  r1, r4, square_tail
+square3:
+        ld   d, [r1 + 1]
+        lut  a, 0xfe, b, c, d
+        lut  a, 0xfe, left, a, right
+        st   [r1], a
+        ld   b, [r1 + 2]
+        lut  a, 0xfe, c, d, b
+        lut  a, 0xfe, left, a, right
+        st   [r1 + 1], a
+        ld   c, [r1 + 3]
+        lut  a, 0xfe, d, b, c
+        lut  a, 0xfe, left, a, right
+        st   [r1 + 2], a
+        addi r1, r1, 3
+        blt  r1, r4, square3
+square_tail:
+        bge  r1, r3, square_done
+square1:
+        ld   d, [r1 + 1]
+        lut  a, 0xfe, b, c, d
+        lut  a, 0xfe, left, a, right
+        st   [r1], a
+        ld   b, c
+        ld   c, d
+        addi r1, r1, 1
+        blt  r1, r3, square1
+square_done:
+        ret
+cross:  ld   b, [r1 - 1]            ; cross: B = old row y-1
+        bge  r1, r4, cross_tail
+cross3: ld   a, [r1]
+        ld   c, a
+        lut  a, 0xfe, left, a, right
+        lut  a, 0xfe, a, b, [r1 + 1]
+        st   [r1], a
+        ld   a, [r1 + 1]
+        ld   d, a
+        lut  a, 0xfe, left, a, right
+        lut  a, 0xfe, a, c, [r1 + 2]
+        st   [r1 + 1], a
+        ld   a, [r1 + 2]
+        ld   b, a
+        lut  a, 0xfe, left, a, right
+        lut  a, 0xfe, a, d, [r1 + 3]
+        st   [r1 + 2], a
+        addi r1, r1, 3
+        blt  r1, r4, cross3
+cross_tail:
+        bge  r1, r3, cross_done
+cross1: ld   a, [r1]
+        ld   c, a
+        lut  a, 0xfe, left, a, right
+        lut  a, 0xfe, a, b, [r1 + 1]
+        st   [r1], a
+        ld   b, c
+        addi r1, r1, 1
+        blt  r1, r3, cross1
+cross_done:
+        ret
