@@ -468,39 +468,49 @@ class _Problem:
             return np.log2(dist + 1.0)
         return self.s_a * (dist / self.d_cap) ** 2
 
+    def _prepare_attributes(self):
+        """Everything of the attribute cost that does not depend on T, computed once."""
+        A, B, w = self.model.attributes, self.data.attributes, self.weights
+        fixed = np.zeros((self.M, self.N))
+        for c in self.cols["plain"]:
+            term = np.log2(w[c] * np.abs(A[:, c, None] - B[None, :, c]) + 1.0)
+            fixed += np.where(np.isnan(term), 0.0, term)
+        self._fixed = fixed
+        self._turning = []          # (difference model - data, period, weight, valid mask)
+        for role, period in (("angle", 2 * np.pi), ("slope", np.pi)):
+            for c in self.cols[role]:
+                diff = A[:, c, None] - B[None, :, c]
+                ok = ~np.isnan(diff)
+                self._turning.append((np.where(ok, diff, 0.0), period, w[c], ok))
+        self._groups = []
+        for cols, wg in self.groups:
+            a, b = A[:, cols], B[:, cols]
+            diff = a[:, None, :, None] - b[None, :, None, :]            # (M, N, k, k)
+            ok = ~np.isnan(diff)
+            lacks = np.isnan(a).all(axis=1)[:, None] | np.isnan(b).all(axis=1)[None, :]
+            self._groups.append((np.where(ok, diff, 0.0), ok, np.isnan(a)[:, None, :],
+                                 np.isnan(b)[None, :, :], lacks, wg))
+
     def attribute_cost(self, s: float, theta: float) -> np.ndarray | float:
         """The (M, N) sum over attributes of log2(w_j E_j + 1) under T = (s, theta)."""
         if not self.has_attributes:
             return 0.0
+        if not hasattr(self, "_fixed"):
+            self._prepare_attributes()
         A, B, w = self.model.attributes, self.data.attributes, self.weights
-        total = np.zeros((self.M, self.N))
-
-        def add(err, wj):
-            term = np.log2(wj * err + 1.0)
-            total[...] += np.where(np.isnan(term), 0.0, term)
-
-        for c in self.cols["plain"]:
-            add(np.abs(A[:, c, None] - B[None, :, c]), w[c])
+        total = self._fixed.copy()
         for c in self.cols["length"]:
-            add(np.abs(A[:, c, None] - s * B[None, :, c]), w[c])
-        for c in self.cols["angle"]:
-            add(np.abs(_wrap(A[:, c, None] - B[None, :, c] - theta, 2 * np.pi)), w[c])
-        for c in self.cols["slope"]:
-            add(np.abs(_wrap(A[:, c, None] - B[None, :, c] - theta, np.pi)), w[c])
-        for cols, wg in self.groups:
-            a = A[:, cols]                                       # (M, k)
-            b = B[:, cols]                                       # (N, k)
-            d = np.abs(_wrap(a[:, None, :, None] - b[None, :, None, :] - theta, 2 * np.pi))
-            with np.errstate(all="ignore"):
-                dm = np.where(np.isnan(d), np.inf, d)
-                ab = dm.min(axis=3)                              # each model angle's nearest
-                ba = dm.min(axis=2)                              # each data angle's nearest
-                ab = np.where(np.isnan(a)[:, None, :], 0.0, ab)
-                ba = np.where(np.isnan(b)[None, :, :], 0.0, ba)
-                err = 0.5 * (ab.sum(axis=2) + ba.sum(axis=2))
-            lacks = np.isnan(a).all(axis=1)[:, None] | np.isnan(b).all(axis=1)[None, :]
-            err = np.where(lacks | ~np.isfinite(err), np.nan, err)
-            add(err, wg)
+            term = np.log2(w[c] * np.abs(A[:, c, None] - s * B[None, :, c]) + 1.0)
+            total += np.where(np.isnan(term), 0.0, term)
+        for diff, period, wj, ok in self._turning:
+            err = np.abs(_wrap(diff - theta, period))
+            total += np.where(ok, np.log2(wj * err + 1.0), 0.0)
+        for diff, ok, a_nan, b_nan, lacks, wg in self._groups:
+            d = np.where(ok, np.abs(_wrap(diff - theta, 2 * np.pi)), np.inf)
+            ab = np.where(a_nan, 0.0, d.min(axis=3))             # each model angle's nearest
+            ba = np.where(b_nan, 0.0, d.min(axis=2))             # each data angle's nearest
+            err = 0.5 * (ab.sum(axis=2) + ba.sum(axis=2))
+            total += np.where(lacks, 0.0, np.log2(wg * err + 1.0))
         return total
 
     def cost_matrix(self, z: complex, t: complex) -> np.ndarray:
@@ -530,7 +540,8 @@ def _bits(problem: _Problem, costs, rows, cols) -> float:
 
 
 def _wrap(x, period):
-    return np.mod(x + period / 2, period) - period / 2
+    """x reduced to [-period/2, period/2] (NaN stays NaN)."""
+    return x - period * np.rint(x / period)
 
 
 def _check_coincident(fs: FeatureSet, name: str) -> None:
