@@ -224,7 +224,7 @@ def _describe_expected(expected: set[str]) -> str:
     elif expected & {"NUMBER", "LPAR"}:
         phrases.append("an expression")
     if any(t in expected for t in _DIRECTIVE_TERMINALS) and "NAME" in expected:
-        phrases = ["an instruction, a directive or a label"]
+        phrases = ["an instruction", "a directive", "a label"]
     for term, phrase in _PUNCTUATION.items():
         if term in expected and term not in ("LSQB", "LPAR"):
             phrases.append(phrase)

@@ -225,8 +225,9 @@ def test_a_macro_that_calls_itself_is_stopped():
     (".equ X 3", "unexpected '3'; expected ','"),
     (".include foo", "unexpected 'foo'; expected a quoted file name"),
     ("x: y: halt", "unexpected ':'; expected an operand or end of line"),
-    (": halt", "unexpected ':'; expected an instruction, a directive or a label"
-               " or end of line"),
+    (": halt", "unexpected ':'; expected an instruction, a directive, a label or end of line"),
+    (".macro M, x", "unexpected ','; expected a name or end of line"),
+    (".plane P", "unexpected end of line; expected ','"),
     ("  ld a, b .equ", "unexpected directive '.equ'; expected ',', an operator or end of line"),
     ("  halt\n.equ", "unexpected end of line; expected a name"),
 ])
