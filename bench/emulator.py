@@ -91,17 +91,26 @@ next:   addi r1, r1, 1
 """
 
 
-def measure(source: str, params: dict, pes: int, executor: str, planes: dict) -> tuple[int, float]:
+def measure(source: str, params: dict, pes: int, executor: str, planes: dict,
+            repeats: int = 1) -> tuple[int, float, float]:
+    """Cycles, and the best and median wall time over ``repeats`` runs (the machine is
+    shared: the best run is the one least disturbed by other work)."""
     program = asm.assemble(source, params=params)
     m = Machine(pes=pes, mem_bits=max(32768, program.mem_required))
-    m.load(program)
     rng = np.random.default_rng(0)
     for name, bits in planes.items():
         plane = program.planes[name]
         for j in range(bits):
             m.write_plane(plane.plane_address(j), rng.random((plane.rows, pes)) < 0.7)
-    stats = m.run(executor=executor)
-    return stats.cycles, stats.wall_s
+    walls = []
+    cycles = None
+    for _ in range(repeats):
+        m.load(program)
+        stats = m.run(executor=executor)
+        assert cycles in (None, stats.cycles), "cycle counts must not vary between runs"
+        cycles = stats.cycles
+        walls.append(stats.wall_s)
+    return cycles, min(walls), float(np.median(walls))
 
 
 def warm_up_seconds() -> float:
@@ -126,8 +135,8 @@ def main() -> None:
     print(f"JIT warm-up: first run with an empty numba cache {cold:.2f} s; "
           f"with the cache {warm:.2f} s (import included)")
     print()
-    print(f"{'program':28s} {'executor':8s} {'pes':>5s} {'cycles':>11s} {'wall s':>8s} "
-          f"{'cycles/s':>10s} {'x 10 MHz':>9s}")
+    print(f"{'program':28s} {'executor':8s} {'pes':>5s} {'cycles':>11s} {'best s':>8s} "
+          f"{'cycles/s':>10s} {'x 10 MHz':>9s} {'median':>7s}")
     cases = [("(a) 3x3 erosion, 512 rows", EROSION, {"ROWS": 512}, {"SRC": 1}),
              ("(b) mixed: add8 + saturate", MIXED, {"ROWS": 512}, {"X": 8, "Y": 8})]
     for title, source, params, planes in cases:
@@ -142,12 +151,14 @@ def main() -> None:
                 if executor == "traced":
                     p["ROWS"] = 16
                 measure(source, dict(p, REPS=1), pes, executor, planes)  # warm caches
-                cycles, wall = measure(source, p, pes, executor, planes)
-                rate = cycles / wall
-                print(f"{title:28s} {executor:8s} {pes:5d} {cycles:11d} {wall:8.3f} "
-                      f"{rate:10.3g} {rate / CLOCK_HZ:9.2f}")
+                cycles, best, median = measure(source, p, pes, executor, planes,
+                                               repeats=7 if executor == "fast" else 3)
+                rate = cycles / best
+                print(f"{title:28s} {executor:8s} {pes:5d} {cycles:11d} {best:8.4f} "
+                      f"{rate:10.3g} {rate / CLOCK_HZ:9.2f} {cycles / median / CLOCK_HZ:7.2f}")
     print()
-    print("x 10 MHz = emulated cycles per wall second / 1e7 (the modelled hardware's clock)")
+    print("x 10 MHz = emulated cycles per wall second (best of the repeats) / 1e7, the modelled")
+    print("hardware's clock; 'median' is the same ratio for the median repeat.")
 
 
 if __name__ == "__main__":
