@@ -380,3 +380,16 @@ def test_every_bundled_program_assembles_and_round_trips():
         again = asm.assemble(asm.disassemble(program))
         assert np.array_equal(again.words, program.words), name
         assert again.planes == program.planes, name
+
+
+def test_directive_keywords_are_case_insensitive():
+    program = asm.assemble(".PARAM N, 2\n.Equ K, N + 1\n.PLANE P, K\n.INPUT P\n"
+                           ".REPT 2\n li r1, K\n.ENDR\n.Macro M\n halt\n.ENDM\n M")
+    assert program.planes["P"] == Plane("P", 1, 3, 1) and program.inputs == ["P"]
+    assert [int(w) for w in program.words] == [isa.encode("li", ra=1, imm=3)] * 2 + \
+        [isa.encode("halt")]
+
+
+def test_a_label_may_share_a_line_with_a_macro_call_and_names_its_first_word():
+    program = asm.assemble(".macro M\n li r1, 1\n li r2, 2\n.endm\n halt\nhere: M")
+    assert program.labels["here"] == 1 and len(program) == 3
