@@ -18,6 +18,7 @@ from .errors import UserError
 SUBCOMMAND_MODULES = [
     "host.cli_run",
     "host.cli_asm",
+    "host.cli_morph",
 ]
 
 
