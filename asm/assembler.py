@@ -567,6 +567,9 @@ class Assembler:
             raise error_at(st, f"value out of range: {exc}") from None
 
 
+_FORMAT_FIELDS = {fmt: {f.name: f for f in fields} for fmt, fields in isa.FORMATS.items()}
+
+
 class _OperandEncoder:
     """Fills the encoding fields of one operand according to its kind in the table."""
 
@@ -577,7 +580,7 @@ class _OperandEncoder:
         self.position = position
         self.operand = operand
         self.fields = fields
-        self.format_fields = {f.name: f for f in isa.FORMATS[spec.format]}
+        self.format_fields = _FORMAT_FIELDS[spec.format]
 
     def encode(self, kind: str, field_name: str) -> None:
         getattr(self, "kind_" + kind)(field_name)
