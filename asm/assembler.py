@@ -208,7 +208,10 @@ class Assembler:
                 return self.labels[name]
             if register_name(name) is not None:
                 raise error_at(node, f"register '{name}' cannot be used in an expression")
-            raise error_at(node, f"undefined name '{display_name(name)}'")
+            known = [k for k in list(self.symbols) + list(self.labels) if ".." not in k]
+            close = difflib.get_close_matches(name, known, n=1, cutoff=0.75)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise error_at(node, f"undefined name '{display_name(name)}'{hint}")
         if isinstance(node, n.Unary):
             v = self._eval(node.operand)
             return -v if node.op == "-" else ~v if node.op == "~" else v

@@ -82,6 +82,12 @@ def test_an_undefined_name_is_named_where_it_is_used(source, column):
     assert exc.column == column
 
 
+def test_an_undefined_name_close_to_a_defined_one_gets_a_suggestion():
+    assert error(".param ROWS, 3\n li r1, ROW").message == \
+        "undefined name 'ROW' (did you mean 'ROWS'?)"
+    assert error("loop1: b loop2").message == "undefined name 'loop2' (did you mean 'loop1'?)"
+
+
 def test_a_constant_must_be_defined_above_the_directive_that_uses_it():
     assert error(".equ X, Y\n.equ Y, 1").message == "undefined name 'Y'"
 
