@@ -199,6 +199,16 @@ def _binary(operation: str, image, footprint, pes, return_stats, miss=None):
             marr = np.asarray(miss.array if isinstance(miss, Footprint) else
                               as_footprint(miss).array)
             mfp = as_footprint(marr, name="miss") if marr.any() else None
+    if operation in ("opening", "closing") and image.shape[1] > pes:
+        # in strips, the two halves run apart so each needs a halo of one radius only
+        first, second = ("erode", "dilate") if operation == "opening" else ("dilate", "erode")
+        mid, s1 = _binary(first, image, fp, pes, True)
+        out, s2 = _binary(second, mid, fp, pes, True)
+        stats = _merge(_merge(None, s1), s2)
+        stats["strips"] = s1["strips"] + s2["strips"]
+        stats["runs"] = s1["runs"] + s2["runs"]
+        stats["cycles_formula"] = None
+        return _finish(out, stats, return_stats, t0)
     src = morphgen.binary_program(operation, fp, mfp)
     reach = fp.radius[1] * (2 if operation in ("opening", "closing") else 1)
     if mfp is not None:

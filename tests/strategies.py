@@ -327,6 +327,47 @@ def asm_mutated_sources(draw) -> str:
 
 
 # --- morphology -------------------------------------------------------------------------
+#: named footprints the property tests draw from (small ones: the tests run many examples)
+MORPH_SPECS = ("square:1", "square:3", "square:5", "rectangle:3,5", "rectangle:5,1",
+               "diamond:1", "diamond:2", "cross:3", "cross:5", "octagon:1,1", "disk:1",
+               "disk:2", "line:5,0", "line:5,90", "line:5,45", "line:7,135", "line:7,30")
+MORPH_MAX_FOOTPRINT = 7
+
+
+@st.composite
+def footprint_arrays(draw, max_size: int = MORPH_MAX_FOOTPRINT):
+    """A random footprint: odd height and width up to max_size, at least one pixel set."""
+    h = draw(st.integers(0, max_size // 2)) * 2 + 1
+    w = draw(st.integers(0, max_size // 2)) * 2 + 1
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    arr = rng.random((h, w)) < draw(st.sampled_from([0.3, 0.6, 1.0]))
+    if not arr.any():
+        arr[h // 2, w // 2] = True
+    return arr
+
+
+def footprints(max_size: int = MORPH_MAX_FOOTPRINT):
+    """A named footprint spec or a random footprint array."""
+    return st.one_of(st.sampled_from(MORPH_SPECS), footprint_arrays(max_size))
+
+
+@st.composite
+def margined_binary_images(draw, margin: int, max_rows: int = 24, max_cols: int = 64):
+    """A binary image whose outer ``margin`` rows and columns are 0 (so border rules do
+    not matter for laws such as extensivity of the closing)."""
+    img = draw(binary_images(max_rows=max_rows, max_cols=max_cols))
+    out = np.zeros((img.shape[0] + 2 * margin, img.shape[1] + 2 * margin), bool)
+    out[margin:margin + img.shape[0], margin:margin + img.shape[1]] = img
+    return out
+
+
+@st.composite
+def machine_and_binary_image(draw, max_rows: int = 20, max_pes: int = 256):
+    """(pes, image) with the image no wider than the machine."""
+    pes = draw(machine_sizes(max_pes=max_pes))
+    return pes, draw(binary_images(max_rows=max_rows, max_cols=pes))
+
 
 
 # --- pebble_pond ------------------------------------------------------------------------
@@ -375,6 +416,19 @@ def pond_point_sets(draw, max_rows: int = POND_MAX_ROWS, max_cols: int = POND_MA
         else:
             xy = np.stack([flat % cols, flat // cols], axis=1).astype(np.int64)
     return xy, (rows, cols)
+
+
+@st.composite
+def pond_machines(draw, cols: int) -> int:
+    """A PE count for a ``cols``-wide image: exactly the width (rounded up to 8), a little
+    wider, or much wider (waves then spread into PEs past the image)."""
+    fit = max(8, -(-cols // 8) * 8)
+    return draw(st.sampled_from(sorted({fit, fit + 8, max(fit, 128)})))
+
+
+def pond_horizons():
+    """No horizon (every pair meets), or a short one."""
+    return st.one_of(st.none(), st.integers(1, 12))
 
 
 # --- mrm ----------------------------------------------------------------------------------
