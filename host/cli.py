@@ -19,6 +19,7 @@ SUBCOMMAND_MODULES = [
     "host.cli_run",
     "host.cli_asm",
     "host.cli_morph",
+    "host.cli_pond",
 ]
 
 

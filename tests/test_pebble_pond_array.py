@@ -1,0 +1,193 @@
+"""programs/pebble_pond.asm on the emulated machine against the brute-force reference."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from host.errors import UserError
+from host.pebble_pond import (max_sources, meeting_step, memory_needed, reference_messages,
+                              run, seed_examples, tau)
+from tests.strategies import (POND_METRICS, pond_horizons, pond_machines, pond_metrics,
+                              pond_point_sets)
+
+
+@given(pond_point_sets(max_rows=24, max_cols=40, max_points=8), pond_metrics(),
+       pond_horizons(), st.data())
+def test_the_arrays_messages_equal_the_reference_in_every_field(case, metric, horizon, data):
+    points, shape = case
+    pes = data.draw(pond_machines(shape[1]))
+    r = run(points, shape, metric=metric, horizon=horizon, pes=pes)
+    assert r.messages == reference_messages(points, shape, metric=metric, horizon=horizon)
+
+
+@given(pond_point_sets(max_rows=20, max_cols=30, min_points=2, max_points=6), pond_metrics())
+def test_a_binary_image_gives_the_same_messages_as_its_points(case, metric):
+    points, shape = case
+    img = np.zeros(shape, dtype=bool)
+    img[points[:, 1], points[:, 0]] = True
+    assert run(img, metric=metric, pes=64).messages == \
+        run(points, shape, metric=metric, pes=64).messages
+
+
+@pytest.mark.parametrize("metric", POND_METRICS)
+def test_the_first_overlap_of_two_waves_always_has_a_pixel_in_row_my(metric):
+    # the program's pair test rests on this: for every offset (dx, dy) the pixels of the
+    # first overlap include one in row floor((y_i + y_j) / 2)
+    yy, xx = np.mgrid[-40:41, -40:41]
+    for dx, dy in itertools.product(range(-30, 31), range(0, 31)):
+        if (dx, dy) == (0, 0):
+            continue
+        t = int(meeting_step(dx, dy, metric))
+        overlap = np.maximum(tau(xx, yy, metric), tau(xx - dx, yy - dy, metric)) <= t
+        assert overlap[yy == dy // 2].any(), (dx, dy)
+
+
+# --- metamorphic properties ---------------------------------------------------------------
+def by_pair(messages):
+    return {(m.i, m.j): m for m in messages}
+
+
+@given(pond_point_sets(max_rows=20, max_cols=24, min_points=2, max_points=6), pond_metrics(),
+       st.integers(0, 6), st.integers(0, 6))
+def test_translation_changes_only_the_midpoint_coordinates(case, metric, ox, oy):
+    points, (rows, cols) = case
+    a = run(points, (rows, cols), metric=metric, pes=64).messages
+    b = run(points + [ox, oy], (rows + oy, cols + ox), metric=metric, pes=64).messages
+    assert [(m.t, m.i, m.j, m.waves, m.theta) for m in a] == \
+        [(m.t, m.i, m.j, m.waves, m.theta) for m in b]
+    assert [(m.x + ox, m.y + oy) for m in a] == [(m.x, m.y) for m in b]
+
+
+@given(pond_point_sets(max_rows=20, max_cols=24, min_points=2, max_points=7), pond_metrics(),
+       st.randoms(use_true_random=False))
+def test_shuffling_the_input_points_changes_nothing(case, metric, rnd):
+    points, shape = case
+    shuffled = points.copy()
+    order = list(range(len(points)))
+    rnd.shuffle(order)
+    assert run(points[order], shape, metric=metric, pes=32).messages == \
+        run(points, shape, metric=metric, pes=32).messages
+
+
+def _ids(points):
+    order = np.lexsort((points[:, 0], points[:, 1]))
+    ids = np.empty(len(points), dtype=int)
+    ids[order] = np.arange(len(points))
+    return ids
+
+
+@given(pond_point_sets(max_rows=20, max_cols=20, min_points=2, max_points=6),
+       st.sampled_from(["octagonal", "chessboard", "city-block"]))
+def test_a_quarter_turn_permutes_ids_and_adds_90_degrees_to_theta(case, metric):
+    # (x, y) -> (rows - 1 - y, x) on a cols x rows image; the octagonal, chessboard and
+    # city-block balls are symmetric under it (the cross-first octagon is too, but alone
+    # of the schedules its t order is tested by the other properties)
+    points, (rows, cols) = case
+    turned = np.stack([rows - 1 - points[:, 1], points[:, 0]], axis=1)
+    a = by_pair(run(points, (rows, cols), metric=metric, pes=32).messages)
+    b = by_pair(run(turned, (cols, rows), metric=metric, pes=32).messages)
+    ia, ib = _ids(points), _ids(turned)
+    for k, l in itertools.combinations(range(len(points)), 2):
+        ma = a[tuple(sorted((ia[k], ia[l])))]
+        mb = b[tuple(sorted((ib[k], ib[l])))]
+        assert mb.t == ma.t
+        assert mb.theta == (ma.theta + 90) % 180
+        d = points[l] - points[k]
+        if d[0] % 2 == 0 and d[1] % 2 == 0:  # the midpoint is exact: it turns with the set
+            assert (mb.x, mb.y) == (rows - 1 - ma.y, ma.x)
+            assert mb.waves == ma.waves
+
+
+@given(pond_point_sets(max_rows=20, max_cols=20, min_points=2, max_points=6), pond_metrics())
+def test_a_mirror_permutes_ids_and_maps_theta_to_180_minus_theta(case, metric):
+    points, (rows, cols) = case
+    mirrored = np.stack([cols - 1 - points[:, 0], points[:, 1]], axis=1)
+    a = by_pair(run(points, (rows, cols), metric=metric, pes=32).messages)
+    b = by_pair(run(mirrored, (rows, cols), metric=metric, pes=32).messages)
+    ia, ib = _ids(points), _ids(mirrored)
+    for k, l in itertools.combinations(range(len(points)), 2):
+        ma = a[tuple(sorted((ia[k], ia[l])))]
+        mb = b[tuple(sorted((ib[k], ib[l])))]
+        assert mb.t == ma.t and mb.theta == (180 - ma.theta) % 180
+        if (points[l, 0] - points[k, 0]) % 2 == 0:
+            assert mb.waves == ma.waves and mb.x == cols - 1 - ma.x
+
+
+# --- the seed's examples on the array -----------------------------------------------------
+def test_the_seeds_vertical_and_horizontal_sets_on_the_array():
+    v = run(seed_examples.VERTICAL, seed_examples.SHAPE, pes=32).messages
+    assert [(m.i, m.j, m.x, m.y, m.waves, m.theta) for m in v] == [
+        (0, 1, 14, 4, 0, 0), (1, 2, 14, 13, 0, 0), (0, 2, 14, 10, 1, 0)]
+    h = by_pair(run(seed_examples.HORIZONTAL, seed_examples.SHAPE, pes=32).messages)
+    assert [(h[p].x, h[p].y, h[p].waves, h[p].theta) for p in [(0, 1), (1, 2), (0, 2)]] == \
+        [(4, 9, 0, 90), (13, 9, 0, 90), (9, 9, 1, 90)]
+
+
+@pytest.mark.parametrize("cls,images,expected", [
+    (1, seed_examples.CLASS1, [(45, 0), (108, 0), (90, 1)]),
+    (0, seed_examples.CLASS0, [(135, 0), (72, 0), (90, 1)])])
+def test_the_seeds_triangle_classes_on_the_array(cls, images, expected):
+    for points in images:
+        msgs = run(points, (16, 16), pes=16).messages
+        assert [(m.theta, m.waves) for m in msgs] == expected
+
+
+# --- cycles -------------------------------------------------------------------------------
+@pytest.mark.parametrize("cols", [8, 40, 128])
+def test_one_source_costs_the_one_hot_rows_and_nothing_else(cols):
+    # start: 6 cycles; one-hot rows: st, ld, addi, loop = 4 per column; 3 li; beq; halt
+    r = run([(0, 0)], (4, cols), pes=max(cols, 8))
+    assert r.messages == [] and r.stats["cycles"] == 6 + 4 * cols + 3 + 2
+
+
+def test_cycles_are_the_same_on_every_run_and_every_machine_width():
+    pts = [(3, 1), (10, 7), (0, 12), (15, 15)]
+    a = run(pts, (16, 16), pes=16).stats["cycles"]
+    assert run(pts, (16, 16), pes=16).stats["cycles"] == a
+    assert run(pts, (16, 16), pes=1024).stats["cycles"] == a
+
+
+def test_io_cycles_are_one_per_source_and_one_per_table_row():
+    pts = [(3, 1), (10, 7), (0, 12), (15, 15)]
+    r = run(pts, (16, 16), pes=16)
+    # 4 source pixels; tables: ACTIVE 1 row, PMY 4 bits, PMX 4 bits, SRCY 4 bits (16 rows,
+    # 16 columns: one packed row each)
+    assert r.stats["io_cycles"] == 4 + 1 + 4 + 4 + 4
+
+
+def test_a_horizon_stops_the_run_at_that_step():
+    pts = [(0, 0), (20, 0)]
+    r = run(pts, (4, 24), pes=24, horizon=5)
+    assert r.messages == [] and r.stats["steps"] == 5
+    assert run(pts, (4, 24), pes=24).stats["steps"] == 10
+
+
+# --- bad input ----------------------------------------------------------------------------
+def test_an_image_wider_than_the_array_is_a_user_error():
+    with pytest.raises(UserError, match="64 columns wide but the array has 32 PEs"):
+        run([(0, 0), (63, 0)], (8, 64), pes=32)
+
+
+def test_more_sources_than_memory_holds_is_a_user_error_that_says_how_many_fit():
+    shape = (60, 60)
+    fit = max_sources(shape, mem_bits=2048)
+    assert memory_needed(fit, shape) <= 2048 < memory_needed(fit + 1, shape)
+    pts = [(x, 0) for x in range(fit + 1)]
+    with pytest.raises(UserError, match=rf"at most {fit} sources fit"):
+        run(pts, shape, pes=64, mem_bits=2048)
+    assert len(run(pts[:fit], shape, pes=64, mem_bits=2048).messages) == fit * (fit - 1) // 2
+
+
+def test_duplicate_points_on_the_array_are_a_user_error():
+    with pytest.raises(UserError, match="duplicate point"):
+        run([(1, 1), (1, 1)], (4, 4), pes=8)
+
+
+def test_a_horizon_below_one_is_a_user_error():
+    with pytest.raises(UserError, match="horizon"):
+        run([(1, 1), (2, 2)], (4, 4), pes=8, horizon=0)
