@@ -29,8 +29,11 @@ a number adds that constant; ``None`` refuses non-positive fitness with a
 :class:`~host.errors.UserError`.  The same shifted weights drive ``1 / fitness``.
 
 Everything is reproducible from ``seed`` (one ``numpy.random.Generator``), and fitness is
-evaluated for a whole population against all messages at once as two small matrix
-products over uint8/float32 bit matrices.
+evaluated for a whole population against all messages at once: each message's 41
+condition bits are one uint64 word, each classifier a (value, care) pair of words, and a
+match is ``(message ^ value) & care == 0`` over a (population x messages) array; the
+matched-bits term is exact from per-position bit frequencies.  (No BLAS: threaded BLAS
+on a shared 2-core machine was 15 times slower than this.)
 """
 
 from __future__ import annotations
@@ -212,37 +215,61 @@ def describe(classifier: str) -> str:
 
 
 # --- fitness ------------------------------------------------------------------------------
+_SHIFTS = np.arange(CLASS_POSITION - 1, -1, -1, dtype=np.uint64)
+
+
+def _pack(bits: np.ndarray) -> np.ndarray:
+    """Rows of 41 condition bits (0/1) as uint64 words, position 0 the most significant."""
+    return (bits.astype(np.uint64) << _SHIFTS).sum(axis=-1, dtype=np.uint64)
+
+
+def _pack_classifiers(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(value, care) words of each classifier's condition: care has a 1 where it says 0 or
+    1, value a 1 where it says 1."""
+    cond = codes[:, :CLASS_POSITION]
+    return _pack(cond == 1), _pack(cond != DONT_CARE)
+
+
+def _matches(codes: np.ndarray, packed_messages: np.ndarray) -> np.ndarray:
+    """(P, M) bool: classifier p's condition matches message m."""
+    value, care = _pack_classifiers(codes)
+    x = packed_messages[None, :] ^ value[:, None]
+    x &= care[:, None]
+    return x == 0
+
+
 class _MessageSet:
-    """Messages prepared once for repeated scoring: float32 bit matrices and class bits."""
+    """Messages prepared once for repeated scoring: the 41 condition bits of each message
+    packed in one uint64 word, the class bits, and the per-position frequency of 1s."""
 
     def __init__(self, messages):
         bits = message_matrix(messages)
         if bits.shape[0] == 0:
             raise UserError("no messages: the classifier needs at least one training message")
         self.bits = bits
-        cond = bits[:, :CLASS_POSITION].astype(np.float32)
-        self.ones_t = np.ascontiguousarray(cond.T)         # (41, M)
-        self.zeros_t = np.ascontiguousarray(1.0 - cond.T)  # (41, M)
+        self.packed = _pack(bits[:, :CLASS_POSITION])
         self.cls = bits[:, CLASS_POSITION].astype(np.int8)
+        self.is1 = self.cls == 1
         self.n = bits.shape[0]
         self.frac1 = float(self.cls.mean())
+        # fraction of messages with a 1 at each condition position
+        self.ones_frac = bits[:, :CLASS_POSITION].mean(0)
 
     def score(self, codes: np.ndarray):
         """(fitness (P,), matched (P, M) bool, net (P,) correct-minus-incorrect, incorrect)."""
-        cond = codes[:, :CLASS_POSITION]
-        ones = (cond == 1).astype(np.float32)
-        zeros = (cond == 0).astype(np.float32)
-        # a position mismatches where the classifier says 1 and the message 0, or 0 and 1
-        mism = ones @ self.zeros_t
-        mism += zeros @ self.ones_t
-        matched = mism == 0
-        pred = codes[:, CLASS_POSITION].astype(np.int8)
-        agree = pred[:, None] == self.cls[None, :]
+        matched = _matches(codes, self.packed)
         n_matched = matched.sum(1)
-        correct = (matched & agree).sum(1)
+        matched1 = np.count_nonzero(matched & self.is1[None, :], axis=1)
+        pred = codes[:, CLASS_POSITION]
+        correct = np.where(pred == 1, matched1, n_matched - matched1)
         incorrect = n_matched - correct
+        # mean over messages of the mismatching positions: each specified position
+        # mismatches the fraction of messages with the other bit there
+        cond = codes[:, :CLASS_POSITION]
+        per_position = np.where(cond == 1, 1.0 - self.ones_frac,
+                                np.where(cond == 0, self.ones_frac, 0.0))
         class_mismatch = np.where(pred == 1, 1.0 - self.frac1, self.frac1)
-        mean_matched_bits = MESSAGE_LENGTH - mism.mean(1, dtype=np.float64) - class_mismatch
+        mean_matched_bits = MESSAGE_LENGTH - per_position.sum(1) - class_mismatch
         fit = MESSAGE_LENGTH * (correct - incorrect).astype(np.float64) + mean_matched_bits
         return fit, matched, correct - incorrect, incorrect
 
@@ -434,15 +461,13 @@ def population_votes(codes: np.ndarray, fit: np.ndarray, messages) -> np.ndarray
     """(M, 2) summed ``max(fitness, 0)`` of the members whose condition matches each message,
     split by the class they predict."""
     bits = message_matrix(messages)
-    cond = bits[:, :CLASS_POSITION].astype(np.float32)
-    c = codes[:, :CLASS_POSITION]
-    mism = (c == 1).astype(np.float32) @ (1 - cond.T) + (c == 0).astype(np.float32) @ cond.T
-    matched = (mism == 0).astype(np.float64)  # (P, M)
+    matched = _matches(codes, _pack(bits[:, :CLASS_POSITION]))  # (P, M)
     w = np.maximum(fit, 0.0)
     pred = codes[:, CLASS_POSITION]
     out = np.zeros((bits.shape[0], 2))
     for k in (0, 1):
-        out[:, k] = (w * (pred == k)) @ matched
+        wk = w * (pred == k)
+        out[:, k] = np.where(matched, wk[:, None], 0.0).sum(0)
     return out
 
 
@@ -514,8 +539,12 @@ def _species_setup(species, ms: _MessageSet):
         names.append(str(name))
         masks.append(mask)
         classes.append(int(cls[0]))
-    m = np.stack(masks).astype(np.float32)  # (S, M)
-    return names, m, np.array(classes, np.int8)
+    return names, np.stack(masks), np.array(classes, np.int8)
+
+
+def _cover(matched: np.ndarray, masks: np.ndarray) -> np.ndarray:
+    """(P, S) how many of each species' messages each member matches."""
+    return np.stack([np.count_nonzero(matched & m[None, :], axis=1) for m in masks], axis=1)
 
 
 def _species_of(cover: np.ndarray, sizes: np.ndarray, incorrect: np.ndarray,
@@ -534,7 +563,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
            crossover_rate: float = 0.8, mutation_rate: float = 0.01,
            dont_care_rate: float = 1 / 3, shift="auto",
            species: Mapping[str, Sequence[int] | np.ndarray] | None = None,
-           record_every: int = 1,
+           record_every: int = 1, target_class: int | None = None,
            progress: Callable[[int, int], None] | None = None,
            initial: Sequence[str] | None = None) -> Evolution:
     """Evolve a population of classifiers for the messages with the seed's genetic algorithm.
@@ -575,6 +604,12 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         of them and misclassifies no message; :attr:`History.species` counts them.
     record_every : int
         Record the history every this many generations (and at the last).
+    target_class : {None, 0, 1}
+        Learn the one class the seed's classifiers "attempt to predict": every member's
+        class position is this class and is never mutated.  With it the trivial member
+        (all ``#``) scores ``L * (N_target - N_other)``, which is negative when the target
+        is the minority class, instead of winning by predicting the majority.  None (the
+        default) lets the class position evolve with the rest.
     progress : callable(generation, generations), optional
         Called after every generation (the CLI draws a progress bar with it).
     initial : sequence of str, optional
@@ -622,6 +657,8 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
             raise UserError(f"{name} {rate} is outside 0..1")
     if int(generations) < 0:
         raise UserError(f"generations {generations} is negative")
+    if target_class not in (None, 0, 1):
+        raise UserError(f"target_class {target_class!r} is not None, 0 or 1")
     if int(record_every) < 1:
         raise UserError(f"record_every {record_every} must be at least 1")
     generations = int(generations)
@@ -638,12 +675,14 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         codes = np.where(u < dont_care_rate, DONT_CARE,
                          (rng.random((population, L)) < 0.5)).astype(np.int8)
         codes[:, CLASS_POSITION] = rng.integers(0, 2, population)
+    if target_class is not None:
+        codes[:, CLASS_POSITION] = target_class
     fit, matched, _, incorrect = ms.score(codes)
 
     names, sp_masks, sp_classes = _species_setup(species, ms)
     if names:
-        sp_sizes = sp_masks.sum(1)
-        cover = matched.astype(np.float32) @ sp_masks.T  # (P, S)
+        sp_sizes = sp_masks.sum(1).astype(np.float64)
+        cover = _cover(matched, sp_masks)  # (P, S)
 
     rec_gen, rec_best, rec_mean, rec_distinct, rec_species = [], [], [], [], []
 
@@ -675,7 +714,10 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         if mut.any():
             step = rng.integers(1, 3, (offspring, L)).astype(np.int8)
             mutated = (children + step) % 3
-            mutated[:, CLASS_POSITION] = 1 - children[:, CLASS_POSITION]
+            if target_class is None:
+                mutated[:, CLASS_POSITION] = 1 - children[:, CLASS_POSITION]
+            else:
+                mutated[:, CLASS_POSITION] = children[:, CLASS_POSITION]
             children = np.where(mut, mutated, children).astype(np.int8)
         c_fit, c_matched, _, c_incorrect = ms.score(children)
 
@@ -692,7 +734,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         matched[victims] = c_matched
         incorrect[victims] = c_incorrect
         if names:
-            cover[victims] = c_matched.astype(np.float32) @ sp_masks.T
+            cover[victims] = _cover(c_matched, sp_masks)
         if g % record_every == 0 or g == generations:
             record(g)
         if progress is not None:
@@ -713,7 +755,8 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
     params = dict(population=population, generations=generations, crowding=bool(crowding),
                   seed=seed, offspring=offspring, crowding_factor=int(crowding_factor),
                   crossover_rate=crossover_rate, mutation_rate=mutation_rate,
-                  dont_care_rate=dont_care_rate, shift=shift, messages=ms.n)
+                  dont_care_rate=dont_care_rate, shift=shift, messages=ms.n,
+                  target_class=target_class)
     default = 1 if ms.frac1 > 0.5 else 0
     return Evolution(best=strings[ib], best_fitness=float(fit[ib]),
                      population=list(zip(strings, fit.tolist())), history=hist,
