@@ -15,8 +15,8 @@ from . import io as hio
 from . import morphology
 from .errors import UserError
 
-BINARY_OPS = ("erode", "dilate", "opening", "closing", "hit_or_miss", "thin", "reconstruct",
-              "distance")
+BINARY_OPS = ("erode", "dilate", "opening", "closing", "hit_or_miss", "thin", "skeletonize",
+              "reconstruct", "distance")
 GREY_OPS = ("grey_erode", "grey_dilate")
 OPS = BINARY_OPS + GREY_OPS
 WITH_FOOTPRINT = ("erode", "dilate", "opening", "closing", "hit_or_miss", "reconstruct",
@@ -92,8 +92,8 @@ def handler(args) -> int:
             out, stats = morphology.reconstruct(image, mask, args.footprint, **kw)
         elif op == "distance":
             out, stats = morphology.distance(image, args.metric, **kw)
-        elif op == "thin":
-            out, stats = morphology.thin(image, **kw)
+        elif op in ("thin", "skeletonize"):
+            out, stats = getattr(morphology, op)(image, **kw)
         elif op == "hit_or_miss":
             out, stats = morphology.hit_or_miss(image, args.footprint, args.miss, **kw)
         else:

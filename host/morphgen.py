@@ -773,3 +773,30 @@ def thin_program(tables) -> Source:
     src.emit("ld   a, [CHANGED]", "gor", f"bf   {top}")
     src.decls.append(f".plane SCRATCH, {max(1, getattr(src, 'scratch_rows', 1))}")
     return src
+
+
+#: scikit-image's skeletonize (Zhang and Suen's two sub-iterations, as implemented in its
+#: compiled ``_fast_skeletonize``) as a table over the neighbour code of :data:`THIN_BITS`:
+#: bit 0 set = the pixel is removed in the first sub-iteration, bit 1 = in the second.
+#: scikit-image does not expose its table; this one was measured from it: a pixel that
+#: survives to the final skeleton cannot have been removed by the first sub-iteration of the
+#: first iteration (which sees the original codes), and likewise for the second
+#: sub-iteration after the first is applied; over 3000 random images every code was seen.
+#: tests/test_morphology_skeleton.py checks the table against scikit-image itself.
+SKELETONIZE_TABLE = (
+    0, 0, 0, 1, 0, 3, 1, 1, 0, 0, 0, 0, 1, 1, 3, 3, 0, 0, 0, 0, 3, 0, 1, 0, 0, 0, 0, 0,
+    1, 0, 3, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 1, 0, 1, 0,
+    3, 0, 0, 0, 3, 0, 3, 1, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0, 0,
+    0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 2, 2, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    2, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0, 0, 1, 0, 1, 0, 0, 2, 0, 3, 0, 2, 0, 3, 0, 0, 0, 0,
+    0, 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 3,
+    0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 2, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    3, 3, 0, 3, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 3, 2, 0, 2, 0, 0, 0, 0, 3, 2, 0, 0,
+    1, 0, 0, 0,
+)
+
+
+def skeletonize_tables() -> list[list[bool]]:
+    """The two sub-iterations' deletion tables of :data:`SKELETONIZE_TABLE`."""
+    return [[bool(v & 1) for v in SKELETONIZE_TABLE], [bool(v & 2) for v in SKELETONIZE_TABLE]]

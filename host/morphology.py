@@ -20,6 +20,7 @@ distance           ``scipy.ndimage.distance_transform_cdt``               border
                                                                           background
 grey_erode/dilate  ``scipy.ndimage.grey_erosion`` / ``grey_dilation``      mode 'reflect'
 thin               ``skimage.morphology.thin``                             value 0
+skeletonize        ``skimage.morphology.skeletonize`` (2-D, Zhang-Suen)    value 0
 =================  ====================================================  =================
 
 Images wider than the machine are processed in column strips with overlapping halos as
@@ -527,6 +528,43 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
                         f"has {pes} PEs; thinning has no bounded reach, so it needs the "
                         "whole width on the array (use --pes)")
     text, cost = _thin_source()
+    (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
+    stats = _merge(None, stats)
+    stats["strips"] = 1
+    stats["cycles_formula"] = cost
+    return _finish(out, stats, return_stats, t0)
+
+
+@functools.lru_cache(maxsize=4)
+def _skeletonize_source() -> tuple[str, tuple[int, int]]:
+    src = morphgen.thin_program(morphgen.skeletonize_tables())
+    return src.text(), tuple(src.cost)
+
+
+def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
+    """Skeletonisation, equal to ``skimage.morphology.skeletonize(image)`` for 2-D images
+    (Zhang and Suen's method).
+
+    Like :func:`thin`: two parallel 3x3 sub-iterations whose deletion tables
+    (:data:`host.morphgen.SKELETONIZE_TABLE`) run as luts on the neighbour links,
+    repeated until the global OR says an iteration removed nothing. The image must fit
+    the machine's width.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.zeros((5, 9), bool); img[1:4, 1:8] = True
+    >>> skeletonize(img, pes=16).astype(int).sum()
+    6
+    """
+    t0 = time.perf_counter()
+    image = binary_image(image)
+    pes = _pes(pes)
+    if image.shape[1] > pes:
+        raise UserError(f"skeletonize: the image is {image.shape[1]} columns wide but the "
+                        f"machine has {pes} PEs; skeletonisation has no bounded reach, so it "
+                        "needs the whole width on the array (use --pes)")
+    text, cost = _skeletonize_source()
     (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
     stats = _merge(None, stats)
     stats["strips"] = 1

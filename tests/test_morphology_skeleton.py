@@ -1,0 +1,66 @@
+"""Skeletonisation on the emulated machine equals skimage.morphology.skeletonize (2-D), and
+the measured deletion table reproduces scikit-image's algorithm."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given
+from scipy import ndimage as ndi
+from skimage import data
+from skimage.morphology import skeletonize as sk_skeletonize
+
+from host import morphgen, morphology, reference
+from tests.strategies import binary_images, machine_and_binary_image
+
+_WEIGHTS = np.array([[8, 4, 2], [16, 0, 1], [32, 64, 128]])
+
+
+def _numpy_skeletonize(image):
+    """Two parallel sub-iterations with the table, until an iteration removes nothing."""
+    table = np.array(morphgen.SKELETONIZE_TABLE)
+    x = image.copy()
+    while True:
+        removed_any = False
+        for bit in (1, 2):
+            codes = ndi.correlate(x.astype(np.int64), _WEIGHTS, mode="constant")
+            removed = x & ((table[codes] & bit) > 0)
+            removed_any |= bool(removed.any())
+            x &= ~removed
+        if not removed_any:
+            return x
+
+
+@given(image=binary_images(max_rows=32, max_cols=32))
+def test_the_measured_table_reproduces_scikit_images_skeletonize(image):
+    np.testing.assert_array_equal(_numpy_skeletonize(image), sk_skeletonize(image))
+
+
+@given(case=machine_and_binary_image(max_rows=16, max_pes=128))
+def test_skeletonize_equals_skimage(case):
+    pes, image = case
+    out, stats = morphology.skeletonize(image, pes=pes, return_stats=True)
+    np.testing.assert_array_equal(out, reference.skeletonize(image))
+    # copy pass (3 a row + li + exit), then whole iterations: clear the changed row, the
+    # two sub-iterations (each li + body a row + exit), the test (ld, gor, bf); halt
+    rows = image.shape[0]
+    per_iteration_row = stats["cycles_formula"][1] - 3
+    iterations, rest = divmod(stats["cycles"] - (3 * rows + 2) - 1,
+                              per_iteration_row * rows + 8)
+    assert rest == 0 and iterations >= 1
+
+
+@given(case=machine_and_binary_image(max_rows=16, max_pes=128))
+def test_skeletonize_preserves_the_number_of_8_connected_components(case):
+    pes, image = case
+    out = morphology.skeletonize(image, pes=pes)
+    eight = np.ones((3, 3), bool)
+    assert ndi.label(out, eight)[1] == ndi.label(image, eight)[1]
+    assert not (out & ~image).any()
+
+
+def test_skeleton_of_the_horse_and_the_thresholded_camera():
+    horse = ~data.horse()
+    np.testing.assert_array_equal(morphology.skeletonize(horse), reference.skeletonize(horse))
+    camera = data.camera() > 127
+    np.testing.assert_array_equal(morphology.skeletonize(camera, pes=512),
+                                  reference.skeletonize(camera))
