@@ -31,7 +31,7 @@ Examples
 >>> import numpy as np
 >>> from host import morphology
 >>> img = np.zeros((7, 7), bool); img[1:6, 1:6] = True
->>> morphology.erode(img, "square:3", pes=8).sum()
+>>> int(morphology.erode(img, "square:3", pes=8).sum())
 9
 """
 
@@ -238,7 +238,7 @@ def erode(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: 
     --------
     >>> import numpy as np
     >>> img = np.ones((5, 5), bool)
-    >>> erode(img, "cross:3", pes=8).astype(int).sum()
+    >>> int(erode(img, "cross:3", pes=8).sum())
     9
     """
     return _binary("erode", image, footprint, pes, return_stats)
@@ -334,7 +334,7 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     >>> import numpy as np
     >>> mask = np.zeros((5, 8), bool); mask[1:4, 1:3] = True; mask[1:4, 5:7] = True
     >>> marker = np.zeros_like(mask); marker[2, 1] = True
-    >>> reconstruct(marker, mask, pes=8).sum()
+    >>> int(reconstruct(marker, mask, pes=8).sum())
     6
     """
     t0 = time.perf_counter()
@@ -517,7 +517,7 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     --------
     >>> import numpy as np
     >>> img = np.zeros((5, 7), bool); img[1:4, 1:6] = True
-    >>> thin(img, pes=8).astype(int).sum()
+    >>> int(thin(img, pes=8).sum())
     3
     """
     t0 = time.perf_counter()
@@ -554,7 +554,7 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     --------
     >>> import numpy as np
     >>> img = np.zeros((5, 9), bool); img[1:4, 1:8] = True
-    >>> skeletonize(img, pes=16).astype(int).sum()
+    >>> int(skeletonize(img, pes=16).sum())
     6
     """
     t0 = time.perf_counter()
