@@ -23,10 +23,17 @@ member most similar to it (most equal positions) among a pool drawn by ``1 / fit
 
 The seed's fitness is negative for a classifier that misclassifies more than it classifies,
 and roulette needs positive weights.  The shift is explicit (``shift=`` of :func:`evolve`):
-``"auto"`` uses the fitness as it is while every member's is positive and otherwise adds
-``L - min(F)``, so the worst member weighs ``L`` (one correct classification's worth);
-a number adds that constant; ``None`` refuses non-positive fitness with a
-:class:`~host.errors.UserError`.  The same shifted weights drive ``1 / fitness``.
+
+- ``"floor"`` (default): weight ``max(F, 1)``: the seed's roulette wherever fitness is
+  positive, and every member at or below 1 (one matched bit's worth) weighs 1;
+- ``"min"``: ``F`` while every member's is positive, else ``F + L - min(F)`` (the worst
+  weighs ``L``).  One very negative member (an over-general classifier on many messages
+  scores ``-L * thousands``) then flattens both selections towards uniform, which is why
+  it is not the default;
+- a number ``c``: ``F + c``, refused if any weight is not positive;
+- ``None``: ``F``, non-positive fitness refused with a :class:`~host.errors.UserError`.
+
+The same weights drive the ``1 / fitness`` replacement.
 
 Everything is reproducible from ``seed`` (one ``numpy.random.Generator``), and fitness is
 evaluated for a whole population against all messages at once: each message's 41
@@ -487,23 +494,28 @@ def _count_distinct(codes: np.ndarray) -> int:
 
 
 def _weights(fit: np.ndarray, shift) -> np.ndarray:
-    """Positive roulette weights from fitness, by the documented shift."""
+    """Positive roulette weights from fitness, by the documented shift (module docstring)."""
     lo = float(fit.min())
     if shift is None:
         if lo <= 0:
             raise UserError(f"fitness {lo:g} is not positive and shift=None: roulette "
-                            "selection needs positive fitness (use shift='auto' or a number)")
+                            "selection needs positive fitness (use shift='floor', 'min' or "
+                            "a number)")
         return fit
-    if shift == "auto":
+    if shift == "floor":
+        return np.maximum(fit, 1.0)
+    if shift == "min":
         return fit if lo > 0 else fit + (MESSAGE_LENGTH - lo)
+    if isinstance(shift, str):
+        raise UserError(f"shift={shift!r}: use 'floor', 'min', a number or None")
     try:
         s = float(shift)
     except (TypeError, ValueError):
-        raise UserError(f"shift={shift!r}: use 'auto', a number or None") from None
+        raise UserError(f"shift={shift!r}: use 'floor', 'min', a number or None") from None
     w = fit + s
     if float(w.min()) <= 0:
         raise UserError(f"fitness {lo:g} + shift {s:g} is not positive: roulette selection "
-                        "needs positive weights (use a larger shift or 'auto')")
+                        "needs positive weights (use a larger shift, 'floor' or 'min')")
     return w
 
 
@@ -561,9 +573,9 @@ def _species_of(cover: np.ndarray, sizes: np.ndarray, incorrect: np.ndarray,
 def evolve(messages, *, population: int = 200, generations: int = 300, crowding: bool = False,
            seed: int = 0, offspring: int | None = None, crowding_factor: int = 4,
            crossover_rate: float = 0.8, mutation_rate: float = 0.01,
-           dont_care_rate: float = 1 / 3, shift="auto",
+           dont_care_rate: float = 1 / 3, shift="floor",
            species: Mapping[str, Sequence[int] | np.ndarray] | None = None,
-           record_every: int = 1, target_class: int | None = None,
+           record_every: int = 1, target_class: int | None = None, covering: int = 0,
            progress: Callable[[int, int], None] | None = None,
            initial: Sequence[str] | None = None) -> Evolution:
     """Evolve a population of classifiers for the messages with the seed's genetic algorithm.
@@ -596,7 +608,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
     dont_care_rate : float
         Probability of ``#`` at each condition position of the random initial population
         (the rest is ``0`` or ``1`` equally); 1/3 is the uniform ternary string.
-    shift : "auto", float or None
+    shift : "floor", "min", float or None
         How fitness becomes a positive roulette weight (module docstring).
     species : mapping name -> message indices or boolean mask, optional
         The messages each species should cover (all of one class).  A member belongs to the
@@ -610,6 +622,13 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         (all ``#``) scores ``L * (N_target - N_other)``, which is negative when the target
         is the minority class, instead of winning by predicting the majority.  None (the
         default) lets the class position evolve with the rest.
+    covering : int
+        Beyond the seed (as XCS and ExSTraCS do): up to this many of each generation's
+        offspring are instead made from a training message that no accurate member (one
+        that misclassifies nothing and scores above ``L``) matches: the message's bits, each
+        turned into ``#`` with probability ``dont_care_rate``, predicting its class.  Only
+        messages of ``target_class`` (or of either class without one) are covered.
+        0 (the default) is the seed's algorithm.
     progress : callable(generation, generations), optional
         Called after every generation (the CLI draws a progress bar with it).
     initial : sequence of str, optional
@@ -659,6 +678,9 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         raise UserError(f"generations {generations} is negative")
     if target_class not in (None, 0, 1):
         raise UserError(f"target_class {target_class!r} is not None, 0 or 1")
+    if not 0 <= int(covering) <= offspring:
+        raise UserError(f"covering {covering} must be between 0 and offspring {offspring}")
+    covering = int(covering)
     if int(record_every) < 1:
         raise UserError(f"record_every {record_every} must be at least 1")
     generations = int(generations)
@@ -719,6 +741,17 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
             else:
                 mutated[:, CLASS_POSITION] = children[:, CLASS_POSITION]
             children = np.where(mut, mutated, children).astype(np.int8)
+        if covering:
+            accurate = (incorrect == 0) & (fit > L)
+            want = ms.is1 if target_class == 1 else (~ms.is1 if target_class == 0 else
+                                                     np.ones(ms.n, bool))
+            uncovered = np.flatnonzero(want & ~matched[accurate].any(0))
+            if uncovered.size:
+                picks = rng.choice(uncovered, min(covering, uncovered.size), replace=False)
+                made = ms.bits[picks].astype(np.int8)
+                made[:, :CLASS_POSITION][rng.random((picks.size, CLASS_POSITION))
+                                         < dont_care_rate] = DONT_CARE
+                children[:picks.size] = made
         c_fit, c_matched, _, c_incorrect = ms.score(children)
 
         inv = 1.0 / w
@@ -756,7 +789,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
                   seed=seed, offspring=offspring, crowding_factor=int(crowding_factor),
                   crossover_rate=crossover_rate, mutation_rate=mutation_rate,
                   dont_care_rate=dont_care_rate, shift=shift, messages=ms.n,
-                  target_class=target_class)
+                  target_class=target_class, covering=covering)
     default = 1 if ms.frac1 > 0.5 else 0
     return Evolution(best=strings[ib], best_fitness=float(fit[ib]),
                      population=list(zip(strings, fit.tolist())), history=hist,

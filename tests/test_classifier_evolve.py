@@ -111,16 +111,42 @@ def test_species_are_counted_by_the_messages_their_members_cover():
     assert run.species_members == {"ones": [0, 1, 2, 3, 4], "zeros": [5, 6, 7]}
 
 
-def test_the_auto_shift_makes_negative_fitness_selectable_and_none_refuses_it():
+def test_the_floor_and_min_shifts_make_negative_fitness_selectable_and_none_refuses_it():
     always_wrong = "#" * 14 + "1" + "#" * 26 + "0"   # predicts 0 for the class-1 messages
     assert clf.fitness(always_wrong, SEED_MESSAGES) < 0
     init = [always_wrong] * 10
-    run = clf.evolve(SEED_MESSAGES, population=10, generations=5, seed=0, initial=init)
-    assert len(run.population) == 10
+    for shift in ("floor", "min", 200.0):
+        run = clf.evolve(SEED_MESSAGES, population=10, generations=5, seed=0, initial=init,
+                         shift=shift)
+        assert len(run.population) == 10
     with pytest.raises(UserError, match="not positive"):
         clf.evolve(SEED_MESSAGES, population=10, generations=5, seed=0, initial=init, shift=None)
     with pytest.raises(UserError, match="not positive"):
         clf.evolve(SEED_MESSAGES, population=10, generations=5, seed=0, initial=init, shift=1.0)
+
+
+def test_the_roulette_weights_are_the_documented_shifts():
+    fit = np.array([-100.0, 10.0, 100.0])
+    assert clf._weights(fit, "floor").tolist() == [1.0, 10.0, 100.0]
+    assert clf._weights(fit, "min").tolist() == [42.0, 152.0, 242.0]
+    assert clf._weights(fit, 101.0).tolist() == [1.0, 111.0, 201.0]
+    assert clf._weights(np.array([5.0, 6.0]), None).tolist() == [5.0, 6.0]
+
+
+def test_target_class_fixes_every_members_prediction():
+    run = clf.evolve(SEED_MESSAGES, population=40, generations=50, seed=2, target_class=1,
+                     mutation_rate=0.2)
+    assert {c[-1] for c, _ in run.population} == {"1"}
+
+
+def test_covering_puts_members_on_the_uncovered_messages_of_the_target_class():
+    junk = "1" * 41 + "1"   # matches no message
+    run = clf.evolve(SEED_MESSAGES, population=20, generations=1, seed=0, initial=[junk] * 20,
+                     target_class=1, covering=2, offspring=2, mutation_rate=0.0,
+                     crossover_rate=0.0, dont_care_rate=0.0)
+    made = [c for c, _ in run.population if c != junk]
+    # with no # the covering members are copies of class-1 messages
+    assert len(made) == 2 and set(made) <= set(SEED_MESSAGES[3:])
 
 
 @pytest.mark.parametrize("kwargs, text", [
@@ -131,6 +157,8 @@ def test_the_auto_shift_makes_negative_fitness_selectable_and_none_refuses_it():
     (dict(mutation_rate=1.5), "outside 0..1"),
     (dict(generations=-1), "negative"),
     (dict(shift="sideways"), "shift"),
+    (dict(target_class=2), "target_class"),
+    (dict(population=20, offspring=2, covering=3), "covering"),
 ])
 def test_bad_parameters_are_user_errors(kwargs, text):
     with pytest.raises(UserError, match=text):
