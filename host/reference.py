@@ -100,6 +100,8 @@ PROGRAMS = {
     "shift_down": (shift_down, ("SRC",), "DST"),
     "erode3_square": (erode3_square, ("SRC",), "DST"),
     "dilate3_square": (dilate3_square, ("SRC",), "DST"),
+    "erode3_square_unrolled": (erode3_square, ("SRC",), "DST"),
+    "dilate3_square_unrolled": (dilate3_square, ("SRC",), "DST"),
     "erode3_cross": (erode3_cross, ("SRC",), "DST"),
     "dilate3_cross": (dilate3_cross, ("SRC",), "DST"),
     "add8_wrap": (add8_wrap, ("X", "Y"), "DST"),

@@ -16,6 +16,7 @@ CYCLES = {
     "copy": (3, 2), "invert": (3, 2),
     "shift_left": (3, 2), "shift_right": (3, 2), "shift_up": (3, 2), "shift_down": (3, 2),
     "erode3_square": (5, 6), "dilate3_square": (5, 6),
+    "erode3_square_unrolled": (4, 4), "dilate3_square_unrolled": (4, 4),
     "erode3_cross": (5, 3), "dilate3_cross": (5, 3),
     "add8_wrap": (26, 2), "add8_sat": (36, 2), "min8": (43, 2), "max8": (43, 2),
 }
