@@ -338,34 +338,46 @@ def reconstruct_program(connectivity: str = "square3") -> Source:
     """Binary reconstruction by dilation of MARKER under MASK, iterated until a pass adds
     nothing (the global OR of the pass's growth is 0). Output DST.
 
-    One pass: 9 cycles a row (3 reads for the vertical OR of the old plane, the horizontal
-    OR on the neighbour links, AND with the mask, store, growth = new and not old, OR into
-    D, loop), plus 6 cycles of test; passes alternate between DST and TMP.
+    The first pass goes MARKER -> DST; the others update DST in place, alternately upwards
+    and downwards, so growth runs the length of the image in one pass along the scan (and
+    one column a pass sideways, by the neighbour links). A pass: 3 reads for the vertical
+    OR, the horizontal OR on the neighbour links, AND with the mask, growth = new and not
+    old, OR into D, store: 8 cycles, plus the row loop (1 cycle upwards, where ``loop``
+    indexes; 2 downwards: ``addi`` and ``blt``), plus 4 cycles of test a pass.
     """
     src = Source(f"reconstruction by dilation ({connectivity})")
     src.input("MARKER")
     src.input("MASK")
     src.output("DST")
-    src.plane("TMP")
     done = "recon_done"
 
-    def one_pass(old: str, new: str) -> None:
+    def body(old: str, new: str) -> list[str]:
         if connectivity == "square3":
-            body = [f"ld   a, {at(old, -1)}", f"or   a, a, {at(old)}", f"or   a, a, {at(old, 1)}",
-                    f"lut  a, {TT_OR3:#04x}, left, a, right"]
+            b = [f"ld   a, {at(old, -1)}", f"or   a, a, {at(old)}", f"or   a, a, {at(old, 1)}",
+                 f"lut  a, {TT_OR3:#04x}, left, a, right"]
         else:
-            body = [f"ld   a, {at(old)}", f"lut  a, {TT_OR3:#04x}, left, a, right",
-                    f"or   a, a, {at(old, -1)}", f"or   a, a, {at(old, 1)}"]
-        body += [f"and  a, a, {at('MASK')}", f"st   {at(new)}, a",
-                 f"andn b, a, {at(old)}", "or   d, d, b"]
-        src.row_loop([body], prologue=("ld   d, 0",))
+            b = [f"ld   a, {at(old)}", f"lut  a, {TT_OR3:#04x}, left, a, right",
+                 f"or   a, a, {at(old, -1)}", f"or   a, a, {at(old, 1)}"]
+        return b + [f"and  a, a, {at('MASK')}", f"andn b, a, {at(old)}", "or   d, d, b",
+                    f"st   {at(new)}, a"]
+
+    def test() -> None:
         src.emit("ld   a, d", "gor", f"bnf  {done}")
 
-    one_pass("MARKER", "DST")
+    src.row_loop([body("MARKER", "DST")], prologue=("ld   d, 0",))
+    test()
     top = src.label("recon_top")
+    down = src.label("recon_down")
     src.code.append(f"{top}:")
-    one_pass("DST", "TMP")
-    one_pass("TMP", "DST")
+    # downwards (y increasing), in place
+    src.emit("ld   d, 0", "li   r1, 1")
+    src.code.append(f"{down}:")
+    src.code += [f"        {ln}" for ln in body("DST", "DST")]
+    src.code += ["        addi r1, r1, 1", f"        blt  r1, ROWS + 1, {down}"]
+    test()
+    # upwards, in place
+    src.row_loop([body("DST", "DST")], prologue=("ld   d, 0",))
+    test()
     src.emit(f"b    {top}")
     src.code.append(f"{done}:")
     return src
@@ -377,8 +389,12 @@ def distance_program(steps: list[str], bits: int) -> Source:
     DIST (``bits`` planes) counts, bit-serially, how many of X, e(X), e(e(X)), ... hold each
     pixel; ``steps`` is the cycle of 3x3 erosion steps (["square3"] chessboard, ["cross3"]
     taxicab, ["square3", "cross3"] octagonal). The host supplies X padded with 1 on the
-    columns beyond the image; the program sets the edge value and the guard rows to 1.
-    Stops when the eroded set is empty (global OR).
+    columns beyond the image and VALID marking the image's columns; the program sets the
+    edge value and the guard rows to 1. Stops when the eroded set is empty (global OR).
+
+    After k counts no pixel exceeds k, so the counter uses only bit_length(k + 1) bit
+    planes: the program runs one block of steps per counter width (r5 = counts so far).
+    A step costs the erosion (5 cycles a row) and the count (3 + 2 per counter bit a row).
     """
     src = Source(f"distance transform, steps {'/'.join(steps)}, {bits}-bit counter")
     src.input("SRC")
@@ -391,31 +407,35 @@ def distance_program(steps: list[str], bits: int) -> Source:
     for p in ("SRC", "WORK", "WORK2"):
         src.emit(f"st   [{p} - 1], 1", f"st   [{p} + ROWS], 1")
 
-    def count(plane: str) -> None:
+    def count(plane: str, width: int) -> None:
         # B = VALID: the padding beyond the image (1, never eroded) is not counted
         body = [f"and  c, b, {at(plane)}", "or   d, d, c"]
-        for j in range(bits):
+        for j in range(width):
             body += [f"fadd [DIST + {j}*(ROWS+2) - 1 + r1], 0",
                      f"st   [DIST + {j}*(ROWS+2) - 1 + r1], a"]
         src.row_loop([body], prologue=("ld   d, 0", "ld   b, [VALID]"))
-        src.emit("ld   a, d", "gor", f"bnf  {done}")
+        src.emit("ld   a, d", "gor", f"bnf  {done}", "addi r5, r5, 1")
 
-    # ping-pong SRC -> WORK -> WORK2 -> WORK ... (SRC is kept; WORK/WORK2 alternate)
-    count("SRC")
-    cur = "SRC"
-    # the step sequence repeats with period len(steps); unroll one period per plane pair
     period = len(steps) if len(steps) % 2 == 0 else 2 * len(steps)
     seq = [steps[k % len(steps)] for k in range(period)]
-    step(src, seq[0], cur, "WORK", "and", border=1)
-    count("WORK")
-    top = src.label("dist_top")
-    src.code.append(f"{top}:")
-    planes = ["WORK", "WORK2"]
-    for k in range(1, period + 1):
-        a, b = planes[(k - 1) % 2], planes[k % 2]
-        step(src, seq[k % period], a, b, "and", border=1)
-        count(b)
-    src.emit(f"b    {top}")
+    assert period == 2
+    src.emit("li   r5, 0")
+    count("SRC", 1)
+    step(src, seq[0], "SRC", "WORK", "and", border=1)
+    count("WORK", min(2, bits))
+    # pairs of steps WORK -> WORK2 -> WORK keep the phase of the step sequence
+    for width in range(2, bits + 1):
+        top = src.label(f"dist_{width}bit")
+        nxt = f"dist_after_{width}bit"
+        src.code.append(f"{top}:")
+        if width < bits:
+            src.emit(f"bge  r5, {(1 << width) - 2}, {nxt}")
+        step(src, seq[1], "WORK", "WORK2", "and", border=1)
+        count("WORK2", width)
+        step(src, seq[0], "WORK2", "WORK", "and", border=1)
+        count("WORK", width)
+        src.emit(f"b    {top}")
+        src.code.append(f"{nxt}:")
     src.code.append(f"{done}:")
     return src
 
