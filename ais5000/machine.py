@@ -168,7 +168,7 @@ class Machine:
 
     # --- running -------------------------------------------------------------------
     def run(self, max_cycles: int | None = None, *, trace: TextIO | Callable[[str], None] | None = None,
-            executor: str | None = None) -> RunStats:
+            executor: str | None = None, profile: np.ndarray | None = None) -> RunStats:
         """Run from the current pc until ``halt`` or ``sync``.
 
         Parameters
@@ -177,7 +177,10 @@ class Machine:
             running past it is a :class:`MachineFault`.
         trace : a text file or a callable that receives one line per instruction; selects
             the traced executor.
-        executor : "fast" or "traced" (default: traced if ``trace`` is given, else fast).
+        executor : "fast" or "traced" (default: traced if ``trace`` or ``profile`` is given,
+            else fast).
+        profile : an int64 array with one entry per instruction; each instruction executed
+            adds its cycles to its entry (selects the traced executor).
 
         After ``sync`` the host may use the port and the controller registers, then call
         ``run`` again to continue with the next instruction.
@@ -187,13 +190,15 @@ class Machine:
         if self.state.halted:
             raise ValueError("the machine has halted; load a program again to rerun it")
         budget = DEFAULT_MAX_CYCLES if max_cycles is None else int(max_cycles)
-        executor = executor or ("traced" if trace is not None else "fast")
+        executor = executor or ("traced" if trace is not None or profile is not None else "fast")
+        if profile is not None and executor != "traced":
+            raise ValueError("a profile needs the traced executor")
         start_cycles, start_instr = self.state.cycles, self.state.instructions
         t0 = time.perf_counter()
         if executor == "fast":
             stop = self._run_fast(budget)
         elif executor == "traced":
-            stop = self._run_traced(budget, trace)
+            stop = self._run_traced(budget, trace, profile)
         else:
             raise ValueError(f"executor must be 'fast' or 'traced', not {executor!r}")
         wall = time.perf_counter() - t0
@@ -244,7 +249,7 @@ class Machine:
             return "ret with an empty call stack"
         return f"bad instruction {self.program.words[pc]:#018x}"
 
-    def _run_traced(self, budget: int, trace) -> str:
+    def _run_traced(self, budget: int, trace, profile=None) -> str:
         s = self.state
         prog = self.program
         n = len(prog)
@@ -281,6 +286,8 @@ class Machine:
                 emit(f"cycle={s.cycles:<9d} pc={pc:<5d} {loc.file}:{loc.line:<4d} "
                      f"{isa.format_instruction(f, labels):<28s} | {wrote}")
             s.scalars[S_CYCLES] += spec.cycles
+            if profile is not None:
+                profile[pc] += spec.cycles
             s.scalars[S_INSTRUCTIONS] += 1
             s.scalars[S_PC] = cpu.next_pc
             if stop is not None:

@@ -12,7 +12,7 @@ import numpy as np
 
 from . import io as hio
 from .errors import UserError
-from .runner import load_program, run_program
+from .runner import load_program, profile_by_line, run_program
 
 
 def parse_assignments(items: list[str] | None, what: str, *, integer: bool = False) -> dict:
@@ -60,6 +60,8 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print the statistics as JSON")
     p.add_argument("--trace", metavar="PATH", default=None,
                    help="write one trace line per instruction to PATH (traced executor)")
+    p.add_argument("--profile", action="store_true",
+                   help="print the cycles spent on every source line (traced executor)")
     p.set_defaults(func=cmd_run)
 
     t = sub.add_parser("trace", help="run a program and print one line per instruction",
@@ -120,7 +122,8 @@ def cmd_run(args) -> int:
         trace_file = open(args.trace + ".tmp", "w", encoding="utf-8")
     try:
         result = run_program(program, arrays, pes=args.pes, mem_bits=args.mem_bits,
-                             max_cycles=args.max_cycles, trace=trace_file)
+                             max_cycles=args.max_cycles, trace=trace_file,
+                             profile=args.profile)
     finally:
         if trace_file is not None:
             trace_file.close()
@@ -129,10 +132,19 @@ def cmd_run(args) -> int:
     for name, path in outputs.items():
         hio.save_array(path, result.outputs[name])
     stats = {k: v for k, v in result.stats.items()}
+    lines = profile_by_line(program, result.profile) if args.profile else None
     if args.json:
-        print(json.dumps({"program": program.name, "stats": stats,
-                          "outputs": outputs}, indent=2))
-    elif args.stats or not outputs:
+        report = {"program": program.name, "stats": stats, "outputs": outputs}
+        if lines is not None:
+            report["profile"] = [{"file": f, "line": ln, "cycles": c} for f, ln, _, c in lines]
+        print(json.dumps(report, indent=2))
+        return 0
+    if lines is not None:
+        total = max(1, stats["cycles"])
+        print(f"{'cycles':>10s} {'share':>6s}  line")
+        for f, ln, text, c in lines:
+            print(f"{c:10d} {100 * c / total:5.1f}%  {f}:{ln}  {text.strip()}")
+    if args.stats or not outputs or lines is not None:
         print(format_stats(stats))
     return 0
 

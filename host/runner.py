@@ -33,12 +33,14 @@ class Result:
         ``syncs`` (host handshakes), ``executor``.
     program : the assembled :class:`ais5000.Program`.
     machine : the machine after the run (for inspection).
+    profile : with ``profile=True``, cycles spent at each instruction (else None).
     """
 
     outputs: dict[str, np.ndarray]
     stats: dict
     program: Program
     machine: Machine = field(repr=False)
+    profile: np.ndarray | None = field(default=None, repr=False)
 
 
 def load_program(program, *, params: Mapping[str, int] | None = None,
@@ -147,7 +149,8 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
                 params: Mapping[str, int] | None = None, pes: int = 1024,
                 mem_bits: int | None = None, max_cycles: int | None = None,
                 width: int | None = None, trace=None, executor: str | None = None,
-                on_sync: Callable[[Machine], None] | None = None) -> Result:
+                on_sync: Callable[[Machine], None] | None = None,
+                profile: bool = False) -> Result:
     """Assemble (if needed), load inputs, run to ``halt`` and read the outputs.
 
     Parameters
@@ -162,6 +165,8 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
     trace : text file or callable for one trace line per instruction (traced executor).
     executor : "fast" or "traced".
     on_sync : called with the machine at every ``sync``; without it a ``sync`` just resumes.
+    profile : count the cycles spent at every instruction (traced executor); the counts are
+        in ``Result.profile`` (one entry per instruction) and :func:`profile_by_line`.
 
     Returns
     -------
@@ -210,6 +215,7 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
             machine.write_planes(plane.address, plane.rows + 2, arr, plane.bits)
     if out_width is None:
         out_width = pes
+    counts = np.zeros(len(prog), dtype=np.int64) if profile else None
     cycles = 0
     instructions = 0
     syncs = 0
@@ -217,7 +223,7 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
     used = None
     while True:
         st = machine.run(max_cycles=None if max_cycles is None else max_cycles - cycles,
-                         trace=trace, executor=executor)
+                         trace=trace, executor=executor, profile=counts)
         cycles += st.cycles
         instructions += st.instructions
         run_wall += st.wall_s
@@ -248,4 +254,14 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
         "executor": used,
         "pes": pes,
     }
-    return Result(outputs=outputs, stats=stats, program=prog, machine=machine)
+    return Result(outputs=outputs, stats=stats, program=prog, machine=machine, profile=counts)
+
+
+def profile_by_line(program: Program, counts: np.ndarray) -> list[tuple[str, int, str, int]]:
+    """Cycles per source line: (file, line, text, cycles), in program order, lines that ran."""
+    totals: dict[tuple[str, int], list] = {}
+    for pc, cycles in enumerate(counts):
+        loc = program.locations[pc]
+        entry = totals.setdefault((loc.file, loc.line), [loc.text, 0])
+        entry[1] += int(cycles)
+    return [(f, ln, text, c) for (f, ln), (text, c) in totals.items() if c]

@@ -132,3 +132,12 @@ def test_the_console_script_runs_the_demo_and_writes_its_png(tmp_path):
     assert report["equal_to_scipy"] is True
     assert report["stats"]["cycles"] > 0
     assert (tmp_path / "ais5000-demo-erode.png").stat().st_size > 1000
+
+
+def test_run_profile_prints_cycles_per_source_line(work, capsys):
+    code, out, err = run_cli(capsys, "run", "down.asm", "-i", "SRC=in.png", "--profile",
+                             "--pes", "16")
+    assert code == 0, err
+    rows = [line for line in out.splitlines() if "down.asm:" in line]
+    assert [r.split()[0] for r in rows] == ["1", "5", "5", "5", "1"]
+    assert "cycles 17 " in out

@@ -77,3 +77,13 @@ def test_on_sync_hands_the_machine_to_the_host_between_steps():
     result = run_program(source, {}, pes=8, on_sync=lambda m: seen.append(m.get_register(1)))
     assert seen == [3, 2, 1]
     assert result.stats["syncs"] == 3 and result.stats["cycles"] == 1 + 3 * 2 + 1
+
+
+def test_a_profile_counts_every_cycle_once_on_the_line_that_spent_it():
+    from host.runner import profile_by_line
+    img = np.random.default_rng(1).random((9, 16)) < 0.5
+    result = run_program("erode3_square", {"SRC": img}, pes=16, profile=True)
+    assert int(result.profile.sum()) == result.stats["cycles"]
+    lines = profile_by_line(result.program, result.profile)
+    assert sum(c for *_, c in lines) == result.stats["cycles"]
+    assert result.stats["executor"] == "traced"
