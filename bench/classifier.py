@@ -1,0 +1,239 @@
+"""Benchmarks of the classifier system (host.classifier), measured side by side in one run.
+
+Sections (all by default; pick with --only):
+
+- ``speed``: generations per second, population 200, over 6, 60 and 600 messages.
+- ``seed1``: the seed's six order-1 messages over 20 seeds: how many reach a classifier
+  that classifies all six, and which fields the best ones discriminate on.
+- ``aorb``: the "A or B" image classes (host.point_classes.a_or_b), 20 seeds, with and
+  without crowding: in how many seeds both species survive to the end, or one dominates.
+- ``disjunctive``: the 42-bit task "class 1 iff any of three 3-bit conjuncts holds" (4000
+  training, 2000 test messages): our GA against scikit-ExSTraCS, xcsf and a decision tree
+  (scikit-learn), with wall time, test accuracy and, for ours, per-species survival over
+  time.  Baselines that are not installed are reported as such (``pip install .[bench]``).
+
+Run: ``PYTHONPATH=. python bench/classifier.py [--only speed,seed1,...] [--seeds N]``.
+Numbers go to docs/classifier.md and docs/benchmarks.md by hand.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from collections import Counter
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from host import classifier as clf  # noqa: E402
+from host import point_classes as pc  # noqa: E402
+
+#: The disjunctive task: three conjuncts of three (position, bit) each, on disjoint positions.
+CONJUNCTS = {"A": ((3, 1), (17, 0), (29, 1)), "B": ((8, 1), (22, 1), (35, 0)),
+             "C": ((12, 0), (26, 1), (39, 1))}
+#: Our GA's settings on the disjunctive task.
+DISJUNCTIVE_GA = dict(population=1000, generations=1000, crowding=True, crowding_factor=4,
+                      dont_care_rate=0.9, mutation_rate=0.01, target_class=1, covering=10)
+
+
+def disjunctive_data(n: int, seed: int):
+    """(messages (n, 42) uint8, {conjunct: (n,) bool where it holds})."""
+    rng = np.random.default_rng(seed)
+    x = rng.integers(0, 2, (n, 41)).astype(np.uint8)
+    holds = {k: np.all([x[:, p] == v for p, v in c], axis=0) for k, c in CONJUNCTS.items()}
+    y = np.zeros(n, bool)
+    for h in holds.values():
+        y |= h
+    return np.concatenate([x, y[:, None].astype(np.uint8)], axis=1), holds
+
+
+def say(*a):
+    print(*a, flush=True)
+
+
+def bench_speed(repeats: int = 3) -> dict:
+    out = {}
+    say("## speed: generations per second, population 200 (offspring 20 a generation)")
+    for n in (6, 60, 600):
+        rng = np.random.default_rng(n)
+        msgs = rng.integers(0, 2, (n, 42)).astype(np.uint8)
+        msgs[0, -1], msgs[1, -1] = 0, 1
+        gens = {6: 3000, 60: 2000, 600: 1000}[n]
+        best = None
+        for r in range(repeats):
+            t = time.perf_counter()
+            clf.evolve(msgs, population=200, generations=gens, seed=r, record_every=gens)
+            dt = time.perf_counter() - t
+            best = dt if best is None else min(best, dt)
+        out[n] = gens / best
+        say(f"  {n:4d} messages: {gens / best:8.0f} generations/s  (best of {repeats}, "
+            f"{gens} generations)")
+    return out
+
+
+def bench_seed1(seeds: int) -> dict:
+    say("## seed1: the seed's six order-1 messages, population 200, 1200 generations, "
+        "uniform random start")
+    m = clf.SEED_ORDER1_MESSAGES
+    solved, fields, firsts, examples = 0, Counter(), [], []
+    t = time.perf_counter()
+    for seed in range(seeds):
+        run = clf.evolve(m, population=200, generations=1200, seed=seed, dont_care_rate=1 / 3,
+                         record_every=10)
+        if clf.classifies_all(run.best, m):
+            solved += 1
+            f = tuple(clf.discriminating_fields(run.best, m))
+            fields[f] += 1
+            hit = np.flatnonzero(run.history.best > 3 * 42)
+            firsts.append(int(run.history.generation[hit[0]]))
+            if len(examples) < 3:
+                examples.append((clf.describe(run.best), run.best_fitness))
+    dt = time.perf_counter() - t
+    say(f"  all six correct: {solved} of {seeds} seeds ({dt:.1f} s)")
+    say(f"  first generation with fitness > 126: median {np.median(firsts):.0f}, "
+        f"max {max(firsts)}")
+    for f, n in fields.most_common():
+        say(f"  discriminating fields {'+'.join(f)}: {n}")
+    for d, fit in examples:
+        say(f"  e.g. {d}  fitness {fit:.2f}")
+    return {"solved": solved, "seeds": seeds, "fields": {"+".join(k): v for k, v in fields.items()},
+            "first_generation_median": float(np.median(firsts))}
+
+
+def bench_aorb(seeds: int) -> dict:
+    say("## aorb: 'A or B' two-point images (100 per class), order-1 messages, population "
+        "200, 1000 generations")
+    c = pc.a_or_b(100, seed=3)
+    msgs = [m[0] for m in pc.messages_for_images(c, source="reference")]
+    species = {"A": [k for k, x in enumerate(c.criteria) if x == "A"],
+               "B": [k for k, x in enumerate(c.criteria) if x == "B"]}
+    out = {}
+    for covering in (2, 0):
+        for crowding in (True, False):
+            both, one, none = 0, 0, 0
+            t = time.perf_counter()
+            for seed in range(seeds):
+                run = clf.evolve(msgs, population=200, generations=1000, crowding=crowding,
+                                 seed=seed, species=species, dont_care_rate=0.85,
+                                 target_class=1, covering=covering, record_every=50)
+                a, b = run.history.species["A"][-1], run.history.species["B"][-1]
+                both += bool(a and b)
+                one += bool(a) != bool(b)
+                none += not (a or b)
+            dt = time.perf_counter() - t
+            key = f"covering={covering} crowding={crowding}"
+            out[key] = {"both": both, "one_dominates": one, "neither": none, "seeds": seeds}
+            say(f"  {key:28s}: both species alive at the end in {both}/{seeds}, one "
+                f"dominates in {one}/{seeds}, neither in {none}/{seeds}  ({dt:.1f} s)")
+    return out
+
+
+def bench_disjunctive(seeds: int, baselines: bool) -> dict:
+    say("## disjunctive: class 1 iff any of three 3-bit conjuncts holds; 4000 train, 2000 test")
+    train, holds = disjunctive_data(4000, 1)
+    test, _ = disjunctive_data(2000, 2)
+    out = {"ours": []}
+    say(f"  ours: {DISJUNCTIVE_GA}")
+    for seed in range(seeds):
+        t = time.perf_counter()
+        run = clf.evolve(train, seed=seed, species=holds, record_every=50, **DISJUNCTIVE_GA)
+        dt = time.perf_counter() - t
+        acc = run.accuracy(test)
+        sp = run.history.species
+        alive = {k: int(v[-1]) for k, v in sp.items() if k != "other"}
+        first = {k: (int(run.history.generation[np.flatnonzero(v > 0)[0]])
+                     if (v > 0).any() else None) for k, v in sp.items() if k != "other"}
+        out["ours"].append({"seed": seed, "wall_s": dt, "test_accuracy": acc,
+                            "species_at_end": alive, "first_alive_generation": first,
+                            "species_over_time": {k: v.tolist() for k, v in sp.items()},
+                            "generations": run.history.generation.tolist()})
+        say(f"  ours seed {seed}: {dt:6.1f} s, test accuracy {acc:.4f}, members per species at "
+            f"the end {alive}, first alive at generation {first}")
+        g = run.history.generation
+        marks = [k for k in range(len(g)) if g[k] in (0, 50, 100, 200, 500, 1000)]
+        say("     per-species survival: " + "; ".join(
+            f"g{g[k]} " + ",".join(f"{n}={int(sp[n][k])}" for n in ("A", "B", "C"))
+            for k in marks))
+    if not baselines:
+        return out
+    x_tr, y_tr = train[:, :41].astype(float), train[:, 41].astype(int)
+    x_te, y_te = test[:, :41].astype(float), test[:, 41].astype(int)
+    try:
+        from sklearn.tree import DecisionTreeClassifier
+
+        t = time.perf_counter()
+        tree = DecisionTreeClassifier(random_state=0).fit(x_tr, y_tr)
+        acc = float((tree.predict(x_te) == y_te).mean())
+        dt = time.perf_counter() - t
+        out["decision_tree"] = {"wall_s": dt, "test_accuracy": acc}
+        say(f"  decision tree (scikit-learn): {dt:6.2f} s, test accuracy {acc:.4f}")
+    except Exception as exc:  # noqa: BLE001 - report whatever stops a baseline
+        out["decision_tree"] = {"error": repr(exc)}
+        say(f"  decision tree: not run: {exc!r}")
+    try:
+        from skExSTraCS import ExSTraCS
+
+        t = time.perf_counter()
+        model = ExSTraCS(learning_iterations=40000, N=1000, random_state=0)
+        model.fit(x_tr, y_tr)
+        acc = float((np.asarray(model.predict(x_te)) == y_te).mean())
+        dt = time.perf_counter() - t
+        out["exstracs"] = {"wall_s": dt, "test_accuracy": acc,
+                           "params": "learning_iterations=40000, N=1000"}
+        say(f"  scikit-ExSTraCS (40000 iterations, N=1000): {dt:6.1f} s, test accuracy {acc:.4f}")
+    except Exception as exc:  # noqa: BLE001
+        out["exstracs"] = {"error": repr(exc)}
+        say(f"  scikit-ExSTraCS: not run: {exc!r}")
+    try:
+        import xcsf
+
+        for p_dc in (0.9, 0.5):
+            t = time.perf_counter()
+            model = xcsf.XCS(x_dim=41, y_dim=2, n_actions=1, omp_num_threads=1, random_state=0,
+                             pop_size=1000, max_trials=100000, loss_func="onehot", e0=0.01,
+                             condition={"type": "ternary", "args": {"bits": 1,
+                                                                     "p_dontcare": p_dc}},
+                             prediction={"type": "constant"})
+            model.fit(x_tr, np.eye(2)[y_tr], verbose=False)
+            acc = float((model.predict(x_te).argmax(1) == y_te).mean())
+            dt = time.perf_counter() - t
+            out[f"xcsf_p_dontcare_{p_dc}"] = {"wall_s": dt, "test_accuracy": acc}
+            say(f"  xcsf (ternary, p_dontcare {p_dc}, 100000 trials, pop 1000): {dt:6.1f} s, "
+                f"test accuracy {acc:.4f}")
+    except Exception as exc:  # noqa: BLE001
+        out["xcsf"] = {"error": repr(exc)}
+        say(f"  xcsf: not run: {exc!r}")
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive")
+    ap.add_argument("--seeds", type=int, default=20, help="seeds for seed1 and aorb")
+    ap.add_argument("--disjunctive-seeds", type=int, default=3)
+    ap.add_argument("--no-baselines", action="store_true")
+    ap.add_argument("--json", help="write every figure to this JSON file")
+    args = ap.parse_args(argv)
+    which = set(args.only.split(","))
+    res = {}
+    if "speed" in which:
+        res["speed"] = bench_speed()
+    if "seed1" in which:
+        res["seed1"] = bench_seed1(args.seeds)
+    if "aorb" in which:
+        res["aorb"] = bench_aorb(args.seeds)
+    if "disjunctive" in which:
+        res["disjunctive"] = bench_disjunctive(args.disjunctive_seeds, not args.no_baselines)
+    if args.json:
+        from host.io import atomic_write_json
+
+        atomic_write_json(args.json, res)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
