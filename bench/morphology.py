@@ -35,7 +35,11 @@ def main(argv=None) -> int:
     ap.add_argument("--pes", type=int, default=512)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="a few operations only")
+    ap.add_argument("--cycles", action="store_true",
+                    help="print the cycle table of docs/programs.md instead (no timing)")
     args = ap.parse_args(argv)
+    if args.cycles:
+        return cycle_table(args.pes)
 
     import cv2
     from scipy import ndimage as ndi
@@ -151,6 +155,69 @@ def main(argv=None) -> int:
                  f"{t_emu / hw:.2f}", f"{hw / t_ref:.2f}", f"{t_emu / t_ref:.2f}",
                  "yes" if equal else "NO"]
         print("| " + " | ".join(cells) + " |", flush=True)
+    return 0
+
+
+def cycle_table(pes: int) -> int:
+    """The table of docs/programs.md: cycles for the 512 x 512 camera image on ``pes`` PEs."""
+    import asm
+    import programs
+    from skimage import data
+
+    from host import morphology as M
+    from host.runner import run_program
+
+    grey = data.camera()
+    binary = grey > 127
+    marker = np.zeros_like(binary)
+    marker[0] = binary[0]
+    print(f"# 512 x 512 camera image (> 127 for binary operations), {pes} PEs")
+    print("| operation | cycles per row | cycles (512 x 512) | ms at 10 MHz | note |")
+    print("|---|---|---|---|---|")
+    first = {"copy": "3", "invert": "3", "shift_left": "3", "shift_right": "3",
+             "shift_up": "3", "shift_down": "3", "erode3_square": "5",
+             "erode3_square_unrolled": "4", "dilate3_square": "5",
+             "dilate3_square_unrolled": "4", "erode3_cross": "5", "dilate3_cross": "5",
+             "add8_wrap": "26", "add8_sat": "36", "min8": "43", "max8": "43"}
+    for name, per_row in first.items():
+        prog = asm.assemble_file(str(programs.path(name)), params={"ROWS": 512})
+        inputs = ({"SRC": binary} if "X" not in prog.inputs else {"X": grey, "Y": grey})
+        st = run_program(prog, inputs, pes=pes).stats
+        print(f"| `{name}` (program) | {per_row} | {st['cycles']:,} | {st['hw_s'] * 1e3:.3f} "
+              f"| |", flush=True)
+    ops = [("erode", "square:3"), ("erode", "cross:3"), ("erode", "square:5"),
+           ("erode", "square:15"), ("erode", "diamond:3"), ("erode", "octagon:2,1"),
+           ("erode", "line:9,0"), ("erode", "line:9,90"), ("erode", "line:9,45"),
+           ("erode", "line:9,30"), ("erode", "disk:3"), ("erode", "disk:7"),
+           ("dilate", "disk:7"), ("erode", "cross:7"),
+           ("opening", "square:5"), ("closing", "disk:3")]
+    for op, fp in ops:
+        _, st = getattr(M, op)(binary, fp, pes=pes, return_stats=True)
+        print(f"| {op} `{fp}` | {st['cycles_formula'][1]} | {st['cycles']:,} | "
+              f"{st['hw_s'] * 1e3:.3f} | |", flush=True)
+    _, st = M.hit_or_miss(binary, "cross:3", pes=pes, return_stats=True)
+    print(f"| hit_or_miss `cross:3` | {st['cycles_formula'][1]} | {st['cycles']:,} | "
+          f"{st['hw_s'] * 1e3:.3f} | miss = complement |")
+    for op, fp in [("grey_erode", "square:3"), ("grey_erode", "square:5"),
+                   ("grey_dilate", "disk:3"), ("grey_dilate", "line:9,45")]:
+        _, st = getattr(M, op)(grey, fp, pes=pes, return_stats=True)
+        print(f"| {op} `{fp}` | {st['cycles_formula'][1]} | {st['cycles']:,} | "
+              f"{st['hw_s'] * 1e3:.3f} | on the padded image, {st['strips']} strip(s) |",
+              flush=True)
+    _, st = M.reconstruct(marker, binary, pes=pes, return_stats=True)
+    print(f"| reconstruct `square:3` | 9 (up) or 10 (down) a pass | {st['cycles']:,} | "
+          f"{st['hw_s'] * 1e3:.3f} | about {st['cycles'] / (9.5 * 512):.0f} passes; marker: "
+          f"the top row |")
+    for metric in ("chessboard", "taxicab", "octagonal"):
+        out, st = M.distance(binary, metric, pes=pes, return_stats=True)
+        print(f"| distance `{metric}` | 8 + 2 x counter bits a step | {st['cycles']:,} | "
+              f"{st['hw_s'] * 1e3:.3f} | {out.max()} steps |")
+    for op in ("thin", "skeletonize"):
+        _, st = getattr(M, op)(binary, pes=pes, return_stats=True)
+        per = st["cycles_formula"][1]
+        its = (st["cycles"] - (3 * 512 + 3)) // ((per - 3) * 512 + 8)
+        print(f"| {op} | {per - 3} an iteration | {st['cycles']:,} | {st['hw_s'] * 1e3:.3f} "
+              f"| {its} iterations |")
     return 0
 
 
