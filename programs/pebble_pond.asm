@@ -34,6 +34,7 @@
 .param PROWS             ; rows of a packed pair table: ceil(NPAIRS / COLS), at least 1
 .param SROWS             ; rows of a packed source table: ceil(NSRC / COLS), at least 1
 .param STEPSYNC, 0       ; 1: sync after every step (the host may read the waves)
+.param RUNOUT, 0         ; 1: run to HORIZON even after every pair has met (for pictures)
 
 .equ STRIDE, ROWS + 1    ; planes share one zero guard row
 .plane WAVES, NSRC * STRIDE - 1
@@ -79,14 +80,18 @@ onehot: st   [r1], a
         li   r12, 0
         li   r13, 0
         li   r7, 0
+        li   r0, RUNOUT
+        bne  r0, 0, step
         beq  r13, NPAIRS, done
 step:   addi r12, r12, 1
         li   r0, 1
         sub  r7, r0, r7             ; r7 = t mod 2
         call kind
         call detect
+        li   r0, RUNOUT
+        bne  r0, 0, run_on
         beq  r13, NPAIRS, done
-        beq  r12, HORIZON, done
+run_on: beq  r12, HORIZON, done
         call dilate_all
         li   r0, STEPSYNC
         beq  r0, 0, step

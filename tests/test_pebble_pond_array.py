@@ -140,9 +140,10 @@ def test_the_seeds_triangle_classes_on_the_array(cls, images, expected):
 # --- cycles -------------------------------------------------------------------------------
 @pytest.mark.parametrize("cols", [8, 40, 128])
 def test_one_source_costs_the_one_hot_rows_and_nothing_else(cols):
-    # start: 6 cycles; one-hot rows: st, ld, addi, loop = 4 per column; 3 li; beq; halt
+    # start: 6 cycles; one-hot rows: st, ld, addi, loop = 4 per column; 3 li; li, bne (no
+    # run-out); beq (no pairs); halt
     r = run([(0, 0)], (4, cols), pes=max(cols, 8))
-    assert r.messages == [] and r.stats["cycles"] == 6 + 4 * cols + 3 + 2
+    assert r.messages == [] and r.stats["cycles"] == 6 + 4 * cols + 3 + 2 + 2
 
 
 def test_cycles_are_the_same_on_every_run_and_every_machine_width():
@@ -191,3 +192,23 @@ def test_duplicate_points_on_the_array_are_a_user_error():
 def test_a_horizon_below_one_is_a_user_error():
     with pytest.raises(UserError, match="horizon"):
         run([(1, 1), (2, 2)], (4, 4), pes=8, horizon=0)
+
+
+# --- products from the array's own wave planes ---------------------------------------------
+@given(pond_point_sets(max_rows=16, max_cols=20, min_points=1, max_points=6), pond_metrics())
+def test_voronoi_labels_and_cocircularities_from_the_arrays_waves_match_the_closed_forms(
+        case, metric):
+    from host.pebble_pond.products import (cocircularity_events, cocircularity_from_waves,
+                                           voronoi_from_waves, voronoi_labels)
+
+    points, shape = case
+    # with frames and a horizon the waves spread to the horizon: long enough to fill it
+    r = run(points, shape, metric=metric, pes=32, frames=True, horizon=sum(shape))
+    frames = r.frames
+    # frames of steps 0 .. horizon-1 (the last step only tests pairs); tau <= rows+cols-2
+    assert r.stats["steps"] == sum(shape) and len(frames) == sum(shape)
+    assert r.messages == reference_messages(points, shape, metric=metric)
+    assert np.array_equal(voronoi_from_waves(frames), voronoi_labels(points, shape,
+                                                                     metric=metric))
+    got = cocircularity_from_waves(frames)
+    assert got == cocircularity_events(points, shape, metric=metric)

@@ -69,12 +69,13 @@ def _assemble(params: tuple) -> Program:
 
 
 def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None = None,
-                step_sync: bool = False) -> Program:
+                step_sync: bool = False, run_out: bool = False) -> Program:
     """The assembled program for ``n`` sources on ``shape`` (cached by its parameters)."""
     p = _layout(n, shape)
     p["METRIC"] = METRIC_CODES[check_metric(metric)]
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
+    p["RUNOUT"] = int(run_out and horizon is not None)
     return _assemble(tuple(sorted(p.items())))
 
 
@@ -89,8 +90,9 @@ class PondResult:
     shape : (rows, cols).
     stats : cycles (compute), instructions, io_cycles, syncs, steps (the last step run),
         wall_s (emulator wall time of the runs), hw_s (cycles at 10 MHz), io_hw_s.
-    frames : with ``frames=True``, an (steps + 1, n, rows, cols) bool array of the waves
-        read from the array after every step (step 0: the sources).
+    frames : with ``frames=True``, a (steps, n, rows, cols) bool array of the waves read
+        from the array: frame t holds the waves of step t (frame 0 the sources), up to the
+        step before the last (the last step only tests pairs, it does not dilate).
     """
 
     messages: list[Message]
@@ -121,7 +123,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         The machine: PEs (one per image column) and bits of memory per PE.
     frames : bool
         Also read every wave plane after every step through the host port (costs I/O
-        cycles; for pictures).
+        cycles; for pictures).  With a horizon, the waves then spread up to the horizon
+        even after every pair has met.
     max_cycles : int, optional
         Cycle budget of each run between two host handshakes.
 
@@ -155,7 +158,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
                         f"but a PE has {mem_bits}: at most {max_sources((rows, cols), mem_bits)}"
                         f" sources fit (one wave plane of {rows + 1} bits each)")
-    prog = program_for(n, (rows, cols), metric=metric, horizon=horizon, step_sync=frames)
+    prog = program_for(n, (rows, cols), metric=metric, horizon=horizon, step_sync=frames,
+                       run_out=frames)
     lay = _layout(n, (rows, cols))
     stride = rows + 1
     planes = prog.planes

@@ -209,3 +209,35 @@ def compare_with_euclidean(*, metrics=("octagonal", "octagonal-cross-first", "ch
 __all__ = ["CocircularityEvent", "cocircularity_events", "compare_with_euclidean",
            "euclidean_gabriel_graph", "gabriel_graph", "graph_agreement", "meeting_histogram",
            "nearest_neighbours", "voronoi_labels", "tau", "Message"]
+
+
+def voronoi_from_waves(frames) -> np.ndarray:
+    """Voronoi labels read off wave planes over time (e.g. ``run(..., frames=True).frames``).
+
+    ``frames`` is (steps + 1, n, rows, cols) bool, step 0 the sources.  The label of a pixel
+    is the lowest id among the waves that cover it first; -1 where no wave arrived.
+    """
+    frames = np.asarray(frames, dtype=bool)
+    steps, n, rows, cols = frames.shape
+    labels = np.full((rows, cols), -1, dtype=np.int64)
+    for t in range(steps):
+        for k in range(n):
+            labels[(labels < 0) & frames[t, k]] = k
+    return labels
+
+
+def cocircularity_from_waves(frames, *, min_waves: int = 3,
+                             first_only: bool = True) -> list[CocircularityEvent]:
+    """Co-circularity events read off wave planes over time (see :func:`cocircularity_events`)."""
+    frames = np.asarray(frames, dtype=bool)
+    out = []
+    for t in range(len(frames)):
+        fronts = frames[t] if t == 0 else frames[t] & ~frames[t - 1]
+        covered_before = np.zeros(frames.shape[2:], bool) if t == 0 else frames[t - 1].any(0)
+        count = fronts.sum(0)
+        for y, x in zip(*np.nonzero(count >= min_waves)):
+            if first_only and covered_before[y, x]:
+                continue
+            ids = tuple(int(k) for k in np.nonzero(fronts[:, y, x])[0])
+            out.append(CocircularityEvent(t, int(x), int(y), ids))
+    return sorted(out, key=lambda e: (e.t, e.y, e.x))
