@@ -365,6 +365,8 @@ class History:
     species : dict name -> (G,) int array of how many members belong to each species
         (see :func:`evolve`'s ``species``), with ``"other"`` for the rest; empty when no
         species were given.
+    species_best : dict name -> (G,) float array of the best fitness in each species
+        (NaN while it has no member).
     distinct : (G,) int array of distinct classifier strings in the population.
     """
 
@@ -373,11 +375,23 @@ class History:
     mean: np.ndarray
     distinct: np.ndarray
     species: dict[str, np.ndarray] = field(default_factory=dict)
+    species_best: dict[str, np.ndarray] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
+        nan_free = {k: [None if np.isnan(x) else float(x) for x in v]
+                    for k, v in self.species_best.items()}
         return {"generation": self.generation.tolist(), "best": self.best.tolist(),
                 "mean": self.mean.tolist(), "distinct": self.distinct.tolist(),
-                "species": {k: v.tolist() for k, v in self.species.items()}}
+                "species": {k: v.tolist() for k, v in self.species.items()},
+                "species_best": nan_free}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "History":
+        return cls(np.array(d["generation"]), np.array(d["best"], float),
+                   np.array(d["mean"], float), np.array(d["distinct"]),
+                   {k: np.array(v) for k, v in d.get("species", {}).items()},
+                   {k: np.array([np.nan if x is None else x for x in v], float)
+                    for k, v in d.get("species_best", {}).items()})
 
 
 @dataclass
@@ -462,6 +476,23 @@ class Evolution:
                 "history": self.history.to_dict(), "params": self.params,
                 "default_class": self.default_class,
                 "species_members": self.species_members, "incorrect": self.incorrect}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Evolution":
+        """Rebuild an Evolution from :meth:`to_dict` (e.g. a saved JSON record)."""
+        try:
+            pop = [(str(c), float(f)) for c, f in d["population"]]
+            classifier_matrix([c for c, _ in pop])
+            return cls(best=str(d["best"]), best_fitness=float(d["best_fitness"]),
+                       population=pop, history=History.from_dict(d["history"]),
+                       params=dict(d.get("params", {})),
+                       default_class=int(d.get("default_class", 0)),
+                       species_members=dict(d.get("species_members", {})),
+                       incorrect=[int(v) for v in d.get("incorrect", [])])
+        except (KeyError, TypeError, ValueError) as exc:
+            if isinstance(exc, UserError):
+                raise
+            raise UserError(f"not a classifier run record: {exc!r}") from None
 
 
 def population_votes(codes: np.ndarray, fit: np.ndarray, messages) -> np.ndarray:
@@ -707,6 +738,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         cover = _cover(matched, sp_masks)  # (P, S)
 
     rec_gen, rec_best, rec_mean, rec_distinct, rec_species = [], [], [], [], []
+    rec_species_best = []
 
     def record(g):
         rec_gen.append(g)
@@ -716,6 +748,8 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         if names:
             sp = _species_of(cover, sp_sizes, incorrect, codes[:, CLASS_POSITION], sp_classes)
             rec_species.append(np.bincount(sp + 1, minlength=len(names) + 1))
+            rec_species_best.append([float(fit[sp == k].max()) if (sp == k).any() else np.nan
+                                     for k in range(-1, len(names))])
 
     record(0)
     positions = np.arange(L)
@@ -778,9 +812,12 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
     members: dict[str, list[int]] = {}
     if names:
         counts = np.stack(rec_species)
+        bests = np.array(rec_species_best, float)
         hist.species = {"other": counts[:, 0]}
+        hist.species_best = {"other": bests[:, 0]}
         for k, n in enumerate(names):
             hist.species[n] = counts[:, k + 1]
+            hist.species_best[n] = bests[:, k + 1]
         sp = _species_of(cover, sp_sizes, incorrect, codes[:, CLASS_POSITION], sp_classes)
         members = {n: np.flatnonzero(sp == k).tolist() for k, n in enumerate(names)}
     strings = [classifier_string(r) for r in codes]
@@ -845,6 +882,19 @@ class OrderedEvolution:
         """Fraction of images whose label :meth:`classify_images` reproduces."""
         labels = np.asarray(labels)
         return float((self.classify_images(image_messages) == labels).mean())
+
+    def to_dict(self) -> dict:
+        return {"orders": [e.to_dict() for e in self.orders],
+                "default_class": self.default_class, "weights": list(self.weights)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "OrderedEvolution":
+        """Rebuild from :meth:`to_dict`."""
+        try:
+            return cls([Evolution.from_dict(e) for e in d["orders"]],
+                       int(d["default_class"]), [float(w) for w in d.get("weights", [])])
+        except (KeyError, TypeError) as exc:
+            raise UserError(f"not a classifier run record: {exc!r}") from None
 
 
 def evolve_orders(image_messages: Sequence[Sequence[str]], *, orders: int | None = None,

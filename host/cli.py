@@ -20,6 +20,7 @@ SUBCOMMAND_MODULES = [
     "host.cli_asm",
     "host.cli_morph",
     "host.cli_pond",
+    "host.cli_classify",
 ]
 
 
