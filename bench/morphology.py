@@ -119,6 +119,8 @@ def main(argv=None) -> int:
          lambda: R.distance(binary, "octagonal"), None),
         ("thin", lambda: M.thin(binary, pes=pes, return_stats=True),
          lambda: R.thin(binary), None),
+        ("skeletonize", lambda: M.skeletonize(binary, pes=pes, return_stats=True),
+         lambda: R.skeletonize(binary), None),
         ("grey_erode square:3", lambda: M.grey_erode(grey, "square:3", pes=pes,
                                                      return_stats=True),
          lambda: R.grey_erode(grey, "square:3"),

@@ -18,9 +18,13 @@ per-row cost of each pass it emits so a program's cycle count has a closed form
 
 from __future__ import annotations
 
+import functools
+import itertools
 from dataclasses import dataclass, field
 
-from .footprints import STEPS, Footprint, row_runs
+import numpy as np
+
+from .footprints import Footprint, row_runs
 
 #: truth tables of the 3-input AND and OR
 TT_AND3 = 0x80
@@ -210,8 +214,6 @@ def translates(src: Source, inp: str, out: str, offsets: list[tuple[int, int]], 
     """
     ys = [dy for dy, _ in offsets]
     xs = [dx for _, dx in offsets]
-    import numpy as np
-
     ry, rx = max(abs(v) for v in ys), max(abs(v) for v in xs)
     arr = np.zeros((2 * ry + 1, 2 * rx + 1), bool)
     for dy, dx in offsets:
@@ -663,7 +665,32 @@ def neighbourhood_pass(src: Source, table, inp: str, out: str, changed: str, scr
     the neighbour links (left, a, right). Node values live in B, C, D and spill to the
     scratch row. The removed pixels are ORed into the ``changed`` row.
     """
-    order = order or best_row_order(table, bits)
+    if order is None:
+        order = _best_schedule_order(tuple(bool(v) for v in table), tuple(sorted(bits.items())))
+    body, slots = _schedule(table, order, inp, out, changed, scratch, bits)
+    src.row_loop([body])
+    src.scratch_rows = max(getattr(src, "scratch_rows", 0), slots)
+
+
+@functools.lru_cache(maxsize=16)
+def _best_schedule_order(table: tuple, bits_items: tuple) -> tuple[int, ...]:
+    """The row-grouped variable order whose scheduled row body is shortest."""
+    bits = dict(bits_items)
+    groups: dict[int, list[int]] = {}
+    for b, (dy, _) in bits.items():
+        groups.setdefault(dy, []).append(b)
+    best = None
+    for gorder in itertools.permutations(sorted(groups)):
+        for parts in itertools.product(*[itertools.permutations(groups[g]) for g in gorder]):
+            order = tuple(b for p in parts for b in p)
+            body, _ = _schedule(table, order, "P", "Q", "C", "S", bits)
+            if best is None or len(body) < best[0]:
+                best = (len(body), order)
+    return best[1]
+
+
+def _schedule(table, order, inp, out, changed, scratch, bits):
+    """The row body of one sub-iteration for a variable order: (instructions, scratch rows)."""
     root, nodes = build_bdd(table, order)
     level = {b: i for i, b in enumerate(order)}
     # parents per node (uses); the root is used once by the final andn
@@ -769,8 +796,7 @@ def neighbourhood_pass(src: Source, table, inp: str, out: str, changed: str, scr
         body.append(f"{'ld ' if root == 0 else 'and'}  c, {at(inp)}" + (", 0" if root else ""))
     body += [f"st   {at(out)}, c", f"xor  d, c, {at(inp)}", f"or   d, d, [{changed}]",
              f"st   [{changed}], d"]
-    src.row_loop([body])
-    src.scratch_rows = max(getattr(src, "scratch_rows", 0), slots_used[0])
+    return body, slots_used[0]
 
 
 def thin_program(tables) -> Source:

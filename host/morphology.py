@@ -46,7 +46,7 @@ import asm
 
 from . import morphgen
 from .errors import UserError
-from .footprints import Footprint, as_footprint
+from .footprints import STEPS, Footprint, as_footprint
 from .runner import run_program
 
 DEFAULT_PES = 1024
@@ -308,16 +308,11 @@ def hit_or_miss(image, hit="cross:3", miss=None, *, pes: int = DEFAULT_PES,
 # --- reconstruction ---------------------------------------------------------------------
 def _connectivity(footprint) -> str:
     fp = _footprint(footprint)
-    if fp.array.shape == (3, 3) and fp.array.all():
-        return "square3"
-    if fp.array.shape == (3, 3) and (fp.array == morphgen_cross()).all():
-        return "cross3"
+    for name in ("square3", "cross3"):
+        if fp.array.shape == (3, 3) and (fp.array == STEPS[name]).all():
+            return name
     raise UserError(f"reconstruct: footprint {fp.name!r} is not supported; use square:3 "
                     "(8-connected) or cross:3 (4-connected)")
-
-
-def morphgen_cross() -> np.ndarray:
-    return np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
 
 
 def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,

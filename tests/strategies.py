@@ -363,7 +363,7 @@ def margined_binary_images(draw, margin: int, max_rows: int = 24, max_cols: int 
 
 
 @st.composite
-def machine_and_binary_image(draw, max_rows: int = 20, max_pes: int = 256):
+def machine_and_binary_image(draw, max_rows: int = 20, max_pes: int = 1024):
     """(pes, image) with the image no wider than the machine."""
     pes = draw(machine_sizes(max_pes=max_pes))
     return pes, draw(binary_images(max_rows=max_rows, max_cols=pes))

@@ -75,11 +75,13 @@ def test_thinning_equals_skimage_thin(case):
     out, stats = morphology.thin(image, pes=pes, return_stats=True)
     np.testing.assert_array_equal(out, reference.thin(image))
     # copy pass (li, 3 a row, exit), then per iteration: clear the changed row, two
-    # sub-iterations of 41 cycles a row (+ li and exit each), the test (ld, gor, bf); halt
+    # sub-iterations (li, their row bodies, exit each), the test (ld, gor, bf); halt
     rows = image.shape[0]
-    iterations, rest = divmod(stats["cycles"] - (3 * rows + 2) - 1, 82 * rows + 8)
+    per_iteration_row = stats["cycles_formula"][1] - 3
+    iterations, rest = divmod(stats["cycles"] - (3 * rows + 2) - 1,
+                              per_iteration_row * rows + 8)
     assert rest == 0 and iterations >= 1
-    assert stats["cycles_formula"][1] == 3 + 2 * 41
+    assert per_iteration_row <= 2 * 41  # two BDD sub-iterations of at most 40 + loop
 
 
 @given(case=machine_and_binary_image(max_rows=16, max_pes=128))
