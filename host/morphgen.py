@@ -457,6 +457,21 @@ def at_bit(plane: str, bit: int, dy: int = 0) -> str:
     return f"[{plane} + {bit}*(ROWS+2) {'+' if off >= 0 else '-'} {abs(off)} + r1]"
 
 
+def _neutral_border(src: Source, op: str) -> None:
+    """Put the border set-up (see :func:`grey_program`) at the start of the program."""
+    lines = []
+    if op == "min":
+        lines.append("edge 1")
+        for name in sorted(src._planes):
+            if name.startswith("SPARE"):
+                continue
+            for j in range(8):
+                lines += [f"st   [{name} + {j}*(ROWS+2) - 1], 1",
+                          f"st   [{name} + {j}*(ROWS+2) + ROWS], 1"]
+    src.code = [f"        {ln}" for ln in lines] + src.code
+    src.cost[0] += len(lines)
+
+
 def grey_pair(src: Source, out: str, p: str, dy1: int, dx1: int, q: str, dy2: int,
               op: str) -> None:
     """out(y, x) = op(p(y + dy1, x + dx1), q(y + dy2, x)), op "min" or "max", |dx1| <= 1.
@@ -532,9 +547,39 @@ def grey_step(src: Source, kind: str, inp: str, out: str, op: str, tmp: _Planes)
         raise ValueError(f"unknown step {kind!r}")
 
 
-def grey_program(fp: Footprint, op: str) -> Source:
+def ignores_reflected_border(fp: Footprint) -> bool:
+    """True when SciPy's 'reflect' border gives the same grey erosion / dilation as
+    leaving the outside out of the minimum / maximum, and fp has a 3x3 decomposition.
+
+    A reflected pixel lies, per axis, at a smaller offset of the opposite sign than the
+    outside pixel it replaces; so if fp is symmetric under each axis flip and contains,
+    with every offset, all offsets of no larger size on each axis, the reflected value is
+    already in the window.
+    """
+    if fp.decomposition is None:
+        return False
+    a = fp.array
+    if not ((a == a[::-1]).all() and (a == a[:, ::-1]).all()):
+        return False
+    ry, rx = fp.radius
+    for y, x in zip(*np.nonzero(a)):
+        dy, dx = abs(int(y) - ry), abs(int(x) - rx)
+        if not a[ry - dy:ry + dy + 1, x].all() or not a[y, rx - dx:rx + dx + 1].all():
+            return False
+    return True
+
+
+def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     """Grey erosion (op "min") or dilation (op "max") of the 8-bit plane SRC by the flat
-    footprint fp, into DST; the host pads SRC (scipy's 'reflect') so borders never matter.
+    footprint fp, into DST.
+
+    With ``border=False`` the host pads SRC (scipy's 'reflect') so borders never matter.
+    With ``border=True`` (only where :func:`ignores_reflected_border`) the outside is the
+    neutral value instead: 255 for the minimum (guard rows of every plane set to 1s, edge
+    value 1, the host fills the PEs beyond the image with 255), 0 for the maximum. The PEs
+    beyond the image compute freely: what they pass back in is the minimum (maximum) over
+    image pixels inside the composed footprint, so the result is the minimum over the
+    footprint's part inside the image.
 
     Decomposed footprints run their 3x3 steps (2 to 4 compare-and-select passes each);
     others run as runs of rows: H_w (op over 2w + 1 horizontal neighbours) by repeated
@@ -568,6 +613,8 @@ def grey_program(fp: Footprint, op: str) -> Source:
                 dst = "DST" if k == len(results) - 2 else tmp.new()
                 grey_pair(src, dst, r, 0, 0, acc, 0, op)
                 acc = dst
+        if border:
+            _neutral_border(src, op)
         return src
     runs = row_runs(fp)
     wmax = max(w for _, w, _ in runs)

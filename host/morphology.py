@@ -149,14 +149,14 @@ def strip_bounds(width: int, pes: int, halo: int) -> list[tuple[int, int, int, i
 
 
 def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], pes: int,
-                halo: int, *, pad_value: dict | None = None):
+                halo: int, *, pad_value: dict | None = None, valid: bool = True):
     """Run a local program over column strips; returns (outputs, stats)."""
     width = next(a for n, a in inputs.items() if n != "VALID").shape[1]
     total = None
     results = {n: None for n in outputs}
     for i0, i1, c0, c1 in strip_bounds(width, pes, halo):
         part = {}
-        if pad_value:
+        if pad_value and valid:
             part["VALID"] = np.zeros((1, pes), bool)
             part["VALID"][0, :i1 - i0] = True
         for n, a in inputs.items():
@@ -436,6 +436,16 @@ def _grey(op: str, image, footprint, pes, return_stats):
     image = grey_image(image)
     pes = _pes(pes)
     fp = _footprint(footprint)
+    h, w = image.shape
+    if morphgen.ignores_reflected_border(fp):
+        # symmetric, orthogonally convex footprints: 'reflect' equals leaving the outside
+        # out, which the program does with a neutral border (255 for min, 0 for max)
+        src = morphgen.grey_program(fp, op, border=True)
+        (out,), stats = _run_strips(src.text(), {"SRC": image}, ["DST"], pes, fp.radius[1],
+                                    pad_value={"SRC": 255 if op == "min" else 0},
+                                    valid=False)
+        stats["cycles_formula"] = tuple(src.cost)
+        return _finish(out, stats, return_stats, t0)
     ry, rx = fp.radius
     # scipy.ndimage's default mode 'reflect' (d c b a | a b c d | d c b a) is NumPy's
     # 'symmetric'; the host pads by the footprint's radius and crops the result
@@ -443,7 +453,6 @@ def _grey(op: str, image, footprint, pes, return_stats):
     src = morphgen.grey_program(fp, op)
     (out,), stats = _run_strips(src.text(), {"SRC": padded}, ["DST"], pes, rx)
     stats["cycles_formula"] = tuple(src.cost)
-    h, w = image.shape
     return _finish(np.ascontiguousarray(out[ry:ry + h, rx:rx + w]), stats, return_stats, t0)
 
 

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from host import morphology, reference
+from host import morphgen, morphology, reference
+from host.footprints import as_footprint
 from tests.strategies import grey_images, machine_sizes
 
 SMALL = st.one_of(st.sampled_from(["square:3", "cross:3", "line:3,45", "line:3,135",
@@ -29,7 +30,11 @@ def test_grey_operation_equals_scipy_with_reflect_borders(op, pes, data, footpri
     assert out.dtype == np.uint8
     np.testing.assert_array_equal(out, getattr(reference, op)(image, footprint))
     constant, per_row = stats["cycles_formula"]
-    rows = image.shape[0] + 2 * (np.asarray(reference._fp(footprint)).shape[0] // 2)
+    fp = as_footprint(footprint)
+    # footprints whose reflected border changes nothing run unpadded, the others on the
+    # image padded by the footprint's radius
+    padded = not morphgen.ignores_reflected_border(fp)
+    rows = image.shape[0] + (2 * fp.radius[0] if padded else 0)
     assert stats["cycles"] == stats["runs"] * (constant + 1 + per_row * rows)
 
 
@@ -45,6 +50,14 @@ def test_one_3x3_square_step_is_four_compare_and_select_passes_of_43_cycles_a_ro
     image = np.zeros((20, 30), np.uint8)
     _, stats = morphology.grey_erode(image, "square:3", pes=32, return_stats=True)
     assert stats["cycles_formula"][1] == 4 * 43
+
+
+def test_a_512_wide_image_fits_512_pes_for_symmetric_footprints():
+    image = np.random.default_rng(9).integers(0, 256, (4, 512), dtype=np.uint8)
+    for fp in ("square:3", "diamond:2"):
+        out, stats = morphology.grey_erode(image, fp, pes=512, return_stats=True)
+        np.testing.assert_array_equal(out, reference.grey_erode(image, fp))
+        assert stats["strips"] == 1
 
 
 def test_grey_images_wider_than_the_machine_run_in_strips():
