@@ -103,6 +103,9 @@ def register(sub) -> None:
     p.add_argument("--k", type=int, default=0, metavar="K",
                    help="order of the Gabriel graph to report and draw (default 0)")
     p.add_argument("--pes", type=int, default=1024, help="number of PEs (default 1024)")
+    p.add_argument("--multipass", action="store_true",
+                   help="when the sources' wave planes do not fit in PE memory at once, run "
+                        "several passes over groups of sources")
     p.add_argument("--class-bit", type=int, choices=(0, 1), default=None,
                    help="also print each message as the seed's 42-bit string with this class")
     p.add_argument("--saturate", action="store_true",
@@ -137,7 +140,7 @@ def cmd_pond(args) -> int:
     if args.frames is not None and Path(args.frames).suffix.lower() not in (".gif", ".png"):
         raise UserError(f"--frames {args.frames}: the name must end in .gif or .png")
     result = run(points, shape, metric=args.metric, horizon=args.horizon, pes=args.pes,
-                 frames=args.frames is not None)
+                 frames=args.frames is not None, multipass=args.multipass)
     msgs = result.messages
     bits = None
     if args.class_bit is not None:

@@ -35,6 +35,10 @@
 .param SROWS             ; rows of a packed source table: ceil(NSRC / COLS), at least 1
 .param STEPSYNC, 0       ; 1: sync after every step (the host may read the waves)
 .param RUNOUT, 0         ; 1: run to HORIZON even after every pair has met (for pictures)
+.param NMEET, NPAIRS     ; stop after this many meetings (pairs whose ACTIVE bit is set)
+.param MODE, 0           ; 0: meetings; 1: count only (a pass of the multi-pass run)
+.param NENTRIES, 0       ; MODE 1: midpoints to probe, sorted by step (tables PT, PMY, PMX)
+.param TBITS, 1          ; MODE 1: bits of a step number
 
 .equ STRIDE, ROWS + 1    ; planes share one zero guard row
 .plane WAVES, NSRC * STRIDE - 1
@@ -44,6 +48,7 @@
 .plane PMY, PROWS * MYBITS
 .plane PMX, PROWS * MXBITS
 .plane SRCY, SROWS * MYBITS
+.plane PT, PROWS * TBITS * MODE + 1 - MODE
 
 ; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, column r11
 .macro READBITS DST, TABLE, NB, PR
@@ -80,9 +85,11 @@ onehot: st   [r1], a
         li   r12, 0
         li   r13, 0
         li   r7, 0
+        li   r0, MODE
+        bne  r0, 0, count_mode
         li   r0, RUNOUT
         bne  r0, 0, step
-        beq  r13, NPAIRS, done
+        beq  r13, NMEET, done
 step:   addi r12, r12, 1
         li   r0, 1
         sub  r7, r0, r7             ; r7 = t mod 2
@@ -90,7 +97,7 @@ step:   addi r12, r12, 1
         call detect
         li   r0, RUNOUT
         bne  r0, 0, run_on
-        beq  r13, NPAIRS, done
+        beq  r13, NMEET, done
 run_on: beq  r12, HORIZON, done
         call dilate_all
         li   r0, STEPSYNC
@@ -99,6 +106,54 @@ run_on: beq  r12, HORIZON, done
 step_sync_done:
         b    step
 done:   halt
+
+; --- MODE 1: count only.  At the start of step t (waves of step t-1) probe the listed
+; midpoints whose step is t, count the waves covering each, sync with the count in r9.
+count_mode:
+        li   r5, 0                  ; r5 / r6: table row / one-hot row of the next entry
+        li   r6, ONEHOT
+        beq  r13, NENTRIES, done
+count_step:
+        addi r12, r12, 1
+        li   r0, 1
+        sub  r7, r0, r7
+        call kind
+        call count_due
+        beq  r13, NENTRIES, done
+        call dilate_all
+        b    count_step
+
+count_due:
+        mov  r10, r5
+        mov  r11, r6
+due_next:
+        beq  r13, NENTRIES, due_done
+        READBITS r8, PT, TBITS, PROWS
+        bne  r8, r12, due_done      ; the next entry is for a later step
+        READBITS r8, PMY, MYBITS, PROWS
+        READBITS r4, PMX, MXBITS, PROWS
+        addi r4, r4, ONEHOT
+        li   r9, 0
+        li   r1, WAVES
+        add  r1, r1, r8
+        li   r15, NSRC
+due_count:
+        ld   a, [r1]
+        and  a, a, [r4]
+        gor
+        bnf  due_count_next
+        addi r9, r9, 1
+due_count_next:
+        addi r1, r1, STRIDE
+        loop r15, due_count
+        addi r13, r13, 1
+        sync                        ; the host reads r9
+        NEXT_ENTRY
+        b    due_next
+due_done:
+        mov  r5, r10
+        mov  r6, r11
+        ret
 
 ; r14 <- 1 when step t dilates by the square, 0 by the cross
 kind:   li   r0, METRIC
@@ -194,19 +249,19 @@ not_j:  sync                        ; the host reads r5, r6, r12, r9
 
 ; --- dilate every wave by the element of step t ----------------------------------------
 dilate_all:
-        li   r5, WAVES
+        li   r2, WAVES              ; (dilate keeps r2; r5 and r6 are left alone)
         li   r10, 0
         li   r11, ONEHOT
 dilate_next:
         READBITS r1, SRCY, MYBITS, SROWS
-        mov  r2, r5
         call dilate
         NEXT_ENTRY
-        addi r5, r5, STRIDE
-        blt  r5, WAVES_END, dilate_next
+        addi r2, r2, STRIDE
+        blt  r2, WAVES_END, dilate_next
         ret
 
 ; dilate the wave of a source at row r1 whose plane starts at r2, rows y-t .. y+t only
+; (r1, r3, r4 change; r2 does not)
 dilate: sub  r3, r1, r12            ; lo = y - t, at least 0
         bge  r3, 0, lo_ok
         li   r3, 0

@@ -212,3 +212,24 @@ def test_voronoi_labels_and_cocircularities_from_the_arrays_waves_match_the_clos
                                                                      metric=metric))
     got = cocircularity_from_waves(frames)
     assert got == cocircularity_events(points, shape, metric=metric)
+
+
+# --- more sources than one pass holds -------------------------------------------------------
+@given(pond_point_sets(max_rows=16, max_cols=24, min_points=5, max_points=12), pond_metrics(),
+       pond_horizons(), st.integers(4, 8))
+def test_a_multipass_run_gives_exactly_the_reference_messages(case, metric, horizon, fit):
+    # squeeze PE memory so that only `fit` sources fit: groups of fit // 2 sources
+    points, shape = case
+    if len(points) <= fit:
+        fit = len(points) - 1
+    mem = memory_needed(fit, shape)
+    r = run(points, shape, metric=metric, horizon=horizon, pes=32, mem_bits=mem,
+            multipass=True)
+    assert r.messages == reference_messages(points, shape, metric=metric, horizon=horizon)
+    assert r.stats["passes"] > 1 and r.stats["group_size"] == max_sources(shape, mem) // 2
+
+
+def test_without_multipass_too_many_sources_names_the_option():
+    pts = [(x, 0) for x in range(12)]
+    with pytest.raises(UserError, match="multipass=True"):
+        run(pts, (8, 16), pes=16, mem_bits=memory_needed(6, (8, 16)))

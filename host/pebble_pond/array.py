@@ -33,25 +33,35 @@ def _bits(v: int) -> int:
     return max(1, int(v).bit_length())
 
 
-def _layout(n: int, shape) -> dict:
+def _layout(n: int, shape, entries: int | None = None) -> dict:
     rows, cols = shape
     npairs = n * (n - 1) // 2
+    table = npairs if entries is None else entries
     return {"ROWS": rows, "COLS": cols, "NSRC": max(n, 1), "NPAIRS": npairs,
             "MYBITS": _bits(rows - 1), "MXBITS": _bits(cols - 1),
-            "PROWS": max(1, -(-npairs // cols)), "SROWS": max(1, -(-max(n, 1) // cols))}
+            "PROWS": max(1, -(-table // cols)), "SROWS": max(1, -(-max(n, 1) // cols))}
 
 
-def memory_needed(n: int, shape) -> int:
-    """Bits of PE memory the program needs for ``n`` sources on a ``shape`` image."""
-    p = _layout(n, shape)
+def _tbits(shape) -> int:
+    return _bits(shape[0] + shape[1])
+
+
+def memory_needed(n: int, shape, *, entries: int | None = None) -> int:
+    """Bits of PE memory the program needs for ``n`` sources on a ``shape`` image.
+
+    With ``entries``, for a count-only pass of a multi-pass run probing that many midpoints.
+    """
+    p = _layout(n, shape, entries)
     waves = p["NSRC"] * (p["ROWS"] + 1) - 1 + 2
     tables = (p["COLS"] + 2) + (p["PROWS"] + 2) + (p["PROWS"] * p["MYBITS"] + 2) + \
         (p["PROWS"] * p["MXBITS"] + 2) + (p["SROWS"] * p["MYBITS"] + 2)
-    return waves + tables
+    pt = p["PROWS"] * _tbits(shape) if entries is not None else 1
+    return waves + tables + pt + 2
 
 
 def max_sources(shape, mem_bits: int = 32768) -> int:
-    """The most sources whose waves fit in ``mem_bits`` bits of PE memory on ``shape``."""
+    """The most sources whose waves fit in ``mem_bits`` bits of PE memory on ``shape``
+    in one pass (``run(..., multipass=True)`` handles more)."""
     lo, hi = 0, mem_bits
     while lo < hi:
         mid = (lo + hi + 1) // 2
@@ -69,13 +79,21 @@ def _assemble(params: tuple) -> Program:
 
 
 def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None = None,
-                step_sync: bool = False, run_out: bool = False) -> Program:
-    """The assembled program for ``n`` sources on ``shape`` (cached by its parameters)."""
-    p = _layout(n, shape)
+                step_sync: bool = False, run_out: bool = False, meetings: int | None = None,
+                entries: int | None = None) -> Program:
+    """The assembled program for ``n`` sources on ``shape`` (cached by its parameters).
+
+    ``meetings``: stop after that many meetings (default: every pair); ``entries``: a
+    count-only pass probing that many midpoints (MODE 1).
+    """
+    p = _layout(n, shape, entries)
     p["METRIC"] = METRIC_CODES[check_metric(metric)]
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
     p["RUNOUT"] = int(run_out and horizon is not None)
+    p["NMEET"] = p["NPAIRS"] if meetings is None else int(meetings)
+    if entries is not None:
+        p.update(MODE=1, NENTRIES=int(entries), TBITS=_tbits(shape))
     return _assemble(tuple(sorted(p.items())))
 
 
@@ -105,7 +123,7 @@ class PondResult:
 
 def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = None,
         pes: int = 1024, mem_bits: int = 32768, frames: bool = False,
-        max_cycles: int | None = None) -> PondResult:
+        max_cycles: int | None = None, multipass: bool = False) -> PondResult:
     """Compute the Pebble_Pond messages on the emulated AIS-5000.
 
     Parameters
@@ -127,6 +145,10 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         even after every pair has met.
     max_cycles : int, optional
         Cycle budget of each run between two host handshakes.
+    multipass : bool
+        When the sources do not fit in PE memory at once, split them into groups and run
+        several passes (meetings of two groups at a time, then count-only passes for the
+        waves field).  Without it, too many sources is a UserError.
 
     Returns
     -------
@@ -154,68 +176,208 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     if horizon is not None and int(horizon) < 1:
         raise UserError(f"the horizon must be at least 1 step, not {horizon}")
     need = memory_needed(n, (rows, cols))
-    if need > mem_bits:
+    if need <= mem_bits:
+        ps = _Pass(xy, (rows, cols), metric, pes, mem_bits, max_cycles)
+        events = ps.meetings(horizon=horizon, frames=frames)
+        messages = [_message(xy, t, i, j, w) for t, i, j, w in events]
+        stats = ps.stats(passes=1, mem_bits_used=need, sources=n,
+                         pairs=n * (n - 1) // 2, pes=pes)
+        out = PondResult(arrival_order(messages), xy, (rows, cols), metric, stats)
+        if frames:
+            out.frames = np.stack(ps.frames) if ps.frames else None
+        return out
+    fit = max_sources((rows, cols), mem_bits)
+    if not multipass or frames:
         raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
-                        f"but a PE has {mem_bits}: at most {max_sources((rows, cols), mem_bits)}"
-                        f" sources fit (one wave plane of {rows + 1} bits each)")
-    prog = program_for(n, (rows, cols), metric=metric, horizon=horizon, step_sync=frames,
-                       run_out=frames)
-    lay = _layout(n, (rows, cols))
-    stride = rows + 1
-    planes = prog.planes
-    waves0 = planes["WAVES"].address
-    machine = Machine(pes=pes, mem_bits=mem_bits)
-    machine.load(prog)
+                        f"but a PE has {mem_bits}: at most {fit} sources fit in one pass "
+                        f"(one wave plane of {rows + 1} bits each); multipass=True "
+                        f"(--multipass) splits them into groups")
+    return _multipass(xy, (rows, cols), metric, horizon, pes, mem_bits, max_cycles, fit)
 
-    # the sources: one pixel in each wave plane (one I/O cycle each)
-    for k, (x, y) in enumerate(xy):
-        row = np.zeros((1, cols), dtype=bool)
-        row[0, x] = True
-        machine.write_plane(waves0 + k * stride + int(y), row)
-    ii, jj = np.triu_indices(n, k=1)
-    my = (xy[ii, 1] + xy[jj, 1]) // 2
-    mx = (xy[ii, 0] + xy[jj, 0]) // 2
-    _write_packed(machine, planes["ACTIVE"].address, np.ones(len(ii), dtype=np.int64), 1,
-                  lay["PROWS"], cols)
-    _write_packed(machine, planes["PMY"].address, my, lay["MYBITS"], lay["PROWS"], cols)
-    _write_packed(machine, planes["PMX"].address, mx, lay["MXBITS"], lay["PROWS"], cols)
-    _write_packed(machine, planes["SRCY"].address, xy[:, 1] if n else np.zeros(1, np.int64),
-                  lay["MYBITS"], lay["SROWS"], cols)
 
-    messages: list[Message] = []
-    frame_list = []
-    if frames:
-        frame_list.append(_read_waves(machine, waves0, stride, n, rows, cols))
-    syncs = 0
-    wall = 0.0
-    while True:
-        st = machine.run(max_cycles)
-        wall += st.wall_s
-        if st.stop == "halt":
-            break
-        syncs += 1
-        if _is_step_sync(prog, machine.pc):
-            frame_list.append(_read_waves(machine, waves0, stride, n, rows, cols))
+def _message(xy, t, i, j, waves) -> Message:
+    dx = int(xy[j, 0] - xy[i, 0])
+    dy = int(xy[j, 1] - xy[i, 1])
+    return Message(int(t), int(i), int(j), int(xy[i, 0] + xy[j, 0]) // 2,
+                   int(xy[i, 1] + xy[j, 1]) // 2, int(waves), theta_degrees(dx, dy))
+
+
+class _Pass:
+    """One load-and-run of the program on a subset of the sources (ids local to it)."""
+
+    def __init__(self, xy, shape, metric, pes, mem_bits, max_cycles):
+        self.xy, self.shape, self.metric = xy, shape, metric
+        self.pes, self.mem_bits, self.max_cycles = pes, mem_bits, max_cycles
+        self.cycles = self.io_cycles = self.instructions = self.syncs = self.steps = 0
+        self.wall = 0.0
+        self.frames: list[np.ndarray] = []
+
+    def _load(self, prog: Program, entries_xy=None):
+        rows, cols = self.shape
+        xy = self.xy
+        n = len(xy)
+        self.prog = prog
+        self.stride = rows + 1
+        self.waves0 = prog.planes["WAVES"].address
+        m = Machine(pes=self.pes, mem_bits=self.mem_bits)
+        m.load(prog)
+        for k, (x, y) in enumerate(xy):  # one pixel per wave plane: one I/O cycle each
+            row = np.zeros((1, cols), dtype=bool)
+            row[0, x] = True
+            m.write_plane(self.waves0 + k * self.stride + int(y), row)
+        _write_packed(m, prog.planes["SRCY"].address, xy[:, 1] if n else np.zeros(1, np.int64),
+                      prog.params["MYBITS"], prog.params["SROWS"], cols)
+        self.machine = m
+        return m
+
+    def _run(self):
+        st = self.machine.run(self.max_cycles)
+        self.wall += st.wall_s
+        return st.stop
+
+    def _finish(self):
+        m = self.machine
+        self.cycles += m.cycles
+        self.io_cycles += m.io_cycles
+        self.instructions += m.instructions
+        self.steps = max(self.steps, m.get_register(12))
+
+    def meetings(self, *, horizon=None, frames=False, active=None):
+        """Run MODE 0; returns (t, i, j, waves over this pass's sources) per meeting."""
+        rows, cols = self.shape
+        xy = self.xy
+        n = len(xy)
+        ii, jj = np.triu_indices(n, k=1)
+        act = np.ones(len(ii), dtype=np.int64) if active is None else \
+            np.asarray(active, dtype=np.int64)
+        prog = program_for(n, self.shape, metric=self.metric, horizon=horizon,
+                           step_sync=frames, run_out=frames, meetings=int(act.sum()))
+        m = self._load(prog)
+        pr = prog.params["PROWS"]
+        _write_packed(m, prog.planes["ACTIVE"].address, act, 1, pr, cols)
+        _write_packed(m, prog.planes["PMY"].address, (xy[ii, 1] + xy[jj, 1]) // 2,
+                      prog.params["MYBITS"], pr, cols)
+        _write_packed(m, prog.planes["PMX"].address, (xy[ii, 0] + xy[jj, 0]) // 2,
+                      prog.params["MXBITS"], pr, cols)
+        if frames:
+            self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
+        events = []
+        while self._run() != "halt":
+            self.syncs += 1
+            if _is_step_sync(prog, m.pc):
+                self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
+                continue
+            i = (m.get_register(5) - self.waves0) // self.stride
+            j = (m.get_register(6) - self.waves0) // self.stride
+            events.append((m.get_register(12), i, j, m.get_register(9)))
+        self._finish()
+        return events
+
+    def counts(self, t, my, mx):
+        """Run MODE 1: for each entry, how many of this pass's waves cover (mx, my) at
+        step t - 1.  Entries must be sorted by t."""
+        cols = self.shape[1]
+        prog = program_for(len(self.xy), self.shape, metric=self.metric, entries=len(t))
+        m = self._load(prog)
+        pr = prog.params["PROWS"]
+        _write_packed(m, prog.planes["PT"].address, t, prog.params["TBITS"], pr, cols)
+        _write_packed(m, prog.planes["PMY"].address, my, prog.params["MYBITS"], pr, cols)
+        _write_packed(m, prog.planes["PMX"].address, mx, prog.params["MXBITS"], pr, cols)
+        out = []
+        while self._run() != "halt":
+            self.syncs += 1
+            out.append(m.get_register(9))
+        self._finish()
+        if len(out) != len(t):
+            raise RuntimeError(f"count pass reported {len(out)} of {len(t)} midpoints")
+        return out
+
+    def stats(self, **extra) -> dict:
+        d = {"cycles": int(self.cycles), "instructions": int(self.instructions),
+             "io_cycles": int(self.io_cycles), "syncs": self.syncs, "steps": int(self.steps),
+             "wall_s": self.wall, "hw_s": self.cycles / CLOCK_HZ,
+             "io_hw_s": self.io_cycles / CLOCK_HZ, "program_words": len(self.prog)}
+        d.update(extra)
+        return d
+
+
+def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit) -> PondResult:
+    """More sources than one pass holds: groups of g sources.  A meeting pass loads two
+    groups and finds the meetings of the pairs not found yet (with the waves count over
+    those two groups); a count pass loads one other group and probes the midpoints of those
+    pairs at the step before their meeting.  Every t and every count comes from the array."""
+    n = len(xy)
+    g = fit // 2
+    if g < 1:
+        raise UserError(f"not even two sources fit in PE memory on a {shape[0]}x{shape[1]} "
+                        f"image")
+    groups = [np.arange(k, min(k + g, n)) for k in range(0, n, g)]
+    found: dict[tuple[int, int], list] = {}   # (i, j) -> [t, waves, set of groups counted]
+    total = _Pass(xy[:0], shape, metric, pes, mem_bits, max_cycles)
+    passes = 0
+    ng = len(groups)
+    for a in range(ng):
+        for b in range(a + 1, ng):
+            ids = np.concatenate([groups[a], groups[b]])
+            sub = xy[ids]
+            ii, jj = np.triu_indices(len(ids), k=1)
+            active = np.array([(int(ids[p]), int(ids[q])) not in found
+                               for p, q in zip(ii, jj)], dtype=np.int64)
+            if not active.any():
+                continue
+            ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
+            for t, p, q, w in ps.meetings(horizon=horizon, active=active):
+                found[(int(ids[p]), int(ids[q]))] = [t, w, {a, b}]
+            _accumulate(total, ps)
+            passes += 1
+    # count passes: every group not yet counted for a pair
+    for c in range(ng):
+        todo = sorted(((v[0], pair) for pair, v in found.items() if c not in v[2]))
+        if not todo:
             continue
-        i = (machine.get_register(5) - waves0) // stride
-        j = (machine.get_register(6) - waves0) // stride
-        t = machine.get_register(12)
-        dx = int(xy[j, 0] - xy[i, 0])
-        dy = int(xy[j, 1] - xy[i, 1])
-        messages.append(Message(t, i, j, int(xy[i, 0] + xy[j, 0]) // 2,
-                                int(xy[i, 1] + xy[j, 1]) // 2, machine.get_register(9),
-                                theta_degrees(dx, dy)))
-    cycles = machine.cycles
-    stats = {"cycles": int(cycles), "instructions": int(machine.instructions),
-             "io_cycles": int(machine.io_cycles), "syncs": syncs,
-             "steps": int(machine.get_register(12)), "wall_s": wall,
-             "hw_s": cycles / CLOCK_HZ, "io_hw_s": machine.io_cycles / CLOCK_HZ,
-             "sources": n, "pairs": len(ii), "pes": pes, "mem_bits_used": need,
-             "program_words": len(prog)}
-    out = PondResult(arrival_order(messages), xy, (rows, cols), metric, stats)
-    if frames:
-        out.frames = np.stack(frame_list) if frame_list else None
-    return out
+        sub = xy[groups[c]]
+        t = np.array([e[0] for e in todo], dtype=np.int64)
+        pairs = [e[1] for e in todo]
+        my = np.array([(xy[i, 1] + xy[j, 1]) // 2 for i, j in pairs], dtype=np.int64)
+        mx = np.array([(xy[i, 0] + xy[j, 0]) // 2 for i, j in pairs], dtype=np.int64)
+        room = _max_entries(len(sub), shape, mem_bits)
+        if room < 1:
+            raise UserError(f"a count pass of {len(sub)} sources does not fit in {mem_bits} "
+                            f"bits of PE memory")
+        for lo in range(0, len(t), room):  # as many midpoints per pass as the tables hold
+            sl = slice(lo, lo + room)
+            ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
+            for pair, w in zip(pairs[sl], ps.counts(t[sl], my[sl], mx[sl])):
+                found[pair][1] += w
+                found[pair][2].add(c)
+            _accumulate(total, ps)
+            passes += 1
+    messages = [_message(xy, v[0], i, j, v[1]) for (i, j), v in found.items()]
+    stats = total.stats(passes=passes, groups=ng, group_size=g, sources=n,
+                        pairs=n * (n - 1) // 2, pes=pes,
+                        mem_bits_used=memory_needed(min(2 * g, n), shape))
+    return PondResult(arrival_order(messages), xy, shape, metric, stats)
+
+
+def _max_entries(n: int, shape, mem_bits: int) -> int:
+    lo, hi = 0, 1 << 22
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if memory_needed(n, shape, entries=mid) <= mem_bits:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+def _accumulate(total: "_Pass", ps: "_Pass") -> None:
+    total.cycles += ps.cycles
+    total.io_cycles += ps.io_cycles
+    total.instructions += ps.instructions
+    total.syncs += ps.syncs
+    total.wall += ps.wall
+    total.steps = max(total.steps, ps.steps)
+    total.prog = ps.prog
 
 
 def _is_step_sync(prog: Program, pc: int) -> bool:
