@@ -202,10 +202,14 @@ def cycle_table(pes: int) -> int:
           f"{st['hw_s'] * 1e3:.3f} | miss = complement |")
     for op, fp in [("grey_erode", "square:3"), ("grey_erode", "square:5"),
                    ("grey_dilate", "disk:3"), ("grey_dilate", "line:9,45")]:
+        from host import morphgen
+        from host.footprints import as_footprint
+
         _, st = getattr(M, op)(grey, fp, pes=pes, return_stats=True)
+        how = ("unpadded, neutral border" if morphgen.ignores_reflected_border(as_footprint(fp))
+               else "padded by the radius (reflect)")
         print(f"| {op} `{fp}` | {st['cycles_formula'][1]} | {st['cycles']:,} | "
-              f"{st['hw_s'] * 1e3:.3f} | on the padded image, {st['strips']} strip(s) |",
-              flush=True)
+              f"{st['hw_s'] * 1e3:.3f} | {how}, {st['strips']} strip(s) |", flush=True)
     _, st = M.reconstruct(marker, binary, pes=pes, return_stats=True)
     print(f"| reconstruct `square:3` | 9 (up) or 10 (down) a pass | {st['cycles']:,} | "
           f"{st['hw_s'] * 1e3:.3f} | about {st['cycles'] / (9.5 * 512):.0f} passes; marker: "
