@@ -35,19 +35,22 @@ def random_points(n: int, shape, seed: int) -> np.ndarray:
 
 
 def measure(n: int, size: int, *, metric: str = "octagonal", seed: int = 0,
-            check: bool = True) -> dict:
+            check: bool = True, multipass: bool = False) -> dict:
     shape = (size, size)
     pts = random_points(n, shape, seed)
-    program_for(n, shape, metric=metric)  # assemble outside the timing
+    if not multipass:
+        program_for(n, shape, metric=metric)  # assemble outside the timing
     t0 = time.perf_counter()
-    r = run(pts, shape, metric=metric)
+    r = run(pts, shape, metric=metric, multipass=multipass,
+            progress=lambda line: print("    " + line, file=sys.stderr))
     total = time.perf_counter() - t0
     ok = r.messages == reference_messages(pts, shape, metric=metric) if check else None
     s = r.stats
     return {"n": n, "size": size, "cycles": s["cycles"], "io_cycles": s["io_cycles"],
             "steps": s["steps"], "hw_s": s["hw_s"], "wall_s": s["wall_s"],
             "total_s": total, "syncs": s["syncs"], "equal": ok,
-            "rate": s["cycles"] / s["wall_s"] if s["wall_s"] else float("nan")}
+            "rate": s["cycles"] / s["wall_s"] if s["wall_s"] else float("nan"),
+            "passes": s.get("passes", 1)}
 
 
 def main(argv=None) -> int:
@@ -67,7 +70,16 @@ def main(argv=None) -> int:
         try:
             m = measure(n, size)
         except UserError as exc:
-            print(f"| {n} | {size}x{size} | - | - | - | - | - | - | - | does not fit: {exc} |")
+            print(f"| {n} | {size}x{size} | - | - | - | - | - | - | - | one pass does not fit: "
+                  f"{exc} |")
+            if args.quick:
+                continue
+            print(f"  {n} points on {size}x{size}, multi-pass ...", file=sys.stderr)
+            m = measure(n, size, multipass=True)
+            print(f"| {n} | {size}x{size}, {m['passes']} passes | {m['steps']} | "
+                  f"{m['cycles']:,} | {m['hw_s'] * 1e3:.1f} ms | {m['io_cycles']} | "
+                  f"{m['wall_s']:.3f} s | {m['total_s']:.3f} s | {m['rate'] / 1e6:.0f} | "
+                  f"{m['equal']} |")
             continue
         print(f"| {n} | {size}x{size} | {m['steps']} | {m['cycles']:,} | "
               f"{m['hw_s'] * 1e3:.1f} ms | {m['io_cycles']} | {m['wall_s']:.3f} s | "

@@ -123,7 +123,8 @@ class PondResult:
 
 def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = None,
         pes: int = 1024, mem_bits: int = 32768, frames: bool = False,
-        max_cycles: int | None = None, multipass: bool = False) -> PondResult:
+        max_cycles: int | None = None, multipass: bool = False,
+        progress=None) -> PondResult:
     """Compute the Pebble_Pond messages on the emulated AIS-5000.
 
     Parameters
@@ -149,6 +150,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         When the sources do not fit in PE memory at once, split them into groups and run
         several passes (meetings of two groups at a time, then count-only passes for the
         waves field).  Without it, too many sources is a UserError.
+    progress : callable, optional
+        Called with a one-line string before each pass of a multi-pass run.
 
     Returns
     -------
@@ -192,7 +195,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
                         f"but a PE has {mem_bits}: at most {fit} sources fit in one pass "
                         f"(one wave plane of {rows + 1} bits each); multipass=True "
                         f"(--multipass) splits them into groups")
-    return _multipass(xy, (rows, cols), metric, horizon, pes, mem_bits, max_cycles, fit)
+    return _multipass(xy, (rows, cols), metric, horizon, pes, mem_bits, max_cycles, fit,
+                      progress or (lambda line: None))
 
 
 def _message(xy, t, i, j, waves) -> Message:
@@ -301,7 +305,8 @@ class _Pass:
         return d
 
 
-def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit) -> PondResult:
+def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
+               progress) -> PondResult:
     """More sources than one pass holds: groups of g sources.  A meeting pass loads two
     groups and finds the meetings of the pairs not found yet (with the waves count over
     those two groups); a count pass loads one other group and probes the midpoints of those
@@ -325,6 +330,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit) -> Po
                                for p, q in zip(ii, jj)], dtype=np.int64)
             if not active.any():
                 continue
+            progress(f"meeting pass: groups {a} and {b} of {ng} ({int(active.sum())} pairs)")
             ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
             for t, p, q, w in ps.meetings(horizon=horizon, active=active):
                 found[(int(ids[p]), int(ids[q]))] = [t, w, {a, b}]
@@ -346,6 +352,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit) -> Po
                             f"bits of PE memory")
         for lo in range(0, len(t), room):  # as many midpoints per pass as the tables hold
             sl = slice(lo, lo + room)
+            progress(f"count pass: group {c} of {ng} ({len(t[sl])} midpoints)")
             ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
             for pair, w in zip(pairs[sl], ps.counts(t[sl], my[sl], mx[sl])):
                 found[pair][1] += w
