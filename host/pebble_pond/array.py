@@ -9,7 +9,6 @@ y and theta are arithmetic on the two sources' coordinates; t and waves come fro
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -107,7 +106,8 @@ class PondResult:
     points : (n, 2) int array of the sources in line-scan order (row k is id k).
     shape : (rows, cols).
     stats : cycles (compute), instructions, io_cycles, syncs, steps (the last step run),
-        wall_s (emulator wall time of the runs), hw_s (cycles at 10 MHz), io_hw_s.
+        wall_s (emulator wall time of the runs), hw_s (cycles at 10 MHz), io_hw_s, passes
+        (and for a multi-pass run groups and group_size), sources, pairs, mem_bits_used.
     frames : with ``frames=True``, a (steps, n, rows, cols) bool array of the waves read
         from the array: frame t holds the waves of step t (frame 0 the sources), up to the
         step before the last (the last step only tests pairs, it does not dilate).
@@ -162,7 +162,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     ------
     UserError
         For bad points (see :func:`as_points`), an image wider than the array, or more
-        sources than PE memory holds (the message says how many fit).
+        sources than PE memory holds in one pass without ``multipass`` (the message says
+        how many fit).
 
     Examples
     --------
@@ -190,7 +191,11 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
             out.frames = np.stack(ps.frames) if ps.frames else None
         return out
     fit = max_sources((rows, cols), mem_bits)
-    if not multipass or frames:
+    if multipass and frames:
+        raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
+                        f"(at most {fit} fit in one pass): frames are only read from a "
+                        f"single-pass run")
+    if not multipass:
         raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
                         f"but a PE has {mem_bits}: at most {fit} sources fit in one pass "
                         f"(one wave plane of {rows + 1} bits each); multipass=True "
