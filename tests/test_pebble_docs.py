@@ -1,0 +1,18 @@
+"""The docstring examples of host.pebble_pond run and pass."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = ["host.pebble_pond.reference", "host.pebble_pond.encoding",
+           "host.pebble_pond.products", "host.pebble_pond.seed_examples",
+           "host.pebble_pond.array"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_the_docstring_examples_of_each_pebble_pond_module_pass(name):
+    result = doctest.testmod(importlib.import_module(name))
+    assert result.attempted > 0 and result.failed == 0
