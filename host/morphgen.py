@@ -741,6 +741,7 @@ def _schedule(table, order, inp, out, changed, scratch, bits):
     """The row body of one sub-iteration for a variable order: (instructions, scratch rows)."""
     root, nodes = build_bdd(table, order)
     level = {b: i for i, b in enumerate(order)}
+    index = {id(n): i for i, n in enumerate(nodes)}
     # parents per node (uses); the root is used once by the final andn
     uses: dict[int, int] = {}
     for n in nodes:
@@ -770,9 +771,10 @@ def _schedule(table, order, inp, out, changed, scratch, bits):
 
     def spill(avoid: set) -> None:
         # the register value needed latest goes to the scratch row
-        cands = [(next_use.get(k, 1 << 30), k) for k, (kind, w) in loc.items()
+        # ties go to the node created first (never to id(), which varies from run to run)
+        cands = [(next_use.get(k, 1 << 30), -index[k], k) for k, (kind, w) in loc.items()
                  if kind == "reg" and k not in avoid]
-        _, victim = max(cands)
+        _, _, victim = max(cands)
         reg = loc[victim][1]
         slot = free_slots.pop() if free_slots else slots_used[0]
         if slot == slots_used[0]:
