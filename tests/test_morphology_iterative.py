@@ -96,3 +96,25 @@ def test_thinning_preserves_the_number_of_8_connected_components(case):
 def test_thinning_a_wider_image_than_the_machine_is_refused():
     with pytest.raises(morphology.UserError, match="columns wide"):
         morphology.thin(np.ones((3, 20), bool), pes=8)
+
+
+def test_distance_of_an_all_background_image_costs_one_count_pass():
+    # edge 1, 6 guard-row stores, li r5; count pass: ld d, ld b, li, (2 + 2*1 + loop) a
+    # row, exit; ld a, gor, bnf; halt
+    rows = 10
+    out, stats = morphology.distance(np.zeros((rows, 12), bool), "taxicab", pes=16,
+                                     return_stats=True)
+    np.testing.assert_array_equal(out, 0)
+    assert stats["cycles"] == 1 + 6 + 1 + 3 + 5 * rows + 1 + 3 + 1
+
+
+def test_distance_of_a_one_step_image_costs_two_counts_and_one_erosion():
+    # set-up 8 (edge, 6 guard stores, li r5); count SRC with 1 bit (3 + 5 a row + exit)
+    # and its test (ld a, gor, bnf, addi r5); one square3 erosion (3 + li + 5 a row + exit);
+    # count WORK with 2 bits (3 + 7 a row + exit), whose test finds nothing left (3); halt
+    image = np.zeros((3, 12), bool)
+    image[1, 2:9] = True
+    out, stats = morphology.distance(image, "chessboard", pes=16, return_stats=True)
+    np.testing.assert_array_equal(out, image.astype(np.int32))
+    rows = 3
+    assert stats["cycles"] == 8 + (4 + 5 * rows) + 4 + (5 + 5 * rows) + (4 + 7 * rows) + 3 + 1

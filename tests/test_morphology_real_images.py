@@ -96,3 +96,10 @@ def test_grey_erosion_of_the_text_image_by_a_line():
     text = data.text()
     np.testing.assert_array_equal(morphology.grey_erode(text, "line:5,0"),
                                   reference.grey_erode(text, "line:5,0"))
+
+
+def test_binary_operations_and_thinning_of_the_thresholded_coins():
+    coins = data.coins() > 100
+    np.testing.assert_array_equal(morphology.erode(coins, "disk:2"),
+                                  reference.erode(coins, "disk:2"))
+    np.testing.assert_array_equal(morphology.thin(coins), reference.thin(coins))
