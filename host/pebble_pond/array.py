@@ -321,7 +321,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
     if g < 1:
         raise UserError(f"not even two sources fit in PE memory on a {shape[0]}x{shape[1]} "
                         f"image")
-    groups = [np.arange(k, min(k + g, n)) for k in range(0, n, g)]
+    groups = _spatial_groups(xy, g)
     found: dict[tuple[int, int], list] = {}   # (i, j) -> [t, waves, set of groups counted]
     total = _Pass(xy[:0], shape, metric, pes, mem_bits, max_cycles)
     passes = 0
@@ -331,14 +331,14 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
             ids = np.concatenate([groups[a], groups[b]])
             sub = xy[ids]
             ii, jj = np.triu_indices(len(ids), k=1)
-            active = np.array([(int(ids[p]), int(ids[q])) not in found
+            active = np.array([_pair(ids[p], ids[q]) not in found
                                for p, q in zip(ii, jj)], dtype=np.int64)
             if not active.any():
                 continue
             progress(f"meeting pass: groups {a} and {b} of {ng} ({int(active.sum())} pairs)")
             ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
             for t, p, q, w in ps.meetings(horizon=horizon, active=active):
-                found[(int(ids[p]), int(ids[q]))] = [t, w, {a, b}]
+                found[_pair(ids[p], ids[q])] = [t, w, {a, b}]
             _accumulate(total, ps)
             passes += 1
     # count passes: every group not yet counted for a pair
@@ -369,6 +369,22 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
                         pairs=n * (n - 1) // 2, pes=pes,
                         mem_bits_used=memory_needed(min(2 * g, n), shape))
     return PondResult(arrival_order(messages), xy, shape, metric, stats)
+
+
+def _pair(a, b) -> tuple[int, int]:
+    return (int(a), int(b)) if a < b else (int(b), int(a))
+
+
+def _spatial_groups(xy, g: int) -> list[np.ndarray]:
+    """Split the ids into groups of at most g that are compact in the image (Z order), so
+    that a meeting pass of two nearby groups ends early: its last pair meets sooner."""
+    x = xy[:, 0].astype(np.int64)
+    y = xy[:, 1].astype(np.int64)
+    key = np.zeros(len(xy), dtype=np.int64)
+    for b in range(16):
+        key |= ((x >> b) & 1) << (2 * b) | ((y >> b) & 1) << (2 * b + 1)
+    order = np.argsort(key, kind="stable")
+    return [np.sort(order[k:k + g]) for k in range(0, len(xy), g)]
 
 
 def _max_entries(n: int, shape, mem_bits: int) -> int:
