@@ -26,6 +26,7 @@ dilations. A footprint with no decomposition (``None``) runs as a union of trans
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -297,13 +298,23 @@ def as_footprint(value, *, name: str | None = None) -> Footprint:
 
 def _find_decomposition(arr: np.ndarray) -> list[list[str]] | None:
     """A decomposition for an array footprint when it is one of the 3x3 steps repeated."""
-    for step, s in STEPS.items():
-        for k in range(1, MAX_SIZE // 2 + 1):
-            c = compose([[step] * k])
-            if c.shape == arr.shape and (c == arr).all():
-                return [[step] * k]
-    if arr.shape == (1, 1):
-        return [[]]
+    found = _repeated_step(arr.shape, np.packbits(arr).tobytes())
+    return None if found is None else [list(t) for t in found]
+
+
+@functools.lru_cache(maxsize=1024)
+def _repeated_step(shape: tuple[int, int], packed: bytes):
+    arr = np.unpackbits(np.frombuffer(packed, np.uint8))[:shape[0] * shape[1]]
+    arr = arr.reshape(shape).astype(bool)
+    if shape == (1, 1):
+        return ((),)
+    for step in STEPS:
+        k = max(shape) // 2
+        if k < 1:
+            continue
+        c = compose([[step] * k])
+        if c.shape == arr.shape and (c == arr).all():
+            return ((step,) * k,)
     return None
 
 
