@@ -233,3 +233,8 @@ def test_without_multipass_too_many_sources_names_the_option():
     pts = [(x, 0) for x in range(12)]
     with pytest.raises(UserError, match="multipass=True"):
         run(pts, (8, 16), pes=16, mem_bits=memory_needed(6, (8, 16)))
+
+
+def test_a_machine_width_that_is_not_a_multiple_of_8_is_a_user_error():
+    with pytest.raises(UserError, match="multiple of 8"):
+        run([(1, 1), (3, 3)], (8, 8), pes=20)

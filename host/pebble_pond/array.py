@@ -228,8 +228,11 @@ class _Pass:
         self.prog = prog
         self.stride = rows + 1
         self.waves0 = prog.planes["WAVES"].address
-        m = Machine(pes=self.pes, mem_bits=self.mem_bits)
-        m.load(prog)
+        try:
+            m = Machine(pes=self.pes, mem_bits=self.mem_bits)
+            m.load(prog)
+        except ValueError as exc:  # a machine size out of range
+            raise UserError(str(exc)) from None
         for k, (x, y) in enumerate(xy):  # one pixel per wave plane: one I/O cycle each
             row = np.zeros((1, cols), dtype=bool)
             row[0, x] = True
