@@ -81,12 +81,10 @@ def _ids(points):
     return ids
 
 
-@given(pond_point_sets(max_rows=20, max_cols=20, min_points=2, max_points=6),
-       st.sampled_from(["octagonal", "chessboard", "city-block"]))
+@given(pond_point_sets(max_rows=20, max_cols=20, min_points=2, max_points=6), pond_metrics())
 def test_a_quarter_turn_permutes_ids_and_adds_90_degrees_to_theta(case, metric):
-    # (x, y) -> (rows - 1 - y, x) on a cols x rows image; the octagonal, chessboard and
-    # city-block balls are symmetric under it (the cross-first octagon is too, but alone
-    # of the schedules its t order is tested by the other properties)
+    # (x, y) -> (rows - 1 - y, x) on a cols x rows image; every schedule's ball is symmetric
+    # under it (tau depends on max(|dx|, |dy|) and |dx| + |dy| only)
     points, (rows, cols) = case
     turned = np.stack([rows - 1 - points[:, 1], points[:, 0]], axis=1)
     a = by_pair(run(points, (rows, cols), metric=metric, pes=32).messages)
