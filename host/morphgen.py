@@ -59,6 +59,8 @@ class Source:
     cost: list[int] = field(default_factory=lambda: [0, 0])
     _labels: int = 0
     _planes: set = field(default_factory=set)
+    margins: dict = field(default_factory=dict)
+    multibit: set = field(default_factory=set)
 
     def __post_init__(self):
         self.decls += [f"; {line}" for line in self.title.splitlines()]
@@ -71,11 +73,19 @@ class Source:
         if name in self._planes:
             return name
         self._planes.add(name)
-        if margin:
+        self.margins[name] = margin
+        if bits > 1:
+            # NAME_S is the distance between bit planes (rows + guard rows + margins)
+            self.multibit.add(name)
+            if margin:
+                self.decls.append(f".plane {name}_M, ROWS + {2 * margin}, {bits}")
+                self.decls.append(f".equ {name}, {name}_M + {margin}")
+            else:
+                self.decls.append(f".plane {name}, ROWS, {bits}")
+            self.decls.append(f".equ {name}_S, ROWS + {2 + 2 * margin}")
+        elif margin:
             self.decls.append(f".plane {name}_M, ROWS + {2 * margin}")
             self.decls.append(f".equ {name}, {name}_M + {margin}")
-        elif bits > 1:
-            self.decls.append(f".plane {name}, ROWS, {bits}")
         else:
             self.decls.append(f".plane {name}, ROWS")
         return name
@@ -453,22 +463,26 @@ _NEIGHBOUR = {0: "a", -1: "left", 1: "right"}
 
 
 def at_bit(plane: str, bit: int, dy: int = 0) -> str:
-    """The memory operand of row y + dy of bit plane ``bit`` of an 8-bit plane."""
+    """The memory operand of row y + dy of bit plane ``bit`` of an 8-bit plane (declared by
+    :meth:`Source.plane`, which defines ``NAME_S``, the distance between bit planes)."""
     off = dy - 1
-    return f"[{plane} + {bit}*(ROWS+2) {'+' if off >= 0 else '-'} {abs(off)} + r1]"
+    return f"[{plane} + {bit}*{plane}_S {'+' if off >= 0 else '-'} {abs(off)} + r1]"
 
 
 def _neutral_border(src: Source, op: str) -> None:
-    """Put the border set-up (see :func:`grey_program`) at the start of the program."""
+    """Put the border set-up (see :func:`grey_program`) at the start of the program: for
+    the minimum, every row outside the image (guard rows and margins) of every 8-bit plane
+    holds 255, and the edge value is 1; for the maximum they are 0 already."""
     lines = []
     if op == "min":
         lines.append("edge 1")
-        for name in sorted(src._planes):
-            if name.startswith("SPARE"):
-                continue
+        for name in sorted(src.multibit):
+            m = src.margins.get(name, 0)
             for j in range(8):
-                lines += [f"st   [{name} + {j}*(ROWS+2) - 1], 1",
-                          f"st   [{name} + {j}*(ROWS+2) + ROWS], 1"]
+                for k in range(1, m + 2):
+                    lines.append(f"st   [{name} + {j}*{name}_S - {k}], 1")
+                for k in range(0, m + 1):
+                    lines.append(f"st   [{name} + {j}*{name}_S + ROWS + {k}], 1")
     src.code = [f"        {ln}" for ln in lines] + src.code
     src.cost[0] += len(lines)
 
@@ -515,9 +529,9 @@ class _Planes:
     def __init__(self, src: Source, prefix: str):
         self.src, self.prefix, self.n = src, prefix, 0
 
-    def new(self) -> str:
+    def new(self, margin: int = 0) -> str:
         self.n += 1
-        return self.src.plane(f"{self.prefix}{self.n}", bits=8)
+        return self.src.plane(f"{self.prefix}{self.n}", bits=8, margin=margin)
 
 
 def grey_step(src: Source, kind: str, inp: str, out: str, op: str, tmp: _Planes) -> None:
@@ -550,15 +564,13 @@ def grey_step(src: Source, kind: str, inp: str, out: str, op: str, tmp: _Planes)
 
 def ignores_reflected_border(fp: Footprint) -> bool:
     """True when SciPy's 'reflect' border gives the same grey erosion / dilation as
-    leaving the outside out of the minimum / maximum, and fp has a 3x3 decomposition.
+    leaving the outside out of the minimum / maximum.
 
     A reflected pixel lies, per axis, at a smaller offset of the opposite sign than the
     outside pixel it replaces; so if fp is symmetric under each axis flip and contains,
     with every offset, all offsets of no larger size on each axis, the reflected value is
     already in the window.
     """
-    if fp.decomposition is None:
-        return False
     a = fp.array
     if not ((a == a[::-1]).all() and (a == a[:, ::-1]).all()):
         return False
@@ -619,9 +631,14 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
         return src
     runs = row_runs(fp)
     wmax = max(w for _, w, _ in runs)
+    # with a neutral border, planes read more than one row away get neutral margins
+    margin = fp.radius[0] if border and fp.radius[0] > 1 else 0
     level = {0: "SRC"}
+    if margin:
+        level[0] = tmp.new(margin)
+        grey_copy(src, level[0], "SRC")
     for w in range(1, wmax + 1):
-        level[w] = tmp.new()
+        level[w] = tmp.new(margin)
         grey_step(src, "hline3", level[w - 1], level[w], op, tmp)
     # terms as (plane, dy, dx) with |dx| <= 1, shifting planes where a run is off centre
     terms = []
@@ -636,7 +653,7 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
                 for k in range(1, abs(m)):
                     k_key = (w, sign * k)
                     if k_key not in shifted:
-                        shifted[k_key] = tmp.new()
+                        shifted[k_key] = tmp.new(margin)
                         grey_shift(src, shifted[k_key], cur, sign)
                     cur = shifted[k_key]
             plane, dx = shifted[key], sign
@@ -648,6 +665,8 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     grey_copy(src, acc, first[0], first[1], first[2])
     for plane, dy, dx in rest:
         grey_pair(src, acc, plane, dy, dx, acc, 0, op)
+    if border:
+        _neutral_border(src, op)
     return src
 
 
