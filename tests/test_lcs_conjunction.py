@@ -1,0 +1,127 @@
+"""The full classifier system (host.lcs): message list, posting, bids, the bucket brigade,
+and the conjunction-of-two-orders task the one-population-per-order GA cannot learn."""
+
+import numpy as np
+import pytest
+
+from host import classifier as clf
+from host import point_classes as pc
+from host.classifier import _pack, message_matrix
+from host.errors import UserError
+from host.lcs import DECIDER, POSTER, ClassifierSystem, LCSConfig
+
+
+def words_of(messages):
+    return [int(w) for w in _pack(message_matrix(messages)[:, :41])]
+
+
+def tiny_chain(**config):
+    """Four classifiers: poster 0 passes message bit 40 into a 1-bit tag; decider 1 reads
+    tag 1 and says class 1; decider 2 reads tag 0 and says class 0; poster 3 never matches."""
+    cfg = LCSConfig(population=4, tag_bits=1, ga_offspring=1, crowding_factor=1,
+                    bid_noise=0.0, covering=False, **config)
+    cs = ClassifierSystem(cfg, seed=0)
+    cs.env[:] = 2
+    cs.env[3, 0] = 1                       # bit 0 is 0 in the messages below
+    cs.tag[:] = 2
+    cs.tag[1, 0], cs.tag[2, 0] = 1, 0
+    cs.kind[:] = [POSTER, DECIDER, DECIDER, POSTER]
+    cs.action[:] = [0, 1, 0, 0]
+    cs.out[0, 0] = 40                      # pass bit 40 through
+    cs.out[3, 0] = -1
+    cs.strength[:] = 10.0
+    cs._refresh()
+    return cs
+
+
+def message(bit40: int, class_bit: int) -> str:
+    return "0" * 40 + str(bit40) + str(class_bit)
+
+
+def test_a_poster_passes_a_message_bit_through_and_the_decider_reading_it_decides():
+    cs = tiny_chain()
+    for bit in (0, 1):
+        ep = cs.episode(words_of([message(bit, 0), message(0, 0)]), learn=False)
+        assert list(ep.posted[0]) == [bit] and ep.posted[0][bit] == [0]
+        assert ep.decision == bit and ep.winner == (1 if bit else 2)
+
+
+def test_the_bucket_brigade_pays_bids_back_across_message_order_and_rewards_the_decider():
+    cs = tiny_chain(tax=0.0, bid=0.1, reward=10.0, penalty=10.0)
+    spec0 = 0.0                   # poster 0 specifies nothing
+    spec1 = 1 / 42                # decider 1 specifies its tag bit: 1 of 41 + 1 positions
+    bid0 = 0.1 * 10 * (1 + spec0) / 2
+    bid1 = 0.1 * 10 * (1 + spec1) / 2
+    ep = cs.episode(words_of([message(1, 1), message(0, 1)]), label=1, learn=True)
+    assert ep.decision == 1
+    # poster 0: pays its bid to the environment, is paid the decider's bid
+    assert cs.strength[0] == pytest.approx(10 - bid0 + bid1)
+    # decider 1: pays its bid to its supplier, earns the reward
+    assert cs.strength[1] == pytest.approx(10 - bid1 + 10)
+    assert cs.strength[2] == pytest.approx(10) and cs.strength[3] == pytest.approx(10)
+    # a wrong decision costs the penalty
+    cs.action[1] = 0
+    before = cs.strength[1]
+    cs.episode(words_of([message(1, 1), message(0, 1)]), label=1, learn=True)
+    bid1b = 0.1 * before * (1 + spec1) / 2
+    assert cs.strength[1] == pytest.approx(before - bid1b - 10)
+
+
+def test_the_tax_takes_a_fraction_of_every_strength_each_step():
+    cs = tiny_chain(tax=0.1)
+    cs.kind[:] = POSTER      # nobody decides: only the tax and the posters' bids move
+    cs._refresh()
+    cs.strength[3] = 5.0
+    cs.episode(words_of([message(0, 0), message(0, 0)]), label=0, learn=True)
+    assert cs.strength[3] == pytest.approx(5.0 * 0.9 * 0.9)
+
+
+def test_the_genetic_step_keeps_the_shares_of_posters_and_deciders():
+    cs = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=3)
+    posters = int((cs.kind == POSTER).sum())
+    for _ in range(20):
+        cs.strength[:] = np.random.default_rng(_).random(60) * 10 + 0.1
+        cs.genetic_step()
+    assert int((cs.kind == POSTER).sum()) == posters
+    assert set(np.unique(cs.env)) <= {0, 1, 2} and set(np.unique(cs.tag)) <= {0, 1, 2}
+
+
+def test_runs_are_deterministic_for_a_seed():
+    imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0))
+    a = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=5).train(imgs, episodes=300)
+    b = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=5).train(imgs, episodes=300)
+    assert (a.strength == b.strength).all() and (a.env == b.env).all()
+
+
+def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cannot():
+    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1))
+    test_classes = pc.conjunction_of_orders(100, seed=2)
+    test = pc.messages_for_images(test_classes)
+    per_order = clf.evolve_orders(train, population=200, generations=300, dont_care_rate=0.6,
+                                  record_every=100)
+    assert per_order.accuracy(test, test_classes.labels) <= 0.65
+    cs = ClassifierSystem(seed=2).train(train, episodes=10000)
+    assert cs.accuracy(test, test_classes.labels) >= 0.95
+    # a chain that carries the first message's orientation: a poster passing one of its
+    # theta bits (positions 33..40) into the tag that a decider reads
+    theta_bits = [f"bit{p}" for p in range(33, 41)]
+    chains = cs.chains(test, top=10)
+    assert any(any(b in ch["poster"] for b in theta_bits) and ch["images"] >= 20
+               for ch in chains)
+
+
+@pytest.mark.parametrize("kwargs, text", [
+    (dict(population=2), "too small"),
+    (dict(population=10, ga_offspring=4, crowding_factor=4), "too small for the selection"),
+    (dict(tag_bits=0), "tag_bits"),
+    (dict(mutation_rate=2.0), "outside 0..1"),
+])
+def test_bad_configurations_are_user_errors(kwargs, text):
+    with pytest.raises(UserError, match=text):
+        ClassifierSystem(LCSConfig(**kwargs))
+
+
+def test_images_with_mixed_class_bits_are_a_user_error():
+    with pytest.raises(UserError, match="disagree"):
+        ClassifierSystem(LCSConfig(population=20, ga_offspring=2)).train(
+            [[message(0, 0), message(0, 1)]], episodes=1)
