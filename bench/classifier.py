@@ -11,6 +11,8 @@ Sections (all by default; pick with --only):
   training, 2000 test messages): our GA against scikit-ExSTraCS, xcsf and a decision tree
   (scikit-learn), with wall time, test accuracy and, for ours, per-species survival over
   time.  Baselines that are not installed are reported as such (``pip install .[bench]``).
+- ``lcs``: the conjunction-of-two-orders images: the full classifier system (host.lcs)
+  against one GA population per message order, held-out accuracy over seeds.
 
 Run: ``PYTHONPATH=. python bench/classifier.py [--only speed,seed1,...] [--seeds N]``.
 Numbers go to docs/classifier.md and docs/benchmarks.md by hand.
@@ -210,9 +212,44 @@ def bench_disjunctive(seeds: int, baselines: bool) -> dict:
     return out
 
 
+def bench_lcs(seeds: int, episodes: int) -> dict:
+    from host.lcs import ClassifierSystem
+
+    say(f"## lcs: conjunction of two orders (kind='equal'), 100 images per class; the full "
+        f"classifier system ({episodes} episodes) against one GA population per order")
+    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1))
+    test_classes = pc.conjunction_of_orders(100, seed=2)
+    test = pc.messages_for_images(test_classes)
+    out = {"per_order_ga": [], "lcs": []}
+    for seed in range(seeds):
+        t = time.perf_counter()
+        ga = clf.evolve_orders(train, seed=seed, population=200, generations=500,
+                               dont_care_rate=0.6, record_every=100)
+        ga_acc = ga.accuracy(test, test_classes.labels)
+        t_ga = time.perf_counter() - t
+        t = time.perf_counter()
+        cs = ClassifierSystem(seed=seed)
+        curve = []
+        for _ in range(4):
+            cs.train(train, episodes=episodes // 4)
+            curve.append(cs.accuracy(test, test_classes.labels))
+        t_cs = time.perf_counter() - t
+        out["per_order_ga"].append({"seed": seed, "test_accuracy": ga_acc, "wall_s": t_ga})
+        out["lcs"].append({"seed": seed, "test_accuracy": curve[-1], "curve": curve,
+                           "wall_s": t_cs})
+        say(f"  seed {seed}: per-order GA {ga_acc:.3f} ({t_ga:.1f} s); classifier system "
+            f"{' -> '.join(f'{a:.3f}' for a in curve)} ({t_cs:.1f} s)")
+    solved = sum(r["test_accuracy"] >= 0.95 for r in out["lcs"])
+    say(f"  classifier system >= 95 % held-out in {solved}/{seeds} seeds; per-order GA best "
+        f"{max(r['test_accuracy'] for r in out['per_order_ga']):.3f}")
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive")
+    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive,lcs")
+    ap.add_argument("--lcs-seeds", type=int, default=8)
+    ap.add_argument("--lcs-episodes", type=int, default=40000)
     ap.add_argument("--seeds", type=int, default=20, help="seeds for seed1 and aorb")
     ap.add_argument("--disjunctive-seeds", type=int, default=3)
     ap.add_argument("--no-baselines", action="store_true")
@@ -228,6 +265,8 @@ def main(argv=None) -> int:
         res["aorb"] = bench_aorb(args.seeds)
     if "disjunctive" in which:
         res["disjunctive"] = bench_disjunctive(args.disjunctive_seeds, not args.no_baselines)
+    if "lcs" in which:
+        res["lcs"] = bench_lcs(args.lcs_seeds, args.lcs_episodes)
     if args.json:
         from host.io import atomic_write_json
 
