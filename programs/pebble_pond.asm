@@ -36,6 +36,7 @@
 .param STEPSYNC, 0       ; 1: sync after every step (the host may read the waves)
 .param RUNOUT, 0         ; 1: run to HORIZON even after every pair has met (for pictures)
 .param NMEET, NPAIRS     ; stop after this many meetings (pairs whose ACTIVE bit is set)
+.param CROSS, 0          ; c > 0: test only the pairs (i < c <= j), in that order (tables too)
 .param MODE, 0           ; 0: meetings; 1: count only (a pass of the multi-pass run)
 .param NENTRIES, 0       ; MODE 1: midpoints to probe, sorted by step (tables PT, PMY, PMX)
 .param TBITS, 1          ; MODE 1: bits of a step number
@@ -171,6 +172,10 @@ kind_done:
 ; --- the pair tests of step t ---------------------------------------------------------
 detect: li   r5, WAVES
         li   r6, WAVES + STRIDE
+        li   r0, CROSS
+        beq  r0, 0, detect_go
+        li   r6, WAVES + CROSS * STRIDE ; only pairs of a plane below CROSS with one above
+detect_go:
         li   r10, 0
         li   r11, ONEHOT
         bge  r6, WAVES_END, detect_done
@@ -210,8 +215,14 @@ pair_next:
         addi r6, r6, STRIDE
         blt  r6, WAVES_END, pair
         addi r5, r5, STRIDE
+        li   r0, CROSS
+        bne  r0, 0, cross_next
         addi r6, r5, STRIDE
         blt  r6, WAVES_END, pair
+        ret
+cross_next:
+        li   r6, WAVES + CROSS * STRIDE
+        blt  r5, WAVES + CROSS * STRIDE, pair
 detect_done:
         ret
 

@@ -79,13 +79,16 @@ def _assemble(params: tuple) -> Program:
 
 def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None = None,
                 step_sync: bool = False, run_out: bool = False, meetings: int | None = None,
-                entries: int | None = None) -> Program:
+                entries: int | None = None, cross: int = 0) -> Program:
     """The assembled program for ``n`` sources on ``shape`` (cached by its parameters).
 
     ``meetings``: stop after that many meetings (default: every pair); ``entries``: a
-    count-only pass probing that many midpoints (MODE 1).
+    count-only pass probing that many midpoints (MODE 1); ``cross`` = c > 0: test only the
+    pairs of a source below c with one from c on (the pair tables hold those, i-major).
     """
-    p = _layout(n, shape, entries)
+    p = _layout(n, shape, entries if entries is not None else
+                (cross * (n - cross) if cross else None))
+    p["CROSS"] = int(cross)
     p["METRIC"] = METRIC_CODES[check_metric(metric)]
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
@@ -254,16 +257,21 @@ class _Pass:
         self.instructions += m.instructions
         self.steps = max(self.steps, m.get_register(12))
 
-    def meetings(self, *, horizon=None, frames=False, active=None):
-        """Run MODE 0; returns (t, i, j, waves over this pass's sources) per meeting."""
+    def meetings(self, *, horizon=None, frames=False, active=None, cross: int = 0):
+        """Run MODE 0; returns (t, i, j, waves over this pass's sources) per meeting.
+
+        ``cross`` = c > 0 tests only the pairs (i < c <= j); ``active`` then has one entry
+        per such pair (i-major), else one per pair i < j.
+        """
         rows, cols = self.shape
         xy = self.xy
         n = len(xy)
-        ii, jj = np.triu_indices(n, k=1)
+        ii, jj = _pairs(n, cross)
         act = np.ones(len(ii), dtype=np.int64) if active is None else \
             np.asarray(active, dtype=np.int64)
         prog = program_for(n, self.shape, metric=self.metric, horizon=horizon,
-                           step_sync=frames, run_out=frames, meetings=int(act.sum()))
+                           step_sync=frames, run_out=frames, meetings=int(act.sum()),
+                           cross=cross)
         m = self._load(prog)
         pr = prog.params["PROWS"]
         _write_packed(m, prog.planes["ACTIVE"].address, act, 1, pr, cols)
@@ -326,6 +334,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
                         f"image")
     groups = _spatial_groups(xy, g)
     found: dict[tuple[int, int], list] = {}   # (i, j) -> [t, waves, set of groups counted]
+    done: set[int] = set()                    # groups whose own pairs have been tested
     total = _Pass(xy[:0], shape, metric, pes, mem_bits, max_cycles)
     passes = 0
     ng = len(groups)
@@ -333,14 +342,17 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
         for b in range(a + 1, ng):
             ids = np.concatenate([groups[a], groups[b]])
             sub = xy[ids]
-            ii, jj = np.triu_indices(len(ids), k=1)
+            # once both groups' own pairs are done, test only the pairs across them
+            cross = len(groups[a]) if (a in done and b in done) else 0
+            ii, jj = _pairs(len(ids), cross)
             active = np.array([_pair(ids[p], ids[q]) not in found
                                for p, q in zip(ii, jj)], dtype=np.int64)
+            done.update((a, b))
             if not active.any():
                 continue
             progress(f"meeting pass: groups {a} and {b} of {ng} ({int(active.sum())} pairs)")
             ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
-            for t, p, q, w in ps.meetings(horizon=horizon, active=active):
+            for t, p, q, w in ps.meetings(horizon=horizon, active=active, cross=cross):
                 found[_pair(ids[p], ids[q])] = [t, w, {a, b}]
             _accumulate(total, ps)
             passes += 1
@@ -372,6 +384,14 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
                         pairs=n * (n - 1) // 2, pes=pes,
                         mem_bits_used=memory_needed(min(2 * g, n), shape))
     return PondResult(arrival_order(messages), xy, shape, metric, stats)
+
+
+def _pairs(n: int, cross: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs a pass tests, in the program's order: all i < j, or (i < c <= j) i-major."""
+    if cross:
+        ii, jj = np.meshgrid(np.arange(cross), np.arange(cross, n), indexing="ij")
+        return ii.ravel(), jj.ravel()
+    return np.triu_indices(n, k=1)
 
 
 def _pair(a, b) -> tuple[int, int]:
