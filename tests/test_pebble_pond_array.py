@@ -236,3 +236,24 @@ def test_without_multipass_too_many_sources_names_the_option():
 def test_a_machine_width_that_is_not_a_multiple_of_8_is_a_user_error():
     with pytest.raises(UserError, match="multiple of 8"):
         run([(1, 1), (3, 3)], (8, 8), pes=20)
+
+
+@pytest.mark.parametrize("metric,per_three,per_tail", [("chessboard", 14, 8),
+                                                       ("city-block", 17, 8)])
+def test_a_dilation_costs_the_documented_cycles_per_row_of_the_band(metric, per_three,
+                                                                    per_tail):
+    # one source in the middle of a 101-row image, run out to horizon h: steps 1..h, waves
+    # dilated at steps 1..h-1 over the band of 2t + 1 rows.  Second differences of the
+    # cycle count leave exactly the change in the dilation's row loop: 3 rows in a group
+    # (square: 4 cycles a row, cross: 5, plus addi and blt), the 0-2 rows left one by one.
+    def cycles(h):
+        return run([(20, 50)], (101, 40), metric=metric, pes=40, frames=True,
+                   horizon=h).stats["cycles"]
+
+    def loop(rows):
+        return per_three * (rows // 3) + per_tail * (rows % 3)
+
+    c = {h: cycles(h) for h in range(2, 9)}
+    for h in range(2, 7):
+        second = (c[h + 2] - c[h + 1]) - (c[h + 1] - c[h])
+        assert second == loop(2 * (h + 1) + 1) - loop(2 * h + 1), h
