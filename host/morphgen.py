@@ -727,21 +727,26 @@ def neighbourhood_pass(src: Source, table, inp: str, out: str, changed: str, scr
                        bits=THIN_BITS, order: tuple[int, ...] | None = None) -> None:
     """One parallel sub-iteration: out = inp and not table[neighbour code of inp].
 
-    The table becomes a BDD whose variables are grouped by neighbour row; each row is loaded
-    into A once, so every BDD node is one lut (``var ? hi : lo``) reading its variable off
-    the neighbour links (left, a, right). Node values live in B, C, D and spill to the
-    scratch row. The removed pixels are ORed into the ``changed`` row.
+    The table becomes a BDD whose variables are grouped by neighbour row; A holds the row
+    of the node being computed (loaded when the row changes), so every BDD node is one lut
+    (``var ? hi : lo``) reading its variable off the neighbour links (left, a, right). Node
+    values live in B, C, D and spill to the scratch row. The variable order and the order
+    in which nodes are computed are chosen for the shortest row body. The removed pixels
+    are ORed into the ``changed`` row.
     """
+    evaluation = "levels"
     if order is None:
-        order = _best_schedule_order(tuple(bool(v) for v in table), tuple(sorted(bits.items())))
-    body, slots = _schedule(table, order, inp, out, changed, scratch, bits)
+        order, evaluation = _best_schedule_order(tuple(bool(v) for v in table),
+                                                 tuple(sorted(bits.items())))
+    body, slots = _schedule(table, order, inp, out, changed, scratch, bits, evaluation)
     src.row_loop([body])
     src.scratch_rows = max(getattr(src, "scratch_rows", 0), slots)
 
 
 @functools.lru_cache(maxsize=16)
-def _best_schedule_order(table: tuple, bits_items: tuple) -> tuple[int, ...]:
-    """The row-grouped variable order whose scheduled row body is shortest."""
+def _best_schedule_order(table: tuple, bits_items: tuple) -> tuple[tuple[int, ...], str]:
+    """The row-grouped variable order and node evaluation order whose scheduled row body
+    is shortest."""
     bits = dict(bits_items)
     groups: dict[int, list[int]] = {}
     for b, (dy, _) in bits.items():
@@ -750,14 +755,19 @@ def _best_schedule_order(table: tuple, bits_items: tuple) -> tuple[int, ...]:
     for gorder in itertools.permutations(sorted(groups)):
         for parts in itertools.product(*[itertools.permutations(groups[g]) for g in gorder]):
             order = tuple(b for p in parts for b in p)
-            body, _ = _schedule(table, order, "P", "Q", "C", "S", bits)
-            if best is None or len(body) < best[0]:
-                best = (len(body), order)
-    return best[1]
+            for evaluation in ("levels", "dfs", "dfs-hi"):
+                body, _ = _schedule(table, order, "P", "Q", "C", "S", bits, evaluation)
+                if best is None or len(body) < best[0]:
+                    best = (len(body), order, evaluation)
+    return best[1], best[2]
 
 
-def _schedule(table, order, inp, out, changed, scratch, bits):
-    """The row body of one sub-iteration for a variable order: (instructions, scratch rows)."""
+def _schedule(table, order, inp, out, changed, scratch, bits, evaluation="levels"):
+    """The row body of one sub-iteration for a variable order: (instructions, scratch rows).
+
+    ``evaluation`` "levels" computes the nodes deepest variable first (one load of A per
+    neighbour row); "dfs" in depth-first post-order (fewer live values, more loads of A).
+    """
     root, nodes = build_bdd(table, order)
     level = {b: i for i, b in enumerate(order)}
     index = {id(n): i for i, n in enumerate(nodes)}
@@ -770,7 +780,21 @@ def _schedule(table, order, inp, out, changed, scratch, bits):
     if isinstance(root, _Node):
         uses[id(root)] = uses.get(id(root), 0) + 1
     # evaluation order: deepest variable first, so children come before parents
-    todo = sorted(nodes, key=lambda n: -level[n.bit])
+    if evaluation == "levels":
+        todo = sorted(nodes, key=lambda n: -level[n.bit])
+    else:
+        todo, seen = [], set()
+
+        def visit(n) -> None:
+            if not isinstance(n, _Node) or id(n) in seen:
+                return
+            seen.add(id(n))
+            first, second = (n.hi, n.lo) if evaluation == "dfs-hi" else (n.lo, n.hi)
+            visit(first)
+            visit(second)
+            todo.append(n)
+
+        visit(root)
     body: list[str] = []
     loc: dict[int, tuple[str, object]] = {}
     free_regs = ["b", "c", "d"]

@@ -7,7 +7,7 @@
 .output DST
 .plane TMP, ROWS
 .plane CHANGED, 1
-.plane SCRATCH, 9
+.plane SCRATCH, 6
         li   r1, ROWS
 row_1:
         ld   a, [SRC - 1 + r1]
@@ -23,68 +23,63 @@ row_4:
         lut  d, 0xca, right, 1, 0
         lut  c, 0xca, right, 0, 1
         lut  b, 0xca, left, c, d
+        ld   a, [DST + 0 + r1]
         st   [SCRATCH + 0], d
-        lut  d, 0xca, left, c, 1
-        lut  c, 0xca, left, c, 0
-        st   [SCRATCH + 1], c
-        lut  c, 0xca, left, 0, [SCRATCH + 0]
+        lut  d, 0xca, left, 0, b
+        ld   a, [DST - 1 + r1]
+        st   [SCRATCH + 1], b
+        lut  b, 0xca, left, c, 1
+        ld   a, [DST + 0 + r1]
         st   [SCRATCH + 2], c
+        lut  c, 0xca, left, b, 0
+        lut  d, 0xca, right, c, d
+        lut  c, 0xca, a, d, 0
+        ld   a, [DST - 1 + r1]
+        lut  d, 0xca, left, [SCRATCH + 2], 0
+        ld   a, [DST + 0 + r1]
+        st   [SCRATCH + 2], b
+        lut  b, 0xca, left, d, [SCRATCH + 1]
+        lut  b, 0xca, right, 0, b
+        lut  b, 0xca, a, 0, b
+        ld   a, [DST - 2 + r1]
+        lut  c, 0xca, a, b, c
+        ld   a, [DST + 0 + r1]
+        lut  b, 0xca, left, d, 0
+        st   [SCRATCH + 1], c
+        lut  c, 0xca, right, 0, b
+        st   [SCRATCH + 3], c
+        lut  c, 0xca, right, b, d
+        lut  c, 0xca, a, c, [SCRATCH + 3]
+        lut  d, 0xca, left, d, [SCRATCH + 2]
+        st   [SCRATCH + 2], c
+        lut  c, 0xca, right, 0, d
+        lut  c, 0xca, a, b, c
+        ld   a, [DST - 2 + r1]
+        lut  b, 0xca, a, c, [SCRATCH + 2]
+        lut  c, 0xca, left, b, [SCRATCH + 1]
+        ld   a, [DST - 1 + r1]
+        lut  b, 0xca, left, 0, [SCRATCH + 0]
+        ld   a, [DST + 0 + r1]
+        st   [SCRATCH + 1], c
+        lut  c, 0xca, left, 0, b
+        lut  b, 0xca, right, b, 0
+        lut  b, 0xca, a, b, c
+        lut  d, 0xca, right, c, d
+        lut  c, 0xca, a, 0, d
+        ld   a, [DST - 2 + r1]
+        lut  d, 0xca, a, c, b
+        ld   a, [DST - 1 + r1]
         lut  c, 0xca, left, 1, 0
         ld   a, [DST + 0 + r1]
-        st   [SCRATCH + 3], c
-        lut  c, 0xca, left, 0, b
-        st   [SCRATCH + 4], c
-        lut  c, 0xca, left, d, 0
-        lut  b, 0xca, left, [SCRATCH + 1], b
-        st   [SCRATCH + 5], b
-        lut  b, 0xca, left, 0, [SCRATCH + 2]
-        lut  d, 0xca, left, [SCRATCH + 1], d
-        st   [SCRATCH + 6], b
-        lut  b, 0xca, left, [SCRATCH + 1], 0
-        st   [SCRATCH + 7], b
-        lut  b, 0xca, left, [SCRATCH + 3], 1
-        st   [SCRATCH + 3], b
-        lut  b, 0xca, left, 0, [SCRATCH + 0]
-        lut  c, 0xca, right, c, [SCRATCH + 4]
-        st   [SCRATCH + 4], c
-        lut  c, 0xca, right, 0, [SCRATCH + 5]
-        st   [SCRATCH + 5], c
-        lut  c, 0xca, right, [SCRATCH + 2], 0
-        st   [SCRATCH + 2], c
-        lut  c, 0xca, right, [SCRATCH + 6], d
-        st   [SCRATCH + 0], c
-        lut  c, 0xca, right, 0, [SCRATCH + 7]
-        st   [SCRATCH + 8], c
-        ld   c, [SCRATCH + 1]
-        lut  c, 0xca, right, [SCRATCH + 7], c
-        lut  d, 0xca, right, 0, d
-        lut  b, 0xca, right, b, [SCRATCH + 3]
-        st   [SCRATCH + 3], b
-        lut  b, 0xca, a, [SCRATCH + 4], 0
-        st   [SCRATCH + 4], b
-        lut  b, 0xca, a, 0, [SCRATCH + 5]
-        st   [SCRATCH + 5], b
-        ld   b, [SCRATCH + 6]
-        lut  b, 0xca, a, [SCRATCH + 2], b
-        st   [SCRATCH + 2], b
-        lut  b, 0xca, a, 0, [SCRATCH + 0]
-        lut  c, 0xca, a, c, [SCRATCH + 8]
-        lut  d, 0xca, a, [SCRATCH + 7], d
-        st   [SCRATCH + 7], c
-        ld   c, [SCRATCH + 3]
-        lut  c, 0xca, a, [SCRATCH + 8], c
+        lut  b, 0xca, left, c, 1
+        lut  c, 0xca, left, 0, [SCRATCH + 0]
+        lut  b, 0xca, right, c, b
+        lut  c, 0xca, a, [SCRATCH + 3], b
         ld   a, [DST - 2 + r1]
-        st   [SCRATCH + 8], c
-        ld   c, [SCRATCH + 4]
-        lut  c, 0xca, a, [SCRATCH + 5], c
-        lut  b, 0xca, a, b, [SCRATCH + 2]
-        lut  d, 0xca, a, d, [SCRATCH + 7]
-        st   [SCRATCH + 7], d
-        lut  d, 0xca, a, [SCRATCH + 8], 0
-        lut  c, 0xca, right, b, c
-        lut  b, 0xca, right, d, [SCRATCH + 7]
-        lut  d, 0xca, left, b, c
-        andn c, [DST - 1 + r1], d
+        lut  b, 0xca, a, c, 0
+        lut  c, 0xca, left, b, d
+        lut  b, 0xca, right, c, [SCRATCH + 1]
+        andn c, [DST - 1 + r1], b
         st   [TMP - 1 + r1], c
         xor  d, c, [DST - 1 + r1]
         or   d, d, [CHANGED]
@@ -94,74 +89,65 @@ row_4:
 pass_done_5:
         li   r1, ROWS
 row_6:
-        ld   a, [TMP - 1 + r1]
-        lut  d, 0xca, left, 0, 1
-        lut  c, 0xca, left, 1, 0
-        lut  b, 0xca, right, d, 0
-        st   [SCRATCH + 0], b
-        lut  b, 0xca, right, d, c
-        st   [SCRATCH + 1], b
-        lut  b, 0xca, right, 0, c
-        lut  d, 0xca, right, d, 1
-        st   [SCRATCH + 2], d
-        lut  d, 0xca, right, 1, 0
-        ld   a, [TMP + 0 + r1]
-        st   [SCRATCH + 3], d
-        lut  d, 0xca, right, [SCRATCH + 0], 0
-        st   [SCRATCH + 4], d
-        lut  d, 0xca, right, 0, b
-        st   [SCRATCH + 5], d
-        lut  d, 0xca, right, 1, [SCRATCH + 2]
-        lut  b, 0xca, right, c, b
-        ld   c, [SCRATCH + 1]
-        st   [SCRATCH + 1], b
-        lut  b, 0xca, right, [SCRATCH + 0], c
-        st   [SCRATCH + 6], b
-        ld   b, [SCRATCH + 0]
-        st   [SCRATCH + 0], d
-        lut  d, 0xca, right, [SCRATCH + 3], b
-        lut  b, 0xca, right, b, [SCRATCH + 2]
-        lut  c, 0xca, a, c, [SCRATCH + 4]
-        st   [SCRATCH + 2], c
-        ld   c, [SCRATCH + 5]
-        st   [SCRATCH + 5], b
-        lut  b, 0xca, a, [SCRATCH + 0], c
-        st   [SCRATCH + 0], b
-        lut  b, 0xca, a, [SCRATCH + 1], c
-        st   [SCRATCH + 1], b
-        lut  b, 0xca, a, 0, [SCRATCH + 6]
-        lut  c, 0xca, a, 0, c
-        lut  d, 0xca, a, d, 0
-        st   [SCRATCH + 6], c
-        lut  c, 0xca, a, [SCRATCH + 4], 0
-        st   [SCRATCH + 3], c
-        ld   c, [SCRATCH + 5]
-        lut  c, 0xca, a, [SCRATCH + 4], c
-        st   [SCRATCH + 5], c
-        ld   c, [SCRATCH + 2]
-        lut  c, 0xca, left, [SCRATCH + 0], c
-        st   [SCRATCH + 0], c
-        lut  c, 0xca, left, [SCRATCH + 1], 0
-        lut  b, 0xca, left, 0, b
-        st   [SCRATCH + 1], b
-        lut  b, 0xca, left, [SCRATCH + 6], 0
-        lut  d, 0xca, left, d, [SCRATCH + 4]
-        st   [SCRATCH + 2], d
-        ld   d, [SCRATCH + 4]
-        lut  d, 0xca, left, [SCRATCH + 3], d
-        st   [SCRATCH + 3], d
-        ld   d, [SCRATCH + 5]
-        lut  d, 0xca, left, [SCRATCH + 6], d
         ld   a, [TMP - 2 + r1]
-        lut  c, 0xca, left, c, [SCRATCH + 0]
-        lut  b, 0xca, left, b, [SCRATCH + 1]
-        st   [SCRATCH + 1], c
-        lut  c, 0xca, left, 0, [SCRATCH + 2]
-        lut  d, 0xca, left, d, [SCRATCH + 3]
-        lut  b, 0xca, a, b, [SCRATCH + 1]
-        lut  c, 0xca, a, d, c
-        lut  d, 0xca, right, c, b
-        andn c, [TMP - 1 + r1], d
+        lut  d, 0xca, a, 0, 1
+        lut  c, 0xca, right, 0, d
+        lut  b, 0xca, left, c, d
+        ld   a, [TMP + 0 + r1]
+        lut  b, 0xca, right, b, 0
+        lut  b, 0xca, a, b, 0
+        lut  b, 0xca, left, b, 0
+        ld   a, [TMP - 2 + r1]
+        st   [SCRATCH + 0], c
+        lut  c, 0xca, right, 1, d
+        st   [SCRATCH + 1], b
+        lut  b, 0xca, left, 0, c
+        lut  d, 0xca, left, 0, d
+        ld   a, [TMP + 0 + r1]
+        lut  d, 0xca, right, b, d
+        lut  b, 0xca, a, d, 0
+        ld   a, [TMP - 2 + r1]
+        lut  d, 0xca, a, 1, 0
+        st   [SCRATCH + 2], b
+        lut  b, 0xca, right, d, 0
+        lut  c, 0xca, left, b, c
+        st   [SCRATCH + 3], b
+        lut  b, 0xca, left, 0, [SCRATCH + 0]
+        ld   a, [TMP + 0 + r1]
+        lut  c, 0xca, right, c, b
+        ld   a, [TMP - 2 + r1]
+        st   [SCRATCH + 4], b
+        lut  b, 0xca, left, [SCRATCH + 3], 1
+        st   [SCRATCH + 5], c
+        lut  c, 0xca, right, 0, d
+        lut  c, 0xca, left, [SCRATCH + 3], c
+        ld   a, [TMP + 0 + r1]
+        lut  b, 0xca, right, b, c
+        lut  b, 0xca, a, [SCRATCH + 5], b
+        lut  b, 0xca, left, [SCRATCH + 2], b
+        ld   a, [TMP - 1 + r1]
+        lut  b, 0xca, left, [SCRATCH + 1], b
+        ld   a, [TMP - 2 + r1]
+        lut  d, 0xca, right, d, 1
+        lut  d, 0xca, left, d, [SCRATCH + 0]
+        ld   a, [TMP + 0 + r1]
+        lut  d, 0xca, right, 0, d
+        lut  d, 0xca, a, [SCRATCH + 0], d
+        lut  c, 0xca, right, 0, c
+        lut  c, 0xca, a, [SCRATCH + 4], c
+        lut  c, 0xca, left, d, c
+        lut  d, 0xca, a, [SCRATCH + 4], 0
+        ld   a, [TMP - 2 + r1]
+        st   [SCRATCH + 4], b
+        lut  b, 0xca, left, [SCRATCH + 3], 0
+        ld   a, [TMP + 0 + r1]
+        lut  b, 0xca, right, 0, b
+        lut  b, 0xca, a, 0, b
+        lut  b, 0xca, left, d, b
+        ld   a, [TMP - 1 + r1]
+        lut  d, 0xca, left, c, b
+        lut  c, 0xca, right, [SCRATCH + 4], d
+        andn c, [TMP - 1 + r1], c
         st   [DST - 1 + r1], c
         xor  d, c, [TMP - 1 + r1]
         or   d, d, [CHANGED]

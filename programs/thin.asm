@@ -7,7 +7,7 @@
 .output DST
 .plane TMP, ROWS
 .plane CHANGED, 1
-.plane SCRATCH, 4
+.plane SCRATCH, 2
         li   r1, ROWS
 row_1:
         ld   a, [SRC - 1 + r1]
@@ -23,35 +23,33 @@ row_4:
         lut  d, 0xca, left, 1, 0
         lut  c, 0xca, right, 0, d
         lut  b, 0xca, right, 1, d
-        st   [SCRATCH + 0], c
-        lut  c, 0xca, right, 0, 1
         ld   a, [DST + 0 + r1]
         lut  b, 0xca, left, 1, b
-        st   [SCRATCH + 1], d
-        lut  d, 0xca, left, [SCRATCH + 0], 0
-        lut  c, 0xca, left, [SCRATCH + 0], c
-        lut  b, 0xca, right, b, [SCRATCH + 0]
-        lut  d, 0xca, right, 0, d
-        st   [SCRATCH + 2], d
-        ld   d, [SCRATCH + 0]
+        lut  b, 0xca, right, b, c
+        lut  b, 0xca, a, b, 0
         st   [SCRATCH + 0], b
-        lut  b, 0xca, right, [SCRATCH + 1], d
-        st   [SCRATCH + 1], b
-        lut  b, 0xca, right, 0, d
-        lut  c, 0xca, right, 0, c
-        st   [SCRATCH + 3], b
-        lut  b, 0xca, a, [SCRATCH + 0], 0
-        st   [SCRATCH + 0], b
-        ld   b, [SCRATCH + 2]
-        lut  b, 0xca, a, [SCRATCH + 1], b
-        lut  d, 0xca, a, d, [SCRATCH + 3]
-        lut  c, 0xca, a, [SCRATCH + 3], c
-        ld   a, [DST - 2 + r1]
-        lut  b, 0xca, left, b, [SCRATCH + 0]
-        lut  c, 0xca, left, c, [SCRATCH + 3]
+        lut  b, 0xca, left, c, 0
+        lut  b, 0xca, right, 0, b
+        lut  d, 0xca, right, d, c
         lut  b, 0xca, a, d, b
-        lut  d, 0xca, a, c, 0
-        lut  c, 0xca, right, d, b
+        ld   a, [DST - 2 + r1]
+        lut  d, 0xca, left, b, [SCRATCH + 0]
+        lut  b, 0xca, right, 0, d
+        ld   a, [DST + 0 + r1]
+        lut  d, 0xca, right, 0, c
+        st   [SCRATCH + 0], b
+        lut  b, 0xca, a, c, d
+        ld   a, [DST - 1 + r1]
+        st   [SCRATCH + 1], b
+        lut  b, 0xca, right, 0, 1
+        ld   a, [DST + 0 + r1]
+        lut  b, 0xca, left, c, b
+        lut  c, 0xca, right, 0, b
+        lut  b, 0xca, a, d, c
+        ld   a, [DST - 2 + r1]
+        lut  c, 0xca, left, b, d
+        lut  b, 0xca, right, c, [SCRATCH + 1]
+        lut  c, 0xca, a, b, [SCRATCH + 0]
         andn c, [DST - 1 + r1], c
         st   [TMP - 1 + r1], c
         xor  d, c, [DST - 1 + r1]
@@ -66,35 +64,33 @@ row_6:
         lut  d, 0xca, right, 1, 0
         lut  c, 0xca, left, 0, d
         lut  b, 0xca, left, 1, d
-        st   [SCRATCH + 0], c
-        lut  c, 0xca, left, 0, 1
         ld   a, [TMP - 2 + r1]
         lut  b, 0xca, right, 1, b
-        st   [SCRATCH + 1], d
-        lut  d, 0xca, right, [SCRATCH + 0], 0
-        lut  c, 0xca, right, [SCRATCH + 0], c
-        lut  b, 0xca, left, b, [SCRATCH + 0]
-        lut  d, 0xca, left, 0, d
-        st   [SCRATCH + 2], d
-        ld   d, [SCRATCH + 0]
+        lut  b, 0xca, left, b, c
+        lut  b, 0xca, a, b, 0
         st   [SCRATCH + 0], b
-        lut  b, 0xca, left, [SCRATCH + 1], d
-        st   [SCRATCH + 1], b
-        lut  b, 0xca, left, 0, d
-        lut  c, 0xca, left, 0, c
-        st   [SCRATCH + 3], b
-        lut  b, 0xca, a, [SCRATCH + 0], 0
-        st   [SCRATCH + 0], b
-        ld   b, [SCRATCH + 2]
-        lut  b, 0xca, a, [SCRATCH + 1], b
-        lut  d, 0xca, a, d, [SCRATCH + 3]
-        lut  c, 0xca, a, [SCRATCH + 3], c
-        ld   a, [TMP + 0 + r1]
-        lut  b, 0xca, right, b, [SCRATCH + 0]
-        lut  c, 0xca, right, c, [SCRATCH + 3]
+        lut  b, 0xca, right, c, 0
+        lut  b, 0xca, left, 0, b
+        lut  d, 0xca, left, d, c
         lut  b, 0xca, a, d, b
-        lut  d, 0xca, a, c, 0
-        lut  c, 0xca, left, d, b
+        ld   a, [TMP + 0 + r1]
+        lut  d, 0xca, right, b, [SCRATCH + 0]
+        lut  b, 0xca, left, 0, d
+        ld   a, [TMP - 2 + r1]
+        lut  d, 0xca, left, 0, c
+        st   [SCRATCH + 0], b
+        lut  b, 0xca, a, c, d
+        ld   a, [TMP - 1 + r1]
+        st   [SCRATCH + 1], b
+        lut  b, 0xca, left, 0, 1
+        ld   a, [TMP - 2 + r1]
+        lut  b, 0xca, right, c, b
+        lut  c, 0xca, left, 0, b
+        lut  b, 0xca, a, d, c
+        ld   a, [TMP + 0 + r1]
+        lut  c, 0xca, right, b, d
+        lut  b, 0xca, left, c, [SCRATCH + 1]
+        lut  c, 0xca, a, b, [SCRATCH + 0]
         andn c, [TMP - 1 + r1], c
         st   [DST - 1 + r1], c
         xor  d, c, [TMP - 1 + r1]
