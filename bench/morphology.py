@@ -42,7 +42,6 @@ def main(argv=None) -> int:
         return cycle_table(args.pes)
 
     import cv2
-    from scipy import ndimage as ndi
     from skimage import data
 
     from host import morphology as M

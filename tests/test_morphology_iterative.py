@@ -9,7 +9,7 @@ from hypothesis import given, strategies as st
 from scipy import ndimage as ndi
 
 from host import morphology, reference
-from tests.strategies import binary_images, machine_and_binary_image
+from tests.strategies import machine_and_binary_image
 
 
 @pytest.mark.parametrize("connectivity", ["square:3", "cross:3"])
