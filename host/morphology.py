@@ -2,8 +2,12 @@
 
 Every function takes NumPy images, runs an array program on the emulated machine (one PE
 per image column) and returns the array it computed; ``return_stats=True`` returns
-``(array, stats)`` with the machine's cycle counts (``cycles``, ``io_cycles``, ``hw_s`` at
-10 MHz, ``wall_s``, ``strips``, ``passes`` where the program iterates).
+``(array, stats)``: ``cycles`` (compute cycles, summed over strips), ``instructions``,
+``io_cycles`` (host-port cycles), ``hw_s`` (cycles at 10 MHz), ``wall_s`` (the call's wall
+time), ``strips`` and ``runs`` (column strips and programs run), ``cycles_formula``
+(``(constant, per_row)``: one run costs ``constant + 1 + per_row * rows`` cycles for the
+non-iterating programs; for the iterating ones ``per_row`` is per pass, step or
+iteration), ``sweeps`` (reconstruct) and ``halo`` (distance, when in strips).
 
 Results equal SciPy's / scikit-image's (see :mod:`host.reference`):
 
