@@ -141,9 +141,8 @@ class FeatureSet:
             raise UserError(f"feature attributes are not numbers ({exc})") from None
         if attributes.ndim == 1 and n > 0 and attributes.size == n:
             attributes = attributes.reshape(n, 1)
-        if attributes.size == 0:
-            attributes = attributes.reshape(n, -1) if attributes.ndim == 2 and \
-                attributes.shape[0] == n else np.zeros((n, 0))
+        if attributes.size == 0 and not (attributes.ndim == 2 and attributes.shape[0] == n):
+            attributes = np.zeros((n, 0))
         if attributes.ndim != 2 or attributes.shape[0] != n:
             raise UserError(f"feature attributes must be an ({n}, K) array, got shape "
                             f"{attributes.shape}")
@@ -779,19 +778,79 @@ def _check_range(r, name, positive=False):
 # ----------------------------------------------------------------------------------------
 # The lookup of lower bounds (the paper's precomputed arrays, section 4.4 item 1)
 # ----------------------------------------------------------------------------------------
-class _NearestLookup:
-    """Per kind, a grid over the data's bounding box holding a lower bound on the distance
-    from any point of each cell to the nearest data feature of that kind.
+ATTRIBUTE_BINS = 8          # data features are split into classes by a key attribute
+MAX_PLAIN_CLASSES = 8
 
-    A cell holds max(0, d(centre) - h/sqrt(2)); a point outside the box at distance e from
-    it is at least max(e, g - e) from every data feature, where g is the value of the cell
-    its projection onto the box falls in (triangle inequality).  Both are valid lower bounds.
+
+def _class_key(p: "_Problem", kind: int):
+    """The attribute that splits this kind's data features into classes for the bound:
+    a turning attribute (slope, an angle, or a set of entering angles: the set's first
+    angle) binned into ATTRIBUTE_BINS, else a plain attribute with few values, else none.
+    Returns (column or group columns, role, weight) or None."""
+    info, w = p.model.attribute_info, p.weights
+    dsel = p.dkind == kind
+    B = p.data.attributes[dsel]
+    for c, a in enumerate(info):
+        if a.group is None and a.role in ("slope", "angle") and w[c] > 0 \
+                and not np.isnan(B[:, c]).all():
+            return [c], a.role, float(w[c])
+    for cols, wg in p.groups:
+        if not np.isnan(B[:, cols[0]]).all():
+            return list(cols), "group", float(wg)
+    for c, a in enumerate(info):
+        if a.group is None and a.role == "plain" and w[c] > 0:
+            vals = np.unique(B[:, c][~np.isnan(B[:, c])])
+            if 0 < len(vals) <= MAX_PLAIN_CLASSES:
+                return [c], "plain", float(w[c])
+    return None
+
+
+class _NearestLookup:
+    """The paper's precomputed lookup arrays (section 4.4, item 1), as lower bounds.
+
+    The data features are split into classes: by kind, and within a kind by a key
+    attribute (:func:`_class_key`).  Per class, a grid over the data's bounding box holds a
+    lower bound on the distance from any point of a cell to the class's nearest feature:
+    max(0, d(centre) - h/sqrt(2)).  A point outside the box at distance e from it is at
+    least max(e, g - e) from every feature, where g is the value of the cell its projection
+    onto the box falls in (triangle inequality).
+
+    For every model feature, ``entries`` lists the classes it may pair with, each with a
+    lower bound on the attribute cost for any data feature of the class: exact for a plain
+    key (one value per class), and for a turning key the distance from the model's turned
+    attribute to the class's bin, computed per candidate in the kernel.
     """
 
-    def __init__(self, p: _Problem, cells: int = 160):
+    def __init__(self, p: _Problem, cells: int = 160, total_cells: int = 150_000):
         from scipy.spatial import cKDTree
 
         xy = p.data.xy
+        A = p.model.attributes
+        classes = []            # (data indices, kind, key kind, value or bin, key)
+        for kind in np.unique(p.dkind):
+            idx = np.flatnonzero(p.dkind == kind)
+            key = _class_key(p, int(kind)) if p.has_attributes else None
+            if key is None:
+                classes.append((idx, int(kind), None, None, None))
+                continue
+            cols, role, wk = key
+            vals = p.data.attributes[idx, cols[0]]
+            unknown = idx[np.isnan(vals)]
+            if len(unknown):
+                classes.append((unknown, int(kind), None, None, None))
+            known, v = idx[~np.isnan(vals)], vals[~np.isnan(vals)]
+            if role == "plain":
+                for value in np.unique(v):
+                    classes.append((known[v == value], int(kind), "plain", float(value), key))
+            else:
+                period = np.pi if role == "slope" else 2 * np.pi
+                width = period / ATTRIBUTE_BINS
+                b = np.minimum((np.mod(v, period) / width).astype(int), ATTRIBUTE_BINS - 1)
+                for k in np.unique(b):
+                    classes.append((known[b == k], int(kind), role,
+                                    (k * width, (k + 1) * width, period), key))
+        # finer grids for few classes, coarser for many: the lookup stays cheap to build
+        cells = int(max(48, min(cells, math.sqrt(total_cells / len(classes)))))
         lo, hi = xy.min(axis=0), xy.max(axis=0)
         span = max(float((hi - lo).max()), 1e-9)
         h = span / cells
@@ -802,30 +861,68 @@ class _NearestLookup:
         gx = lo[0] + (np.arange(nx) + 0.5) * h
         gy = lo[1] + (np.arange(ny) + 0.5) * h
         centres = np.stack(np.meshgrid(gx, gy), axis=-1).reshape(-1, 2)
-        nk = int(max(p.mkind.max(), p.dkind.max())) + 1
-        self.grid = np.full((nk, ny, nx), np.inf)
-        for k in range(nk):
-            sel = p.dkind == k
-            if sel.any():
-                d, _ = cKDTree(xy[sel]).query(centres)
-                self.grid[k] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
-                                          - 1e-12).reshape(ny, nx)
+        self.grid = np.full((len(classes), ny, nx), np.inf)
+        for c, (idx, *_rest) in enumerate(classes):
+            d, _ = cKDTree(xy[idx]).query(centres)
+            self.grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
+                                      - 1e-12).reshape(ny, nx)
+        # per model feature: its entries (class, fixed cost, turning bin, model angles)
+        ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w, e_ang = [0], [], [], [], [], [], \
+            [], []
+        for m in range(p.M):
+            for c, (idx, kind, role, val, key) in enumerate(classes):
+                if kind != p.mkind[m]:
+                    continue
+                fixed, lo_, hi_, per, wk = 0.0, 0.0, 0.0, 0.0, 0.0
+                ang = [np.nan] * 4
+                if role == "plain":
+                    a = A[m, key[0][0]]
+                    if not np.isnan(a):
+                        fixed = math.log2(key[2] * abs(a - val) + 1.0)
+                elif role is not None:
+                    vals = A[m, key[0]]
+                    vals = vals[~np.isnan(vals)][:4]
+                    if len(vals):
+                        lo_, hi_, per = val
+                        # a set's error is half the sum both ways: at least half of the
+                        # first data angle's distance to the nearest model angle
+                        wk = key[2] * (0.5 if role == "group" else 1.0)
+                        ang[:len(vals)] = vals.tolist()
+                e_class.append(c)
+                e_fixed.append(fixed)
+                e_lo.append(lo_)
+                e_hi.append(hi_)
+                e_period.append(per)
+                e_w.append(wk)
+                e_ang.append(ang)
+            ptr.append(len(e_class))
+        self.ptr = np.array(ptr, dtype=np.int64)
+        self.e_class = np.array(e_class, dtype=np.int64)
+        self.e_fixed = np.array(e_fixed, dtype=float)
+        self.e_lo = np.array(e_lo, dtype=float)
+        self.e_hi = np.array(e_hi, dtype=float)
+        self.e_period = np.array(e_period, dtype=float)
+        self.e_w = np.array(e_w, dtype=float)
+        self.e_ang = np.array(e_ang, dtype=float).reshape(-1, 4)
+        self.n_classes = len(classes)
 
 
-def _bound_kernel_py(a_idx, b_idx, dx, dy, rr, ri, model_len, order, maxsav, mkind, grid,
+def _bound_kernel_py(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, maxsav,
+                     ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w, e_ang, grid,
                      x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a, pair_constant, base,
                      budget, out):
     """Lower bounds on the representation size of the candidates of one model pair (i, j).
 
     Candidate q maps data pair (a, b) onto (i, j); model feature m then sits in the data
-    frame at u_a + (u_b - u_a) r_m with r_m = (x_m - x_i) / (x_j - x_i), and the scale is
-    s = |x_j - x_i| / |u_b - u_a|.  The bound is base - sum over model features of
-    min(max saving, S_a - cost(s * lower bound on the distance to the nearest data feature)),
-    each feature's saving taken at most once (the one-to-one constraint is relaxed, so the
-    bound never exceeds the assignment's size).  Features are visited in ``order``; the
-    loop stops once the bound exceeds ``budget`` (the partial bound is still valid).
-    ``table[k]`` is the position cost at distance k / inv_step (monotone, so flooring the
-    index gives a lower bound).
+    frame at u_a + (u_b - u_a) r_m with r_m = (x_m - x_i) / (x_j - x_i), the scale is
+    s = |x_j - x_i| / |u_b - u_a| and the rotation theta = arg(x_j - x_i) - arg(u_b - u_a).
+    The bound is base - sum over model features of min(max saving, S_a - the least, over
+    the data classes the feature may pair with, of cost(s * lower bound on the distance to
+    the class's nearest feature) + lower bound on the attribute cost), each feature's
+    saving taken at most once (the one-to-one constraint is relaxed, so the bound never
+    exceeds the assignment's size).  Features are visited in ``order``; the loop stops
+    once the bound exceeds ``budget`` (the partial bound is still valid).  ``table[k]`` is
+    the position cost at distance k / inv_step (monotone, so flooring gives a lower bound).
     """
     total_max = 0.0
     for k in range(len(order)):
@@ -835,6 +932,7 @@ def _bound_kernel_py(a_idx, b_idx, dx, dy, rr, ri, model_len, order, maxsav, mki
         ax, ay = dx[a_idx[q]], dy[a_idx[q]]
         ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
         s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
+        theta = model_angle - math.atan2(ey_, ex_)
         sav = 0.0
         remaining = total_max
         lb = base - remaining
@@ -855,15 +953,48 @@ def _bound_kernel_py(a_idx, b_idx, dx, dy, rr, ri, model_len, order, maxsav, mki
                 ix = nx - 1
             if iy >= ny:
                 iy = ny - 1
-            g = grid[mkind[m], iy, ix]
-            d = max(e, g - e) * s
-            t = int(d * inv_step)
-            if t < ntab:
-                sv = s_a - table[t] - pair_constant
-                if sv > ms:
-                    sv = ms
-                if sv > 0.0:
-                    sav += sv
+            best = s_a
+            for en in range(ptr[m], ptr[m + 1]):
+                g = grid[e_class[en], iy, ix]
+                d = max(e, g - e) * s
+                t = int(d * inv_step)
+                if t >= ntab:
+                    continue
+                cost = table[t] + e_fixed[en]
+                if cost >= best:
+                    continue
+                if e_w[en] > 0.0:
+                    per = e_period[en]
+                    lo_, hi_ = e_lo[en], e_hi[en]
+                    dmin = per
+                    for z in range(4):
+                        a = e_ang[en, z]
+                        if a != a:          # NaN: no more model angles
+                            break
+                        x = (a - theta) % per
+                        if x < 0.0:
+                            x += per
+                        if lo_ <= x <= hi_:
+                            dist = 0.0
+                        else:
+                            d1 = abs(x - lo_)
+                            d1 = min(d1, per - d1)
+                            d2 = abs(x - hi_)
+                            d2 = min(d2, per - d2)
+                            dist = min(d1, d2)
+                        if dist < dmin:
+                            dmin = dist
+                    # the set error wraps at half the period in the exact cost too
+                    if dmin > per / 2:
+                        dmin = per - dmin
+                    cost += math.log2(e_w[en] * dmin * (1.0 - 1e-12) + 1.0)
+                if cost < best:
+                    best = cost
+            sv = s_a - best - pair_constant
+            if sv > ms:
+                sv = ms
+            if sv > 0.0:
+                sav += sv
             lb = base - sav - remaining
             if lb > budget:
                 break
@@ -895,7 +1026,7 @@ class _Bounder:
         self.dy = np.ascontiguousarray(p.data.xy[:, 1])
         step = p.d_cap / self.TABLE_SIZE
         self.inv_step = 1.0 / step
-        self.table = p.position_cost(np.arange(self.TABLE_SIZE) * step)
+        self.table = p.position_cost(np.arange(self.TABLE_SIZE) * step) * (1 - 1e-12)
 
     def bounds(self, k: int, sel: np.ndarray, budget: float,
                order: np.ndarray | None = None) -> np.ndarray:
@@ -909,8 +1040,10 @@ class _Bounder:
         r = (p.mz - p.mz[i]) / base_vec
         _bound_kernel(c.aa[sel], c.bb[sel], self.dx, self.dy,
                       np.ascontiguousarray(r.real), np.ascontiguousarray(r.imag),
-                      float(abs(base_vec)), self.order if order is None else order,
-                      self.maxsav, p.mkind, L.grid, L.x0, L.y0, L.x1, L.y1, L.h, L.nx, L.ny,
+                      float(abs(base_vec)), float(np.angle(base_vec)),
+                      self.order if order is None else order, self.maxsav,
+                      L.ptr, L.e_class, L.e_fixed, L.e_lo, L.e_hi, L.e_period, L.e_w,
+                      L.e_ang, L.grid, L.x0, L.y0, L.x1, L.y1, L.h, L.nx, L.ny,
                       self.table, self.inv_step, p.s_a, p.pair_constant, p.no_match_bits,
                       float(budget), out)
         return out

@@ -362,6 +362,43 @@ def margined_binary_images(draw, margin: int, max_rows: int = 24, max_cols: int 
     return out
 
 
+#: small footprints for the grey (8-bit) properties, whose passes cost 43 cycles a row each
+GREY_SPECS = ("square:3", "cross:3", "line:3,45", "line:3,135", "rectangle:1,3",
+              "rectangle:3,1", "diamond:2", "disk:1")
+
+
+def grey_footprints():
+    """A small named footprint or a random footprint of at most 3 x 3."""
+    return st.one_of(st.sampled_from(GREY_SPECS), footprint_arrays(max_size=3))
+
+
+@st.composite
+def grey_image_pairs(draw, max_rows: int = 12, max_cols: int = 1024):
+    """Two 8-bit images of the same shape."""
+    x = draw(grey_images(max_rows=max_rows, max_cols=max_cols))
+    y = draw(grey_images(min_rows=x.shape[0], max_rows=x.shape[0], min_cols=x.shape[1],
+                         max_cols=x.shape[1]))
+    return x, y
+
+
+@st.composite
+def hit_or_miss_footprints(draw, max_size: int = 5):
+    """(hit, miss): a footprint and None (SciPy's complement), its complement, or a random
+    footprint disjoint from it (None when that is empty)."""
+    from host.footprints import as_footprint
+
+    hit = draw(footprints(max_size=max_size))
+    hit_arr = as_footprint(hit).array
+    kind = draw(st.sampled_from(["default", "complement", "disjoint"]))
+    if kind == "default":
+        return hit, None
+    if kind == "complement":
+        return hit, (~hit_arr if (~hit_arr).any() else None)
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    miss = (rng.random(hit_arr.shape) < 0.3) & ~hit_arr
+    return hit, (miss if miss.any() else None)
+
+
 @st.composite
 def machine_and_binary_image(draw, max_rows: int = 20, max_pes: int = 1024):
     """(pes, image) with the image no wider than the machine."""
@@ -470,16 +507,24 @@ def mrm_instances(draw, max_model: int = MRM_MAX_MODEL, max_data: int = MRM_MAX_
     ma = da = info = None
     if attributes:
         info = [Attribute("length", "length", 0.5), Attribute("slope", "slope", 4.0),
-                Attribute("count", "plain", 1.0)]
+                Attribute("count", "plain", 1.0), Attribute("e0", "angle", 5.0, "enter"),
+                Attribute("e1", "angle", 5.0, "enter")]
         ma = np.column_stack([rng.uniform(1, 20, m), rng.uniform(0, np.pi, m),
-                              rng.integers(1, 4, m).astype(float)])
+                              rng.integers(1, 4, m).astype(float),
+                              rng.uniform(0, 2 * np.pi, (m, 2))])
         ma[rng.random(m) < 0.2, 0] = np.nan
+        ma[rng.random(m) < 0.3, 4] = np.nan
         ma[0, 0] = 5.0
         da = np.column_stack([rng.uniform(1, 20, n), rng.uniform(0, np.pi, n),
-                              rng.integers(1, 4, n).astype(float)])
+                              rng.integers(1, 4, n).astype(float),
+                              rng.uniform(0, 2 * np.pi, (n, 2))])
+        da[rng.random(n) < 0.3, 3] = np.nan
         da[:len(keep)] = ma[keep]
         da[:len(keep), 0] /= T.s
         da[:len(keep), 1] = np.mod(da[:len(keep), 1] - T.theta, np.pi)
+        da[:len(keep), 3:] = np.mod(da[:len(keep), 3:] - T.theta, 2 * np.pi)
+        if np.isnan(da[:, 3:]).all():
+            da[0, 3] = 1.0
         da[rng.random(n) < 0.2, 1] = np.nan
         da[0, 1] = 1.0
         if np.isnan(da[:, 0]).all():
