@@ -607,6 +607,7 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
            dont_care_rate: float = 1 / 3, shift="floor",
            species: Mapping[str, Sequence[int] | np.ndarray] | None = None,
            record_every: int = 1, target_class: int | None = None, covering: int = 0,
+           stop_at: float | None = None,
            progress: Callable[[int, int], None] | None = None,
            initial: Sequence[str] | None = None) -> Evolution:
     """Evolve a population of classifiers for the messages with the seed's genetic algorithm.
@@ -660,6 +661,9 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         turned into ``#`` with probability ``dont_care_rate``, predicting its class.  Only
         messages of ``target_class`` (or of either class without one) are covered.
         0 (the default) is the seed's algorithm.
+    stop_at : float, optional
+        Stop after the first generation whose best fitness reaches this (the history then
+        ends there; ``params["generations_run"]`` says how many ran).
     progress : callable(generation, generations), optional
         Called after every generation (the CLI draws a progress bar with it).
     initial : sequence of str, optional
@@ -802,10 +806,13 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
         incorrect[victims] = c_incorrect
         if names:
             cover[victims] = _cover(c_matched, sp_masks)
-        if g % record_every == 0 or g == generations:
+        done = stop_at is not None and float(fit.max()) >= stop_at
+        if g % record_every == 0 or g == generations or done:
             record(g)
         if progress is not None:
             progress(g, generations)
+        if done:
+            break
 
     hist = History(np.array(rec_gen), np.array(rec_best), np.array(rec_mean),
                    np.array(rec_distinct))
@@ -826,7 +833,8 @@ def evolve(messages, *, population: int = 200, generations: int = 300, crowding:
                   seed=seed, offspring=offspring, crowding_factor=int(crowding_factor),
                   crossover_rate=crossover_rate, mutation_rate=mutation_rate,
                   dont_care_rate=dont_care_rate, shift=shift, messages=ms.n,
-                  target_class=target_class, covering=covering)
+                  target_class=target_class, covering=covering, stop_at=stop_at,
+                  generations_run=int(rec_gen[-1]))
     default = 1 if ms.frac1 > 0.5 else 0
     return Evolution(best=strings[ib], best_fitness=float(fit[ib]),
                      population=list(zip(strings, fit.tolist())), history=hist,

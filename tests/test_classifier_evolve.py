@@ -29,7 +29,7 @@ def test_the_seeds_six_order_1_messages_are_classified_all_correctly_in_19_of_20
     solved = 0
     for seed in range(20):
         run = clf.evolve(SEED_MESSAGES, population=200, generations=1200, seed=seed,
-                         dont_care_rate=1 / 3, record_every=100)
+                         dont_care_rate=1 / 3, record_every=100, stop_at=3 * 42 + 1)
         if clf.classifies_all(run.best, SEED_MESSAGES):
             solved += 1
             # 3 * 42 for the classifications, plus at most 42 matched bits
@@ -64,6 +64,13 @@ def test_the_history_records_every_generation_and_the_best_never_exceeds_the_max
     assert (h.mean <= h.best + 1e-9).all()
     assert (h.best <= 3 * 42 + 42).all()
     assert ((h.distinct >= 1) & (h.distinct <= 40)).all()
+
+
+def test_stop_at_ends_the_run_at_the_first_generation_reaching_it():
+    run = clf.evolve(SEED_MESSAGES, population=200, generations=1200, seed=0, stop_at=127)
+    g = run.params["generations_run"]
+    assert g < 1200 and run.history.generation[-1] == g
+    assert run.history.best[-1] >= 127 and (run.history.best[:-1] < 127).all()
 
 
 def test_record_every_thins_the_history_but_keeps_the_last_generation():
