@@ -10,8 +10,8 @@ from hypothesis import given, strategies as st
 
 from host import morphology, reference
 from host.footprints import as_footprint
-from tests.strategies import (binary_images, footprints, machine_and_binary_image,
-                              machine_sizes)
+from tests.strategies import (binary_images, footprints, hit_or_miss_footprints,
+                              machine_and_binary_image, machine_sizes)
 
 OPS = ("erode", "dilate", "opening", "closing")
 
@@ -31,17 +31,10 @@ def test_operation_equals_scipy_for_random_images_and_footprints(op, case, footp
     assert stats["cycles"] == expected_cycles(stats, image.shape[0])
 
 
-@given(case=machine_and_binary_image(), hit=footprints(max_size=5), data=st.data())
-def test_hit_or_miss_equals_scipy(case, hit, data):
+@given(case=machine_and_binary_image(), footprints_pair=hit_or_miss_footprints())
+def test_hit_or_miss_equals_scipy(case, footprints_pair):
     pes, image = case
-    hit_arr = as_footprint(hit).array
-    miss = data.draw(st.one_of(st.none(), st.just("complement"), st.just("disjoint")))
-    if miss == "complement":
-        miss = ~hit_arr if (~hit_arr).any() else None
-    elif miss == "disjoint":
-        rng = np.random.default_rng(data.draw(st.integers(0, 1000)))
-        m = (rng.random(hit_arr.shape) < 0.3) & ~hit_arr
-        miss = m if m.any() else None
+    hit, miss = footprints_pair
     out, stats = morphology.hit_or_miss(image, hit, miss, pes=pes, return_stats=True)
     np.testing.assert_array_equal(out, reference.hit_or_miss(image, hit, miss))
     assert stats["cycles"] == expected_cycles(stats, image.shape[0])

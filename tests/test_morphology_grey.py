@@ -9,21 +9,11 @@ from hypothesis import given, strategies as st
 
 from host import morphgen, morphology, reference
 from host.footprints import as_footprint
-from tests.strategies import grey_images, machine_sizes
-
-SMALL = st.one_of(st.sampled_from(["square:3", "cross:3", "line:3,45", "line:3,135",
-                                   "rectangle:1,3", "rectangle:3,1", "diamond:2"]),
-                  st.builds(lambda seed: _random3(seed), st.integers(0, 2**32 - 1)))
-
-
-def _random3(seed):
-    arr = np.random.default_rng(seed).random((3, 3)) < 0.5
-    arr[1, 1] |= not arr.any()
-    return arr
+from tests.strategies import grey_footprints, grey_images, machine_sizes
 
 
 @pytest.mark.parametrize("op", ["grey_erode", "grey_dilate"])
-@given(pes=machine_sizes(max_pes=128), data=st.data(), footprint=SMALL)
+@given(pes=machine_sizes(max_pes=128), data=st.data(), footprint=grey_footprints())
 def test_grey_operation_equals_scipy_with_reflect_borders(op, pes, data, footprint):
     image = data.draw(grey_images(max_rows=10, max_cols=pes - 2))
     out, stats = getattr(morphology, op)(image, footprint, pes=pes, return_stats=True)

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from host import reference, run_program
-from tests.strategies import binary_images, grey_images, machine_sizes
+from tests.strategies import grey_image_pairs, machine_and_binary_image, machine_sizes
 
 #: program -> (cycles per row, constant cycles): the derivation is in each program's header
 #: comment and in docs/programs.md.
@@ -25,14 +25,8 @@ BINARY = [n for n, (_, ins, _) in reference.PROGRAMS.items() if ins == ("SRC",)]
 GREY = [n for n, (_, ins, _) in reference.PROGRAMS.items() if ins == ("X", "Y")]
 
 
-@st.composite
-def machine_and_image(draw, images):
-    pes = draw(machine_sizes())
-    return pes, draw(images(max_rows=24, max_cols=pes))
-
-
 @pytest.mark.parametrize("name", BINARY)
-@given(case=machine_and_image(binary_images))
+@given(case=machine_and_binary_image(max_rows=24))
 def test_binary_program_equals_its_reference_and_costs_its_cycles_per_row(name, case):
     pes, image = case
     fn, _, out = reference.PROGRAMS[name]
@@ -45,9 +39,7 @@ def test_binary_program_equals_its_reference_and_costs_its_cycles_per_row(name, 
 @pytest.mark.parametrize("name", GREY)
 @given(pes=machine_sizes(), data=st.data())
 def test_eight_bit_program_equals_its_reference_and_costs_its_cycles_per_row(name, pes, data):
-    x = data.draw(grey_images(max_rows=12, max_cols=pes))
-    y = data.draw(grey_images(min_rows=x.shape[0], max_rows=x.shape[0], min_cols=x.shape[1],
-                              max_cols=x.shape[1]))
+    x, y = data.draw(grey_image_pairs(max_cols=pes))
     fn, _, out = reference.PROGRAMS[name]
     result = run_program(name, {"X": x, "Y": y}, pes=pes)
     assert result.outputs[out].dtype == np.uint8
