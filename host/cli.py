@@ -21,6 +21,7 @@ SUBCOMMAND_MODULES = [
     "host.cli_morph",
     "host.cli_pond",
     "host.cli_classify",
+    "host.cli_match",
 ]
 
 

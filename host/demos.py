@@ -7,4 +7,5 @@ The first entry is the default.
 
 DEMOS: dict[str, str] = {
     "erode": "host.cli_run:demo_erode",
+    "match": "host.demo_match:run",
 }
