@@ -37,6 +37,7 @@
 .param RUNOUT, 0         ; 1: run to HORIZON even after every pair has met (for pictures)
 .param NMEET, NPAIRS     ; stop after this many meetings (pairs whose ACTIVE bit is set)
 .param CROSS, 0          ; c > 0: test only the pairs (i < c <= j), in that order (tables too)
+.param NOCOUNT, 0        ; 1: meetings report t only (the waves field comes from count passes)
 .param MODE, 0           ; 0: meetings; 1: count only (a pass of the multi-pass run)
 .param NENTRIES, 0       ; MODE 1: midpoints to probe, sorted by step (tables PT, PMY, PMX)
 .param TBITS, 1          ; MODE 1: bits of a step number
@@ -50,6 +51,7 @@
 .plane PMX, PROWS * MXBITS
 .plane SRCY, SROWS * MYBITS
 .plane PT, PROWS * TBITS * MODE + 1 - MODE
+.plane FROZEN, SROWS     ; 1 bit per source: its wave is no longer needed, skip its dilation
 
 ; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, column r11
 .macro READBITS DST, TABLE, NB, PR
@@ -231,6 +233,8 @@ meet:   ld   a, [ACTIVE + r10]
         andn a, a, [r11]
         st   [ACTIVE + r10], a
         addi r13, r13, 1
+        li   r0, NOCOUNT
+        bne  r0, 0, not_j
         READBITS r4, PMX, MXBITS, PROWS
         addi r4, r4, ONEHOT         ; r4: the one-hot row of column mx
         li   r9, 0
@@ -264,8 +268,13 @@ dilate_all:
         li   r10, 0
         li   r11, ONEHOT
 dilate_next:
+        ld   a, [FROZEN + r10]
+        and  a, a, [r11]
+        gor
+        bf   dilate_skip            ; the host froze this wave
         READBITS r1, SRCY, MYBITS, SROWS
         call dilate
+dilate_skip:
         NEXT_ENTRY
         addi r2, r2, STRIDE
         blt  r2, WAVES_END, dilate_next

@@ -55,7 +55,7 @@ def memory_needed(n: int, shape, *, entries: int | None = None) -> int:
     tables = (p["COLS"] + 2) + (p["PROWS"] + 2) + (p["PROWS"] * p["MYBITS"] + 2) + \
         (p["PROWS"] * p["MXBITS"] + 2) + (p["SROWS"] * p["MYBITS"] + 2)
     pt = p["PROWS"] * _tbits(shape) if entries is not None else 1
-    return waves + tables + pt + 2
+    return waves + tables + pt + 2 + p["SROWS"] + 2
 
 
 def max_sources(shape, mem_bits: int = 32768) -> int:
@@ -79,7 +79,7 @@ def _assemble(params: tuple) -> Program:
 
 def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None = None,
                 step_sync: bool = False, run_out: bool = False, meetings: int | None = None,
-                entries: int | None = None, cross: int = 0) -> Program:
+                entries: int | None = None, cross: int = 0, count: bool = True) -> Program:
     """The assembled program for ``n`` sources on ``shape`` (cached by its parameters).
 
     ``meetings``: stop after that many meetings (default: every pair); ``entries``: a
@@ -89,6 +89,7 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     p = _layout(n, shape, entries if entries is not None else
                 (cross * (n - cross) if cross else None))
     p["CROSS"] = int(cross)
+    p["NOCOUNT"] = int(not count)
     p["METRIC"] = METRIC_CODES[check_metric(metric)]
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
@@ -257,11 +258,14 @@ class _Pass:
         self.instructions += m.instructions
         self.steps = max(self.steps, m.get_register(12))
 
-    def meetings(self, *, horizon=None, frames=False, active=None, cross: int = 0):
+    def meetings(self, *, horizon=None, frames=False, active=None, cross: int = 0,
+                 count: bool = True):
         """Run MODE 0; returns (t, i, j, waves over this pass's sources) per meeting.
 
         ``cross`` = c > 0 tests only the pairs (i < c <= j); ``active`` then has one entry
-        per such pair (i-major), else one per pair i < j.
+        per such pair (i-major), else one per pair i < j.  Without ``count`` the waves
+        field is not counted (None) and the host freezes every wave whose active pairs
+        have all met (its dilation is skipped from then on).
         """
         rows, cols = self.shape
         xy = self.xy
@@ -271,7 +275,7 @@ class _Pass:
             np.asarray(active, dtype=np.int64)
         prog = program_for(n, self.shape, metric=self.metric, horizon=horizon,
                            step_sync=frames, run_out=frames, meetings=int(act.sum()),
-                           cross=cross)
+                           cross=cross, count=count)
         m = self._load(prog)
         pr = prog.params["PROWS"]
         _write_packed(m, prog.planes["ACTIVE"].address, act, 1, pr, cols)
@@ -282,6 +286,8 @@ class _Pass:
         if frames:
             self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
         events = []
+        remaining = np.bincount(np.concatenate([ii[act > 0], jj[act > 0]]), minlength=n)
+        frozen = np.zeros(prog.params["SROWS"] * cols, dtype=np.int64)
         while self._run() != "halt":
             self.syncs += 1
             if _is_step_sync(prog, m.pc):
@@ -289,13 +295,23 @@ class _Pass:
                 continue
             i = (m.get_register(5) - self.waves0) // self.stride
             j = (m.get_register(6) - self.waves0) // self.stride
-            events.append((m.get_register(12), i, j, m.get_register(9)))
+            events.append((m.get_register(12), i, j, m.get_register(9) if count else None))
+            if not count:
+                for k in (i, j):
+                    remaining[k] -= 1
+                    if remaining[k] == 0:  # no pair of k is left: freeze its wave
+                        frozen[k] = 1
+                        row = k // cols
+                        m.write_plane(prog.planes["FROZEN"].address + row,
+                                      frozen[row * cols:(row + 1) * cols][None, :] > 0)
         self._finish()
         return events
 
-    def counts(self, t, my, mx):
+    def counts(self, t, my, mx, exclude=None):
         """Run MODE 1: for each entry, how many of this pass's waves cover (mx, my) at
-        step t - 1.  Entries must be sorted by t."""
+        step t - 1.  Entries must be sorted by t.  ``exclude[e]``: local ids whose waves do
+        not count for entry e (the pair's own sources); the host reads their pixel through
+        the port at the entry's sync and takes them off."""
         cols = self.shape[1]
         prog = program_for(len(self.xy), self.shape, metric=self.metric, entries=len(t))
         m = self._load(prog)
@@ -306,7 +322,12 @@ class _Pass:
         out = []
         while self._run() != "halt":
             self.syncs += 1
-            out.append(m.get_register(9))
+            e = len(out)
+            w = m.get_register(9)
+            for k in (exclude[e] if exclude is not None else ()):
+                row = m.read_plane(self.waves0 + k * self.stride + int(my[e]), 1, cols)
+                w -= int(row[0, int(mx[e])])
+            out.append(w)
         self._finish()
         if len(out) != len(t):
             raise RuntimeError(f"count pass reported {len(out)} of {len(t)} midpoints")
@@ -324,9 +345,10 @@ class _Pass:
 def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
                progress) -> PondResult:
     """More sources than one pass holds: groups of g sources.  A meeting pass loads two
-    groups and finds the meetings of the pairs not found yet (with the waves count over
-    those two groups); a count pass loads one other group and probes the midpoints of those
-    pairs at the step before their meeting.  Every t and every count comes from the array."""
+    groups and finds the meetings of the pairs not found yet (a wave is frozen once its
+    pairs have all met); a count pass loads one group and probes the midpoints of all pairs
+    at the step before their meeting (the pair's own sources taken off through the port).
+    Every t and every count comes from the array."""
     n = len(xy)
     g = fit // 2
     if g < 1:
@@ -352,8 +374,9 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
                 continue
             progress(f"meeting pass: groups {a} and {b} of {ng} ({int(active.sum())} pairs)")
             ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
-            for t, p, q, w in ps.meetings(horizon=horizon, active=active, cross=cross):
-                found[_pair(ids[p], ids[q])] = [t, w, {a, b}]
+            for t, p, q, _ in ps.meetings(horizon=horizon, active=active, cross=cross,
+                                          count=False):
+                found[_pair(ids[p], ids[q])] = [t, 0, set()]
             _accumulate(total, ps)
             passes += 1
     # count passes: every group not yet counted for a pair
@@ -362,8 +385,10 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
         if not todo:
             continue
         sub = xy[groups[c]]
+        local = {int(g_): k for k, g_ in enumerate(groups[c])}
         t = np.array([e[0] for e in todo], dtype=np.int64)
         pairs = [e[1] for e in todo]
+        exclude = [[local[s_] for s_ in pair if s_ in local] for pair in pairs]
         my = np.array([(xy[i, 1] + xy[j, 1]) // 2 for i, j in pairs], dtype=np.int64)
         mx = np.array([(xy[i, 0] + xy[j, 0]) // 2 for i, j in pairs], dtype=np.int64)
         room = _max_entries(len(sub), shape, mem_bits)
@@ -374,7 +399,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
             sl = slice(lo, lo + room)
             progress(f"count pass: group {c} of {ng} ({len(t[sl])} midpoints)")
             ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
-            for pair, w in zip(pairs[sl], ps.counts(t[sl], my[sl], mx[sl])):
+            for pair, w in zip(pairs[sl], ps.counts(t[sl], my[sl], mx[sl], exclude[sl])):
                 found[pair][1] += w
                 found[pair][2].add(c)
             _accumulate(total, ps)
