@@ -213,14 +213,14 @@ def bench_disjunctive(seeds: int, baselines: bool) -> dict:
 
 
 def bench_lcs(seeds: int, episodes: int) -> dict:
-    from host.lcs import ClassifierSystem
+    from host.lcs import ClassifierSystem, train_with_restarts
 
     say(f"## lcs: conjunction of two orders (kind='equal'), 100 images per class; the full "
         f"classifier system ({episodes} episodes) against one GA population per order")
     train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1))
     test_classes = pc.conjunction_of_orders(100, seed=2)
     test = pc.messages_for_images(test_classes)
-    out = {"per_order_ga": [], "lcs": []}
+    out = {"per_order_ga": [], "lcs": [], "lcs_restarts": []}
     for seed in range(seeds):
         t = time.perf_counter()
         ga = clf.evolve_orders(train, seed=seed, population=200, generations=500,
@@ -237,10 +237,20 @@ def bench_lcs(seeds: int, episodes: int) -> dict:
         out["per_order_ga"].append({"seed": seed, "test_accuracy": ga_acc, "wall_s": t_ga})
         out["lcs"].append({"seed": seed, "test_accuracy": curve[-1], "curve": curve,
                            "wall_s": t_cs})
+        t = time.perf_counter()
+        rs = train_with_restarts(train, episodes=episodes, restart_every=5000, seed=seed)
+        t_rs = time.perf_counter() - t
+        rs_acc = rs.system.accuracy(test, test_classes.labels)
+        out["lcs_restarts"].append({"seed": seed, "test_accuracy": rs_acc, "wall_s": t_rs,
+                                    "systems": len(rs.seeds),
+                                    "training_accuracy": rs.training_accuracy})
         say(f"  seed {seed}: per-order GA {ga_acc:.3f} ({t_ga:.1f} s); classifier system "
-            f"{' -> '.join(f'{a:.3f}' for a in curve)} ({t_cs:.1f} s)")
+            f"{' -> '.join(f'{a:.3f}' for a in curve)} ({t_cs:.1f} s); with restarts "
+            f"{rs_acc:.3f} after {len(rs.seeds)} system(s) ({t_rs:.1f} s)")
     solved = sum(r["test_accuracy"] >= 0.95 for r in out["lcs"])
-    say(f"  classifier system >= 95 % held-out in {solved}/{seeds} seeds; per-order GA best "
+    solved_r = sum(r["test_accuracy"] >= 0.95 for r in out["lcs_restarts"])
+    say(f"  classifier system >= 95 % held-out in {solved}/{seeds} seeds, with restarts "
+        f"every 5000 episodes in {solved_r}/{seeds}; per-order GA best "
         f"{max(r['test_accuracy'] for r in out['per_order_ga']):.3f}")
     return out
 

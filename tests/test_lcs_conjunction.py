@@ -8,7 +8,7 @@ from host import classifier as clf
 from host import point_classes as pc
 from host.classifier import _pack, message_matrix
 from host.errors import UserError
-from host.lcs import DECIDER, POSTER, ClassifierSystem, LCSConfig
+from host.lcs import DECIDER, POSTER, ClassifierSystem, LCSConfig, train_with_restarts
 
 
 def words_of(messages):
@@ -125,3 +125,17 @@ def test_images_with_mixed_class_bits_are_a_user_error():
     with pytest.raises(UserError, match="disagree"):
         ClassifierSystem(LCSConfig(population=20, ga_offspring=2)).train(
             [[message(0, 0), message(0, 1)]], episodes=1)
+
+
+def test_restarts_drop_unpromising_systems_and_keep_the_best():
+    imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0))
+    cfg = LCSConfig(population=40, ga_offspring=4)
+    # nothing is promising: every chunk is a fresh system, the best by training accuracy
+    r = train_with_restarts(imgs, episodes=600, restart_every=200, promising=1.1, target=1.1,
+                            config=cfg, seed=1)
+    assert r.seeds == [1000, 1001, 1002] and r.episodes == 600
+    assert r.system.accuracy(imgs) == max(r.training_accuracy)
+    # everything reaches the target: one system gets the whole budget
+    r = train_with_restarts(imgs, episodes=600, restart_every=200, target=0.0, config=cfg,
+                            seed=1)
+    assert r.seeds == [1000] and r.episodes == 600 and r.system.episodes == 600
