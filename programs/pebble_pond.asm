@@ -5,7 +5,7 @@
 ; element (3x3 square or 3x3 cross) in place.
 ;
 ; Pair test.  For sources i < j, let my = floor((y_i + y_j) / 2).  The first overlap of the
-; two waves always contains a pixel of row my (tested for every offset and schedule in
+; two waves always contains a pixel of row my (proved in docs/pebble_pond.md, tested in
 ; tests/test_pebble_pond_array.py), and overlaps only grow, so "the waves of i and j have
 ; met by step t" is exactly "rows my of the two waves dilated once more share a pixel":
 ; two one-row lookahead dilations, an and, a gor.  Row my of a pair comes from the table
