@@ -133,7 +133,9 @@ class Source:
         self.cost[1] += per_row + 1
 
     def text(self) -> str:
-        return "\n".join(self.decls + self.code + ["        halt", ""])
+        cost = f"; cost model: constant {self.cost[0]}, per row {self.cost[1]}"
+        return "\n".join(self.decls[:1] + [cost] + self.decls[1:] + self.code
+                         + ["        halt", ""])
 
     def total_cycles(self, rows: int) -> int:
         """The cycle count of the program (no data-dependent loops), halt included."""
@@ -953,6 +955,16 @@ def shipped_programs() -> dict[str, str]:
         "thin": thin_program([G123_LUT, G123P_LUT]).text(),
         "skeletonize": thin_program(skeletonize_tables()).text(),
     }
+
+
+def cost_model(text: str) -> tuple[int, int]:
+    """The (constant, per row) cost model a generated program states in its header."""
+    import re
+
+    m = re.search(r"^; cost model: constant (\d+), per row (\d+)$", text, re.M)
+    if m is None:
+        raise ValueError("not a generated program (no cost model line)")
+    return int(m.group(1)), int(m.group(2))
 
 
 def write_shipped_programs(folder=None) -> list[str]:

@@ -346,7 +346,8 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     if (marker & ~mask).any():
         raise UserError("reconstruct: the marker must lie under the mask (marker <= mask), "
                         "as skimage.morphology.reconstruction requires; use marker & mask")
-    src = morphgen.reconstruct_program(_connectivity(footprint)).text()
+    src = _shipped({"square3": "reconstruct8", "cross3": "reconstruct4"}[
+        _connectivity(footprint)])[0]
     width = marker.shape[1]
     strips = strip_bounds(width, pes, 1)
     total = None
@@ -505,11 +506,16 @@ def grey_dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES,
 
 # --- thinning ------------------------------------------------------------------------------
 @functools.lru_cache(maxsize=4)
-def _thin_source() -> tuple[str, tuple[int, int], int]:
-    from skimage.morphology._skeletonize import G123_LUT, G123P_LUT
+def _shipped(name: str) -> tuple[str, tuple[int, int]]:
+    """A generated program shipped in programs/ (kept current by a test) and its cost."""
+    import programs
 
-    src = morphgen.thin_program([G123_LUT, G123P_LUT])
-    return src.text(), tuple(src.cost)
+    text = programs.path(name).read_text(encoding="utf-8")
+    return text, morphgen.cost_model(text)
+
+
+def _thin_source() -> tuple[str, tuple[int, int]]:
+    return _shipped("thin")
 
 
 def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
@@ -543,10 +549,8 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     return _finish(out, stats, return_stats, t0)
 
 
-@functools.lru_cache(maxsize=4)
 def _skeletonize_source() -> tuple[str, tuple[int, int]]:
-    src = morphgen.thin_program(morphgen.skeletonize_tables())
-    return src.text(), tuple(src.cost)
+    return _shipped("skeletonize")
 
 
 def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
