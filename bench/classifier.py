@@ -11,6 +11,8 @@ Sections (all by default; pick with --only):
   training, 2000 test messages): our GA against scikit-ExSTraCS, xcsf and a decision tree
   (scikit-learn), with wall time, test accuracy and, for ours, per-species survival over
   time.  Baselines that are not installed are reported as such (``pip install .[bench]``).
+- ``source``: whether host.pebble_pond.run (the array) gives exactly the reference's
+  messages on every image set the experiments use (they run on the reference for speed).
 - ``lcs``: the conjunction-of-two-orders images: the full classifier system (host.lcs)
   against one GA population per message order, held-out accuracy over seeds.
 
@@ -217,9 +219,9 @@ def bench_lcs(seeds: int, episodes: int) -> dict:
 
     say(f"## lcs: conjunction of two orders (kind='equal'), 100 images per class; the full "
         f"classifier system ({episodes} episodes) against one GA population per order")
-    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1))
+    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1), source="reference")
     test_classes = pc.conjunction_of_orders(100, seed=2)
-    test = pc.messages_for_images(test_classes)
+    test = pc.messages_for_images(test_classes, source="reference")
     out = {"per_order_ga": [], "lcs": [], "lcs_restarts": []}
     for seed in range(seeds):
         t = time.perf_counter()
@@ -255,9 +257,30 @@ def bench_lcs(seeds: int, episodes: int) -> dict:
     return out
 
 
+def bench_source() -> dict:
+    say("## source: are the array's messages (host.pebble_pond.run) the reference's, for the "
+        "image sets the experiments use?")
+    sets = [("triangles 60/class seed 5", pc.triangles(60, seed=5)),
+            ("triangles 100/class seed 99", pc.triangles(100, seed=99)),
+            ("a_or_b 100/class seed 3", pc.a_or_b(100, seed=3)),
+            ("conjunction 100/class seed 1", pc.conjunction_of_orders(100, seed=1)),
+            ("conjunction 100/class seed 2", pc.conjunction_of_orders(100, seed=2))]
+    out = {}
+    for name, c in sets:
+        t = time.perf_counter()
+        arr = pc.messages_for_images(c, source="array")
+        t_arr = time.perf_counter() - t
+        t = time.perf_counter()
+        ref = pc.messages_for_images(c, source="reference")
+        t_ref = time.perf_counter() - t
+        out[name] = {"equal": arr == ref, "array_s": t_arr, "reference_s": t_ref}
+        say(f"  {name}: equal {arr == ref}; array {t_arr:.1f} s, reference {t_ref:.2f} s")
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive,lcs")
+    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive,lcs,source")
     ap.add_argument("--lcs-seeds", type=int, default=8)
     ap.add_argument("--lcs-episodes", type=int, default=40000)
     ap.add_argument("--seeds", type=int, default=20, help="seeds for seed1 and aorb")
@@ -277,6 +300,8 @@ def main(argv=None) -> int:
         res["disjunctive"] = bench_disjunctive(args.disjunctive_seeds, not args.no_baselines)
     if "lcs" in which:
         res["lcs"] = bench_lcs(args.lcs_seeds, args.lcs_episodes)
+    if "source" in which:
+        res["source"] = bench_source()
     if args.json:
         from host.io import atomic_write_json
 

@@ -287,9 +287,10 @@ def _add_data_args(p, *, default_classes):
     g.add_argument("--images", type=int, default=None if default_classes is None else 50,
                    help="images per class (default 50)")
     g.add_argument("--image-seed", type=int, default=0, help="seed of the image generator")
-    g.add_argument("--source", default="reference", choices=pc.SOURCES,
+    g.add_argument("--source", default="auto", choices=pc.SOURCES,
                    help="Pebble_Pond messages from the emulated array (array), the NumPy "
-                        "reference (reference, default) or the array when available (auto)")
+                        "reference (reference; the same messages, about 100 times faster) "
+                        "or the array when available (auto, default)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
 

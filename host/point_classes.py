@@ -314,7 +314,7 @@ def resolve_source(source: str) -> str:
     return source
 
 
-def image_messages(points, shape, class_bit: int, *, source: str = "reference",
+def image_messages(points, shape, class_bit: int, *, source: str = "auto",
                    metric: str = "octagonal", horizon: int | None = None,
                    saturate: bool = False) -> list[str]:
     """The encoded Pebble_Pond messages of one image, in order of arrival.
@@ -325,9 +325,10 @@ def image_messages(points, shape, class_bit: int, *, source: str = "reference",
     shape : (rows, cols)
     class_bit : int
         The image's class, put in every message's last bit.
-    source : {"reference", "array", "auto"}
+    source : {"auto", "array", "reference"}
         ``"array"``: ``host.pebble_pond.run`` on the emulated AIS-5000; ``"reference"``:
-        ``host.pebble_pond.reference_messages``; ``"auto"``: the array if it exists.
+        ``host.pebble_pond.reference_messages`` (the NumPy brute force, about 100 times
+        faster); ``"auto"`` (default): the array if it exists.
     metric : str
     horizon : int, optional
         Keep only the messages with ``t <= horizon``.
@@ -337,7 +338,7 @@ def image_messages(points, shape, class_bit: int, *, source: str = "reference",
     Examples
     --------
     >>> from host.classifier import describe
-    >>> describe(image_messages([(5, 5), (9, 5), (8, 4)], (16, 16), 1)[0])
+    >>> describe(image_messages([(5, 5), (9, 5), (8, 4)], (16, 16), 1, source="reference")[0])
     '0000001|0000|0010|0001000|0000100|0000|00101101|1'
     """
     from . import pebble_pond
@@ -346,7 +347,7 @@ def image_messages(points, shape, class_bit: int, *, source: str = "reference",
         raise UserError(f"class bit {class_bit} is not 0 or 1")
     src = resolve_source(source)
     if src == "array":
-        result = pebble_pond.run(points, shape, metric=metric)
+        result = pebble_pond.run(points, shape, metric=metric, horizon=horizon)
         msgs = list(result.messages)
         if horizon is not None:
             msgs = [m for m in msgs if m.t <= horizon]
@@ -355,7 +356,7 @@ def image_messages(points, shape, class_bit: int, *, source: str = "reference",
     return [pebble_pond.encode(m, class_bit, saturate=saturate) for m in msgs]
 
 
-def messages_for_images(classes: ImageClasses, *, source: str = "reference",
+def messages_for_images(classes: ImageClasses, *, source: str = "auto",
                         metric: str = "octagonal", progress=None) -> list[list[str]]:
     """The encoded messages of every image (a list per image, in arrival order).
 

@@ -13,6 +13,7 @@ def test_train_writes_a_json_record_and_a_png_and_test_reads_it_back(tmp_path, c
     code = main(["classify", "train", "--classes", "a-or-b", "--images", "30", "--order", "1",
                  "--generations", "60", "--crowding", "--target-class", "1", "--covering", "2",
                  "--dont-care-rate", "0.85", "--record-every", "10", "--out", str(out),
+                 "--source", "reference",
                  "--plot", str(png), "--json", "--quiet"])
     assert code == 0
     summary = json.loads(capsys.readouterr().out)
@@ -22,10 +23,13 @@ def test_train_writes_a_json_record_and_a_png_and_test_reads_it_back(tmp_path, c
     assert clf.fitness(best["classifier"], _order1_of(record)) == pytest.approx(best["fitness"])
     assert set(record["best"][0]["species_at_end"]) == {"other", "A", "B"}
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    code = main(["classify", "test", str(out), "--images", "20", "--json", "--quiet"])
+    # held-out images through Pebble_Pond on the emulated array
+    code = main(["classify", "test", str(out), "--images", "20", "--json", "--quiet",
+                 "--source", "array"])
     assert code == 0
     tested = json.loads(capsys.readouterr().out)
     assert tested["images"] == 40 and tested["data"]["image_seed"] == 1
+    assert tested["data"]["source"] == "array"
     assert 0.0 <= tested["accuracy"] <= 1.0
 
 
@@ -34,7 +38,7 @@ def _order1_of(record):
 
     data = record["data"]
     images = pc.messages_for_images(pc.a_or_b(data["images_per_class"],
-                                              seed=data["image_seed"]))
+                                              seed=data["image_seed"]), source="reference")
     return [m[0] for m in images]
 
 

@@ -31,7 +31,7 @@ def test_the_seeds_class1_1_triangle_is_one_of_the_shapes_drawn():
 
 def test_vertical_and_horizontal_sets_have_theta_0_and_90():
     vh = pc.vertical_horizontal(20, seed=0)
-    ims = pc.messages_for_images(vh)
+    ims = pc.messages_for_images(vh, source="reference")
     for msgs, c in zip(ims, vh.labels):
         thetas = {clf.fields_of_message(m)["theta"] for m in msgs}
         assert thetas == ({0} if c == 1 else {90})
@@ -49,7 +49,7 @@ def test_a_or_b_class_1_is_vertical_or_horizontal_and_class_0_slanted():
 
 def test_in_a_or_b_the_one_theta_pattern_for_both_0_and_90_covers_most_of_class_0():
     ab = pc.a_or_b(200, seed=1)
-    ims = pc.messages_for_images(ab)
+    ims = pc.messages_for_images(ab, source="reference")
     union = "#" * 33 + "0#0##0#0" + "1"
     both = [m[0] for m in ims]
     assert clf.classifies_all(union, [m for m in both if m[-1] == "1"] + ["0" * 42]) is False
@@ -66,7 +66,7 @@ def test_in_a_or_b_the_one_theta_pattern_for_both_0_and_90_covers_most_of_class_
 
 def test_in_the_conjunction_of_orders_neither_message_alone_says_anything_about_the_class():
     cj = pc.conjunction_of_orders(40, seed=3)
-    ims = pc.messages_for_images(cj)
+    ims = pc.messages_for_images(cj, source="reference")
     assert all(len(m) == 2 for m in ims)
     for order in (1, 2):
         for cls in (0, 1):
@@ -102,10 +102,10 @@ def test_an_unknown_message_source_is_a_user_error():
 def test_many_training_images_classify_held_out_triangles_and_use_the_true_fields():
     train = pc.triangles(60, seed=5)
     test = pc.triangles(100, seed=99)
-    train_msgs = pc.messages_for_images(train)
-    test_msgs = pc.messages_for_images(test)
+    train_msgs = pc.messages_for_images(train, source="reference")
+    test_msgs = pc.messages_for_images(test, source="reference")
     # the fields that truly separate the classes at each order, on a large sample
-    sample = pc.messages_for_images(pc.triangles(400, seed=12345))
+    sample = pc.messages_for_images(pc.triangles(400, seed=12345), source="reference")
     true_fields = {k: set(pc.separating_fields(sample, k)) for k in (1, 2, 3)}
     assert true_fields[1] == true_fields[2] == {"j", "theta"} and true_fields[3] == set()
     for seed in range(4):
@@ -122,3 +122,12 @@ def test_many_training_images_classify_held_out_triangles_and_use_the_true_field
         assert complete >= 1
         # order 3 (the base) separates nothing: it must not get a say
         assert run.weights[2] < 0.5
+
+
+@pytest.mark.parametrize("gen", [pc.triangles, pc.vertical_horizontal, pc.a_or_b,
+                                 pc.conjunction_of_orders])
+def test_the_array_gives_the_reference_messages_for_every_image_class(gen):
+    classes = gen(2, seed=7)
+    assert pc.resolve_source("auto") == "array"
+    assert pc.messages_for_images(classes, source="array") == \
+        pc.messages_for_images(classes, source="reference")

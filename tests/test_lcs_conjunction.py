@@ -87,16 +87,16 @@ def test_the_genetic_step_keeps_the_shares_of_posters_and_deciders():
 
 
 def test_runs_are_deterministic_for_a_seed():
-    imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0))
+    imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0), source="reference")
     a = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=5).train(imgs, episodes=300)
     b = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=5).train(imgs, episodes=300)
     assert (a.strength == b.strength).all() and (a.env == b.env).all()
 
 
 def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cannot():
-    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1))
+    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1), source="reference")
     test_classes = pc.conjunction_of_orders(100, seed=2)
-    test = pc.messages_for_images(test_classes)
+    test = pc.messages_for_images(test_classes, source="reference")
     per_order = clf.evolve_orders(train, population=200, generations=300, dont_care_rate=0.6,
                                   record_every=100)
     assert per_order.accuracy(test, test_classes.labels) <= 0.65
@@ -128,7 +128,7 @@ def test_images_with_mixed_class_bits_are_a_user_error():
 
 
 def test_restarts_drop_unpromising_systems_and_keep_the_best():
-    imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0))
+    imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0), source="reference")
     cfg = LCSConfig(population=40, ga_offspring=4)
     # nothing is promising: every chunk is a fresh system, the best by training accuracy
     r = train_with_restarts(imgs, episodes=600, restart_every=200, promising=1.1, target=1.1,
