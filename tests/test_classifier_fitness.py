@@ -110,3 +110,24 @@ def test_bad_classifiers_are_user_errors(c, text):
 def test_a_field_value_too_big_for_its_width_is_a_user_error():
     with pytest.raises(UserError, match="theta=256"):
         clf.message_from_fields(0, 0, 1, 0, 0, 0, 256, 1)
+
+
+@given(classifier_messages(min_size=2, both_classes=True))
+def test_population_votes_sum_the_positive_fitness_of_matching_members_by_class(messages):
+    rng = np.random.default_rng(len(messages) + 1)
+    pop = ["".join(rng.choice(list("01###"), 41)) + "01"[k % 2] for k in range(9)]
+    fit = rng.normal(50, 80, 9)
+    votes = clf.population_votes(clf.classifier_matrix(pop), fit, messages)
+    for j, m in enumerate(messages):
+        want = [0.0, 0.0]
+        for c, f in zip(pop, fit):
+            if all(a == "#" or a == b for a, b in zip(c[:-1], m[:-1])):
+                want[int(c[-1])] += max(f, 0.0)
+        assert votes[j].tolist() == pytest.approx(want)
+
+
+@given(classifier_messages(min_size=1))
+def test_distinct_counts_the_distinct_classifier_strings(messages):
+    pop = [m[:-1].replace("1", "#", 3) + m[-1] for m in messages] * 2
+    codes = clf.classifier_matrix(pop)
+    assert clf._count_distinct(codes) == len(set(pop))
