@@ -4,7 +4,9 @@
 
 Instances: a polygon model of M features (M/2 vertices and M/2 segments, bench/mrm_trials.py)
 and a scene holding all of it under a random similarity with noise, plus clutter to N = 2M
-(50 % real), seed 1000 + M.  "positions" drops the attributes, "attributes" uses them all.
+(50 % real), seed 1000 + M.  "points" keeps positions only and one kind (so every model pair
+meets every ordered data pair: M(M-1)/2 * N(N-1) transforms); "positions" keeps the vertex and
+segment kinds; "attributes" uses kinds and all attributes.
 For each, the wall time of ``match(method="exact")`` (best of --repeats, numba compiled
 beforehand) and of ``method="naive"``, their ratio, and whether both return the same bits.
 
@@ -36,6 +38,10 @@ def instance(M: int, N: int | None = None, seed: int | None = None):
     trial = make_trial(1000 + M if seed is None else seed, real_fraction=M / N,
                        missing=(0.0, 0.0), n_vertices=(M // 2, M // 2), overlap=False)
     return trial.model, trial.scene
+
+
+def one_kind(fs):
+    return mrm.FeatureSet(fs.xy)
 
 
 def best_time(f, repeats):
@@ -76,6 +82,12 @@ def main(argv=None) -> int:
                     help="run naive in full at every size (M = 30 takes minutes)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 30])
+    ap.add_argument("--labels", nargs="+", default=["points", "positions", "attributes"],
+                    choices=["points", "positions", "attributes"],
+                    help="points: one kind, positions only (every model pair against every "
+                         "ordered data pair); positions: vertex and segment kinds, no "
+                         "attributes; attributes: kinds and all attributes")
+    ap.add_argument("--no-growth", action="store_true", help="skip the growth table")
     args = ap.parse_args(argv)
 
     model, scene = instance(10)
@@ -84,10 +96,12 @@ def main(argv=None) -> int:
           "naive / exact | same bits |")
     print("|---|---|---|---|---|---|---|---|---|")
     for M in args.sizes:
-        for label in ("positions", "attributes"):
+        for label in args.labels:
             model, scene = instance(M)
-            if label == "positions":
+            if label in ("positions", "points"):
                 model, scene = model.without_attributes(), scene.without_attributes()
+            if label == "points":
+                model, scene = one_kind(model), one_kind(scene)
             te, ex = best_time(lambda: mrm.match(model, scene), args.repeats)
             full = args.full_naive or M <= 20
             print(f"  M={M} {label}: exact {te:.3f} s, running naive "
@@ -99,7 +113,9 @@ def main(argv=None) -> int:
                   f"{te:.3f} | {tn:.1f}{' est.' if est else ''} | {tn / te:.0f} | {same} |",
                   flush=True)
 
-    print("\nGrowth of exact (positions only, best of "
+    if args.no_growth:
+        return 0
+    print("\nGrowth of exact (points: one kind, positions only, best of "
           f"{args.repeats}; N = 2M and N = 4M):\n")
     print("| M | N | candidates | assignments | exact s |")
     print("|---|---|---|---|---|")
@@ -107,7 +123,7 @@ def main(argv=None) -> int:
     for M in (10, 20, 30, 40, 50):
         for factor in (2, 4):
             model, scene = instance(M, factor * M)
-            model, scene = model.without_attributes(), scene.without_attributes()
+            model, scene = one_kind(model), one_kind(scene)
             te, ex = best_time(lambda: mrm.match(model, scene), args.repeats)
             rows.append((M, factor * M, te))
             print(f"| {M} | {factor * M} | {ex.candidates} | {ex.assignments} | {te:.3f} |",
