@@ -39,6 +39,8 @@ from host import point_classes as pc  # noqa: E402
 #: The disjunctive task: three conjuncts of three (position, bit) each, on disjoint positions.
 CONJUNCTS = {"A": ((3, 1), (17, 0), (29, 1)), "B": ((8, 1), (22, 1), (35, 0)),
              "C": ((12, 0), (26, 1), (39, 1))}
+#: Where the image experiments get their Pebble_Pond messages (``--source``).
+SOURCE = "array"
 #: Our GA's settings on the disjunctive task.
 DISJUNCTIVE_GA = dict(population=1000, generations=1000, crowding=True, crowding_factor=4,
                       dont_care_rate=0.9, mutation_rate=0.01, target_class=1, covering=10)
@@ -112,7 +114,7 @@ def bench_aorb(seeds: int) -> dict:
     say("## aorb: 'A or B' two-point images (100 per class), order-1 messages, population "
         "200, 1000 generations")
     c = pc.a_or_b(100, seed=3)
-    msgs = [m[0] for m in pc.messages_for_images(c, source="reference")]
+    msgs = [m[0] for m in pc.messages_for_images(c, source=SOURCE)]
     species = {"A": [k for k, x in enumerate(c.criteria) if x == "A"],
                "B": [k for k, x in enumerate(c.criteria) if x == "B"]}
     out = {}
@@ -219,9 +221,9 @@ def bench_lcs(seeds: int, episodes: int) -> dict:
 
     say(f"## lcs: conjunction of two orders (kind='equal'), 100 images per class; the full "
         f"classifier system ({episodes} episodes) against one GA population per order")
-    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1), source="reference")
+    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1), source=SOURCE)
     test_classes = pc.conjunction_of_orders(100, seed=2)
-    test = pc.messages_for_images(test_classes, source="reference")
+    test = pc.messages_for_images(test_classes, source=SOURCE)
     out = {"per_order_ga": [], "lcs": [], "lcs_restarts": []}
     for seed in range(seeds):
         t = time.perf_counter()
@@ -287,8 +289,13 @@ def main(argv=None) -> int:
     ap.add_argument("--disjunctive-seeds", type=int, default=3)
     ap.add_argument("--no-baselines", action="store_true")
     ap.add_argument("--json", help="write every figure to this JSON file")
+    ap.add_argument("--source", default="array", choices=("array", "reference"),
+                    help="Pebble_Pond messages for the image experiments (default array)")
     args = ap.parse_args(argv)
     which = set(args.only.split(","))
+    global SOURCE
+    SOURCE = args.source
+    say(f"image experiments' messages: source={SOURCE}")
     res = {}
     if "speed" in which:
         res["speed"] = bench_speed()

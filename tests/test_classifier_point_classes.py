@@ -102,8 +102,9 @@ def test_an_unknown_message_source_is_a_user_error():
 def test_many_training_images_classify_held_out_triangles_and_use_the_true_fields():
     train = pc.triangles(60, seed=5)
     test = pc.triangles(100, seed=99)
-    train_msgs = pc.messages_for_images(train, source="reference")
-    test_msgs = pc.messages_for_images(test, source="reference")
+    # the messages come from Pebble_Pond on the emulated array
+    train_msgs = pc.messages_for_images(train, source="array")
+    test_msgs = pc.messages_for_images(test, source="array")
     # the fields that truly separate the classes at each order, on a large sample
     sample = pc.messages_for_images(pc.triangles(400, seed=12345), source="reference")
     true_fields = {k: set(pc.separating_fields(sample, k)) for k in (1, 2, 3)}

@@ -94,9 +94,10 @@ def test_runs_are_deterministic_for_a_seed():
 
 
 def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cannot():
-    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1), source="reference")
+    # the messages come from Pebble_Pond on the emulated array
+    train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=1), source="array")
     test_classes = pc.conjunction_of_orders(100, seed=2)
-    test = pc.messages_for_images(test_classes, source="reference")
+    test = pc.messages_for_images(test_classes, source="array")
     per_order = clf.evolve_orders(train, population=200, generations=300, dont_care_rate=0.6,
                                   record_every=100)
     assert per_order.accuracy(test, test_classes.labels) <= 0.65
