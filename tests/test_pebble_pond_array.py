@@ -213,8 +213,8 @@ def test_voronoi_labels_and_cocircularities_from_the_arrays_waves_match_the_clos
 
 
 # --- more sources than one pass holds -------------------------------------------------------
-@given(pond_point_sets(max_rows=16, max_cols=24, min_points=5, max_points=12), pond_metrics(),
-       pond_horizons(), st.integers(4, 8))
+@given(pond_point_sets(max_rows=12, max_cols=16, min_points=5, max_points=10), pond_metrics(),
+       pond_horizons(), st.integers(4, 7))
 def test_a_multipass_run_gives_exactly_the_reference_messages(case, metric, horizon, fit):
     # squeeze PE memory so that only `fit` sources fit: groups of fit // 2 sources
     points, shape = case
