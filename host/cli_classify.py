@@ -278,6 +278,43 @@ def _test(args) -> int:
     return 0
 
 
+def _lcs(args) -> int:
+    from .lcs import LCSConfig, train_with_restarts
+
+    images, labels, _, data = _images_from_args(args)
+    held_args = argparse.Namespace(**vars(args))
+    held_args.image_seed = args.image_seed + 1
+    if args.messages:
+        held, held_labels = images, labels
+        held_data = data
+    else:
+        held, held_labels, _, held_data = _images_from_args(held_args)
+    cfg = LCSConfig(population=args.population)
+    bar = ProgressBar("classify lcs", enabled=not args.quiet)
+    t0 = time.perf_counter()
+    res = train_with_restarts(images, episodes=args.episodes,
+                              restart_every=args.restart_every, config=cfg, seed=args.seed,
+                              progress=bar)
+    wall = time.perf_counter() - t0
+    cs = res.system
+    out = {"command": "classify lcs", "data": data, "held_out": held_data,
+           "config": cs.params(), "seed": args.seed, "wall_s": wall,
+           "episodes": res.episodes, "systems_tried": res.seeds,
+           "training_accuracy": cs.accuracy(images, labels),
+           "held_out_accuracy": cs.accuracy(held, held_labels),
+           "chains": cs.chains(held, top=5)}
+    if args.out:
+        hio.atomic_write_json(args.out, out)
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(f"training accuracy {out['training_accuracy']:.4f}, held-out "
+              f"{out['held_out_accuracy']:.4f} ({len(res.seeds)} system(s), {wall:.1f} s)")
+        for ch in out["chains"][:3]:
+            print(f"  {ch['poster']}  =>  {ch['decider']}  ({ch['images']} images)")
+    return 0
+
+
 def _add_data_args(p, *, default_classes):
     g = p.add_argument_group("data")
     g.add_argument("--messages", metavar="FILE", help="a messages file (see 'classify --help')")
@@ -298,7 +335,7 @@ def _add_data_args(p, *, default_classes):
 def register(sub) -> None:
     p = sub.add_parser("classify", help="train and test the GA classifier system",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    sp = p.add_subparsers(dest="classify_command", metavar="train|test")
+    sp = p.add_subparsers(dest="classify_command", metavar="train|test|lcs")
     sp.required = True
     t = sp.add_parser("train", help="evolve classifiers on training images",
                       description="Evolve one population of classifiers per message order.")
@@ -324,6 +361,17 @@ def register(sub) -> None:
     t.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record of the run")
     t.add_argument("--plot", metavar="PNG", help="write fitness over generations per species")
     t.set_defaults(func=_train)
+    lc = sp.add_parser("lcs", help="the full classifier system (message list, bucket "
+                       "brigade) on images of several messages",
+                       description="Train host.lcs's classifier system (with restarts) and "
+                                   "report held-out accuracy and the learned chains.")
+    _add_data_args(lc, default_classes="conjunction")
+    lc.add_argument("--episodes", type=int, default=40000)
+    lc.add_argument("--restart-every", type=int, default=5000)
+    lc.add_argument("--population", type=int, default=400)
+    lc.add_argument("--seed", type=int, default=0)
+    lc.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record")
+    lc.set_defaults(func=_lcs, images=100)
     s = sp.add_parser("test", help="classify images with a trained run",
                       description="Classify images with the populations of a JSON run record.")
     s.add_argument("run", metavar="RUN.json")

@@ -95,3 +95,17 @@ def test_classify_has_help(capsys):
         main(["classify", "train", "--help"])
     assert exc.value.code == 0
     assert "--crowding" in capsys.readouterr().out
+
+
+def test_classify_lcs_trains_the_classifier_system_and_reports_held_out_accuracy(tmp_path,
+                                                                                 capsys):
+    out = tmp_path / "lcs.json"
+    code = main(["classify", "lcs", "--images", "10", "--episodes", "400",
+                 "--restart-every", "200", "--population", "60", "--source", "reference",
+                 "--out", str(out), "--json", "-q"])
+    assert code == 0
+    printed = json.loads(capsys.readouterr().out)
+    record = json.loads(out.read_text())
+    assert printed == record
+    assert record["data"]["classes"] == "conjunction" and record["held_out"]["image_seed"] == 1
+    assert record["episodes"] == 400 and 0.0 <= record["held_out_accuracy"] <= 1.0
