@@ -20,7 +20,8 @@
 ; image); y_k comes from the table SRCY.  Square: 4 cycles a row plus 2 per 3 rows; cross:
 ; 5 cycles a row plus 2 per 3 rows (rows in groups of three rotate B, C, D).
 ;
-; Registers: r12 t, r13 meetings so far, r14 kind of step t (1 square, 0 cross), r7 the
+; Registers: r12 t, r13 meetings (MODE 1: midpoints) still to come, set by the host before
+; the run, r14 kind of step t (1 square, 0 cross), r7 the
 ; parity of t; r5/r6 plane bases of i/j; r10/r11 table row / one-hot row of the current
 ; pair or source; r8 my; r2/r3 row my of waves i/j; r9 the waves count.
 .param ROWS
@@ -35,11 +36,10 @@
 .param SROWS             ; rows of a packed source table: ceil(NSRC / COLS), at least 1
 .param STEPSYNC, 0       ; 1: sync after every step (the host may read the waves)
 .param RUNOUT, 0         ; 1: run to HORIZON even after every pair has met (for pictures)
-.param NMEET, NPAIRS     ; stop after this many meetings (pairs whose ACTIVE bit is set)
 .param CROSS, 0          ; c > 0: test only the pairs (i < c <= j), in that order (tables too)
 .param NOCOUNT, 0        ; 1: meetings report t only (the waves field comes from count passes)
 .param MODE, 0           ; 0: meetings; 1: count only (a pass of the multi-pass run)
-.param NENTRIES, 0       ; MODE 1: midpoints to probe, sorted by step (tables PT, PMY, PMX)
+                         ; MODE 1 probes midpoints sorted by step (tables PT, PMY, PMX)
 .param TBITS, 1          ; MODE 1: bits of a step number
 
 .equ STRIDE, ROWS + 1    ; planes share one zero guard row
@@ -86,13 +86,12 @@ onehot: st   [r1], a
         addi r1, r1, 1
         loop r15, onehot
         li   r12, 0
-        li   r13, 0
         li   r7, 0
         li   r0, MODE
         bne  r0, 0, count_mode
         li   r0, RUNOUT
         bne  r0, 0, step
-        beq  r13, NMEET, done
+        beq  r13, 0, done
 step:   addi r12, r12, 1
         li   r0, 1
         sub  r7, r0, r7             ; r7 = t mod 2
@@ -100,7 +99,7 @@ step:   addi r12, r12, 1
         call detect
         li   r0, RUNOUT
         bne  r0, 0, run_on
-        beq  r13, NMEET, done
+        beq  r13, 0, done
 run_on: beq  r12, HORIZON, done
         call dilate_all
         li   r0, STEPSYNC
@@ -115,14 +114,14 @@ done:   halt
 count_mode:
         li   r5, 0                  ; r5 / r6: table row / one-hot row of the next entry
         li   r6, ONEHOT
-        beq  r13, NENTRIES, done
+        beq  r13, 0, done
 count_step:
         addi r12, r12, 1
         li   r0, 1
         sub  r7, r0, r7
         call kind
         call count_due
-        beq  r13, NENTRIES, done
+        beq  r13, 0, done
         call dilate_all
         b    count_step
 
@@ -130,7 +129,7 @@ count_due:
         mov  r10, r5
         mov  r11, r6
 due_next:
-        beq  r13, NENTRIES, due_done
+        beq  r13, 0, due_done
         READBITS r8, PT, TBITS, PROWS
         bne  r8, r12, due_done      ; the next entry is for a later step
         READBITS r8, PMY, MYBITS, PROWS
@@ -149,7 +148,7 @@ due_count:
 due_count_next:
         addi r1, r1, STRIDE
         loop r15, due_count
-        addi r13, r13, 1
+        addi r13, r13, -1
         sync                        ; the host reads r9
         NEXT_ENTRY
         b    due_next
@@ -232,7 +231,7 @@ detect_done:
 meet:   ld   a, [ACTIVE + r10]
         andn a, a, [r11]
         st   [ACTIVE + r10], a
-        addi r13, r13, 1
+        addi r13, r13, -1
         li   r0, NOCOUNT
         bne  r0, 0, not_j
         READBITS r4, PMX, MXBITS, PROWS

@@ -138,10 +138,10 @@ def test_the_seeds_triangle_classes_on_the_array(cls, images, expected):
 # --- cycles -------------------------------------------------------------------------------
 @pytest.mark.parametrize("cols", [8, 40, 128])
 def test_one_source_costs_the_one_hot_rows_and_nothing_else(cols):
-    # start: 6 cycles; one-hot rows: st, ld, addi, loop = 4 per column; 3 li; li, bne (not
-    # the count mode); li, bne (no run-out); beq (no pairs); halt
+    # start: 6 cycles; one-hot rows: st, ld, addi, loop = 4 per column; li r12, li r7; li,
+    # bne (not the count mode); li, bne (no run-out); beq (no meeting to wait for); halt
     r = run([(0, 0)], (4, cols), pes=max(cols, 8))
-    assert r.messages == [] and r.stats["cycles"] == 6 + 4 * cols + 3 + 2 + 2 + 2
+    assert r.messages == [] and r.stats["cycles"] == 6 + 4 * cols + 2 + 2 + 2 + 2
 
 
 def test_cycles_are_the_same_on_every_run_and_every_machine_width():

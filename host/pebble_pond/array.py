@@ -78,13 +78,14 @@ def _assemble(params: tuple) -> Program:
 
 
 def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None = None,
-                step_sync: bool = False, run_out: bool = False, meetings: int | None = None,
-                entries: int | None = None, cross: int = 0, count: bool = True) -> Program:
+                step_sync: bool = False, run_out: bool = False, entries: int | None = None,
+                cross: int = 0, count: bool = True) -> Program:
     """The assembled program for ``n`` sources on ``shape`` (cached by its parameters).
 
-    ``meetings``: stop after that many meetings (default: every pair); ``entries``: a
-    count-only pass probing that many midpoints (MODE 1); ``cross`` = c > 0: test only the
-    pairs of a source below c with one from c on (the pair tables hold those, i-major).
+    ``entries``: a count-only pass with tables for that many midpoints (MODE 1); ``cross``
+    = c > 0: test only the pairs of a source below c with one from c on (the pair tables
+    hold those, i-major); ``count=False``: meetings report t only.  The number of meetings
+    (or midpoints) to wait for is not a parameter: the host puts it in r13 before the run.
     """
     p = _layout(n, shape, entries if entries is not None else
                 (cross * (n - cross) if cross else None))
@@ -94,9 +95,8 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
     p["RUNOUT"] = int(run_out and horizon is not None)
-    p["NMEET"] = p["NPAIRS"] if meetings is None else int(meetings)
     if entries is not None:
-        p.update(MODE=1, NENTRIES=int(entries), TBITS=_tbits(shape))
+        p.update(MODE=1, TBITS=_tbits(shape))
     return _assemble(tuple(sorted(p.items())))
 
 
@@ -274,9 +274,9 @@ class _Pass:
         act = np.ones(len(ii), dtype=np.int64) if active is None else \
             np.asarray(active, dtype=np.int64)
         prog = program_for(n, self.shape, metric=self.metric, horizon=horizon,
-                           step_sync=frames, run_out=frames, meetings=int(act.sum()),
-                           cross=cross, count=count)
+                           step_sync=frames, run_out=frames, cross=cross, count=count)
         m = self._load(prog)
+        m.set_register(13, int(act.sum()))  # meetings to wait for
         pr = prog.params["PROWS"]
         _write_packed(m, prog.planes["ACTIVE"].address, act, 1, pr, cols)
         _write_packed(m, prog.planes["PMY"].address, (xy[ii, 1] + xy[jj, 1]) // 2,
@@ -315,6 +315,7 @@ class _Pass:
         cols = self.shape[1]
         prog = program_for(len(self.xy), self.shape, metric=self.metric, entries=len(t))
         m = self._load(prog)
+        m.set_register(13, len(t))  # midpoints to probe
         pr = prog.params["PROWS"]
         _write_packed(m, prog.planes["PT"].address, t, prog.params["TBITS"], pr, cols)
         _write_packed(m, prog.planes["PMY"].address, my, prog.params["MYBITS"], pr, cols)
