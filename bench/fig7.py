@@ -275,18 +275,23 @@ def main(argv=None) -> int:
     ap.add_argument("--sweep-trials", type=int, default=50)
     ap.add_argument("--no-sweep", action="store_true")
     ap.add_argument("--json", help="write all figures to this JSON file")
+    ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS,
+                    help="run only these methods (default all)")
     args = ap.parse_args(argv)
+    methods = tuple(args.methods)
+    warm = make_trial(0).for_strategy(4)
+    match(warm[0], warm[1])                 # compile the numba kernel outside the timings
 
-    table = run_block(range(args.trials), list(STRATEGIES), "fig7")
+    table = run_block(range(args.trials), list(STRATEGIES), "fig7", methods=methods)
     summary = {"fig7": {s: {m: summarise(r) for m, r in table[s].items()} for s in table}}
     print(f"## Fig. 7: {args.trials} trials per strategy (seeds 0..{args.trials - 1}), "
           "42 % real, 10-35 % missing\n")
     print("% correct (mean seconds per trial)\n")
-    print("| strategy | paper | " + " | ".join(METHODS) + " |")
-    print("|---|---|" + "---|" * len(METHODS))
+    print("| strategy | paper | " + " | ".join(methods) + " |")
+    print("|---|---|" + "---|" * len(methods))
     for s, st in STRATEGIES.items():
         cells = []
-        for m in METHODS:
+        for m in methods:
             v = summary["fig7"][s][m]
             cells.append("n/a" if v is None else f"{v['correct']:.1f} ({v['mean_s']:.3f})")
         print(f"| {s} | {st['paper']} | " + " | ".join(cells) + " |")
@@ -295,21 +300,23 @@ def main(argv=None) -> int:
         seeds = range(10000, 10000 + args.sweep_trials)
         sweep = {}
         for frac in (0.5, 0.4, 0.3, 0.2):
-            r = run_block(seeds, [3, 4], f"real {frac:.0%}", real_fraction=frac)
+            r = run_block(seeds, [3, 4], f"real {frac:.0%}", methods=methods,
+                          real_fraction=frac)
             sweep[f"real {frac:.0%}"] = r
         for miss in ((0.0, 0.1), (0.3, 0.4), (0.5, 0.6), (0.7, 0.75)):
-            r = run_block(seeds, [3, 4], f"missing {miss[0]:.0%}-{miss[1]:.0%}", missing=miss)
+            r = run_block(seeds, [3, 4], f"missing {miss[0]:.0%}-{miss[1]:.0%}",
+                          methods=methods, missing=miss)
             sweep[f"missing {miss[0]:.0%}-{miss[1]:.0%}"] = r
         summary["sweep"] = {k: {s: {m: summarise(rr) for m, rr in v[s].items()} for s in v}
                             for k, v in sweep.items()}
         for s in (3, 4):
             print(f"\n## Sweep, strategy {s}: % correct, {args.sweep_trials} trials per row "
                   f"(seeds 10000..{10000 + args.sweep_trials - 1})\n")
-            print("| scene | " + " | ".join(METHODS) + " |")
-            print("|---|" + "---|" * len(METHODS))
+            print("| scene | " + " | ".join(methods) + " |")
+            print("|---|" + "---|" * len(methods))
             for k, v in summary["sweep"].items():
                 cells = ["n/a" if v[s][m] is None else f"{v[s][m]['correct']:.0f}"
-                         for m in METHODS]
+                         for m in methods]
                 print(f"| {k} | " + " | ".join(cells) + " |")
     if args.json:
         from host.io import atomic_write_json

@@ -780,6 +780,10 @@ def _check_range(r, name, positive=False):
 # ----------------------------------------------------------------------------------------
 ATTRIBUTE_BINS = 8          # data features are split into classes by a key attribute
 MAX_PLAIN_CLASSES = 8
+#: Below this many model-data pairs the class split costs more lookups than it saves
+#: (measured: polygons of bench/fig7.py, M = 20, N = 43, run 2.6 times slower with it; camera
+#: edge features, M = 43, N = 49, over 30 times faster).
+CLASS_SPLIT_MIN_PAIRS = 1500
 
 
 def _class_key(p: "_Problem", kind: int):
@@ -821,7 +825,8 @@ class _NearestLookup:
     attribute to the class's bin, computed per candidate in the kernel.
     """
 
-    def __init__(self, p: _Problem, cells: int = 160, total_cells: int = 150_000):
+    def __init__(self, p: _Problem, cells: int = 160, total_cells: int = 150_000,
+                 split: bool = True):
         from scipy.spatial import cKDTree
 
         xy = p.data.xy
@@ -829,7 +834,7 @@ class _NearestLookup:
         classes = []            # (data indices, kind, key kind, value or bin, key)
         for kind in np.unique(p.dkind):
             idx = np.flatnonzero(p.dkind == kind)
-            key = _class_key(p, int(kind)) if p.has_attributes else None
+            key = _class_key(p, int(kind)) if p.has_attributes and split else None
             if key is None:
                 classes.append((idx, int(kind), None, None, None))
                 continue
@@ -1014,9 +1019,11 @@ class _Bounder:
 
     TABLE_SIZE = 4096
 
-    def __init__(self, p: _Problem, cands: "_Candidates"):
+    def __init__(self, p: _Problem, cands: "_Candidates", class_bound: bool | None = None):
         self.p, self.cands = p, cands
-        self.lookup = _NearestLookup(p)
+        if class_bound is None:
+            class_bound = p.M * p.N >= CLASS_SPLIT_MIN_PAIRS
+        self.lookup = _NearestLookup(p, split=bool(class_bound))
         present = np.isin(p.mkind, p.dkind)
         self.maxsav = np.where(present, max(0.0, p.s_a - p.pair_constant), 0.0)
         # model features far from the centroid first: they move most under a wrong T
@@ -1086,8 +1093,8 @@ def _exact_evaluate(p: _Problem, z: complex, t: complex, budget: float):
     return bits, True
 
 
-def _search_exact(p: _Problem, cands: _Candidates, prescreen: int | None = None):
-    bounder = _Bounder(p, cands)
+def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = None):
+    bounder = _Bounder(p, cands, class_bound)
     n_models = len(cands.ii)
     best_bits, best_zt = math.inf, None
     n_cand = n_assign = 0
@@ -1137,11 +1144,12 @@ def _search_exact(p: _Problem, cands: _Candidates, prescreen: int | None = None)
     return (best_bits, best_zt), n_cand, n_assign, skipped_lb
 
 
-def _search_approximate(p: _Problem, cands: _Candidates, prescreen: int, features: int):
+def _search_approximate(p: _Problem, cands: _Candidates, prescreen: int, features: int,
+                        class_bound: bool | None = None):
     """Prescreening: rank candidates by a partial bound over ``features`` model features,
     evaluate only the best ``prescreen``; the rest's partial bound says how far off we
     may be."""
-    bounder = _Bounder(p, cands)
+    bounder = _Bounder(p, cands, class_bound)
     order = bounder.order[:max(1, min(features, p.M))]
     all_lb, all_z, all_t = [], [], []
     for k in range(len(cands.ii)):
@@ -1196,7 +1204,7 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights=None
           method: str = "exact", scale=None, rotation=None, translation=None,
           length: float = 0.0, model_term: bool = False, refine: bool = False,
           prescreen: int = 200, prescreen_features: int = 6,
-          criterion: str = "mrm") -> Match:
+          criterion: str = "mrm", class_bound: bool | None = None) -> Match:
     """The minimum representation match of ``model`` to ``data``.
 
     Parameters
@@ -1227,6 +1235,10 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights=None
         ``mse`` replaces log2(d + 1) by S_a (d / d_cap)^2 with the same cap distance
         d_cap = 2^S_a - 1: the least-squares criterion the paper argues against, kept for
         comparison.
+    class_bound : bool or None
+        Split the data features into classes by a key attribute for the exact search's
+        lower bound (tighter, more lookups per feature); None (default) does so when
+        M N >= CLASS_SPLIT_MIN_PAIRS.  The result is the same either way.
 
     Returns
     -------
@@ -1251,12 +1263,12 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights=None
     if method == "naive":
         (bits, zt), n_cand, n_assign = _search_naive(p, cands)
     elif method == "exact":
-        (bits, zt), n_cand, n_assign, _ = _search_exact(p, cands)
+        (bits, zt), n_cand, n_assign, _ = _search_exact(p, cands, class_bound)
     elif method == "approximate":
         if not (isinstance(prescreen, int) and prescreen >= 1):
             raise UserError(f"prescreen must be a whole number >= 1, got {prescreen!r}")
         (bits, zt), n_cand, n_assign, skipped = _search_approximate(
-            p, cands, prescreen, prescreen_features)
+            p, cands, prescreen, prescreen_features, class_bound)
         gap = max(0.0, bits - skipped) if zt is not None else math.inf
     else:
         raise UserError(f"method must be 'exact', 'naive' or 'approximate', got {method!r}")

@@ -39,10 +39,11 @@ def test_exact_returns_the_same_bits_as_naive_on_positions(instance):
     assert exact.assignments <= naive.assignments
 
 
-@given(mrm_instances(attributes=True, kinds=True))
-def test_exact_returns_the_same_bits_as_naive_with_attributes_and_kinds(instance):
+@given(mrm_instances(attributes=True, kinds=True), st.sampled_from([None, True, False]))
+def test_exact_returns_the_same_bits_as_naive_with_attributes_and_kinds(instance, split):
     model, data = instance
-    exact, naive = match(model, data), match(model, data, method="naive")
+    exact = match(model, data, class_bound=split)
+    naive = match(model, data, method="naive")
     assert exact.bits == pytest.approx(naive.bits, abs=1e-9)
 
 
@@ -94,10 +95,11 @@ def test_bounds_that_exclude_every_transform_are_a_user_error():
         match(model, data, translation=((1e6, 1e6 + 1), (1e6, 1e6 + 1)))
 
 
-@given(mrm_instances(), st.integers(1, 30))
-def test_the_approximate_gap_bounds_the_distance_to_the_optimum(instance, prescreen):
+@given(mrm_instances(attributes=True), st.integers(1, 30), st.booleans())
+def test_the_approximate_gap_bounds_the_distance_to_the_optimum(instance, prescreen, split):
     model, data = instance
-    approx = match(model, data, method="approximate", prescreen=prescreen, prescreen_features=2)
+    approx = match(model, data, method="approximate", prescreen=prescreen, prescreen_features=2,
+                   class_bound=split)
     best = match(model, data).bits
     assert approx.bits >= best - 1e-9
     assert approx.bits - approx.gap_bits <= best + 1e-9
