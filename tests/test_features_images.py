@@ -145,3 +145,21 @@ def test_feature_sets_use_the_published_attribute_columns(horse):
 def test_bad_images_are_user_errors(bad):
     with pytest.raises(UserError):
         skeleton_features(bad, skeletonize=skimage_skeletonize)
+
+
+def test_the_default_skeletoniser_is_the_array_one_and_equals_scikit_image(horse, monkeypatch):
+    import host.morphology as morphology
+
+    calls = []
+    real = morphology.skeletonize
+
+    def spy(plane, **kw):
+        out, stats = real(plane, return_stats=True, **kw)
+        calls.append(stats["cycles"])
+        return out
+
+    monkeypatch.setattr(morphology, "skeletonize", spy)
+    on_array = skeleton_features(horse)
+    assert len(calls) == 1 and calls[0] > 0
+    reference = skeleton_features(horse, skeletonize=skimage_skeletonize)
+    assert on_array == reference
