@@ -43,7 +43,7 @@ CONJUNCTS = {"A": ((3, 1), (17, 0), (29, 1)), "B": ((8, 1), (22, 1), (35, 0)),
 SOURCE = "array"
 #: Our GA's settings on the disjunctive task.
 DISJUNCTIVE_GA = dict(population=1000, generations=1000, crowding=True, crowding_factor=4,
-                      dont_care_rate=0.9, mutation_rate=0.01, target_class=1, covering=10)
+                      dont_care_rate=0.9, mutation_rate=0.01, target_class=1, covering=20)
 
 
 def disjunctive_data(n: int, seed: int):
