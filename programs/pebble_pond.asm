@@ -53,12 +53,12 @@
 .plane PT, PROWS * TBITS * MODE + 1 - MODE
 .plane FROZEN, SROWS     ; 1 bit per source: its wave is no longer needed, skip its dilation
 
-; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, column r11
+; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, in the column
+; whose one-hot row D holds (ld d, [r11] first): and, gor, bnf (+ addi) = 3-4 cycles a bit
 .macro READBITS DST, TABLE, NB, PR
         li   DST, 0
 .rept NB, k
-        ld   a, [TABLE + k * PR + r10]
-        and  a, a, [r11]
+        and  a, d, [TABLE + k * PR + r10]
         gor
         bnf  skip
         addi DST, DST, 1 << k
@@ -130,6 +130,7 @@ count_due:
         mov  r11, r6
 due_next:
         beq  r13, 0, due_done
+        ld   d, [r11]
         READBITS r8, PT, TBITS, PROWS
         bne  r8, r12, due_done      ; the next entry is for a later step
         READBITS r8, PMY, MYBITS, PROWS
@@ -180,8 +181,8 @@ detect_go:
         li   r10, 0
         li   r11, ONEHOT
         bge  r6, WAVES_END, detect_done
-pair:   ld   a, [ACTIVE + r10]
-        and  a, a, [r11]
+pair:   ld   d, [r11]               ; D: the one-hot row of this pair's table column
+        and  a, d, [ACTIVE + r10]
         gor
         bnf  pair_next              ; met already
         READBITS r8, PMY, MYBITS, PROWS
@@ -267,8 +268,8 @@ dilate_all:
         li   r10, 0
         li   r11, ONEHOT
 dilate_next:
-        ld   a, [FROZEN + r10]
-        and  a, a, [r11]
+        ld   d, [r11]
+        and  a, d, [FROZEN + r10]
         gor
         bf   dilate_skip            ; the host froze this wave
         READBITS r1, SRCY, MYBITS, SROWS
