@@ -1093,8 +1093,16 @@ def _exact_evaluate(p: _Problem, z: complex, t: complex, budget: float):
     return bits, True
 
 
+#: With ``class_bound=None`` the exact search splits the data into classes when the seeded
+#: budget demands less than this fraction of the largest possible saving: then the position
+#: bound alone prunes late and the tighter bound pays for its extra lookups (measured:
+#: camera edge features, demand 0.28, 17 times faster with it; polygons of bench/mrm_speed.py
+#: M = 30, demand 0.6, 3 times slower).
+CLASS_SPLIT_MAX_DEMAND = 0.45
+
+
 def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = None):
-    bounder = _Bounder(p, cands, class_bound)
+    bounder = _Bounder(p, cands, bool(class_bound))
     n_models = len(cands.ii)
     best_bits, best_zt = math.inf, None
     n_cand = n_assign = 0
@@ -1119,6 +1127,10 @@ def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = No
         if bits is not None and bits < best_bits:
             best_bits, best_zt = bits, (complex(zz), complex(tt))
             budget = bits
+    if class_bound is None and p.has_attributes:
+        demand = (p.no_match_bits - budget) / max(float(bounder.maxsav.sum()), 1e-12)
+        if demand < CLASS_SPLIT_MAX_DEMAND:
+            bounder = _Bounder(p, cands, True)
     # then every model pair, longest first; only candidates whose bound beats the budget
     skipped_lb = math.inf
     for k in cands.pair_order:
@@ -1237,8 +1249,9 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights=None
         comparison.
     class_bound : bool or None
         Split the data features into classes by a key attribute for the exact search's
-        lower bound (tighter, more lookups per feature); None (default) does so when
-        M N >= CLASS_SPLIT_MIN_PAIRS.  The result is the same either way.
+        lower bound (tighter, more lookups per feature); None (default) decides by the
+        budget found first (``CLASS_SPLIT_MAX_DEMAND``; for ``approximate``, by
+        M N >= ``CLASS_SPLIT_MIN_PAIRS``).  The result is the same either way.
 
     Returns
     -------
