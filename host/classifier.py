@@ -554,7 +554,9 @@ def _draw_without_replacement(rng, weights: np.ndarray, k: int) -> np.ndarray:
     """k distinct indices drawn successively with probability proportional to weights
     (exponential keys, Efraimidis and Spirakis): in draw order."""
     keys = rng.standard_exponential(weights.shape[0]) / weights
-    idx = np.argpartition(keys, k - 1)[:k] if k < weights.shape[0] else np.arange(weights.shape[0])
+    if k >= weights.shape[0]:
+        return np.argsort(keys, kind="stable")
+    idx = np.argpartition(keys, k - 1)[:k]
     return idx[np.argsort(keys[idx], kind="stable")]
 
 

@@ -180,3 +180,14 @@ def test_a_missing_class_is_a_user_error():
 def test_a_species_covering_both_classes_is_a_user_error():
     with pytest.raises(UserError, match="both classes"):
         clf.evolve(SEED_MESSAGES, population=20, generations=1, species={"s": [0, 3]})
+
+
+def test_replacement_candidates_are_drawn_by_inverse_weight_without_repeats():
+    rng = np.random.default_rng(0)
+    w = np.array([1.0, 1.0, 1.0, 1000.0])
+    first = [clf._draw_without_replacement(rng, 1.0 / w, 4) for _ in range(300)]
+    assert all(sorted(d.tolist()) == [0, 1, 2, 3] for d in first)
+    # the heavy member (weight 1000, so 1/w tiny) is drawn last almost always
+    assert sum(d[-1] == 3 for d in first) > 280
+    # and the draw order is random, not index order, even when all are drawn
+    assert len({tuple(d[:3]) for d in first}) > 3
