@@ -140,9 +140,9 @@ due_next:
         li   r1, WAVES
         add  r1, r1, r8
         li   r15, NSRC
+        ld   c, [r4]
 due_count:
-        ld   a, [r1]
-        and  a, a, [r4]
+        and  a, c, [r1]
         gor
         bnf  due_count_next
         addi r9, r9, 1
@@ -241,21 +241,19 @@ meet:   ld   a, [ACTIVE + r10]
         li   r1, WAVES
         add  r1, r1, r8             ; row my of wave 0
         li   r15, NSRC
-count:  ld   a, [r1]
-        and  a, a, [r4]
+        ld   c, [r4]                ; C: the one-hot row of column mx
+count:  and  a, c, [r1]
         gor
         bnf  count_next
         addi r9, r9, 1
 count_next:
         addi r1, r1, STRIDE
         loop r15, count
-        ld   a, [r2]                ; not i itself
-        and  a, a, [r4]
+        and  a, c, [r2]             ; not i itself
         gor
         bnf  not_i
         addi r9, r9, -1
-not_i:  ld   a, [r3]                ; nor j
-        and  a, a, [r4]
+not_i:  and  a, c, [r3]             ; nor j
         gor
         bnf  not_j
         addi r9, r9, -1
