@@ -589,8 +589,11 @@ def padded_assignment(costs, s_a: float):
 
     Examples
     --------
+    Three model features, two data features: model 0 takes data 0 (1.0), model 2 takes
+    data 1 (0.4) and model 1 is missing (an extra data node, 0):
+
     >>> padded_assignment([[1.0, 9.0], [9.0, 2.0], [0.5, 0.4]], 5.5)
-    (3.5, [(1, 1), (2, 0)])
+    (1.4, [(0, 0), (2, 1)])
     """
     c = np.minimum(np.asarray(costs, dtype=float), s_a)
     m, n = c.shape
