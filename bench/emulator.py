@@ -130,7 +130,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
     args = ap.parse_args()
-    reps = 10 if args.quick else 60
+    reps = 10 if args.quick else 300
+    # a second of emulation first, so that the processor has left any idle clock state
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 1.0:
+        measure(EROSION, {"ROWS": 512, "REPS": 20}, 1024, "fast", {"SRC": 1})
     cold, warm = warm_up_seconds()
     print(f"JIT warm-up: first run with an empty numba cache {cold:.2f} s; "
           f"with the cache {warm:.2f} s (import included)")
