@@ -534,19 +534,7 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     >>> int(thin(img, pes=8).sum())
     3
     """
-    t0 = time.perf_counter()
-    image = binary_image(image)
-    pes = _pes(pes)
-    if image.shape[1] > pes:
-        raise UserError(f"thin: the image is {image.shape[1]} columns wide but the machine "
-                        f"has {pes} PEs; thinning has no bounded reach, so it needs the "
-                        "whole width on the array (use --pes)")
-    text, cost = _thin_source()
-    (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
-    stats = _merge(None, stats)
-    stats["strips"] = 1
-    stats["cycles_formula"] = cost
-    return _finish(out, stats, return_stats, t0)
+    return _run_sub_iterations("thin", "thinning", _thin_source, image, pes, return_stats)
 
 
 def _skeletonize_source() -> tuple[str, tuple[int, int]]:
@@ -569,14 +557,20 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     >>> int(skeletonize(img, pes=16).sum())
     6
     """
+    return _run_sub_iterations("skeletonize", "skeletonisation", _skeletonize_source, image,
+                               pes, return_stats)
+
+
+def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
+    """Run a whole-width program of parallel 3x3 sub-iterations (thin, skeletonize)."""
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)
     if image.shape[1] > pes:
-        raise UserError(f"skeletonize: the image is {image.shape[1]} columns wide but the "
-                        f"machine has {pes} PEs; skeletonisation has no bounded reach, so it "
-                        "needs the whole width on the array (use --pes)")
-    text, cost = _skeletonize_source()
+        raise UserError(f"{name}: the image is {image.shape[1]} columns wide but the machine "
+                        f"has {pes} PEs; {what} has no bounded reach, so it needs the whole "
+                        "width on the array (use --pes)")
+    text, cost = source()
     (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
     stats = _merge(None, stats)
     stats["strips"] = 1
