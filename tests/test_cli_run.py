@@ -141,3 +141,13 @@ def test_run_profile_prints_cycles_per_source_line(work, capsys):
     rows = [line for line in out.splitlines() if "down.asm:" in line]
     assert [r.split()[0] for r in rows] == ["1", "5", "5", "5", "1"]
     assert "cycles 17 " in out
+
+
+def test_output_files_get_the_usual_permissions_not_the_temporary_files(work, capsys):
+    import os
+    code, out, err = run_cli(capsys, "run", "down.asm", "-i", "SRC=in.png", "-o", "DST=out.png",
+                             "--pes", "16")
+    assert code == 0, err
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (work / "out.png").stat().st_mode & 0o777 == 0o666 & ~umask
