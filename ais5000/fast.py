@@ -46,9 +46,13 @@ def cost_table() -> np.ndarray:
 # Extra columns of the executor's plan, after the decoded fields: bank rows of the operands
 # (memory operands, -1, are resolved per instruction), which neighbour rows to compute, and
 # whether the instruction addresses memory.
-P_X, P_Y, P_Z, P_D, P_NBR, P_MEM, P_LUTK = range(len(isa.DECODED_COLUMNS),
-                                                 len(isa.DECODED_COLUMNS) + 7)
-PLAN_COLUMNS = len(isa.DECODED_COLUMNS) + 7
+P_X, P_Y, P_Z, P_D, P_NBR, P_MEM, P_LUTK, P_INPLACE = range(len(isa.DECODED_COLUMNS),
+                                                            len(isa.DECODED_COLUMNS) + 8)
+PLAN_COLUMNS = len(isa.DECODED_COLUMNS) + 8
+#: Instructions whose result may be computed in place when its row is the first operand's
+#: (operands of the symmetric ones are reordered so that it is).
+_IN_PLACE = {"and", "or", "xor", "not", "lut"}
+_SYMMETRIC = {"and", "or", "xor", "lut"}
 # Truth tables the kernel has a short loop for (any other table takes the general loop).
 LUT_GENERAL, LUT_AND3, LUT_OR3, LUT_XOR3, LUT_MAJORITY = range(5)
 LUT_KINDS = {0x80: LUT_AND3, 0xFE: LUT_OR3, 0x96: LUT_XOR3, 0xE8: LUT_MAJORITY}
@@ -83,6 +87,23 @@ def plan(decoded: np.ndarray, mem_bits: int) -> np.ndarray:
             out[pc, P_LUTK] = LUT_KINDS.get(int(decoded[pc, C_TT]), LUT_GENERAL)
         dst = int(decoded[pc, C_DST])
         out[pc, P_D] = mem_bits + dst if "dst" in kinds else -1
+        # In place: a loop that reads and writes the same row through the same index stays
+        # vectorised, and saves the trip through tmp.
+        name = spec.mnemonic
+        if name == "st":
+            out[pc, P_INPLACE] = 1
+        elif name == "fadd":
+            # A and C are written where they are read only if neither operand is A or C
+            out[pc, P_INPLACE] = int(not {out[pc, P_X], out[pc, P_Y]} & {mem_bits, mem_bits + 2})
+        elif name in _IN_PLACE and (name != "lut" or out[pc, P_LUTK] != LUT_GENERAL):
+            d = out[pc, P_D]
+            rows = [out[pc, P_X], out[pc, P_Y], out[pc, P_Z]]
+            width = 3 if name == "lut" else 1 if name == "not" else 2
+            if name in _SYMMETRIC and d in rows[:width] and rows[0] != d:
+                k = rows.index(d)
+                rows[0], rows[k] = rows[k], rows[0]
+                out[pc, P_X], out[pc, P_Y], out[pc, P_Z] = rows
+            out[pc, P_INPLACE] = int(rows[0] == d)
     return out
 
 
@@ -170,16 +191,29 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
                     bank[d, w] = bank[x, w]
                 d = -1
             elif op == OP_AND:
-                for w in range(nw):
-                    t[w] = bank[x, w] & bank[y, w]
+                if prog[pc, P_INPLACE] != 0:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] & bank[y, w]
+                    d = -1
+                else:
+                    for w in range(nw):
+                        t[w] = bank[x, w] & bank[y, w]
             elif op == OP_ST:
                 for w in range(nw):
                     e = bank[re_, w]
-                    t[w] = (bank[addr, w] & ~e) | (bank[x, w] & e)
-                d = addr
+                    bank[addr, w] = (bank[addr, w] & ~e) | (bank[x, w] & e)
+                d = -1
             elif op == OP_LUT and prog[pc, P_LUTK] != LUT_GENERAL:
                 lk = prog[pc, P_LUTK]
-                if lk == LUT_AND3:
+                if prog[pc, P_INPLACE] != 0 and lk == LUT_AND3:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] & bank[y, w] & bank[z, w]
+                    d = -1
+                elif prog[pc, P_INPLACE] != 0 and lk == LUT_OR3:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] | bank[y, w] | bank[z, w]
+                    d = -1
+                elif lk == LUT_AND3:
                     for w in range(nw):
                         t[w] = bank[x, w] & bank[y, w] & bank[z, w]
                 elif lk == LUT_OR3:
@@ -214,8 +248,21 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
                     g1 = (nq & nr & t4) | (nq & r & t5) | (q & nr & t6) | (q & r & t7)
                     t[w] = (~p & g0) | (p & g1)
             elif op == OP_OR:
+                if prog[pc, P_INPLACE] != 0:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] | bank[y, w]
+                    d = -1
+                else:
+                    for w in range(nw):
+                        t[w] = bank[x, w] | bank[y, w]
+            elif op == OP_FADD and prog[pc, P_INPLACE] != 0:
                 for w in range(nw):
-                    t[w] = bank[x, w] | bank[y, w]
+                    xw = bank[x, w]
+                    yw = bank[y, w]
+                    cw = bank[rc_, w]
+                    bank[ra_, w] = xw ^ yw ^ cw
+                    bank[rc_, w] = (xw & yw) | (xw & cw) | (yw & cw)
+                d = -1
             elif op == OP_FADD:
                 t2 = tmp[1]
                 for w in range(nw):

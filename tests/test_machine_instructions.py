@@ -210,3 +210,34 @@ def test_every_instruction_has_semantics_and_a_positive_cost():
         assert ins.semantics in SEMANTICS, ins.mnemonic
         assert ins.cycles >= 1, ins.mnemonic
         assert ins.summary, ins.mnemonic
+
+
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("table", [0x80, 0xFE, 0x96, 0xE8, 0x1B])
+@pytest.mark.parametrize("edge", [0, 1])
+def test_lut_whose_destination_is_one_of_its_operands_reads_it_before_writing(executor, table,
+                                                                              edge):
+    # lut c, T, b, c, d and the horizontal window lut a, T, left, a, right
+    m, p, st = run(f"edge {edge}\nld b, [P]\nld c, [P + 1]\nld d, [P + 2]\nlut c, {table}, b, c, d\n"
+                   f"ld a, [P + 1]\nlut a, {table}, left, a, right\nst [Q], c\nst [Q + 1], a\n"
+                   "halt", executor, {"P": [ROW1, ROW2, ROW3]})
+    inner = ((table >> (ROW1 * 4 + ROW2 * 2 + ROW3)) & 1).astype(bool)
+    left = np.concatenate(([bool(edge)], ROW2[:-1])).astype(int)
+    right = np.concatenate((ROW2[1:], [bool(edge)])).astype(int)
+    window = ((table >> (left * 4 + ROW2 * 2 + right)) & 1).astype(bool)
+    assert (read(m, p, "Q") == inner).all()
+    assert (read(m, p, "Q", 1) == window).all()
+    assert st.cycles == 10
+
+
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("operands", ["b, [P + 1]", "a, [P + 1]", "c, b", "a, c", "c, c"])
+def test_fadd_with_a_or_c_as_an_operand_reads_them_before_writing(executor, operands):
+    m, p, st = run(f"ld c, [P + 2]\nld b, [P + 1]\nld a, [P]\nfadd {operands}\nst [Q], a\n"
+                   "st [Q + 1], c\nhalt", executor, {"P": [ROW1, ROW2, ROW3]})
+    regs = {"a": ROW1, "b": ROW2, "c": ROW3, "[P + 1]": ROW2}
+    x, y = (regs[o.strip()] for o in operands.split(", "))
+    total = x.astype(int) + y + ROW3
+    assert (read(m, p, "Q") == (total & 1).astype(bool)).all()
+    assert (read(m, p, "Q", 1) == (total >= 2)).all()
+    assert st.cycles == 7
