@@ -1,0 +1,69 @@
+"""Cost of single instructions in the fast executor, in nanoseconds of wall time.
+
+Run: ``python bench/instructions.py``
+
+Each case is a loop of 20 copies of one instruction, run 2e4 times straight through
+``ais5000.fast.run_kernel``; the figure is the best of 40 runs (the machine is shared: the
+best run is the least disturbed), for rows of 1, 16 and 128 words (64, 1024, 8192 PEs).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from ais5000 import fast, isa  # noqa: E402
+from ais5000.program import Program, SourceLocation  # noqa: E402
+
+E = isa.encode
+CASES = {
+    "ld a, b": E("ld", dst=0, s1=1),
+    "ld a, [5 + r2]": E("ld", dst=0, s1=9, base=5, ix_en=1, ix=2),
+    "and a, a, b": E("and", dst=0, s1=0, s2=1),
+    "and a, a, [5]": E("and", dst=0, s1=0, s2=9, base=5),
+    "and b, a, c": E("and", dst=1, s1=0, s2=2),
+    "and b, a, left": E("and", dst=1, s1=0, s2=5),
+    "st [5], a": E("st", s1=0, base=5),
+    "lut a, 0x80, left, a, right": E("lut", dst=0, tt=0x80, s1=5, s2=0, s3=6),
+    "lut b, 0x96, a, c, d": E("lut", dst=1, tt=0x96, s1=0, s2=2, s3=3),
+    "lut b, 0x1b, a, c, d": E("lut", dst=1, tt=0x1B, s1=0, s2=2, s3=3),
+    "fadd b, [5]": E("fadd", s1=1, s2=9, base=5),
+    "fadd a, b": E("fadd", s1=0, s2=1),
+    "addi r3, r3, 1": E("addi", ra=3, rb=3, imm=1),
+}
+
+
+def cost_ns(word: int, words_per_row: int, reps: int = 20000, trials: int = 40) -> float:
+    body = [E("li", ra=1, imm=reps)] + [word] * 20 + [E("loop", ra=1, target=1), E("halt")]
+    program = Program(words=body, locations=[SourceLocation("bench", 1)] * len(body))
+    mem_bits = 64
+    plan = fast.plan(program.decoded, mem_bits)
+    bank = np.zeros((mem_bits + 9, words_per_row), np.uint64)
+    ctrl = np.zeros(16, np.int64)
+    stack = np.zeros(16, np.int64)
+    tmp = np.zeros((2, words_per_row), np.uint64)
+    costs = fast.cost_table()
+    best = float("inf")
+    for _ in range(trials):
+        scal = np.zeros(6, np.int64)
+        ctrl[:] = 0
+        t0 = time.perf_counter()
+        fast.run_kernel(plan, costs, bank, mem_bits, ctrl, stack, scal, words_per_row * 64,
+                        10**10, tmp)
+        best = min(best, (time.perf_counter() - t0) / scal[4] * 1e9)
+    return best
+
+
+def main() -> None:
+    print(f"{'instruction':30s} {'64 PEs':>8s} {'1024 PEs':>9s} {'8192 PEs':>9s}   ns a cycle")
+    for name, word in CASES.items():
+        print(f"{name:30s} " + " ".join(f"{cost_ns(word, nw):8.2f} " for nw in (1, 16, 128)))
+
+
+if __name__ == "__main__":
+    main()
