@@ -524,8 +524,8 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     Guo and Hall's two parallel sub-iterations: scikit-image's two 256-entry deletion
     tables (``G123_LUT``, ``G123P_LUT``, read from scikit-image at run time) become Boolean
     functions of the 8 neighbours evaluated by luts on the array, row by row; iterations
-    repeat until one removes nothing, which the global OR reports. The image must fit the
-    machine's width (thinning's reach is unbounded, so there are no strips).
+    repeat until one removes nothing, which the global OR reports. An image wider than the
+    machine runs in column strips one iteration at a time (see ``_run_sub_iterations``).
 
     Examples
     --------
@@ -547,8 +547,8 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
 
     Like :func:`thin`: two parallel 3x3 sub-iterations whose deletion tables
     (:data:`host.morphgen.SKELETONIZE_TABLE`) run as luts on the neighbour links,
-    repeated until the global OR says an iteration removed nothing. The image must fit
-    the machine's width.
+    repeated until the global OR says an iteration removed nothing. An image wider than the
+    machine runs in column strips one iteration at a time, like :func:`thin`.
 
     Examples
     --------
@@ -562,17 +562,50 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
 
 
 def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
-    """Run a whole-width program of parallel 3x3 sub-iterations (thin, skeletonize)."""
+    """Run a program of parallel 3x3 sub-iterations (thin, skeletonize).
+
+    An image that fits the machine runs in one pass, iterating on the array until the
+    global OR says an iteration removed nothing. A wider one runs in column strips, one
+    iteration at a time: an iteration (two sub-iterations) reaches two columns each side,
+    so strips with two-column halos compute exactly one iteration of the whole image; the
+    host repeats until an iteration changes nothing, which is the same fixed point reached
+    by the same sequence of images.
+    """
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)
-    if image.shape[1] > pes:
-        raise UserError(f"{name}: the image is {image.shape[1]} columns wide but the machine "
-                        f"has {pes} PEs; {what} has no bounded reach, so it needs the whole "
-                        "width on the array (use --pes)")
     text, cost = source()
-    (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
-    stats = _merge(None, stats)
-    stats["strips"] = 1
-    stats["cycles_formula"] = cost
-    return _finish(out, stats, return_stats, t0)
+    if image.shape[1] <= pes:
+        (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
+        stats = _merge(None, stats)
+        stats["strips"] = 1
+        stats["cycles_formula"] = cost
+        return _finish(out, stats, return_stats, t0)
+    once = _one_iteration(text)
+    strips = strip_bounds(image.shape[1], pes, 2)
+    current = image
+    total = None
+    iterations = 0
+    while True:
+        iterations += 1
+        new = np.empty_like(current)
+        for i0, i1, c0, c1 in strips:
+            (out,), stats = _run(once, {"SRC": np.ascontiguousarray(current[:, i0:i1])},
+                                 ["DST"], pes)
+            new[:, c0:c1] = out[:, c0 - i0:c1 - i0]
+            total = _merge(total, stats)
+        if (new == current).all():
+            break
+        current = new
+    total["strips"] = len(strips)
+    total["passes"] = iterations
+    return _finish(current, total, return_stats, t0)
+
+
+def _one_iteration(text: str) -> str:
+    """The sub-iteration program with its repeat branch removed: one iteration, then halt."""
+    lines = text.splitlines(keepends=True)
+    for k in range(len(lines) - 1, -1, -1):
+        if lines[k].split()[:1] == ["bf"]:
+            return "".join(lines[:k] + lines[k + 1:])
+    raise AssertionError("the sub-iteration program has no repeat branch")

@@ -93,9 +93,11 @@ def test_thinning_preserves_the_number_of_8_connected_components(case):
     assert not (out & ~image).any()
 
 
-def test_thinning_a_wider_image_than_the_machine_is_refused():
-    with pytest.raises(morphology.UserError, match="columns wide"):
-        morphology.thin(np.ones((3, 20), bool), pes=8)
+def test_thinning_an_image_wider_than_the_smallest_machine_runs_in_strips():
+    from skimage.morphology import thin as sk_thin
+    image = np.ones((3, 20), bool)
+    out, stats = morphology.thin(image, pes=8, return_stats=True)
+    assert stats["strips"] == 5 and (out == sk_thin(image)).all()
 
 
 def test_distance_of_an_all_background_image_costs_one_count_pass():

@@ -64,3 +64,23 @@ def test_skeleton_of_the_horse_and_the_thresholded_camera():
     camera = data.camera() > 127
     np.testing.assert_array_equal(morphology.skeletonize(camera, pes=512),
                                   reference.skeletonize(camera))
+
+
+def _wide_blobs() -> np.ndarray:
+    rng = np.random.default_rng(7)
+    return ndi.binary_dilation(rng.random((20, 70)) < 0.08, np.ones((3, 3), bool))
+
+
+def test_an_image_wider_than_the_machine_thins_in_strips_to_the_same_result():
+    from skimage.morphology import thin as sk_thin
+    image = _wide_blobs()
+    out, stats = morphology.thin(image, pes=24, return_stats=True)
+    assert stats["strips"] > 1
+    assert (out == sk_thin(image)).all()
+
+
+def test_an_image_wider_than_the_machine_skeletonizes_in_strips_to_the_same_result():
+    image = _wide_blobs()
+    out, stats = morphology.skeletonize(image, pes=24, return_stats=True)
+    assert stats["strips"] > 1
+    assert (out == sk_skeletonize(image)).all()
