@@ -11,11 +11,5 @@
 .plane DST, ROWS
 .input SRC
 .output DST
-        ld   a, [SRC + ROWS - 1]
-        li   r1, ROWS
-row:    lut  b, 0x80, left, a, right          ; H(y)
-        ld   a, [SRC - 2 + r1]             ; S(y-1)
-        lut  b, 0x80, b, a, [SRC + r1]        ; H(y), S(y-1), S(y+1)
-        st   [DST - 1 + r1], b
-        loop r1, row
-        halt
+.equ TT, 0x80                       ; AND of three
+.include "cross3.inc"

@@ -11,26 +11,5 @@
 .plane DST, ROWS
 .input SRC
 .output DST
-        ld   b, 0                          ; H(ROWS): the zero guard row
-        ld   a, [SRC + ROWS - 1]
-        lut  c, 0x80, left, a, right          ; H(ROWS - 1)
-        li   r1, ROWS
-rot0:   ld   a, [SRC - 2 + r1]             ; row y - 1
-        lut  d, 0x80, left, a, right          ; D = H(y-1); B = H(y+1), C = H(y)
-        lut  a, 0x80, b, c, d
-        st   [DST - 1 + r1], a
-        loop r1, rot1
-        b    done
-rot1:   ld   a, [SRC - 2 + r1]
-        lut  b, 0x80, left, a, right          ; B = H(y-1); C = H(y+1), D = H(y)
-        lut  a, 0x80, c, d, b
-        st   [DST - 1 + r1], a
-        loop r1, rot2
-        b    done
-rot2:   ld   a, [SRC - 2 + r1]
-        lut  c, 0x80, left, a, right          ; C = H(y-1); D = H(y+1), B = H(y)
-        lut  a, 0x80, d, b, c
-        st   [DST - 1 + r1], a
-        loop r1, rot0
-        b    done
-done:   halt
+.equ TT, 0x80                       ; AND of three
+.include "square3.inc"

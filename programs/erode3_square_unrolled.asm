@@ -9,26 +9,5 @@
 .plane DST, ROWS
 .input SRC
 .output DST
-
-.macro ROW y, hp, hc, hn
-        ld   a, [SRC + y + 1]              ; row y + 1
-        lut  hn, 0x80, left, a, right         ; H(y+1)
-        lut  a, 0x80, hp, hc, hn              ; H(y-1) AND H(y) AND H(y+1)
-        st   [DST + y], a
-.endm
-
-        ld   b, 0                          ; H(-1): the zero guard row
-        ld   a, [SRC]
-        lut  c, 0x80, left, a, right          ; H(0)
-.rept ROWS / 3, I
-        ROW  3*I, b, c, d
-        ROW  3*I+1, c, d, b
-        ROW  3*I+2, d, b, c
-.endr
-.rept (ROWS % 3 + 1) / 2
-        ROW  ROWS/3*3, b, c, d
-.endr
-.rept (ROWS % 3) / 2
-        ROW  ROWS/3*3+1, c, d, b
-.endr
-        halt
+.equ TT, 0x80                       ; AND of three
+.include "square3_unrolled.inc"

@@ -9,25 +9,5 @@
 .input X
 .input Y
 .output DST
-.include "bitserial.inc"
-        li   r1, ROWS
-row:    ld   c, 1
-        GE_BIT 0
-        GE_BIT 1
-        GE_BIT 2
-        GE_BIT 3
-        GE_BIT 4
-        GE_BIT 5
-        GE_BIT 6
-        GE_BIT 7
-        ld   d, c
-        SELECT_BIT 0xe4, 0
-        SELECT_BIT 0xe4, 1
-        SELECT_BIT 0xe4, 2
-        SELECT_BIT 0xe4, 3
-        SELECT_BIT 0xe4, 4
-        SELECT_BIT 0xe4, 5
-        SELECT_BIT 0xe4, 6
-        SELECT_BIT 0xe4, 7
-        loop r1, row
-        halt
+.equ TT, 0xe4                       ; D ? X : Y
+.include "select8.inc"

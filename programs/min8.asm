@@ -9,25 +9,5 @@
 .input X
 .input Y
 .output DST
-.include "bitserial.inc"
-        li   r1, ROWS
-row:    ld   c, 1
-        GE_BIT 0
-        GE_BIT 1
-        GE_BIT 2
-        GE_BIT 3
-        GE_BIT 4
-        GE_BIT 5
-        GE_BIT 6
-        GE_BIT 7
-        ld   d, c
-        SELECT_BIT 0xd8, 0
-        SELECT_BIT 0xd8, 1
-        SELECT_BIT 0xd8, 2
-        SELECT_BIT 0xd8, 3
-        SELECT_BIT 0xd8, 4
-        SELECT_BIT 0xd8, 5
-        SELECT_BIT 0xd8, 6
-        SELECT_BIT 0xd8, 7
-        loop r1, row
-        halt
+.equ TT, 0xd8                       ; D ? Y : X
+.include "select8.inc"
