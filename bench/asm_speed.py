@@ -10,8 +10,8 @@ import argparse
 import time
 
 import asm
-from asm.parser import parse_lines
 from asm.assembler import source_lines
+from asm.parser import parse_lines
 
 ROW = """\
 row{k}: ld   a, [SRC - 1 + r1]

@@ -23,7 +23,6 @@ Numbers go to docs/classifier.md and docs/benchmarks.md by hand.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
@@ -33,8 +32,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from host import classifier as clf  # noqa: E402
-from host import point_classes as pc  # noqa: E402
+from host import classifier as clf
+from host import point_classes as pc
 
 #: The disjunctive task: three conjuncts of three (position, bit) each, on disjoint positions.
 CONJUNCTS = {"A": ((3, 1), (17, 0), (29, 1)), "B": ((8, 1), (22, 1), (35, 0)),
@@ -177,7 +176,7 @@ def bench_disjunctive(seeds: int, baselines: bool) -> dict:
         dt = time.perf_counter() - t
         out["decision_tree"] = {"wall_s": dt, "test_accuracy": acc}
         say(f"  decision tree (scikit-learn): {dt:6.2f} s, test accuracy {acc:.4f}")
-    except Exception as exc:  # noqa: BLE001 - report whatever stops a baseline
+    except Exception as exc:
         out["decision_tree"] = {"error": repr(exc)}
         say(f"  decision tree: not run: {exc!r}")
     try:
@@ -191,7 +190,7 @@ def bench_disjunctive(seeds: int, baselines: bool) -> dict:
         out["exstracs"] = {"wall_s": dt, "test_accuracy": acc,
                            "params": "learning_iterations=40000, N=1000"}
         say(f"  scikit-ExSTraCS (40000 iterations, N=1000): {dt:6.1f} s, test accuracy {acc:.4f}")
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         out["exstracs"] = {"error": repr(exc)}
         say(f"  scikit-ExSTraCS: not run: {exc!r}")
     try:
@@ -210,14 +209,14 @@ def bench_disjunctive(seeds: int, baselines: bool) -> dict:
             out[f"xcsf_p_dontcare_{p_dc}"] = {"wall_s": dt, "test_accuracy": acc}
             say(f"  xcsf (ternary, p_dontcare {p_dc}, 100000 trials, pop 1000): {dt:6.1f} s, "
                 f"test accuracy {acc:.4f}")
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         out["xcsf"] = {"error": repr(exc)}
         say(f"  xcsf: not run: {exc!r}")
     return out
 
 
 def bench_lcs(seeds: int, episodes: int) -> dict:
-    from host.lcs import ClassifierSystem, train_with_restarts
+    from host.classifiers.lcs import ClassifierSystem, train_with_restarts
 
     say(f"## lcs: conjunction of two orders (kind='equal'), 100 images per class; the full "
         f"classifier system ({episodes} episodes) against one GA population per order")
@@ -310,7 +309,7 @@ def main(argv=None) -> int:
     if "source" in which:
         res["source"] = bench_source()
     if args.json:
-        from host.io import atomic_write_json
+        from host.files import atomic_write_json
 
         atomic_write_json(args.json, res)
     return 0

@@ -24,8 +24,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-import asm  # noqa: E402
-from ais5000 import CLOCK_HZ, Machine  # noqa: E402
+import asm
+from ais5000 import CLOCK_HZ, Machine
 
 EROSION = """
 .param ROWS

@@ -28,7 +28,6 @@ Methods, each on the strategy's features:
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import sys
@@ -38,9 +37,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from mrm_trials import STRATEGIES, is_correct, make_trial, transform_error  # noqa: E402
+from mrm_trials import STRATEGIES, is_correct, make_trial, transform_error
 
-from host.mrm import Transform, match, representation_size, two_on_two  # noqa: E402
+from host.matching.mrm import Transform, match, representation_size, two_on_two
 
 RANSAC_TRIALS = 3000
 RESIDUAL = 4.0          # model units, for every RANSAC variant
@@ -213,7 +212,7 @@ def run_methods(trial, strategy: int, methods=METHODS):
                      "cpd": lambda: run_cpd(model, scene, trial.seed),
                      "icp": lambda: run_icp(model, scene, trial.seed)}[name]()
                 found = None
-        except Exception as exc:  # noqa: BLE001 - a baseline that crashes counts as wrong
+        except Exception as exc:
             print(f"  trial {trial.seed} {name}: {type(exc).__name__}: {exc}", file=sys.stderr)
             T, found = None, []
         wall = time.perf_counter() - t0
@@ -319,7 +318,7 @@ def main(argv=None) -> int:
                          for m in methods]
                 print(f"| {k} | " + " | ".join(cells) + " |")
     if args.json:
-        from host.io import atomic_write_json
+        from host.files import atomic_write_json
 
         atomic_write_json(args.json, summary)
     return 0

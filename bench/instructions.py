@@ -17,8 +17,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from ais5000 import fast, isa  # noqa: E402
-from ais5000.program import Program, SourceLocation  # noqa: E402
+from ais5000 import fast, isa
+from ais5000.program import Program, SourceLocation
 
 E = isa.encode
 CASES = {

@@ -44,13 +44,12 @@ def main(argv=None) -> int:
     import cv2
     from skimage import data
 
-    from host import morphology as M
-    from host import reference as R
-    from host.footprints import as_footprint
-    from host.runner import run_program
-
     import asm
     import programs
+    from host import morphology as M
+    from host import reference as R
+    from host.morphology.footprints import as_footprint
+    from host.runner import run_program
 
     cv2.setNumThreads(1)
     assembled = {n: asm.assemble_file(str(programs.path(n)), params={"ROWS": 512})
@@ -161,10 +160,10 @@ def main(argv=None) -> int:
 
 def cycle_table(pes: int) -> int:
     """The table of docs/programs.md: cycles for the 512 x 512 camera image on ``pes`` PEs."""
-    import asm
-    import programs
     from skimage import data
 
+    import asm
+    import programs
     from host import morphology as M
     from host.runner import run_program
 
@@ -201,8 +200,8 @@ def cycle_table(pes: int) -> int:
           f"{st['hw_s'] * 1e3:.3f} | miss = complement |")
     for op, fp in [("grey_erode", "square:3"), ("grey_erode", "square:5"),
                    ("grey_dilate", "disk:3"), ("grey_dilate", "line:9,45")]:
-        from host import morphgen
-        from host.footprints import as_footprint
+        from host.morphology import generator as morphgen
+        from host.morphology.footprints import as_footprint
 
         _, st = getattr(M, op)(grey, fp, pes=pes, return_stats=True)
         how = ("unpadded, neutral border" if morphgen.ignores_reflected_border(as_footprint(fp))

@@ -28,9 +28,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from mrm_trials import make_trial  # noqa: E402
+from mrm_trials import make_trial
 
-import host.mrm as mrm  # noqa: E402
+import host.matching.mrm as mrm
 
 
 def instance(M: int, N: int | None = None, seed: int | None = None):
@@ -129,7 +129,7 @@ def main(argv=None) -> int:
             print(f"| {M} | {factor * M} | {ex.candidates} | {ex.assignments} | {te:.3f} |",
                   flush=True)
     for factor in (2, 4):
-        pts = [(math.log(M), math.log(t)) for M, N, t in rows if N == factor * M]
+        pts = [(math.log(M), math.log(t)) for M, N, t in rows if factor * M == N]
         slope = np.polyfit(*zip(*pts), 1)[0]
         print(f"\nN = {factor}M: time grows about as M^{slope:.1f} "
               f"(candidates grow as M^4)")

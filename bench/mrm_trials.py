@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from host.mrm import Attribute, FeatureSet, Transform
+from host.matching.mrm import Attribute, FeatureSet, Transform
 
 #: The attribute columns of every feature set here (vertices use the first four, segments
 #: the last two; the rest is NaN).

@@ -22,9 +22,14 @@ import numpy as np
 
 sys.path.insert(0, __file__.rsplit("/bench/", 1)[0])
 
-from host.errors import UserError  # noqa: E402
-from host.pebble_pond import (compare_with_euclidean, max_sources, program_for,  # noqa: E402
-                              reference_messages, run)
+from host.errors import UserError
+from host.pebble_pond import (
+    compare_with_euclidean,
+    max_sources,
+    program_for,
+    reference_messages,
+    run,
+)
 
 
 def random_points(n: int, shape, seed: int) -> np.ndarray:

@@ -1,10 +1,59 @@
-"""The host computer's side: running programs from NumPy, program wrappers, references,
-matching, feature extraction, the classifier system, plots and the command line.
+"""The host computer's side of the AIS-5000: running programs from NumPy, morphology,
+Pebble_Pond, matching, the classifier system, pictures and the command line.
+
+Subpackages: :mod:`host.morphology`, :mod:`host.pebble_pond`, :mod:`host.matching`,
+:mod:`host.classifiers`, :mod:`host.cli`; modules :mod:`host.runner`, :mod:`host.images`,
+:mod:`host.files`, :mod:`host.plots`, :mod:`host.reference`.
 
 >>> from host import run_program
 """
 
-from .errors import UserError
-from .runner import Result, load_program, run_program
+from __future__ import annotations
+
+import importlib
+import importlib.abc
+import importlib.util
+import sys
+
+from host.errors import UserError
+from host.runner import Result, load_program, run_program
 
 __all__ = ["Result", "UserError", "load_program", "run_program"]
+
+#: Module names of the first layout, kept working: each is the same module object as its
+#: new home (``host.mrm is host.matching.mrm``).
+MOVED = {
+    "host.mrm": "host.matching.mrm",
+    "host.features": "host.matching.features",
+    "host.classifier": "host.classifiers.ga",
+    "host.lcs": "host.classifiers.lcs",
+    "host.point_classes": "host.classifiers.point_classes",
+    "host.footprints": "host.morphology.footprints",
+    "host.morphgen": "host.morphology.generator",
+}
+
+
+class _MovedModuleFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Finds an old module name and hands out the module at its new home."""
+
+    def find_spec(self, fullname, path=None, target=None):  # type: ignore[no-untyped-def]
+        if fullname in MOVED:
+            return importlib.util.spec_from_loader(fullname, self)
+        return None
+
+    def create_module(self, spec):  # type: ignore[no-untyped-def]
+        return importlib.import_module(MOVED[spec.name])
+
+    def exec_module(self, module):  # type: ignore[no-untyped-def]
+        return None
+
+
+if not any(isinstance(f, _MovedModuleFinder) for f in sys.meta_path):
+    sys.meta_path.append(_MovedModuleFinder())
+
+
+def __getattr__(name: str):  # type: ignore[no-untyped-def]
+    """``host.mrm`` and the other old names as attributes of :mod:`host`."""
+    if f"host.{name}" in MOVED:
+        return importlib.import_module(f"host.{name}")
+    raise AttributeError(f"module 'host' has no attribute {name!r}")

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage as ndi
 
-from .footprints import Footprint, as_footprint
+from host.morphology.footprints import Footprint, as_footprint
 
 SQUARE3 = np.ones((3, 3), bool)
 CROSS3 = ndi.generate_binary_structure(2, 1)

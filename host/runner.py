@@ -5,17 +5,16 @@ from __future__ import annotations
 import json
 import os
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping
 
 import numpy as np
 
 import asm
 import programs as bundled
 from ais5000 import CLOCK_HZ, Machine, Program
-
-from .errors import UserError
+from host.errors import UserError
 
 #: Parameters the runner fills from the inputs' shape when a program declares them.
 SHAPE_PARAMS = ("ROWS", "COLS")
@@ -265,3 +264,9 @@ def profile_by_line(program: Program, counts: np.ndarray) -> list[tuple[str, int
         entry = totals.setdefault((loc.file, loc.line), [loc.text, 0])
         entry[1] += int(cycles)
     return [(f, ln, text, c) for (f, ln), (text, c) in totals.items() if c]
+
+
+def format_stats(stats: dict) -> str:
+    return (f"cycles {stats['cycles']}  instructions {stats['instructions']}  "
+            f"io_cycles {stats['io_cycles']}  hardware {stats['hw_s'] * 1e3:.3f} ms at 10 MHz "
+            f"(+{stats['io_hw_s'] * 1e3:.3f} ms I/O)  emulator {stats['wall_s'] * 1e3:.1f} ms")

@@ -385,7 +385,7 @@ def grey_image_pairs(draw, max_rows: int = 12, max_cols: int = 1024):
 def hit_or_miss_footprints(draw, max_size: int = 5):
     """(hit, miss): a footprint and None (SciPy's complement), its complement, or a random
     footprint disjoint from it (None when that is empty)."""
-    from host.footprints import as_footprint
+    from host.morphology.footprints import as_footprint
 
     hit = draw(footprints(max_size=max_size))
     hit_arr = as_footprint(hit).array
@@ -478,7 +478,9 @@ def mrm_instances(draw, max_model: int = MRM_MAX_MODEL, max_data: int = MRM_MAX_
                   attributes: bool = False, kinds: bool = False):
     """(model, data): a model, and data holding a noisy similar copy of part of it plus
     clutter; positions on a coarse grid now and then so that ties and near-ties occur."""
-    from host.mrm import Attribute, FeatureSet, Transform
+    from host.matching.mrm import Attribute
+    from host.matching.mrm import FeatureSet
+    from host.matching.mrm import Transform
 
     m = draw(st.integers(2, max_model))
     n = draw(st.integers(2, max_data))

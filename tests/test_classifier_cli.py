@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from host import classifier as clf
+from host.classifiers import ga as clf
 from host.cli import main
 
 
@@ -34,7 +34,7 @@ def test_train_writes_a_json_record_and_a_png_and_test_reads_it_back(tmp_path, c
 
 
 def _order1_of(record):
-    from host import point_classes as pc
+    from host.classifiers import point_classes as pc
 
     data = record["data"]
     images = pc.messages_for_images(pc.a_or_b(data["images_per_class"],

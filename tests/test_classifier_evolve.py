@@ -4,7 +4,7 @@ replacement, crowding, determinism and bad input."""
 import numpy as np
 import pytest
 
-from host import classifier as clf
+from host.classifiers import ga as clf
 from host.errors import UserError
 
 SEED_MESSAGES = clf.SEED_ORDER1_MESSAGES

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 
-from host import classifier as clf
+from host.classifiers import ga as clf
 from host.errors import UserError
 from tests.strategies import classifier_messages, classifier_strings
 

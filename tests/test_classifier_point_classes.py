@@ -1,11 +1,10 @@
 """Image classes for the classifier system, their Pebble_Pond messages, and the seed's
 second experiment (many training images per class)."""
 
-import numpy as np
 import pytest
 
-from host import classifier as clf
-from host import point_classes as pc
+from host.classifiers import ga as clf
+from host.classifiers import point_classes as pc
 from host.errors import UserError
 from host.pebble_pond import reference_messages
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from host import io as hio
+from host import images as hio
 from host.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent

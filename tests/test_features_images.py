@@ -9,9 +9,16 @@ from skimage import data, transform
 from skimage.morphology import skeletonize as skimage_skeletonize
 
 from host.errors import UserError
-from host.features import (ATTRIBUTES, edge_features, enhance_contrast, graph_features,
-                           skeleton_features, skeleton_graph, threshold)
-from host.mrm import match
+from host.matching.features import (
+    ATTRIBUTES,
+    edge_features,
+    enhance_contrast,
+    graph_features,
+    skeleton_features,
+    skeleton_graph,
+    threshold,
+)
+from host.matching.mrm import match
 
 TRUTH = transform.SimilarityTransform(scale=0.85, rotation=math.radians(25),
                                       translation=(40, -10))

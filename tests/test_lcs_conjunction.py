@@ -4,11 +4,11 @@ and the conjunction-of-two-orders task the one-population-per-order GA cannot le
 import numpy as np
 import pytest
 
-from host import classifier as clf
-from host import point_classes as pc
-from host.classifier import _pack, message_matrix
+from host.classifiers import ga as clf
+from host.classifiers import point_classes as pc
+from host.classifiers.ga import _pack, message_matrix
+from host.classifiers.lcs import DECIDER, POSTER, ClassifierSystem, LCSConfig, train_with_restarts
 from host.errors import UserError
-from host.lcs import DECIDER, POSTER, ClassifierSystem, LCSConfig, train_with_restarts
 
 
 def words_of(messages):

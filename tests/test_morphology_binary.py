@@ -6,12 +6,18 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from host import morphology, reference
-from host.footprints import as_footprint
-from tests.strategies import (binary_images, footprints, hit_or_miss_footprints,
-                              machine_and_binary_image, machine_sizes)
+from host.morphology.footprints import as_footprint
+from tests.strategies import (
+    binary_images,
+    footprints,
+    hit_or_miss_footprints,
+    machine_and_binary_image,
+    machine_sizes,
+)
 
 OPS = ("erode", "dilate", "opening", "closing")
 

@@ -9,7 +9,7 @@ import pytest
 from host import morphology
 from host.cli import main
 from host.errors import UserError
-from host.footprints import as_footprint
+from host.morphology.footprints import as_footprint
 
 
 @pytest.mark.parametrize("image, message", [

@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
-from host import morphgen, morphology, reference
-from host.footprints import as_footprint
+from host import morphology, reference
+from host.morphology import generator as morphgen
+from host.morphology.footprints import as_footprint
 from tests.strategies import grey_footprints, grey_images, machine_sizes
 
 

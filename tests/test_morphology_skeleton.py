@@ -9,7 +9,8 @@ from scipy import ndimage as ndi
 from skimage import data
 from skimage.morphology import skeletonize as sk_skeletonize
 
-from host import morphgen, morphology, reference
+from host import morphology, reference
+from host.morphology import generator as morphgen
 from tests.strategies import binary_images, machine_and_binary_image
 
 _WEIGHTS = np.array([[8, 4, 2], [16, 0, 1], [32, 64, 128]])

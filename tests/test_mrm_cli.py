@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from host.cli import main
-from host.mrm import FeatureSet, Transform
+from host.matching.mrm import FeatureSet, Transform
 
 
 @pytest.fixture
@@ -42,7 +42,7 @@ def test_match_text_output_names_the_size_and_the_transform(files, capsys):
 
 
 def test_match_reads_images_and_extracts_features(tmp_path, capsys):
-    from host.io import save_array
+    from host.images import save_array
 
     img = np.full((60, 60), 255, np.uint8)
     img[10:50, 28:32] = 0

@@ -1,14 +1,14 @@
-"""The examples in host.mrm's and host.features's docstrings run and give what they show."""
+"""The examples in host.matching.mrm's and host.matching.features's docstrings run and give what they show."""
 
 import doctest
 
 import pytest
 
-import host.features
-import host.mrm
+import host.matching.features
+import host.matching.mrm
 
 
-@pytest.mark.parametrize("module", [host.mrm, host.features])
+@pytest.mark.parametrize("module", [host.matching.mrm, host.matching.features])
 def test_docstring_examples_hold(module):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 
 from host.errors import UserError
-from host.mrm import Attribute, FeatureSet, Transform
+from host.matching.mrm import Attribute, FeatureSet, Transform
 from tests.strategies import mrm_instances
 
 

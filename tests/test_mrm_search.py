@@ -9,8 +9,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from host.errors import UserError
-from host.mrm import (FeatureSet, Transform, match, match_all, recognize,
-                      representation_size, two_on_two)
+from host.matching.mrm import (
+    FeatureSet,
+    Transform,
+    match,
+    match_all,
+    recognize,
+    representation_size,
+    two_on_two,
+)
 from tests.strategies import mrm_instances
 
 

@@ -8,8 +8,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from host.mrm import (Attribute, FeatureSet, Transform, pair_costs, padded_assignment,
-                      representation_size)
+from host.matching.mrm import (
+    Attribute,
+    FeatureSet,
+    Transform,
+    padded_assignment,
+    pair_costs,
+    representation_size,
+)
 from tests.strategies import mrm_instances
 
 IDENTITY = Transform(0.0, 0.0, 0.0, 1.0)

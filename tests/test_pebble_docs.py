@@ -8,7 +8,7 @@ import importlib
 import pytest
 
 MODULES = ["host.pebble_pond.reference", "host.pebble_pond.encoding",
-           "host.pebble_pond.products", "host.pebble_pond.seed_examples",
+           "host.pebble_pond.products", "host.pebble_pond.report_examples",
            "host.pebble_pond.array"]
 
 

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from host.errors import UserError
 from host.pebble_pond import FIELDS, MESSAGE_BITS, Message, decode, encode
-from host.pebble_pond.seed_examples import triangle_class_messages
+from host.pebble_pond.report_examples import triangle_class_messages
 
 messages = st.builds(Message, t=st.integers(0, 127), i=st.integers(0, 15),
                      j=st.integers(0, 15), x=st.integers(0, 127), y=st.integers(0, 127),

@@ -6,14 +6,26 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from host.errors import UserError
-from host.pebble_pond import (max_sources, meeting_step, memory_needed, reference_messages,
-                              run, seed_examples, tau)
-from tests.strategies import (POND_METRICS, pond_horizons, pond_machines, pond_metrics,
-                              pond_point_sets)
+from host.pebble_pond import (
+    max_sources,
+    meeting_step,
+    memory_needed,
+    reference_messages,
+    report_examples,
+    run,
+    tau,
+)
+from tests.strategies import (
+    POND_METRICS,
+    pond_horizons,
+    pond_machines,
+    pond_metrics,
+    pond_point_sets,
+)
 
 
 @given(pond_point_sets(max_rows=24, max_cols=40, max_points=8), pond_metrics(),
@@ -118,17 +130,17 @@ def test_a_mirror_permutes_ids_and_maps_theta_to_180_minus_theta(case, metric):
 
 # --- the seed's examples on the array -----------------------------------------------------
 def test_the_seeds_vertical_and_horizontal_sets_on_the_array():
-    v = run(seed_examples.VERTICAL, seed_examples.SHAPE, pes=32).messages
+    v = run(report_examples.VERTICAL, report_examples.SHAPE, pes=32).messages
     assert [(m.i, m.j, m.x, m.y, m.waves, m.theta) for m in v] == [
         (0, 1, 14, 4, 0, 0), (1, 2, 14, 13, 0, 0), (0, 2, 14, 10, 1, 0)]
-    h = by_pair(run(seed_examples.HORIZONTAL, seed_examples.SHAPE, pes=32).messages)
+    h = by_pair(run(report_examples.HORIZONTAL, report_examples.SHAPE, pes=32).messages)
     assert [(h[p].x, h[p].y, h[p].waves, h[p].theta) for p in [(0, 1), (1, 2), (0, 2)]] == \
         [(4, 9, 0, 90), (13, 9, 0, 90), (9, 9, 1, 90)]
 
 
 @pytest.mark.parametrize("cls,images,expected", [
-    (1, seed_examples.CLASS1, [(45, 0), (108, 0), (90, 1)]),
-    (0, seed_examples.CLASS0, [(135, 0), (72, 0), (90, 1)])])
+    (1, report_examples.CLASS1, [(45, 0), (108, 0), (90, 1)]),
+    (0, report_examples.CLASS0, [(135, 0), (72, 0), (90, 1)])])
 def test_the_seeds_triangle_classes_on_the_array(cls, images, expected):
     for points in images:
         msgs = run(points, (16, 16), pes=16).messages
@@ -196,8 +208,12 @@ def test_a_horizon_below_one_is_a_user_error():
 @given(pond_point_sets(max_rows=16, max_cols=20, min_points=1, max_points=6), pond_metrics())
 def test_voronoi_labels_and_cocircularities_from_the_arrays_waves_match_the_closed_forms(
         case, metric):
-    from host.pebble_pond.products import (cocircularity_events, cocircularity_from_waves,
-                                           voronoi_from_waves, voronoi_labels)
+    from host.pebble_pond.products import (
+        cocircularity_events,
+        cocircularity_from_waves,
+        voronoi_from_waves,
+        voronoi_labels,
+    )
 
     points, shape = case
     # with frames and a horizon the waves spread to the horizon: long enough to fill it

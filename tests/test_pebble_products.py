@@ -10,9 +10,16 @@ from hypothesis import given
 from scipy.spatial import Delaunay
 
 from host.pebble_pond import as_points, meeting_step, reference_messages
-from host.pebble_pond.products import (cocircularity_events, compare_with_euclidean,
-                                       euclidean_gabriel_graph, gabriel_graph, graph_agreement,
-                                       meeting_histogram, nearest_neighbours, voronoi_labels)
+from host.pebble_pond.products import (
+    cocircularity_events,
+    compare_with_euclidean,
+    euclidean_gabriel_graph,
+    gabriel_graph,
+    graph_agreement,
+    meeting_histogram,
+    nearest_neighbours,
+    voronoi_labels,
+)
 from host.pebble_pond.waves import simulate_waves
 from tests.strategies import pond_metrics, pond_point_sets
 

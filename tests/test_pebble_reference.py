@@ -12,9 +12,16 @@ from scipy import ndimage
 from skimage.morphology import octagon
 
 from host.errors import UserError
-from host.pebble_pond import (Message, as_points, meeting_step, reference_messages,
-                              schedule, tau, theta_degrees)
-from host.pebble_pond import seed_examples
+from host.pebble_pond import (
+    Message,
+    as_points,
+    meeting_step,
+    reference_messages,
+    schedule,
+    tau,
+    theta_degrees,
+)
+from host.pebble_pond import report_examples as seed_examples
 from host.pebble_pond.waves import arrival_steps, footprint, simulate_waves
 from tests.strategies import POND_METRICS, pond_metrics, pond_point_sets
 

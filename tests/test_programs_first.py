@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from host import reference, run_program
 from tests.strategies import grey_image_pairs, machine_and_binary_image, machine_sizes

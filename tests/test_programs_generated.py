@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given
 
 import programs
-from host import morphgen, reference, run_program
+from host import reference, run_program
+from host.morphology import generator as morphgen
 from tests.strategies import machine_and_binary_image
 
 
@@ -16,7 +17,7 @@ from tests.strategies import machine_and_binary_image
 def test_the_shipped_file_is_what_the_generator_writes(name):
     text = programs.path(name).read_text(encoding="utf-8")
     assert text == morphgen.shipped_programs()[name], (
-        f"programs/{name}.asm is stale: run PYTHONPATH=. python -m host.morphgen")
+        f"programs/generated/{name}.asm is stale: run PYTHONPATH=. python -m host.morphology.generator")
 
 
 @given(case=machine_and_binary_image(max_rows=12, max_pes=64))

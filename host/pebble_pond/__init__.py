@@ -9,20 +9,58 @@ Conventions: ``design/pebble_pond.md`` and ``docs/pebble_pond.md``.
 - :func:`run` computes them on the emulated AIS-5000.
 """
 
-from .encoding import FIELDS, MESSAGE_BITS, decode, encode, field_range
-from .reference import (METRICS, Message, arrival_order, as_points, meeting_step,
-                        reference_messages, schedule, tau, theta_degrees)
-from .array import PondResult, max_sources, memory_needed, program_for, run
-from .products import (CocircularityEvent, cocircularity_events, compare_with_euclidean,
-                       euclidean_gabriel_graph, gabriel_graph, graph_agreement,
-                       meeting_histogram, nearest_neighbours, voronoi_labels)
+from host.pebble_pond.array import PondResult, max_sources, memory_needed, program_for, run
+from host.pebble_pond.encoding import FIELDS, MESSAGE_BITS, decode, encode, field_range
+from host.pebble_pond.products import (
+                        CocircularityEvent,
+                        cocircularity_events,
+                        compare_with_euclidean,
+                        euclidean_gabriel_graph,
+                        gabriel_graph,
+                        graph_agreement,
+                        meeting_histogram,
+                        nearest_neighbours,
+                        voronoi_labels,
+)
+from host.pebble_pond.reference import (
+                        METRICS,
+                        Message,
+                        arrival_order,
+                        as_points,
+                        meeting_step,
+                        reference_messages,
+                        schedule,
+                        tau,
+                        theta_degrees,
+)
 
 __all__ = [
-    "CocircularityEvent", "PondResult", "cocircularity_events", "compare_with_euclidean",
-    "euclidean_gabriel_graph", "gabriel_graph", "graph_agreement", "max_sources",
-    "meeting_histogram", "memory_needed", "nearest_neighbours", "program_for", "run",
-    "voronoi_labels",
-    "FIELDS", "MESSAGE_BITS", "METRICS", "Message", "arrival_order", "as_points", "decode",
-    "encode", "field_range", "meeting_step", "reference_messages", "schedule", "tau",
-    "theta_degrees",
+                        "FIELDS",
+                        "MESSAGE_BITS",
+                        "METRICS",
+                        "CocircularityEvent",
+                        "Message",
+                        "PondResult",
+                        "arrival_order",
+                        "as_points",
+                        "cocircularity_events",
+                        "compare_with_euclidean",
+                        "decode",
+                        "encode",
+                        "euclidean_gabriel_graph",
+                        "field_range",
+                        "gabriel_graph",
+                        "graph_agreement",
+                        "max_sources",
+                        "meeting_histogram",
+                        "meeting_step",
+                        "memory_needed",
+                        "nearest_neighbours",
+                        "program_for",
+                        "reference_messages",
+                        "run",
+                        "schedule",
+                        "tau",
+                        "theta_degrees",
+                        "voronoi_labels",
 ]

@@ -17,9 +17,14 @@ import numpy as np
 import asm
 import programs
 from ais5000 import CLOCK_HZ, Machine, Program
-
-from ..errors import UserError
-from .reference import Message, arrival_order, as_points, check_metric, theta_degrees
+from host.errors import UserError
+from host.pebble_pond.reference import (
+    Message,
+    arrival_order,
+    as_points,
+    check_metric,
+    theta_degrees,
+)
 
 #: The METRIC parameter of the program for each schedule.
 METRIC_CODES = {"octagonal": 0, "octagonal-cross-first": 1, "chessboard": 2, "city-block": 3}
@@ -447,7 +452,7 @@ def _max_entries(n: int, shape, mem_bits: int) -> int:
     return lo
 
 
-def _accumulate(total: "_Pass", ps: "_Pass") -> None:
+def _accumulate(total: _Pass, ps: _Pass) -> None:
     total.cycles += ps.cycles
     total.io_cycles += ps.io_cycles
     total.instructions += ps.instructions

@@ -5,8 +5,8 @@ Fields, most significant first: t 7, i 4, j 4, x 7, y 7, waves 4, theta 8, class
 
 from __future__ import annotations
 
-from ..errors import UserError
-from .reference import Message
+from host.errors import UserError
+from host.pebble_pond.reference import Message
 
 #: (field, width in bits), most significant first; the class bit is last.
 FIELDS: tuple[tuple[str, int], ...] = (

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .reference import Message, as_points, check_metric, tau
-from .waves import arrival_steps
+from host.pebble_pond.reference import Message, as_points, check_metric, tau
+from host.pebble_pond.waves import arrival_steps
 
 
 def gabriel_graph(messages, k: int = 0) -> set[tuple[int, int]]:
@@ -179,7 +179,7 @@ def compare_with_euclidean(*, metrics=("octagonal", "octagonal-cross-first", "ch
     Random sets of ``min_points..max_points`` distinct points on a ``shape`` lattice, the
     same sets for every metric.  Returns ``{metric: {k: {"jaccard": ..., "recall": ...}}}``.
     """
-    from .reference import reference_messages
+    from host.pebble_pond.reference import reference_messages
 
     rng = np.random.default_rng(seed)
     rows, cols = shape
@@ -206,9 +206,19 @@ def compare_with_euclidean(*, metrics=("octagonal", "octagonal-cross-first", "ch
     return out
 
 
-__all__ = ["CocircularityEvent", "cocircularity_events", "compare_with_euclidean",
-           "euclidean_gabriel_graph", "gabriel_graph", "graph_agreement", "meeting_histogram",
-           "nearest_neighbours", "voronoi_labels", "tau", "Message"]
+__all__ = [
+    "CocircularityEvent",
+    "Message",
+    "cocircularity_events",
+    "compare_with_euclidean",
+    "euclidean_gabriel_graph",
+    "gabriel_graph",
+    "graph_agreement",
+    "meeting_histogram",
+    "nearest_neighbours",
+    "tau",
+    "voronoi_labels",
+]
 
 
 def voronoi_from_waves(frames) -> np.ndarray:

@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..errors import UserError
+from host.errors import UserError
 
 #: The wave schedules: name -> one-line description.
 METRICS = {

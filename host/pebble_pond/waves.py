@@ -12,7 +12,7 @@ from collections.abc import Iterator
 import numpy as np
 from scipy import ndimage
 
-from .reference import as_points, check_metric, schedule, tau
+from host.pebble_pond.reference import as_points, check_metric, schedule, tau
 
 SQUARE = np.ones((3, 3), dtype=bool)
 CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import io as hio
-from .errors import UserError
-from .runner import load_program, profile_by_line, run_program
+from host import images as hio
+from host.errors import UserError
+from host.runner import format_stats, load_program, profile_by_line, run_program
 
 
 def parse_assignments(items: list[str] | None, what: str, *, integer: bool = False) -> dict:
@@ -46,7 +46,7 @@ def _add_program_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-cycles", type=int, default=None,
                    help="cycle budget (default 2e9); running past it is a fault")
     p.add_argument("--threshold", type=int, default=None, metavar="T",
-                   help="turn grey images given for binary planes into planes: pixel >= T")
+                   help="turn grey images given for binary planes into planes: pixel > T (as for morph)")
 
 
 def register(sub) -> None:
@@ -73,7 +73,7 @@ def register(sub) -> None:
                    help="stop after N instructions")
     t.set_defaults(func=cmd_trace)
 
-    from .demos import DEMOS
+    from host.cli.demo import DEMOS
 
     d = sub.add_parser("demo", help="run a demo on built-in data",
                        description="Run a demo on built-in data. Demos: " + ", ".join(DEMOS))
@@ -97,16 +97,11 @@ def _prepare_inputs(args) -> tuple[dict, object]:
             continue
         if not np.issubdtype(arr.dtype, np.integer):
             continue  # the runner refuses it with a message naming the dtype
-        if args.threshold is not None:
-            arrays[name] = arr >= args.threshold
-        elif arr.size and set(np.unique(arr).tolist()) <= {0, 255}:
-            arrays[name] = arr == 255
-        elif arr.size and set(np.unique(arr).tolist()) <= {0, 1}:
-            arrays[name] = arr == 1
-        else:
-            raise UserError(f"input {name} ({files[name]}): a binary plane is expected but the "
-                            f"image has values {arr.min()}..{arr.max()}; threshold it with "
-                            f"--threshold T (pixels >= T become 1), e.g. --threshold 128")
+        try:
+            arrays[name] = hio.to_plane(arr, args.threshold, f"input {name} ({files[name]})")
+        except UserError as exc:
+            raise UserError(str(exc).replace("not a binary image",
+                                             "a binary plane is expected but it is not")) from None
     return arrays, program
 
 
@@ -149,12 +144,6 @@ def cmd_run(args) -> int:
     return 0
 
 
-def format_stats(stats: dict) -> str:
-    return (f"cycles {stats['cycles']}  instructions {stats['instructions']}  "
-            f"io_cycles {stats['io_cycles']}  hardware {stats['hw_s'] * 1e3:.3f} ms at 10 MHz "
-            f"(+{stats['io_hw_s'] * 1e3:.3f} ms I/O)  emulator {stats['wall_s'] * 1e3:.1f} ms")
-
-
 class _TraceLimit(Exception):
     pass
 
@@ -182,7 +171,7 @@ def cmd_trace(args) -> int:
 
 
 def cmd_demo(args) -> int:
-    from .demos import DEMOS
+    from host.cli.demo import DEMOS
 
     if args.name not in DEMOS:
         raise UserError(f"no demo named {args.name!r} (demos: {', '.join(DEMOS)})")
@@ -190,54 +179,4 @@ def cmd_demo(args) -> int:
     return int(getattr(importlib.import_module(module), func)(args) or 0)
 
 
-def demo_erode(args) -> int:
-    """Erode scikit-image's horse silhouette with a 3x3 square on the emulated array."""
-    from scipy import ndimage
-    from skimage import data
 
-    horse = ~data.horse()  # the silhouette is False in skimage's image
-    result = run_program("erode3_square", {"SRC": horse}, pes=args.pes)
-    eroded = result.outputs["DST"]
-    reference = ndimage.binary_erosion(horse, np.ones((3, 3), bool), border_value=0)
-    equal = bool((eroded == reference).all())
-    out = Path(args.out)
-    if not out.is_dir():
-        raise UserError(f"--out {out}: no such folder")
-    png = out / "ais5000-demo-erode.png"
-    _demo_picture(png, horse, eroded, result.stats)
-    st = result.stats
-    if args.json:
-        print(json.dumps({"demo": "erode", "image": list(horse.shape), "equal_to_scipy": equal,
-                          "png": str(png), "stats": st}, indent=2))
-    else:
-        print(f"horse silhouette {horse.shape[0]}x{horse.shape[1]}, 3x3 square erosion on "
-              f"{args.pes} PEs")
-        print(format_stats(st))
-        print(f"cycles per row {st['cycles'] / horse.shape[0]:.2f}; equal to "
-              f"scipy.ndimage.binary_erosion: {'yes' if equal else 'NO'}")
-        print(f"wrote {png}")
-    return 0 if equal else 1
-
-
-def _demo_picture(path: Path, before: np.ndarray, after: np.ndarray, stats: dict) -> None:
-    import io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 3, figsize=(12, 4))
-    axes[0].imshow(before, cmap="gray")
-    axes[0].set_title("input")
-    axes[1].imshow(after, cmap="gray")
-    axes[1].set_title(f"eroded: {stats['cycles']} cycles, {stats['hw_s'] * 1e3:.2f} ms at 10 MHz")
-    axes[2].imshow(before & ~after, cmap="magma")
-    axes[2].set_title("removed pixels")
-    for ax in axes:
-        ax.set_axis_off()
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80)
-    plt.close(fig)
-    hio.atomic_write_bytes(path, buf.getvalue())

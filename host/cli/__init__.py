@@ -1,6 +1,6 @@
 """The ``ais5000`` command line.
 
-Each area keeps its subcommands in a module ``host.cli_<area>`` with a function
+Each area keeps its subcommands in a module ``host.cli.<area>`` with a function
 ``register(subparsers)`` that adds them (each sets ``func=handler`` where
 ``handler(args) -> int``).  Bad input raises :class:`host.errors.UserError` (or
 ``asm.AsmError`` / ``ais5000.MachineFault``); ``main`` prints it as one line and exits 2.
@@ -12,16 +12,16 @@ import argparse
 import importlib
 import sys
 
-from .errors import UserError
+from host.errors import UserError
 
 #: The modules that add subcommands, in the order they appear in ``--help``.
 SUBCOMMAND_MODULES = [
-    "host.cli_run",
-    "host.cli_asm",
-    "host.cli_morph",
-    "host.cli_pond",
-    "host.cli_classify",
-    "host.cli_match",
+    "host.cli.run",
+    "host.cli.asm",
+    "host.cli.morph",
+    "host.cli.pond",
+    "host.cli.classify",
+    "host.cli.match",
 ]
 
 
@@ -77,5 +77,3 @@ def main(argv: list[str] | None = None) -> int:
         return 0
 
 
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -6,9 +6,8 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
-
-from .errors import UserError
+from host.errors import UserError
+from host.plots import match_picture as plot_match
 
 
 def register(sub) -> None:
@@ -42,14 +41,14 @@ def register(sub) -> None:
 
 
 def _load(path: str, args, what: str):
-    from .features import load_features
+    from host.matching.features import load_features
 
     p = Path(path)
     if not p.exists():
         raise UserError(f"{what} {path}: no such file")
     image = None
     if p.suffix.lower() != ".json":
-        from .io import load_array
+        from host.images import load_array
 
         image = load_array(p)
         if image.ndim != 2:
@@ -65,7 +64,7 @@ def _load(path: str, args, what: str):
 
 
 def cmd_match(args) -> int:
-    from .mrm import match, match_all
+    from host.matching.mrm import match, match_all
 
     model, model_img = _load(args.model, args, "MODEL")
     scene, scene_img = _load(args.scene, args, "SCENE")
@@ -106,43 +105,3 @@ def cmd_match(args) -> int:
     return 0
 
 
-def plot_match(path, model, scene, matches, *, scene_image=None, title=None) -> None:
-    """Draw the scene's features (and image) with the model mapped onto it, as in the
-    paper's Fig. 16 and 19: model features placed by the inverse of each match's transform,
-    matched pairs joined."""
-    import io as _io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from .io import atomic_write_bytes
-
-    fig, ax = plt.subplots(figsize=(7, 7))
-    if scene_image is not None:
-        ax.imshow(scene_image, cmap="gray", alpha=0.6)
-    kinds = sorted(set(scene.kinds))
-    markers = ["o", "s", "^", "D"]
-    for k, kind in enumerate(kinds):
-        sel = np.array([x == kind for x in scene.kinds])
-        ax.scatter(scene.xy[sel, 0], scene.xy[sel, 1], s=14, c="tab:blue",
-                   marker=markers[k % 4], label=f"scene {kind}", alpha=0.7)
-    colours = ["tab:red", "tab:orange", "tab:green", "tab:purple"]
-    for n, m in enumerate(matches):
-        placed = m.transform.inverse().apply(model.xy)
-        c = colours[n % len(colours)]
-        ax.scatter(placed[:, 0], placed[:, 1], s=40, facecolors="none", edgecolors=c,
-                   label=f"model, instance {n + 1} ({m.bits:.1f} bits)")
-        for a, b in m.pairs:
-            ax.plot([placed[a, 0], scene.xy[b, 0]], [placed[a, 1], scene.xy[b, 1]], c=c,
-                    lw=1)
-    if scene_image is None:
-        ax.invert_yaxis()
-    ax.set_aspect("equal")
-    ax.legend(loc="upper right", fontsize=7)
-    ax.set_title(title or "minimum representation match")
-    buf = _io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    atomic_write_bytes(path, buf.getvalue())

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import io as hio
-from .errors import UserError
+from host import images
+from host.errors import UserError
+from host.plots import gabriel_picture, wave_frames_picture
 
 
 def parse_shape(text: str) -> tuple[int, int]:
@@ -69,7 +70,7 @@ def load_points(path: str, shape: tuple[int, int] | None):
         if rows and not rows[0][0].strip().lstrip("-").isdigit():
             rows = rows[1:]  # a header line
         return _points_from_rows(rows, str(p)), shape
-    arr = hio.load_array(p)
+    arr = images.load_array(p)
     if arr.ndim == 2 and arr.shape[1] == 2 and suffix == ".npy" and arr.dtype != bool \
             and np.issubdtype(arr.dtype, np.integer) and arr.size and arr.max() > 1:
         return arr.astype(np.int64), shape  # (n, 2) points, not a 2-column 0/1 image
@@ -94,7 +95,7 @@ def register(sub) -> None:
                         "a JSON list of [x, y], a CSV of x,y lines, an (n, 2) .npy array")
     p.add_argument("--shape", metavar="HxW", default=None,
                    help="image shape for a point list (default: the points' bounding box)")
-    from .pebble_pond import METRICS
+    from host.pebble_pond import METRICS
 
     p.add_argument("--metric", default="octagonal", choices=list(METRICS),
                    help="wave schedule (default octagonal, square first)")
@@ -120,8 +121,8 @@ def register(sub) -> None:
 
 
 def cmd_pond(args) -> int:
-    from .pebble_pond import encode, run
-    from .pebble_pond.products import gabriel_graph, meeting_histogram, nearest_neighbours
+    from host.pebble_pond import encode, run
+    from host.pebble_pond.products import gabriel_graph, meeting_histogram, nearest_neighbours
 
     shape = parse_shape(args.shape) if args.shape else None
     points, shape = load_points(args.input, shape)
@@ -148,9 +149,9 @@ def cmd_pond(args) -> int:
     n = len(result.points)
     gg = sorted(gabriel_graph(msgs, args.k))
     if args.png:
-        _draw_graph(args.png, result, gg, args.k)
+        gabriel_picture(args.png, result, gg, args.k)
     if args.frames:
-        _draw_frames(args.frames, result)
+        wave_frames_picture(args.frames, result)
     stats = dict(result.stats)
     if args.json:
         doc = {"shape": list(result.shape), "metric": args.metric, "horizon": args.horizon,
@@ -179,77 +180,3 @@ def cmd_pond(args) -> int:
     return 0
 
 
-def _figure_bytes(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    return buf.getvalue()
-
-
-def _draw_graph(path: str, result, edges, k: int) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows, cols = result.shape
-    xy = result.points
-    by_pair = {(m.i, m.j): m for m in result.messages}
-    fig, ax = plt.subplots(figsize=(6, 6 * rows / max(cols, 1) + 0.5))
-    for i, j in edges:
-        ax.plot([xy[i, 0], xy[j, 0]], [xy[i, 1], xy[j, 1]], "-", color="tab:blue", lw=1)
-        m = by_pair[(i, j)]
-        ax.plot(m.x, m.y, "s", color="tab:orange", ms=3)
-    ax.plot(xy[:, 0], xy[:, 1], "o", color="black", ms=4)
-    for k_, (x, y) in enumerate(xy):
-        if len(xy) <= 40:
-            ax.annotate(str(k_), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7)
-    ax.set_xlim(-0.5, cols - 0.5)
-    ax.set_ylim(rows - 0.5, -0.5)
-    ax.set_aspect("equal")
-    ax.set_title(f"GG({k}) from Pebble_Pond messages ({result.metric}): {len(edges)} edges")
-    fig.tight_layout()
-    hio.atomic_write_bytes(path, _figure_bytes(fig))
-    plt.close(fig)
-
-
-def _frame_images(result) -> list[np.ndarray]:
-    """RGB frames: grey = how many waves cover a pixel, red = the sources."""
-    frames = result.frames
-    out = []
-    n = max(len(result.points), 1)
-    for waves in frames:
-        count = waves.sum(axis=0).astype(float) / n
-        grey = (255 * (1 - 0.85 * count)).astype(np.uint8)
-        rgb = np.stack([grey, grey, grey], axis=-1)
-        if len(result.points):
-            rgb[result.points[:, 1], result.points[:, 0]] = (220, 20, 20)
-        scale = max(1, 256 // max(result.shape))
-        out.append(np.kron(rgb, np.ones((scale, scale, 1), dtype=np.uint8)))
-    return out
-
-
-def _draw_frames(path: str, result) -> None:
-    images = _frame_images(result)
-    if Path(path).suffix.lower() == ".gif":
-        from PIL import Image
-
-        buf = io.BytesIO()
-        pil = [Image.fromarray(im) for im in images]
-        pil[0].save(buf, format="GIF", save_all=True, append_images=pil[1:], duration=120,
-                    loop=0)
-        hio.atomic_write_bytes(path, buf.getvalue())
-        return
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    pick = np.unique(np.linspace(0, len(images) - 1, min(len(images), 8)).round().astype(int))
-    fig, axes = plt.subplots(1, len(pick), figsize=(2.2 * len(pick), 2.6), squeeze=False)
-    for ax, k in zip(axes[0], pick):
-        ax.imshow(images[k], interpolation="nearest")
-        ax.set_title(f"t = {k}", fontsize=9)
-        ax.axis("off")
-    fig.tight_layout()
-    hio.atomic_write_bytes(path, _figure_bytes(fig))
-    plt.close(fig)

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import UserError
+from host.errors import UserError
 
 #: The largest footprint the programs support (rows, columns).
 MAX_SIZE = 15
@@ -76,7 +76,7 @@ class Footprint:
         ry, rx = self.radius
         return [(int(y) - ry, int(x) - rx) for y, x in zip(*np.nonzero(self.array))]
 
-    def reflected(self) -> "Footprint":
+    def reflected(self) -> Footprint:
         """The footprint mirrored through its centre (dilation uses it)."""
         dec = None
         if self.decomposition is not None:  # every step is centrally symmetric
@@ -236,7 +236,7 @@ def from_file(path: str) -> Footprint:
     if path.lower().endswith(".npy"):
         try:
             arr = np.load(path, allow_pickle=False)
-        except Exception as exc:  # noqa: BLE001 - any decoder failure is bad input
+        except Exception as exc:
             raise UserError(f"footprint {path!r}: cannot read it as .npy ({exc})") from None
         return as_footprint(arr, name=path)
     with open(path, encoding="utf-8", errors="replace") as f:

@@ -18,8 +18,8 @@ The seed prints messages, not always the points.  What is reproduced (tested in
 
 from __future__ import annotations
 
-from .encoding import encode
-from .reference import reference_messages
+from host.pebble_pond.encoding import encode
+from host.pebble_pond.reference import reference_messages
 
 #: The seed's vertical three-point set (in-class = 1) and horizontal one (in-class = 0).
 VERTICAL = ((14, 1), (14, 7), (14, 19))

@@ -45,13 +45,12 @@ on a shared 2-core machine was 15 times slower than this.)
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .errors import UserError
+from host.errors import UserError
 
 #: The message fields, most significant first, with their widths in bits.
 FIELDS: tuple[tuple[str, int], ...] = (
@@ -386,7 +385,7 @@ class History:
                 "species_best": nan_free}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "History":
+    def from_dict(cls, d: dict) -> History:
         return cls(np.array(d["generation"]), np.array(d["best"], float),
                    np.array(d["mean"], float), np.array(d["distinct"]),
                    {k: np.array(v) for k, v in d.get("species", {}).items()},
@@ -478,7 +477,7 @@ class Evolution:
                 "species_members": self.species_members, "incorrect": self.incorrect}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Evolution":
+    def from_dict(cls, d: dict) -> Evolution:
         """Rebuild an Evolution from :meth:`to_dict` (e.g. a saved JSON record)."""
         try:
             pop = [(str(c), float(f)) for c, f in d["population"]]
@@ -898,7 +897,7 @@ class OrderedEvolution:
                 "default_class": self.default_class, "weights": list(self.weights)}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "OrderedEvolution":
+    def from_dict(cls, d: dict) -> OrderedEvolution:
         """Rebuild from :meth:`to_dict`."""
         try:
             return cls([Evolution.from_dict(e) for e in d["orders"]],

@@ -45,13 +45,13 @@ one-population-per-order GA cannot.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Callable, Sequence
 
 import numpy as np
 
-from .classifier import (CLASS_POSITION, DONT_CARE, MESSAGE_LENGTH, _pack, message_matrix)
-from .errors import UserError
+from host.classifiers.ga import CLASS_POSITION, DONT_CARE, _pack, message_matrix
+from host.errors import UserError
 
 POSTER, DECIDER = 0, 1
 
@@ -321,7 +321,7 @@ class ClassifierSystem:
 
     # --- training and use ----------------------------------------------------------------
     def train(self, image_messages: Sequence[Sequence[str]], *, episodes: int,
-              progress: Callable[[int, int], None] | None = None) -> "ClassifierSystem":
+              progress: Callable[[int, int], None] | None = None) -> ClassifierSystem:
         """Present ``episodes`` images drawn at random (with their labels), running the
         genetic algorithm every ``ga_period`` episodes."""
         words, labels = _prepare(image_messages)
@@ -471,4 +471,4 @@ def _prepare(image_messages, need_labels: bool = True):
     return words, labels
 
 
-__all__ = ["ClassifierSystem", "LCSConfig", "Episode", "Restarts", "train_with_restarts"]
+__all__ = ["ClassifierSystem", "Episode", "LCSConfig", "Restarts", "train_with_restarts"]

@@ -11,9 +11,9 @@ import sys
 
 import numpy as np
 
-from . import io as hio
-from . import morphology
-from .errors import UserError
+from host import images as hio
+from host import morphology
+from host.errors import UserError
 
 BINARY_OPS = ("erode", "dilate", "opening", "closing", "hit_or_miss", "thin", "skeletonize",
               "reconstruct", "distance")
@@ -56,17 +56,7 @@ def register(sub) -> None:
 
 
 def _binary(arr: np.ndarray, threshold: int | None, what: str) -> np.ndarray:
-    if threshold is not None:
-        return np.asarray(arr) > threshold
-    if arr.dtype == bool:
-        return arr
-    values = np.unique(arr)
-    if np.isin(values, (0, 255)).all() and np.issubdtype(arr.dtype, np.integer):
-        return arr == 255
-    if np.isin(values, (0, 1)).all():
-        return arr.astype(bool)
-    raise UserError(f"{what}: the image has values other than 0 and 1 (or 0 and 255); "
-                    "threshold it first, e.g. --threshold 127 (pixel > 127)")
+    return hio.to_plane(arr, threshold, what)
 
 
 def handler(args) -> int:

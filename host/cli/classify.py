@@ -20,10 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import classifier as clf
-from . import io as hio
-from . import point_classes as pc
-from .errors import UserError
+from host import files as hio
+from host.classifiers import ga as clf
+from host.classifiers import point_classes as pc
+from host.errors import UserError
+from host.plots import fitness_picture
 
 CLASSES = {
     "triangles": pc.triangles,
@@ -139,45 +140,7 @@ def _species_for_order(images, criteria, order: int, target_class):
     return out or None
 
 
-def plot_history(run: clf.OrderedEvolution, path: str) -> None:
-    """PNG: best and mean fitness per order, and each species' best fitness and size."""
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import io as _io
-
-    import matplotlib.pyplot as plt
-
-    names = sorted({k for e in run.orders for k in e.history.species if k != "other"})
-    colour = {name: f"C{k}" for k, name in enumerate(names)}
-    colour["other"] = "lightgrey"
-    n = len(run.orders)
-    fig, axes = plt.subplots(2, n, figsize=(5 * n, 6.5), squeeze=False, sharex="col")
-    for k, evo in enumerate(run.orders):
-        h = evo.history
-        ax, ax2 = axes[0, k], axes[1, k]
-        ax.plot(h.generation, h.best, color="black", label="best")
-        ax.plot(h.generation, h.mean, color="grey", ls="--", label="mean")
-        for name, best in h.species_best.items():
-            if name != "other":
-                ax.plot(h.generation, best, color=colour[name], label=f"best of species {name}")
-        ax.set_title(f"order {k + 1}")
-        ax.set_ylabel("fitness")
-        ax.legend(fontsize=7)
-        if h.species:
-            for name, counts in h.species.items():
-                ax2.plot(h.generation, counts, color=colour[name], label=name)
-            ax2.set_ylabel("members")
-            ax2.legend(fontsize=7)
-        else:
-            ax2.plot(h.generation, h.distinct, color="black", label="distinct classifiers")
-            ax2.set_ylabel("distinct classifiers")
-        ax2.set_xlabel("generation")
-    fig.tight_layout()
-    buf = _io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90)
-    plt.close(fig)
-    hio.atomic_write_bytes(path, buf.getvalue())
 
 
 def _train(args) -> int:
@@ -232,7 +195,7 @@ def _train(args) -> int:
     if args.out:
         hio.atomic_write_json(args.out, {**summary, "model": model.to_dict()})
     if args.plot:
-        plot_history(model, args.plot)
+        fitness_picture(model, args.plot)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -279,7 +242,7 @@ def _test(args) -> int:
 
 
 def _lcs(args) -> int:
-    from .lcs import LCSConfig, train_with_restarts
+    from host.classifiers.lcs import LCSConfig, train_with_restarts
 
     images, labels, _, data = _images_from_args(args)
     held_args = argparse.Namespace(**vars(args))

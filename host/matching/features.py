@@ -21,8 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from .errors import UserError
-from .mrm import Attribute, FeatureSet
+from host.errors import UserError
+from host.matching.mrm import Attribute, FeatureSet
 
 MAX_DEGREE = 4
 #: Attribute columns: nodes/vertices use degree and entering angles (a set), branches/
@@ -79,7 +79,7 @@ def threshold(image, *, dark: bool = True, level: float | None = None) -> np.nda
 
 
 def _default_skeletonize():
-    from . import morphology
+    from host import morphology
 
     def on_the_array(plane):
         fn = getattr(morphology, "skeletonize", None) or morphology.thin
@@ -206,7 +206,7 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
 
         a = node_at(path[0])
         b = node_at(path[-1], other=a if len(path) == 1 else None)
-        if a is None or b is None or a == b and len(path) < 3:
+        if a is None or b is None or (a == b and len(path) < 3):
             continue
         pts = np.array(path, dtype=float)
         pts = np.vstack([nodes[a], pts, nodes[b]])
@@ -432,7 +432,7 @@ def load_features(path, *, method: str = "skeleton", **options) -> FeatureSet:
     """A feature set from a feature JSON file, or extracted from an image file."""
     from pathlib import Path
 
-    from .io import load_array
+    from host.images import load_array
 
     path = Path(path)
     if path.suffix.lower() == ".json":

@@ -9,9 +9,8 @@ from pathlib import Path
 
 import asm
 from ais5000.program import Program
-
-from .errors import UserError
-from .io import atomic_write_json
+from host.errors import UserError
+from host.files import atomic_write_json
 
 _PARAM = re.compile(r"([A-Za-z_.][A-Za-z0-9_.]*)=(.*)\Z")
 

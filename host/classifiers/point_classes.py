@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import UserError
+from host.errors import UserError
 
 
 @dataclass
@@ -59,7 +59,7 @@ class ImageClasses:
     def __len__(self) -> int:
         return len(self.points)
 
-    def subset(self, index) -> "ImageClasses":
+    def subset(self, index) -> ImageClasses:
         index = np.asarray(index)
         return ImageClasses([self.points[k] for k in index], self.labels[index], self.shape,
                             [self.criteria[k] for k in index], self.name, self.horizon,
@@ -115,7 +115,7 @@ def triangles(n_per_class: int, *, shape=(64, 64), seed: int = 0, base=(4, 10),
     if cols <= b_hi + 1 or rows <= h_hi + 1:
         raise UserError(f"triangles: shape {rows}x{cols} is too small for base {b_hi}, "
                         f"height {h_hi}")
-    from .pebble_pond import meeting_step
+    from host.pebble_pond import meeting_step
 
     shapes = [(b, h, d) for b in range(b_lo, b_hi + 1) for h in range(h_lo, h_hi + 1)
               for d in range(1, (b + 1) // 2)
@@ -179,7 +179,7 @@ def vertical_horizontal(n_per_class: int, *, shape=(64, 64), seed: int = 0,
 def _confusable_offsets() -> tuple[list[tuple[int, int]], list[tuple[int, int]]]:
     """Slanted offsets (dx, dy), |dx|, dy in 1..15, split into those whose theta the one
     theta pattern that matches both 0 and 90 (``0#0##0#0``) also matches, and the rest."""
-    from .pebble_pond import theta_degrees
+    from host.pebble_pond import theta_degrees
 
     both = "0#0##0#0"
     conf, rest = [], []
@@ -304,7 +304,7 @@ def resolve_source(source: str) -> str:
     ``host.pebble_pond.run`` exists and ``source`` is ``"auto"`` or ``"array"``."""
     if source not in SOURCES:
         raise UserError(f"message source {source!r}: use one of {', '.join(SOURCES)}")
-    from . import pebble_pond
+    from host import pebble_pond
 
     has_array = hasattr(pebble_pond, "run")
     if source == "array" and not has_array:
@@ -341,7 +341,7 @@ def image_messages(points, shape, class_bit: int, *, source: str = "auto",
     >>> describe(image_messages([(5, 5), (9, 5), (8, 4)], (16, 16), 1, source="reference")[0])
     '0000001|0000|0010|0001000|0000100|0000|00101101|1'
     """
-    from . import pebble_pond
+    from host import pebble_pond
 
     if class_bit not in (0, 1):
         raise UserError(f"class bit {class_bit} is not 0 or 1")
@@ -402,7 +402,7 @@ def separating_fields(image_messages_list: list[list[str]], order: int) -> list[
     A field truly separates the classes when the sets of its values in class-1 and class-0
     messages of that order are disjoint (measure it on a large sample).
     """
-    from .classifier import FIELDS, field_slices
+    from host.classifiers.ga import FIELDS, field_slices
 
     msgs, _ = messages_of_order(image_messages_list, order)
     if not msgs:

@@ -6,6 +6,6 @@ The first entry is the default.
 """
 
 DEMOS: dict[str, str] = {
-    "erode": "host.cli_run:demo_erode",
-    "match": "host.demo_match:run",
+    "erode": "host.morphology.demo:run",
+    "match": "host.matching.demo:run",
 }

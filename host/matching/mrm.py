@@ -30,18 +30,28 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from .errors import UserError
+from host.errors import UserError
 
 __all__ = [
-    "Attribute", "FeatureSet", "Transform", "Match", "Recognition", "ROLES",
-    "two_on_two", "pair_costs", "padded_assignment", "representation_size",
-    "match", "match_all", "recognize",
+    "ROLES",
+    "Attribute",
+    "FeatureSet",
+    "Match",
+    "Recognition",
+    "Transform",
+    "match",
+    "match_all",
+    "padded_assignment",
+    "pair_costs",
+    "recognize",
+    "representation_size",
+    "two_on_two",
 ]
 
 #: Attribute roles: how an attribute behaves under the transform T (data -> model frame).
@@ -204,7 +214,7 @@ class FeatureSet:
     def attribute_names(self) -> tuple[str, ...]:
         return tuple(a.name for a in self.attribute_info)
 
-    def subset(self, index) -> "FeatureSet":
+    def subset(self, index) -> FeatureSet:
         """The features at ``index`` (an index array or boolean mask), same attribute schema."""
         index = np.asarray(index)
         if index.dtype == bool:
@@ -213,7 +223,7 @@ class FeatureSet:
                           kinds=[self.kinds[i] for i in index],
                           attribute_info=self.attribute_info, _check_columns=False)
 
-    def select_attributes(self, names: Iterable[str]) -> "FeatureSet":
+    def select_attributes(self, names: Iterable[str]) -> FeatureSet:
         """The same features with only the named attribute columns (in that order)."""
         names = list(names)
         cols = []
@@ -225,16 +235,16 @@ class FeatureSet:
                           attribute_info=[self.attribute_info[c] for c in cols],
                           _check_columns=False)
 
-    def without_attributes(self) -> "FeatureSet":
+    def without_attributes(self) -> FeatureSet:
         """Positions and kinds only."""
         return self.select_attributes([])
 
-    def of_kinds(self, kinds: Iterable[str]) -> "FeatureSet":
+    def of_kinds(self, kinds: Iterable[str]) -> FeatureSet:
         """Only the features whose kind is in ``kinds``."""
         kinds = set(kinds)
         return self.subset(np.array([k in kinds for k in self.kinds], dtype=bool))
 
-    def transformed(self, transform: "Transform") -> "FeatureSet":
+    def transformed(self, transform: Transform) -> FeatureSet:
         """The features mapped by ``transform`` (positions, lengths and angles alike)."""
         z = transform.z
         p = self.xy[:, 0] + 1j * self.xy[:, 1]
@@ -267,7 +277,7 @@ class FeatureSet:
         }
 
     @classmethod
-    def from_json(cls, obj, *, where: str = "feature JSON") -> "FeatureSet":
+    def from_json(cls, obj, *, where: str = "feature JSON") -> FeatureSet:
         """Build a feature set from :meth:`to_json` output; bad content is a UserError."""
         if not isinstance(obj, dict) or obj.get("format") != FORMAT_NAME:
             raise UserError(f"{where}: not an {FORMAT_NAME} file (no \"format\": "
@@ -297,12 +307,12 @@ class FeatureSet:
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the feature set as JSON, atomically."""
-        from .io import atomic_write_json
+        from host.files import atomic_write_json
 
         atomic_write_json(path, self.to_json())
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "FeatureSet":
+    def load(cls, path: str | os.PathLike) -> FeatureSet:
         """Read a feature set written by :meth:`save`."""
         try:
             with open(path, encoding="utf-8") as f:
@@ -339,7 +349,7 @@ class Transform:
         return self.s * complex(math.cos(self.theta), math.sin(self.theta))
 
     @classmethod
-    def from_complex(cls, z: complex, t: complex) -> "Transform":
+    def from_complex(cls, z: complex, t: complex) -> Transform:
         return cls(float(t.real), float(t.imag), float(math.atan2(z.imag, z.real)),
                    float(abs(z)))
 
@@ -349,7 +359,7 @@ class Transform:
         q = self.z * (uv[:, 0] + 1j * uv[:, 1]) + complex(self.tu, self.tv)
         return np.column_stack([q.real, q.imag])
 
-    def inverse(self) -> "Transform":
+    def inverse(self) -> Transform:
         zi = 1 / self.z
         ti = -zi * complex(self.tu, self.tv)
         return Transform.from_complex(zi, ti)
@@ -610,14 +620,14 @@ def padded_assignment(costs, s_a: float):
 
 def representation_size(model: FeatureSet, data: FeatureSet, transform: Transform, *,
                         s_a: float = 5.5, weights=None, length: float = 0.0,
-                        model_term: bool = False, criterion: str = "mrm") -> "Match":
+                        model_term: bool = False, criterion: str = "mrm") -> Match:
     """s(p) for a given transform, with its optimal correspondence, as a :class:`Match`."""
     p = _Problem(model, data, s_a=s_a, weights=weights, length=length,
                  model_term=model_term, criterion=criterion)
     return _match_at(p, transform, method="given")
 
 
-def _match_at(p: _Problem, transform: Transform, **info) -> "Match":
+def _match_at(p: _Problem, transform: Transform, **info) -> Match:
     costs = p.cost_matrix(transform.z, complex(transform.tu, transform.tv))
     bits, rows, cols = p.assignment(costs)
     return Match(transform=transform, pairs=[(int(r), int(k)) for r, k in zip(rows, cols)],
@@ -789,7 +799,7 @@ MAX_PLAIN_CLASSES = 8
 CLASS_SPLIT_MIN_PAIRS = 1500
 
 
-def _class_key(p: "_Problem", kind: int):
+def _class_key(p: _Problem, kind: int):
     """The attribute that splits this kind's data features into classes for the bound:
     a turning attribute (slope, an angle, or a set of entering angles: the set's first
     angle) binned into ATTRIBUTE_BINS, else a plain attribute with few values, else none.
@@ -1022,7 +1032,7 @@ class _Bounder:
 
     TABLE_SIZE = 4096
 
-    def __init__(self, p: _Problem, cands: "_Candidates", class_bound: bool | None = None):
+    def __init__(self, p: _Problem, cands: _Candidates, class_bound: bool | None = None):
         self.p, self.cands = p, cands
         if class_bound is None:
             class_bound = p.M * p.N >= CLASS_SPLIT_MIN_PAIRS

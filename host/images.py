@@ -1,52 +1,64 @@
-"""Reading and writing images and arrays for the command line, safely.
+"""Images and arrays in and out: reading, writing and thresholding in one place.
 
-Outputs are written to a temporary file in the destination folder and renamed into place,
-so a failed run never leaves a partial or corrupted output file.
+Every command and function that turns a file into a plane or an 8-bit image goes through
+here, so that a threshold means the same everywhere: a pixel is set when its value is
+greater than the threshold (``image > T``), as with ``image > skimage.filters.threshold_otsu(image)``.
 """
 
 from __future__ import annotations
 
-import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
+from host.errors import UserError
+from host.files import atomic_write_bytes
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+def to_plane(array: np.ndarray, threshold: float | None = None, what: str = "image") -> np.ndarray:
+    """A binary plane from ``array``: ``array > threshold``, or the array itself if binary.
 
+    Parameters
+    ----------
+    array : numpy.ndarray
+        A bool array, a 0/1 or 0/255 integer array, or any grey image when ``threshold``
+        is given.
+    threshold : float, optional
+        Pixels greater than this become 1.
+    what : str
+        What the array is, for the error message.
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise UserError(f"{path}: the folder {folder} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    Returns
+    -------
+    numpy.ndarray
+        A bool array of the same shape.
 
+    Raises
+    ------
+    host.errors.UserError
+        If the array is not binary and no threshold is given.
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))
-
-
-def atomic_write_json(path: str | os.PathLike, obj) -> None:
-    atomic_write_text(path, json.dumps(obj, indent=2) + "\n")
+    Examples
+    --------
+    >>> to_plane(np.array([[0, 255]], np.uint8)).tolist()
+    [[False, True]]
+    >>> to_plane(np.array([[10, 200]], np.uint8), threshold=127).tolist()
+    [[False, True]]
+    """
+    arr = np.asarray(array)
+    if threshold is not None:
+        return arr > threshold
+    if arr.dtype == bool:
+        return arr
+    values = np.unique(arr)
+    if np.issubdtype(arr.dtype, np.integer) and set(values.tolist()) <= {0, 1}:
+        return arr.astype(bool)
+    if np.issubdtype(arr.dtype, np.integer) and set(values.tolist()) <= {0, 255}:
+        return arr == 255
+    lo, hi = (arr.min(), arr.max()) if arr.size else (0, 0)
+    raise UserError(f"{what}: not a binary image (values {lo}..{hi}); "
+                    "threshold it first, e.g. --threshold 127 (pixels > 127 become 1)")
 
 
 def load_array(path: str | os.PathLike) -> np.ndarray:
@@ -67,7 +79,7 @@ def load_array(path: str | os.PathLike) -> np.ndarray:
         img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
     except UserError:
         raise
-    except Exception as exc:  # noqa: BLE001 - any decoder failure is bad input
+    except Exception as exc:
         raise UserError(f"{path}: cannot read it as an array or image ({exc})") from None
     if img is None:
         raise UserError(f"{path}: cannot read it as an image (PNG, PGM, ... or .npy)")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
+from host.errors import UserError
 
 TRUTH = dict(scale=0.8, rotation_deg=35.0, translation=(150.0, 20.0))
 
@@ -69,9 +69,9 @@ def build(seed: int = 0):
 def run(args) -> int:
     from skimage import transform as sktf
 
-    from .cli_match import plot_match
-    from .features import skeleton_features
-    from .mrm import Transform, match
+    from host.matching.features import skeleton_features
+    from host.matching.mrm import Transform, match
+    from host.plots import match_picture as plot_match
 
     t0 = time.perf_counter()
     model_img, scene_img, tf, box = build()

@@ -47,11 +47,10 @@ import time
 import numpy as np
 
 import asm
-
-from . import morphgen
-from .errors import UserError
-from .footprints import STEPS, Footprint, as_footprint
-from .runner import run_program
+from host.errors import UserError
+from host.morphology import generator as morphgen
+from host.morphology.footprints import STEPS, Footprint, as_footprint
+from host.runner import run_program
 
 DEFAULT_PES = 1024
 
@@ -63,7 +62,7 @@ def _image2d(image, what: str) -> np.ndarray:
     if not isinstance(image, np.ndarray):
         try:
             image = np.asarray(image)
-        except Exception:  # noqa: BLE001
+        except Exception:
             raise UserError(f"{what}: expected a 2-D NumPy array") from None
     if image.ndim != 2:
         raise UserError(f"{what}: expected a 2-D image, got {image.ndim} dimension(s) "
@@ -546,7 +545,7 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     (Zhang and Suen's method).
 
     Like :func:`thin`: two parallel 3x3 sub-iterations whose deletion tables
-    (:data:`host.morphgen.SKELETONIZE_TABLE`) run as luts on the neighbour links,
+    (:data:`host.morphology.generator.SKELETONIZE_TABLE`) run as luts on the neighbour links,
     repeated until the global OR says an iteration removed nothing. An image wider than the
     machine runs in column strips one iteration at a time, like :func:`thin`.
 

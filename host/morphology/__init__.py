@@ -1,0 +1,35 @@
+"""Mathematical morphology on the emulated AIS-5000, binary and grey level.
+
+Every function here takes a NumPy image (and a footprint where it has one), runs an array
+program on the emulated machine and returns a NumPy array; ``return_stats=True`` returns
+``(array, stats)`` with the exact cycle count.  The footprints live in
+:mod:`host.morphology.footprints`, the program generator in
+:mod:`host.morphology.generator`.
+
+>>> import numpy as np
+>>> from host import morphology
+>>> morphology.erode(np.ones((3, 4), bool)).astype(int).tolist()
+[[0, 0, 0, 0], [0, 1, 1, 0], [0, 0, 0, 0]]
+"""
+
+from host.morphology.operations import (
+                                        DEFAULT_PES,
+                                        binary_image,
+                                        closing,
+                                        dilate,
+                                        distance,
+                                        erode,
+                                        grey_dilate,
+                                        grey_erode,
+                                        grey_image,
+                                        hit_or_miss,
+                                        opening,
+                                        reconstruct,
+                                        skeletonize,
+                                        strip_bounds,
+                                        thin,
+)
+
+__all__ = ["DEFAULT_PES", "binary_image", "closing", "dilate", "distance", "erode",
+           "grey_dilate", "grey_erode", "grey_image", "hit_or_miss", "opening", "reconstruct",
+           "skeletonize", "strip_bounds", "thin"]

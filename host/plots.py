@@ -1,0 +1,201 @@
+"""Pictures: every PNG and GIF the command line and the demos write, in one place.
+
+Each ``*_picture`` function draws one kind of result and writes it atomically (a failed
+run never leaves a partial file).  matplotlib is imported only when a picture is drawn,
+with the non-interactive Agg backend.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from host.files import atomic_write_bytes
+
+
+def pyplot() -> Any:
+    """``matplotlib.pyplot`` with the non-interactive Agg backend selected.
+
+    Returns
+    -------
+    module
+        ``matplotlib.pyplot``.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_figure(fig: Any, path: str | os.PathLike, *, dpi: int = 100, tight: bool = False) -> None:
+    """Write ``fig`` as a PNG to ``path`` atomically and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike
+        Where to write it.
+    dpi : int
+        Resolution.
+    tight : bool
+        Crop to the drawn area (``bbox_inches="tight"``).
+    """
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
+    finally:
+        pyplot().close(fig)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def erosion_picture(path: str | os.PathLike, before: np.ndarray, after: np.ndarray,
+                    stats: dict) -> None:
+    """Input, eroded image and removed pixels side by side, the cycles in the title."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4))
+    axes[0].imshow(before, cmap="gray")
+    axes[0].set_title("input")
+    axes[1].imshow(after, cmap="gray")
+    axes[1].set_title(f"eroded: {stats['cycles']} cycles, {stats['hw_s'] * 1e3:.2f} ms at 10 MHz")
+    axes[2].imshow(before & ~after, cmap="magma")
+    axes[2].set_title("removed pixels")
+    for ax in axes:
+        ax.set_axis_off()
+    fig.tight_layout()
+    save_figure(fig, path, dpi=80)
+
+
+def gabriel_picture(path: str | os.PathLike, result: Any, edges: Sequence[tuple[int, int]],
+                    k: int) -> None:
+    """The GG(k) edges of a Pebble_Pond result, with the meeting points of each edge."""
+    plt = pyplot()
+    rows, cols = result.shape
+    xy = result.points
+    by_pair = {(m.i, m.j): m for m in result.messages}
+    fig, ax = plt.subplots(figsize=(6, 6 * rows / max(cols, 1) + 0.5))
+    for i, j in edges:
+        ax.plot([xy[i, 0], xy[j, 0]], [xy[i, 1], xy[j, 1]], "-", color="tab:blue", lw=1)
+        m = by_pair[(i, j)]
+        ax.plot(m.x, m.y, "s", color="tab:orange", ms=3)
+    ax.plot(xy[:, 0], xy[:, 1], "o", color="black", ms=4)
+    for k_, (x, y) in enumerate(xy):
+        if len(xy) <= 40:
+            ax.annotate(str(k_), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7)
+    ax.set_xlim(-0.5, cols - 0.5)
+    ax.set_ylim(rows - 0.5, -0.5)
+    ax.set_aspect("equal")
+    ax.set_title(f"GG({k}) from Pebble_Pond messages ({result.metric}): {len(edges)} edges")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def wave_frame_images(result: Any) -> list[np.ndarray]:
+    """RGB frames of a Pebble_Pond run: grey = how many waves cover a pixel, red = sources."""
+    out = []
+    n = max(len(result.points), 1)
+    for waves in result.frames:
+        count = waves.sum(axis=0).astype(float) / n
+        grey = (255 * (1 - 0.85 * count)).astype(np.uint8)
+        rgb = np.stack([grey, grey, grey], axis=-1)
+        if len(result.points):
+            rgb[result.points[:, 1], result.points[:, 0]] = (220, 20, 20)
+        scale = max(1, 256 // max(result.shape))
+        out.append(np.kron(rgb, np.ones((scale, scale, 1), dtype=np.uint8)))
+    return out
+
+
+def wave_frames_picture(path: str | os.PathLike, result: Any) -> None:
+    """The waves of a Pebble_Pond run: an animated GIF (``.gif``) or a PNG strip."""
+    images = wave_frame_images(result)
+    if Path(path).suffix.lower() == ".gif":
+        from PIL import Image
+
+        buf = io.BytesIO()
+        pil = [Image.fromarray(im) for im in images]
+        pil[0].save(buf, format="GIF", save_all=True, append_images=pil[1:], duration=120,
+                    loop=0)
+        atomic_write_bytes(path, buf.getvalue())
+        return
+    plt = pyplot()
+    pick = np.unique(np.linspace(0, len(images) - 1, min(len(images), 8)).round().astype(int))
+    fig, axes = plt.subplots(1, len(pick), figsize=(2.2 * len(pick), 2.6), squeeze=False)
+    for ax, k in zip(axes[0], pick):
+        ax.imshow(images[k], interpolation="nearest")
+        ax.set_title(f"t = {k}", fontsize=9)
+        ax.axis("off")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def fitness_picture(run: Any, path: str | os.PathLike) -> None:
+    """Best and mean fitness per order, and each species' best fitness and size."""
+    plt = pyplot()
+    names = sorted({k for e in run.orders for k in e.history.species if k != "other"})
+    colour = {name: f"C{k}" for k, name in enumerate(names)}
+    colour["other"] = "lightgrey"
+    n = len(run.orders)
+    fig, axes = plt.subplots(2, n, figsize=(5 * n, 6.5), squeeze=False, sharex="col")
+    for k, evo in enumerate(run.orders):
+        h = evo.history
+        ax, ax2 = axes[0, k], axes[1, k]
+        ax.plot(h.generation, h.best, color="black", label="best")
+        ax.plot(h.generation, h.mean, color="grey", ls="--", label="mean")
+        for name, best in h.species_best.items():
+            if name != "other":
+                ax.plot(h.generation, best, color=colour[name], label=f"best of species {name}")
+        ax.set_title(f"order {k + 1}")
+        ax.set_ylabel("fitness")
+        ax.legend(fontsize=7)
+        if h.species:
+            for name, counts in h.species.items():
+                ax2.plot(h.generation, counts, color=colour[name], label=name)
+            ax2.set_ylabel("members")
+            ax2.legend(fontsize=7)
+        else:
+            ax2.plot(h.generation, h.distinct, color="black", label="distinct classifiers")
+            ax2.set_ylabel("distinct classifiers")
+        ax2.set_xlabel("generation")
+    fig.tight_layout()
+    save_figure(fig, path, dpi=90)
+
+
+def match_picture(path: str | os.PathLike, model: Any, scene: Any, matches: Sequence[Any], *,
+                  scene_image: np.ndarray | None = None, title: str | None = None) -> None:
+    """The scene's features (and image) with the model mapped onto it by each match.
+
+    Model features are placed by the inverse of each match's transform and matched pairs
+    are joined, as in the 1989 report's figures of matches.
+    """
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 7))
+    if scene_image is not None:
+        ax.imshow(scene_image, cmap="gray", alpha=0.6)
+    kinds = sorted(set(scene.kinds))
+    markers = ["o", "s", "^", "D"]
+    for k, kind in enumerate(kinds):
+        sel = np.array([x == kind for x in scene.kinds])
+        ax.scatter(scene.xy[sel, 0], scene.xy[sel, 1], s=14, c="tab:blue",
+                   marker=markers[k % 4], label=f"scene {kind}", alpha=0.7)
+    colours = ["tab:red", "tab:orange", "tab:green", "tab:purple"]
+    for n, m in enumerate(matches):
+        placed = m.transform.inverse().apply(model.xy)
+        c = colours[n % len(colours)]
+        ax.scatter(placed[:, 0], placed[:, 1], s=40, facecolors="none", edgecolors=c,
+                   label=f"model, instance {n + 1} ({m.bits:.1f} bits)")
+        for a, b in m.pairs:
+            ax.plot([placed[a, 0], scene.xy[b, 0]], [placed[a, 1], scene.xy[b, 1]], c=c,
+                    lw=1)
+    if scene_image is None:
+        ax.invert_yaxis()
+    ax.set_aspect("equal")
+    ax.legend(loc="upper right", fontsize=7)
+    ax.set_title(title or "minimum representation match")
+    save_figure(fig, path, dpi=110, tight=True)
