@@ -14,6 +14,8 @@ import importlib
 import importlib.abc
 import importlib.util
 import sys
+import types
+from typing import Any
 
 from host.errors import UserError
 from host.runner import Result, load_program, run_program
@@ -36,15 +38,15 @@ MOVED = {
 class _MovedModuleFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     """Finds an old module name and hands out the module at its new home."""
 
-    def find_spec(self, fullname, path=None, target=None):  # type: ignore[no-untyped-def]
+    def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> Any:
         if fullname in MOVED:
             return importlib.util.spec_from_loader(fullname, self)
         return None
 
-    def create_module(self, spec):  # type: ignore[no-untyped-def]
+    def create_module(self, spec: Any) -> types.ModuleType:
         return importlib.import_module(MOVED[spec.name])
 
-    def exec_module(self, module):  # type: ignore[no-untyped-def]
+    def exec_module(self, module: types.ModuleType) -> None:
         return None
 
 
@@ -52,7 +54,7 @@ if not any(isinstance(f, _MovedModuleFinder) for f in sys.meta_path):
     sys.meta_path.append(_MovedModuleFinder())
 
 
-def __getattr__(name: str):  # type: ignore[no-untyped-def]
+def __getattr__(name: str) -> types.ModuleType:
     """``host.mrm`` and the other old names as attributes of :mod:`host`."""
     if f"host.{name}" in MOVED:
         return importlib.import_module(f"host.{name}")

@@ -107,7 +107,7 @@ def _is_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
 
 def test_no_function_is_too_long_to_read():
     long = []
-    for module, path in _modules():
+    for _, path in _modules():
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for fn in _functions(tree):
             lines = (fn.end_lineno or fn.lineno) - fn.lineno + 1
@@ -146,8 +146,8 @@ def test_every_public_function_and_class_has_a_docstring():
                                   "issue 3", "issue 4", "issue 5", "issue 6"])
 def test_docs_and_code_speak_of_the_project_alone(text):
     hits = []
-    for path in [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").rglob("*.md")),
-                 *(p for _, p in _modules())]:
+    docs = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").rglob("*.md"))]
+    for path in [*docs, *(p for _, p in _modules())]:
         if not path.exists():
             continue
         for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
