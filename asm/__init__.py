@@ -35,7 +35,8 @@ __all__ = ["AsmError", "Program", "assemble", "assemble_file", "declared_params"
            "disassemble", "listing"]
 
 
-def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
+def assemble(source: str, *, params: dict | None = None, path=None,
+             include_path=None) -> Program:
     """Assemble source text into a program.
 
     Parameters
@@ -46,8 +47,15 @@ def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
         Values for the ``.param`` names the program declares (``ROWS`` ...).  A name the
         program does not declare is an error.
     path : str or path-like, optional
-        Where the text came from: used in messages and locations, and as the folder that
-        ``.include`` paths are relative to (without it, the current folder).
+        Where the text came from: used in messages and locations, and its folder is the
+        first place ``.include`` looks (text without a path has no such folder).
+    include_path : sequence of str or path-like, optional
+        More folders ``.include`` may read from, searched in order after the including
+        file's folder and before the bundled programs (the command line's ``-I DIR``).
+        A single path is taken as a one-folder list; each must be an existing folder.
+        An include name must be relative and, with symbolic links resolved, stay inside
+        the folder it is found in; only regular files are read, with the limits of
+        docs/limits.md.
 
     Returns
     -------
@@ -58,7 +66,9 @@ def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
     Raises
     ------
     AsmError
-        For any error in the source or the params; nothing else for bad input.
+        For any error in the source, the params or the include_path; nothing else for bad
+        input, and within the limits of docs/limits.md (source size, expansion, value
+        range), so every source assembles or fails quickly.
 
     Examples
     --------
@@ -71,11 +81,13 @@ def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
     """
     if not isinstance(source, str):
         raise TypeError(f"source must be str, not {type(source).__name__}")
-    return _assembler.assemble(source, params=params, path=path)
+    return _assembler.assemble(source, params=params, path=path, include_path=include_path)
 
 
-def assemble_file(path, *, params: dict | None = None) -> Program:
+def assemble_file(path, *, params: dict | None = None, include_path=None) -> Program:
     """Assemble the source file at ``path`` (see :func:`assemble`).
+
+    Only a regular file of at most ``MAX_SOURCE_BYTES`` of UTF-8 text is read.
 
     Examples
     --------
@@ -87,10 +99,11 @@ def assemble_file(path, *, params: dict | None = None) -> Program:
     'stop.asm'
     """
     text = _assembler.read_source(path)
-    return _assembler.assemble(text, params=params, path=os.fspath(path))
+    return _assembler.assemble(text, params=params, path=os.fspath(path),
+                               include_path=include_path)
 
 
-def declared_params(source: str, *, path=None) -> dict[str, int | None]:
+def declared_params(source: str, *, path=None, include_path=None) -> dict[str, int | None]:
     """The ``.param`` names a source declares, with their defaults (None: no default).
 
     Includes and macros are expanded; a default that depends on a parameter without a
@@ -104,4 +117,4 @@ def declared_params(source: str, *, path=None) -> dict[str, int | None]:
     """
     if not isinstance(source, str):
         raise TypeError(f"source must be str, not {type(source).__name__}")
-    return _assembler.declared_params(source, path=path)
+    return _assembler.declared_params(source, path=path, include_path=include_path)

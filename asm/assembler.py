@@ -14,8 +14,11 @@ encoder each; an instruction added to the table with existing kinds assembles as
 from __future__ import annotations
 
 import difflib
+import itertools
 import os
 import re
+import stat
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,7 +28,7 @@ from ais5000.program import Plane, Program, SourceLocation
 
 from . import nodes as n
 from .errors import AsmError
-from .parser import parse_lines
+from .parser import INT_MAX, INT_MIN, MAX_LITERAL_LENGTH, parse_lines  # noqa: F401 - re-exported limit
 
 # --- names the table reserves ---------------------------------------------------------
 
@@ -49,11 +52,40 @@ KIND_PHRASES = {
 }
 assert set(KIND_PHRASES) == set(isa.OPERAND_KINDS), "every operand kind needs a phrase"
 
+# --- limits (docs/limits.md lists each with the error past it) ----------------------------
+#: Largest source text, in UTF-8 bytes (``asm.assemble`` text or the file given).
+MAX_SOURCE_BYTES = 4 * 1024 * 1024
+#: Largest file one ``.include`` may read, in bytes.
+MAX_INCLUDE_BYTES = 1024 * 1024
+#: Most bytes all ``.include`` directives of one assembly may read together.
+MAX_TOTAL_INCLUDE_BYTES = 4 * 1024 * 1024
+#: Deepest nesting of ``.include`` (a file including a file including ...).
+MAX_INCLUDE_DEPTH = 16
+#: Largest ``.rept`` count.
 MAX_REPT = 65536
-MAX_EXPANDED_LINES = 1_000_000
+#: Most lines parsed in one assembly: the source, included files and every line made by
+#: macro calls and ``.rept`` copies.
+MAX_EXPANDED_LINES = 100_000
+#: Most tokens parsed in one assembly (counted like lines: expansions included); this is
+#: what bounds the parser's time, about 2 s on a slow machine.
+MAX_TOKENS = 60_000
+#: Most characters of text handed to the parser in one assembly (comments included).
+MAX_PARSED_CHARS = 16 * 1024 * 1024
+#: Longest line a macro argument or ``.rept`` counter substitution may make.
+MAX_LINE_LENGTH = 4096
+#: Deepest nesting of macro calls and ``.rept`` blocks.
 MAX_EXPANSION_DEPTH = 64
+#: Most instruction words in a program (code addresses are 0..65535).
+MAX_WORDS = 65536
 MAX_PLANE_BITS = 64
 MAX_SHIFT = 64
+__all_limits__ = ("MAX_SOURCE_BYTES", "MAX_INCLUDE_BYTES", "MAX_TOTAL_INCLUDE_BYTES",
+                  "MAX_INCLUDE_DEPTH", "MAX_REPT", "MAX_EXPANDED_LINES", "MAX_TOKENS",
+                  "MAX_PARSED_CHARS", "MAX_LINE_LENGTH", "MAX_EXPANSION_DEPTH", "MAX_WORDS",
+                  "MAX_PLANE_BITS", "MAX_SHIFT", "MAX_LITERAL_LENGTH", "INT_MIN", "INT_MAX")
+
+#: What the parser counts as one token (a comment is none; a line end is one).
+_TOKEN = re.compile(r';[^\n]*|"[^"\n]*"|[A-Za-z0-9_.]+|<<|>>|[^ \t\f\r;]')
 
 
 def register_name(name: str) -> tuple[str, int] | None:
@@ -107,8 +139,15 @@ def substitute(line: n.SourceLine, mapping: dict[str, str], context: str) -> n.S
             pieces.append(replacement)
             out_len += len(replacement)
             last = m.end()
+            if out_len > MAX_LINE_LENGTH + len(text):
+                break
     pieces.append(text[last:])
-    return n.SourceLine("".join(pieces), line.file, line.line, parent=line,
+    new_text = "".join(pieces)
+    if len(new_text) > MAX_LINE_LENGTH and len(new_text) > len(text):
+        raise AsmError(f"a macro or .rept substitution makes a line longer than "
+                       f"{MAX_LINE_LENGTH} characters", file=line.file, line=line.line,
+                       column=1, source_line=line.shown, context=context)
+    return n.SourceLine(new_text, line.file, line.line, parent=line,
                         segments=tuple(segments), context=context)
 
 
@@ -132,8 +171,69 @@ def split_arguments(text: str) -> list[str]:
     return args
 
 
-def source_lines(text: str, file: str) -> list[n.SourceLine]:
-    return [n.SourceLine(t, file, i) for i, t in enumerate(text.split("\n"), start=1)]
+def source_lines(text: str, file: str, context: str = "") -> list[n.SourceLine]:
+    """The lines of ``text`` as :class:`nodes.SourceLine` records (checked by check_text)."""
+    return [n.SourceLine(t, file, i, context=context)
+            for i, t in enumerate(text.split("\n"), start=1)]
+
+
+def _place(text: str, index: int) -> tuple[int, int]:
+    """1-based line and column of character ``index`` of ``text``."""
+    line = text.count("\n", 0, index) + 1
+    return line, index - (text.rfind("\n", 0, index) + 1) + 1
+
+
+def check_text(text: str, file: str, *, limit: int = MAX_SOURCE_BYTES, what: str = "source",
+               context: str = "") -> None:
+    """AsmError if ``text`` is too large, holds a NUL or is not encodable as UTF-8.
+
+    Parameters
+    ----------
+    text : str
+        The source text.
+    file : str
+        Its name, for the message.
+    limit : int
+        Most UTF-8 bytes allowed.
+    what : str
+        "source" or "include file", for the message.
+    context : str
+        Where it was included from, for the message.
+    """
+    try:
+        size = len(text.encode("utf-8"))
+    except UnicodeEncodeError as exc:
+        line, column = _place(text, exc.start)
+        raise AsmError(f"the {what} is not UTF-8 text (a lone surrogate character)",
+                       file=file, line=line, column=column, context=context) from None
+    if size > limit:
+        raise AsmError(f"the {what} is too large ({size} bytes; at most {limit})", file=file,
+                       context=context)
+    nul = text.find("\0")
+    if nul >= 0:
+        line, column = _place(text, nul)
+        raise AsmError(f"the {what} holds a NUL character (a binary file?)", file=file,
+                       line=line, column=column, context=context)
+
+
+def decode_source(data: bytes, file: str, *, what: str = "source", context: str = "") -> str:
+    """``data`` as UTF-8 text; AsmError at the line and column of the first bad byte."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        message = ("not UTF-8 text (is it an object file?)" if what == "source"
+                   else f"the {what} is not UTF-8 text (a binary file?)")
+        raise AsmError(message, file=file, line=line, column=column, context=context) from None
+
+
+def _in_range(value: int, node: n.Node, what: str = "") -> int:
+    if not INT_MIN <= value <= INT_MAX:
+        extra = f": {what}" if what else ""
+        raise error_at(node, f"value out of range (64-bit){extra}; values are "
+                             f"{INT_MIN}..{INT_MAX}")
+    return value
 
 
 def error_at(node: n.Node, message: str) -> AsmError:
@@ -149,10 +249,16 @@ def _c_div(a: int, b: int) -> int:
 class Assembler:
     """One assembly run (use :func:`asm.assemble`; this class is the machinery)."""
 
-    def __init__(self, *, params: dict | None, file: str, declare_only: bool = False) -> None:
+    def __init__(self, *, params: dict | None, file: str, declare_only: bool = False,
+                 include_path: Iterable | None = None) -> None:
         if params is not None and not isinstance(params, dict):
             raise AsmError(f"params must be a dict of name -> integer, got {type(params).__name__}",
                            file=file)
+        self.include_path = include_folders(include_path, file)
+        self.included_bytes = 0
+        self.include_depth = 0
+        self.tokens = 0
+        self.parsed_chars = 0
         self.params = dict(params or {})
         self.file = file
         self.declare_only = declare_only
@@ -214,33 +320,37 @@ class Assembler:
             raise error_at(node, f"undefined name '{display_name(name)}'{hint}")
         if isinstance(node, n.Unary):
             v = self._eval(node.operand)
-            return -v if node.op == "-" else ~v if node.op == "~" else v
+            return _in_range(-v if node.op == "-" else ~v if node.op == "~" else v, node)
         if isinstance(node, n.Binary):
-            a = self._eval(node.left)
-            b = self._eval(node.right)
-            op = node.op
-            if op == "+":
-                return a + b
-            if op == "-":
-                return a - b
-            if op == "*":
-                return a * b
-            if op in "/%":
-                if b == 0:
-                    raise error_at(node.right, "division by zero")
-                q = _c_div(a, b)
-                return q if op == "/" else a - q * b
-            if op in ("<<", ">>"):
-                if not 0 <= b <= MAX_SHIFT:
-                    raise error_at(node.right,
-                                   f"value out of range: shift count {b} (0..{MAX_SHIFT})")
-                return a << b if op == "<<" else a >> b
-            if op == "&":
-                return a & b
-            if op == "|":
-                return a | b
+            return _in_range(self._binary(node), node)
         if isinstance(node, n.Memory):
             raise error_at(node, "a memory operand cannot be used as a value here")
+        raise error_at(node, "not an expression")  # pragma: no cover - grammar prevents it
+
+    def _binary(self, node: n.Binary) -> int:
+        a = self._eval(node.left)
+        b = self._eval(node.right)
+        op = node.op
+        if op == "+":
+            return a + b
+        if op == "-":
+            return a - b
+        if op == "*":
+            return a * b
+        if op in "/%":
+            if b == 0:
+                raise error_at(node.right, "division by zero")
+            q = _c_div(a, b)
+            return q if op == "/" else a - q * b
+        if op in ("<<", ">>"):
+            if not 0 <= b <= MAX_SHIFT:
+                raise error_at(node.right,
+                               f"value out of range: shift count {b} (0..{MAX_SHIFT})")
+            return a << b if op == "<<" else a >> b
+        if op == "&":
+            return a & b
+        if op == "|":
+            return a | b
         raise error_at(node, "not an expression")  # pragma: no cover - grammar prevents it
 
     def evaluate_directive(self, node: n.Node) -> int | None:
@@ -262,13 +372,35 @@ class Assembler:
             raise AsmError("macros, includes or .rept blocks nested too deeply",
                            file=self.file) from None
 
-    def process(self, lines: list[n.SourceLine]) -> None:
+    def charge(self, lines: list[n.SourceLine]) -> None:
+        """Count ``lines`` against the line, character and token budgets; AsmError past one."""
+        first = lines[0] if lines else None
+
+        def over(message: str) -> AsmError:
+            if first is None:  # pragma: no cover - an empty chunk costs nothing
+                return AsmError(message, file=self.file)
+            return AsmError(message, file=first.file, line=first.line, column=1,
+                            source_line=first.shown, context=first.context)
+
         self.expanded_lines += len(lines)
         if self.expanded_lines > MAX_EXPANDED_LINES:
-            first = lines[0]
-            raise AsmError(f"the expansion of macros and .rept blocks exceeds "
-                           f"{MAX_EXPANDED_LINES} lines", file=first.file, line=first.line,
-                           column=1, source_line=first.shown, context=first.context)
+            raise over(f"the program is too large: more than {MAX_EXPANDED_LINES} lines to "
+                       "parse (the source, included files and macro and .rept expansions)")
+        self.parsed_chars += sum(len(line.text) + 1 for line in lines)
+        if self.parsed_chars > MAX_PARSED_CHARS:
+            raise over(f"the program is too large: more than {MAX_PARSED_CHARS} characters "
+                       "to parse (the source, included files and macro and .rept expansions)")
+        left = MAX_TOKENS - self.tokens
+        text = "\n".join(line.text for line in lines)
+        counted = sum(1 for m in itertools.islice(_TOKEN.finditer(text), left + 1)
+                      if not m.group().startswith(";"))
+        self.tokens += counted + 1
+        if self.tokens > MAX_TOKENS:
+            raise over(f"the program is too large: more than {MAX_TOKENS} tokens to parse "
+                       "(the source, included files and macro and .rept expansions)")
+
+    def process(self, lines: list[n.SourceLine]) -> None:
+        self.charge(lines)
         parsed = parse_lines(lines)
         i = 0
         while i < len(parsed):
@@ -310,7 +442,7 @@ class Assembler:
         if isinstance(st, n.Instruction):
             mnemonic = st.mnemonic.lower()
             if mnemonic in isa.BY_MNEMONIC:
-                self.code.append(st)
+                self.emit(st)
             elif mnemonic in self.macros:
                 self.call_macro(self.macros[mnemonic], st)
             else:
@@ -319,7 +451,7 @@ class Assembler:
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 raise error_at(st, f"unknown mnemonic '{st.mnemonic}'{hint}")
         elif isinstance(st, n.Word):
-            self.code.append(st)
+            self.emit(st)
         elif isinstance(st, n.Equ):
             self.define(st.name, self.evaluate_directive(st.value), "constant")
         elif isinstance(st, n.Param):
@@ -337,6 +469,13 @@ class Assembler:
         else:  # pragma: no cover - every statement node is handled above
             raise error_at(st, f"unsupported statement {type(st).__name__}")
 
+    def emit(self, st: n.Node) -> None:
+        """Append one instruction word's statement; AsmError past :data:`MAX_WORDS`."""
+        if len(self.code) >= MAX_WORDS:
+            raise error_at(st, f"the program is too long: more than {MAX_WORDS} instructions "
+                               f"(code addresses are 0..{MAX_WORDS - 1})")
+        self.code.append(st)
+
     def param(self, st: n.Param) -> None:
         name = st.name.name
         default = self.evaluate_directive(st.default) if st.default is not None else None
@@ -349,6 +488,9 @@ class Assembler:
                 raise error_at(st.name, f"parameter {name} must be an integer, "
                                         f"got {value!r}")
             value = int(value)
+            if not INT_MIN <= value <= INT_MAX:
+                raise error_at(st.name, f"value out of range (64-bit): parameter {name} is "
+                                        f"{value}; values are {INT_MIN}..{INT_MAX}")
         elif default is not None:
             value = default
         elif self.declare_only:
@@ -375,45 +517,112 @@ class Assembler:
             self.define(st.name, None, "plane")
             return
         address = self.next_address + 1
+        if self.next_address + bits * (rows + 2) > INT_MAX:
+            raise error_at(st.rows, f"value out of range (64-bit): plane {name} would end "
+                                    f"past address {INT_MAX}")
         self.define(st.name, address, "plane")
         self.planes[name] = Plane(name, address, rows, bits)
         self.next_address += bits * (rows + 2)
 
     def include(self, st: n.Include) -> None:
-        includer = st.file
-        base = (os.path.dirname(includer) if not includer.startswith("<") else os.getcwd())
-        path = os.path.normpath(os.path.join(base, st.path)) if st.path else ""
-        if not st.path:
-            raise error_at(st, "include needs a file name")
-        real = os.path.realpath(path)
+        shown, real = self.resolve_include(st)
         if real in self.include_stack:
             chain = [os.path.basename(p) for p in self.include_stack[self.include_stack.index(real):]]
             chain.append(os.path.basename(real))
             raise error_at(st, "include loop: " + " includes ".join(chain))
-        try:
-            with open(path, encoding="utf-8") as fh:
-                text = fh.read()
-        except FileNotFoundError:
-            raise error_at(st, f"include file '{st.path}' not found (looked for {path})") from None
-        except UnicodeDecodeError:
-            raise error_at(st, f"include file '{st.path}' is not UTF-8 text") from None
-        except OSError as exc:
-            raise error_at(st, f"cannot read include file '{st.path}' "
-                               f"({exc.strerror or exc})") from None
+        if self.include_depth >= MAX_INCLUDE_DEPTH:
+            raise error_at(st, f"includes nested too deeply (at most {MAX_INCLUDE_DEPTH} levels)")
+        data = self.read_include(st, real)
         context = f"included from {st.file}:{st.line}"
         if st.origin.context:
             context += ", " + st.origin.context
-        lines = [n.SourceLine(t, path, k, context=context)
-                 for k, t in enumerate(text.split("\n"), start=1)]
+        text = decode_source(data, shown, what="include file", context=context)
+        check_text(text, shown, limit=MAX_INCLUDE_BYTES, what="include file", context=context)
+        lines = source_lines(text, shown, context)
         self.include_stack.append(real)
         self.depth += 1
+        self.include_depth += 1
         try:
             if self.depth > MAX_EXPANSION_DEPTH:
                 raise error_at(st, "includes nested too deeply")
             self.process(lines)
         finally:
             self.depth -= 1
+            self.include_depth -= 1
             self.include_stack.pop()
+
+    def resolve_include(self, st: n.Include) -> tuple[str, str]:
+        """The file an ``.include`` names: (path shown in messages, real path).
+
+        A name is looked up, in order, in the including file's folder (none for source
+        text without a path), the ``include_path`` folders and the bundled programs'
+        folder; the file found (symbolic links resolved) must lie inside the folder it
+        was found in and be a regular file.
+        """
+        name = st.path
+        if not name:
+            raise error_at(st, "include needs a file name")
+        quoted = repr_path(name)
+        if os.path.isabs(name) or name.startswith(("/", "\\")) or re.match(r"[A-Za-z]:", name):
+            raise error_at(st, f"include file {quoted}: an include path must be relative (to "
+                               "the including file's folder, an include_path folder or the "
+                               "bundled programs)")
+        roots: list[str] = []
+        includer = st.file
+        if not includer.startswith("<"):
+            roots.append(os.path.dirname(includer) or os.curdir)
+        roots.extend(self.include_path)
+        bundled = bundled_programs_folder()
+        if bundled is not None:
+            roots.append(bundled)
+        looked: list[str] = []
+        escaped = False
+        for root in roots:
+            root_real = os.path.realpath(root)
+            candidate = os.path.normpath(os.path.join(root, name))
+            real = os.path.realpath(os.path.join(root_real, name))
+            if os.path.commonpath([root_real, real]) != root_real:
+                escaped = True
+                continue
+            looked.append(candidate)
+            if os.path.lexists(real):
+                return candidate, real
+        if escaped and not looked:
+            raise error_at(st, f"include file {quoted} is outside the folders an include may "
+                               "read (the including file's folder, the include_path folders "
+                               "and the bundled programs)")
+        where = ", ".join(looked) if looked else "no folder: give include_path"
+        raise error_at(st, f"include file {quoted} not found (looked for {where})")
+
+    def read_include(self, st: n.Include, real: str) -> bytes:
+        """The bytes of a resolved include file: a regular file within the size limits."""
+        quoted = repr_path(st.path)
+        try:
+            fd = os.open(real, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        except OSError as exc:
+            raise error_at(st, f"cannot read include file {quoted} "
+                               f"({exc.strerror or type(exc).__name__})") from None
+        try:
+            info = os.fstat(fd)
+            if not stat.S_ISREG(info.st_mode):
+                what = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
+                raise error_at(st, f"cannot read include file {quoted} ({what})")
+            budget = min(MAX_INCLUDE_BYTES, MAX_TOTAL_INCLUDE_BYTES - self.included_bytes)
+            with os.fdopen(fd, "rb", closefd=False) as fh:
+                data = fh.read(budget + 1)
+        except OSError as exc:
+            raise error_at(st, f"cannot read include file {quoted} "
+                               f"({exc.strerror or type(exc).__name__})") from None
+        finally:
+            os.close(fd)
+        if len(data) > MAX_INCLUDE_BYTES:
+            raise error_at(st, f"include file {quoted} is too large (more than "
+                               f"{MAX_INCLUDE_BYTES} bytes)")
+        self.included_bytes += len(data)
+        if self.included_bytes > MAX_TOTAL_INCLUDE_BYTES:
+            raise error_at(st, f"the included files are too large together (more than "
+                               f"{MAX_TOTAL_INCLUDE_BYTES} bytes)")
+        return data
 
     # --- macros and .rept ----------------------------------------------------------------
     @staticmethod
@@ -485,8 +694,14 @@ class Assembler:
         if not body or count == 0:
             return
         if count * len(body) + self.expanded_lines > MAX_EXPANDED_LINES:
-            raise error_at(st, f"the expansion of macros and .rept blocks exceeds "
-                               f"{MAX_EXPANDED_LINES} lines")
+            raise error_at(st, f"the program is too large: more than {MAX_EXPANDED_LINES} "
+                               "lines to parse (the source, included files and macro and "
+                               ".rept expansions)")
+        if count * sum(len(line.text) + 1 for line in body) + self.parsed_chars \
+                > MAX_PARSED_CHARS:
+            raise error_at(st, f"the program is too large: more than {MAX_PARSED_CHARS} "
+                               "characters to parse (the source, included files and macro "
+                               "and .rept expansions)")
         local = self._labels_in(inner) - ({counter} if counter else set())
         lines: list[n.SourceLine] = []
         for k in range(count):
@@ -753,38 +968,102 @@ for _kind in isa.OPERAND_KINDS:
 # --- entry points ---------------------------------------------------------------------------
 
 
+def repr_path(name: str) -> str:
+    """A file name quoted for a message: escaped, and cut when very long."""
+    if len(name) > 200:
+        name = name[:200] + "..."
+    return repr(name)
+
+
+def bundled_programs_folder() -> str | None:
+    """The folder of the bundled programs (``programs/``), or None if it is not a folder."""
+    try:
+        from importlib import resources
+        folder = resources.files("programs")
+        path = os.fspath(folder)  # type: ignore[call-overload]
+    except (ImportError, TypeError, AttributeError):  # pragma: no cover - e.g. a zip install
+        return None
+    return path if os.path.isdir(path) else None
+
+
+def include_folders(include_path, file: str = "<source>") -> list[str]:
+    """The ``include_path`` argument as a list of folder paths; AsmError if one is not a folder."""
+    if include_path is None:
+        return []
+    if isinstance(include_path, (str, bytes, os.PathLike)):
+        include_path = [include_path]
+    folders: list[str] = []
+    try:
+        items = list(include_path)
+    except TypeError:
+        raise AsmError(f"include_path must be a list of folders, not "
+                       f"{type(include_path).__name__}", file=file) from None
+    for item in items:
+        if not isinstance(item, (str, os.PathLike)):
+            raise AsmError(f"include_path entries must be folder paths, not "
+                           f"{type(item).__name__}", file=file)
+        folder = os.fspath(item)
+        if not os.path.isdir(folder):
+            raise AsmError(f"include_path folder {repr_path(folder)} is not a folder",
+                           file=file)
+        folders.append(folder)
+    return folders
+
+
 def _file_name(path) -> str:
     return os.fspath(path) if path is not None else "<source>"
 
 
-def assemble(source: str, *, params: dict | None = None, path=None) -> Program:
+def assemble(source: str, *, params: dict | None = None, path=None,
+             include_path=None) -> Program:
     """See :func:`asm.assemble`."""
     file = _file_name(path)
-    asm = Assembler(params=params, file=file)
+    check_text(source, file)
+    asm = Assembler(params=params, file=file, include_path=include_path)
     asm.run(source_lines(source, file), file if path is not None else None)
     name = os.path.basename(file) if path is not None else "<source>"
     return asm.finish(name)
 
 
-def declared_params(source: str, *, path=None) -> dict[str, int | None]:
+def declared_params(source: str, *, path=None, include_path=None) -> dict[str, int | None]:
     """See :func:`asm.declared_params`."""
     file = _file_name(path)
-    asm = Assembler(params=None, file=file, declare_only=True)
+    check_text(source, file)
+    asm = Assembler(params=None, file=file, declare_only=True, include_path=include_path)
     asm.run(source_lines(source, file), file if path is not None else None)
     return dict(asm.declared)
 
 
 def read_source(path) -> str:
-    """The text of a source file; AsmError if it cannot be read."""
+    """The text of a source file; AsmError if it cannot be read or is not a source.
+
+    Only a regular file is read, at most :data:`MAX_SOURCE_BYTES`; it must be UTF-8 text
+    without NUL characters.
+    """
     file = _file_name(path)
     try:
-        with open(path, encoding="utf-8") as fh:
-            return fh.read()
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except FileNotFoundError:
         raise AsmError("no such file", file=file) from None
-    except IsADirectoryError:
+    except IsADirectoryError:  # pragma: no cover - Linux opens folders read-only
         raise AsmError("is a folder, not a source file", file=file) from None
-    except UnicodeDecodeError:
-        raise AsmError("not UTF-8 text (is it an object file?)", file=file) from None
     except OSError as exc:
         raise AsmError(f"cannot read it ({exc.strerror or exc})", file=file) from None
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise AsmError("is a folder, not a source file", file=file)
+        if not stat.S_ISREG(info.st_mode):
+            raise AsmError("not a regular file", file=file)
+        with os.fdopen(fd, "rb", closefd=False) as fh:
+            data = fh.read(MAX_SOURCE_BYTES + 1)
+    except OSError as exc:
+        raise AsmError(f"cannot read it ({exc.strerror or exc})", file=file) from None
+    finally:
+        os.close(fd)
+    if len(data) > MAX_SOURCE_BYTES:
+        raise AsmError(f"the source is too large (more than {MAX_SOURCE_BYTES} bytes)",
+                       file=file)
+    text = decode_source(data, file)
+    check_text(text, file)
+    return text

@@ -22,7 +22,7 @@ class SourceLine:
     text: str
     file: str
     line: int
-    parent: "SourceLine | None" = None
+    parent: SourceLine | None = None
     segments: tuple[tuple[int, int, int, int], ...] = ()
     context: str = ""
 

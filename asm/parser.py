@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import threading
 from importlib import resources
+from typing import ClassVar
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -27,19 +28,41 @@ _PUNCTUATION = {"COMMA": "','", "COLON": "':'", "RSQB": "']'", "RPAR": "')'",
                 "LSQB": "'['", "LPAR": "'('", "STRING": "a quoted file name"}
 
 
-def _number(text: str) -> int:
+#: Longest number literal accepted (leading zeros included).
+MAX_LITERAL_LENGTH = 256
+#: Constants are 64-bit signed: every literal and every value computed from them.
+INT_MIN, INT_MAX = -(1 << 63), (1 << 63) - 1
+
+
+class _LiteralError(Exception):
+    """A number literal the parser refuses (too long, out of range); turned into AsmError."""
+
+    def __init__(self, message: str, token: Token) -> None:
+        super().__init__(message)
+        self.message = message
+        self.token = token
+
+
+def _number(tok: Token) -> int:
+    text = tok.value
+    if len(text) > MAX_LITERAL_LENGTH:
+        raise _LiteralError(f"number literal too long ({len(text)} characters; at most "
+                            f"{MAX_LITERAL_LENGTH})", tok)
     low = text.lower()
-    if low.startswith("0x"):
-        return int(low[2:], 16)
-    if low.startswith("0b"):
-        return int(low[2:], 2)
-    return int(low, 10)
+    if low.startswith(("0x", "0b")):
+        value = int(low, 0)
+    else:
+        value = int(low, 10)
+    if value > INT_MAX:
+        raise _LiteralError(f"value out of range (64-bit): the literal {text} is above "
+                            f"{INT_MAX}", tok)
+    return value
 
 
 class _Builder(Transformer):
     """Builds nodes from tokens; ``lines`` is the chunk being parsed (set per parse)."""
 
-    lines: list[n.SourceLine] = []
+    lines: ClassVar[list[n.SourceLine]] = []
 
     def _at(self, token: Token) -> dict:
         origin = self.lines[token.line - 1]
@@ -53,13 +76,13 @@ class _Builder(Transformer):
     # --- expressions ---
     def number(self, children):
         (tok,) = children
-        return n.Number(value=_number(tok.value), **self._at(tok))
+        return n.Number(value=_number(tok), **self._at(tok))
 
     def name(self, children):
         (tok,) = children
         return n.Name(name=tok.value, **self._at(tok))
 
-    def _binary(op):  # noqa: N805 - a factory used in the class body
+    def _binary(op):  # a factory used in the class body
         def build(self, children):
             left, right = children[0], children[-1]
             return n.Binary(op=op, left=left, right=right, **self._pos(left))
@@ -75,7 +98,7 @@ class _Builder(Transformer):
     div = _binary("/")
     mod = _binary("%")
 
-    def _unary(op):  # noqa: N805
+    def _unary(op):
         def build(self, children):
             (operand,) = children
             return n.Unary(op=op, operand=operand, **self._pos(operand))
@@ -203,6 +226,11 @@ def parse_lines(lines: list[n.SourceLine]) -> list[n.Line]:
             result = parser.parse(text)
         except UnexpectedInput as exc:
             raise _syntax_error(exc, lines, text) from None
+        except _LiteralError as exc:
+            origin = lines[exc.token.line - 1]
+            raise AsmError(exc.message, file=origin.file, line=origin.line,
+                           column=origin.original_column(exc.token.column),
+                           source_line=origin.shown, context=origin.context) from None
         except RecursionError:
             first = lines[0] if lines else n.SourceLine("", "<source>", 1)
             raise AsmError("expression nested too deeply", file=first.file, line=first.line,
@@ -258,7 +286,7 @@ def _syntax_error(exc: UnexpectedInput, lines: list[n.SourceLine], text: str) ->
         try:  # LALR merges lookaheads; ask the parser what it would really accept here
             expected = set(exc.interactive_parser.accepts()) or expected
         except Exception:  # noqa: BLE001 - fall back to the table's set  # pragma: no cover
-            pass
+            expected = set(exc.expected)
         if tok.type == "$END" or line in (None, -1):
             line, column = len(lines), len(lines[-1].text) + 1 if lines else 1
         unexpected = _describe_token(tok)

@@ -172,8 +172,9 @@ def test_a_missing_include_file_says_where_it_was_looked_for(tmp_path):
     (tmp_path / "m.asm").write_text('\n.include "nope.inc"\n')
     with pytest.raises(asm.AsmError) as info:
         asm.assemble_file(tmp_path / "m.asm")
+    bundled = asm.assembler.bundled_programs_folder()
     assert info.value.message == f"include file 'nope.inc' not found (looked for " \
-                                 f"{tmp_path / 'nope.inc'})"
+                                 f"{tmp_path / 'nope.inc'}, {bundled}/nope.inc)"
     assert info.value.line == 2
 
 

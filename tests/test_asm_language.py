@@ -232,10 +232,16 @@ def test_include_is_relative_to_the_including_file(tmp_path):
     assert program.locations[0].line == 2
 
 
-def test_include_without_a_path_is_relative_to_the_current_folder(tmp_path, monkeypatch):
+def test_include_without_a_path_reads_the_include_path_not_the_current_folder(tmp_path,
+                                                                           monkeypatch):
     (tmp_path / "k.inc").write_text(".equ K, 5\n")
     monkeypatch.chdir(tmp_path)
-    assert one('.include "k.inc"\n li r2, K') == isa.encode("li", ra=2, imm=5)
+    with pytest.raises(asm.AsmError) as info:
+        asm.assemble('.include "k.inc"\n li r2, K')
+    bundled = asm.assembler.bundled_programs_folder()
+    assert info.value.message == f"include file 'k.inc' not found (looked for {bundled}/k.inc)"
+    program = asm.assemble('.include "k.inc"\n li r2, K', include_path=[tmp_path])
+    assert [int(w) for w in program.words] == [isa.encode("li", ra=2, imm=5)]
 
 
 def test_a_macro_substitutes_its_parameters_textually():
