@@ -30,9 +30,10 @@ from ais5000.program import Program
 from . import assembler as _assembler
 from .disasm import disassemble, listing
 from .errors import AsmError
+from .objfile import ObjectFileError, read_object, validate_object
 
-__all__ = ["AsmError", "Program", "assemble", "assemble_file", "declared_params",
-           "disassemble", "listing"]
+__all__ = ["AsmError", "ObjectFileError", "Program", "assemble", "assemble_file",
+           "declared_params", "disassemble", "listing", "read_object", "validate_object"]
 
 
 def assemble(source: str, *, params: dict | None = None, path=None,

@@ -65,10 +65,10 @@ MAX_INCLUDE_DEPTH = 16
 MAX_REPT = 65536
 #: Most lines parsed in one assembly: the source, included files and every line made by
 #: macro calls and ``.rept`` copies.
-MAX_EXPANDED_LINES = 100_000
+MAX_EXPANDED_LINES = 50_000
 #: Most tokens parsed in one assembly (counted like lines: expansions included); this is
 #: what bounds the parser's time, about 2 s on a slow machine.
-MAX_TOKENS = 60_000
+MAX_TOKENS = 30_000
 #: Most characters of text handed to the parser in one assembly (comments included).
 MAX_PARSED_CHARS = 16 * 1024 * 1024
 #: Longest line a macro argument or ``.rept`` counter substitution may make.
@@ -209,6 +209,11 @@ def check_text(text: str, file: str, *, limit: int = MAX_SOURCE_BYTES, what: str
     if size > limit:
         raise AsmError(f"the {what} is too large ({size} bytes; at most {limit})", file=file,
                        context=context)
+    lines = text.count("\n") + 1
+    if lines > MAX_EXPANDED_LINES:
+        raise AsmError(f"the program is too large: more than {MAX_EXPANDED_LINES} lines to "
+                       "parse (the source, included files and macro and .rept expansions)",
+                       file=file, context=context)
     nul = text.find("\0")
     if nul >= 0:
         line, column = _place(text, nul)
