@@ -327,14 +327,14 @@ class Assembler:
             v = self._eval(node.operand)
             return _in_range(-v if node.op == "-" else ~v if node.op == "~" else v, node)
         if isinstance(node, n.Binary):
-            return _in_range(self._binary(node), node)
+            a = self._eval(node.left)
+            return _in_range(self._binary(node, a, self._eval(node.right)), node)
         if isinstance(node, n.Memory):
             raise error_at(node, "a memory operand cannot be used as a value here")
         raise error_at(node, "not an expression")  # pragma: no cover - grammar prevents it
 
-    def _binary(self, node: n.Binary) -> int:
-        a = self._eval(node.left)
-        b = self._eval(node.right)
+    @staticmethod
+    def _binary(node: n.Binary, a: int, b: int) -> int:
         op = node.op
         if op == "+":
             return a + b
@@ -592,7 +592,7 @@ class Assembler:
             looked.append(candidate)
             if os.path.lexists(real):
                 return candidate, real
-        if escaped and not looked:
+        if escaped:
             raise error_at(st, f"include file {quoted} is outside the folders an include may "
                                "read (the including file's folder, the include_path folders "
                                "and the bundled programs)")
