@@ -68,7 +68,7 @@ MAX_REPT = 65536
 MAX_EXPANDED_LINES = 50_000
 #: Most tokens parsed in one assembly (counted like lines: expansions included); this is
 #: what bounds the parser's time, about 2 s on a slow machine.
-MAX_TOKENS = 30_000
+MAX_TOKENS = 25_000
 #: Most characters of text handed to the parser in one assembly (comments included).
 MAX_PARSED_CHARS = 16 * 1024 * 1024
 #: Longest line a macro argument or ``.rept`` counter substitution may make.
