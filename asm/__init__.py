@@ -1,6 +1,6 @@
 """The AIS-5000 assembler: source text to :class:`ais5000.Program`, and back.
 
-The language is docs/asm.md (core v1 of design/asm.md plus ``.rept`` and ``.word``); the
+The language is docs/asm.md (the core language plus ``.rept`` and ``.word``); the
 grammar is ``asm/grammar.lark``; every mnemonic, operand kind and encoding field comes from
 the one instruction table :mod:`ais5000.isa`.
 
