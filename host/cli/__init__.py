@@ -23,6 +23,7 @@ SUBCOMMAND_MODULES = [
     "host.cli.classify",
     "host.cli.match",
     "host.cli.examples",
+    "host.cli.batch",
 ]
 
 
