@@ -3,7 +3,9 @@
 It implements exactly the semantics of :mod:`ais5000.semantics` (the reference), dispatching
 on the opcodes of the instruction table; a property test runs both executors on random
 programs and compares every state.  The loop runs over instructions; within an instruction
-it runs over the ``ceil(pes / 64)`` words of a PE row.
+it runs over the ``ceil(pes / 64)`` words of a PE row.  Branch conditions and controller
+register arithmetic are :func:`ais5000.isa.branch_taken` and :func:`ais5000.isa.wrap`,
+compiled: the traced executor runs the same two functions.
 """
 
 from __future__ import annotations
@@ -12,14 +14,14 @@ import numpy as np
 from numba import njit
 
 from . import isa
-from .isa import (OP_ADD, OP_ADDI, OP_AND, OP_ANDN, OP_B, OP_BEQ, OP_BF, OP_BGE, OP_BLT,
-                  OP_BNE, OP_BNF, OP_CALL, OP_EDGE, OP_FADD, OP_GOR, OP_HALT, OP_LD, OP_LI,
-                  OP_LOOP, OP_LUT, OP_MOV, OP_NAND, OP_NOR, OP_NOT, OP_OR, OP_ORN, OP_RET,
-                  OP_ST, OP_SUB, OP_SYNC, OP_XNOR, OP_XOR)
+from .state import (BANK_EXTRA_ROWS, REG_A, REG_C, REG_E, ROW_A, ROW_LEFT, ROW_ONES,
+                    ROW_RIGHT, ROW_ZERO)
 
-# Stop codes shared with ais5000.machine
+# Stop codes shared with ais5000.machine (STOP_STATE: the kernel was handed a state or
+# arrays it cannot run safely; Machine checks first, so it is a last line of defence).
 STOP_HALT, STOP_SYNC, STOP_BUDGET, STOP_ADDRESS, STOP_PC, STOP_STACK_OVER, STOP_STACK_UNDER, \
-    STOP_OPCODE = range(8)
+    STOP_OPCODE, STOP_STATE = range(9)
+_GO = -1  # "no stop": the step helpers return it to go on
 
 ONES = np.uint64(0xFFFFFFFFFFFFFFFF)
 ZERO = np.uint64(0)
@@ -31,12 +33,27 @@ C_OP, C_DST, C_S1, C_S2, C_S3, C_TT, C_IXEN, C_IX, C_BASE, C_RA, C_RB, C_RC, C_C
 assert isa.DECODED_COLUMNS[C_IMM] == "imm" and isa.DECODED_COLUMNS[C_TARGET] == "target"
 
 STACK_DEPTH = isa.CALL_STACK_DEPTH
-# The kernel tells array from controller instructions by opcode: the table lists the
-# array instructions first, ending with edge.
-assert all((i.opcode <= OP_EDGE) == (i.format == "array") for i in isa.INSTRUCTIONS)
+N_CTRL = isa.CONTROLLER_REGISTERS
+# The kernel tells array from controller instructions by opcode.
+assert all((i.opcode <= isa.ARRAY_LAST) == (i.format == "array") for i in isa.INSTRUCTIONS)
+
+_wrap = njit(inline="always")(isa.wrap)
+_branch_taken = njit(inline="always")(isa.branch_taken)
 
 
 def cost_table() -> np.ndarray:
+    """Cycles of each opcode (0 for opcodes not in the table), indexed by opcode.
+
+    Returns
+    -------
+    np.ndarray
+        int64, 256 entries.
+
+    Examples
+    --------
+    >>> int(cost_table()[isa.OP_AND])
+    1
+    """
     costs = np.zeros(256, dtype=np.int64)
     for ins in isa.INSTRUCTIONS:
         costs[ins.opcode] = ins.cycles
@@ -44,11 +61,12 @@ def cost_table() -> np.ndarray:
 
 
 # Extra columns of the executor's plan, after the decoded fields: bank rows of the operands
-# (memory operands, -1, are resolved per instruction), which neighbour rows to compute, and
-# whether the instruction addresses memory.
-P_X, P_Y, P_Z, P_D, P_NBR, P_MEM, P_LUTK, P_INPLACE = range(len(isa.DECODED_COLUMNS),
-                                                            len(isa.DECODED_COLUMNS) + 8)
-PLAN_COLUMNS = len(isa.DECODED_COLUMNS) + 8
+# (memory operands, -1, are resolved per instruction), which neighbour rows to compute,
+# whether the instruction addresses memory, the short loop of a lut, whether the result is
+# computed in place, and whether an operand code is bad (an opcode fault).
+P_X, P_Y, P_Z, P_D, P_NBR, P_MEM, P_LUTK, P_INPLACE, P_BAD = range(
+    len(isa.DECODED_COLUMNS), len(isa.DECODED_COLUMNS) + 9)
+PLAN_COLUMNS = len(isa.DECODED_COLUMNS) + 9
 #: Instructions whose result may be computed in place when its row is the first operand's
 #: (operands of the symmetric ones are reordered so that it is).
 _IN_PLACE = {"and", "or", "xor", "not", "lut"}
@@ -58,53 +76,313 @@ LUT_GENERAL, LUT_AND3, LUT_OR3, LUT_XOR3, LUT_MAJORITY = range(5)
 LUT_KINDS = {0x80: LUT_AND3, 0xFE: LUT_OR3, 0x96: LUT_XOR3, 0xE8: LUT_MAJORITY}
 
 
+def _source_rows(mem_bits: int) -> dict[int, int]:
+    """Bank row of each source operand code (memory: -1, resolved per instruction)."""
+    rows = {isa.SOURCE_CODES[r]: mem_bits + ROW_A + k for k, r in enumerate(isa.PE_REGISTERS)}
+    rows.update({isa.SRC_LEFT: mem_bits + ROW_LEFT, isa.SRC_RIGHT: mem_bits + ROW_RIGHT,
+                 isa.SRC_ZERO: mem_bits + ROW_ZERO, isa.SRC_ONE: mem_bits + ROW_ONES,
+                 isa.SRC_MEM: -1})
+    return rows
+
+
 def plan(decoded: np.ndarray, mem_bits: int) -> np.ndarray:
-    """The decoded program plus the columns the kernel needs, resolved for ``mem_bits``."""
+    """The decoded program plus the columns the kernel needs, resolved for ``mem_bits``.
+
+    Parameters
+    ----------
+    decoded : np.ndarray
+        :attr:`ais5000.Program.decoded`.
+    mem_bits : int
+        PE memory size of the machine that runs it.
+
+    Returns
+    -------
+    np.ndarray
+        int64, one row per instruction, :data:`PLAN_COLUMNS` columns.
+
+    Examples
+    --------
+    >>> row = plan(np.array([[isa.OP_LD, 1, 0] + [0] * 12]), 16)[0]
+    >>> int(row[P_D]), int(row[P_X])
+    (17, 16)
+    """
     n = decoded.shape[0]
     out = np.zeros((n, PLAN_COLUMNS), dtype=np.int64)
     out[:, : decoded.shape[1]] = decoded
-    row_of = np.array([mem_bits + k for k in range(9)] + [-1], dtype=np.int64)
+    row_of = _source_rows(mem_bits)
     for pc in range(n):
-        op = int(decoded[pc, C_OP])
-        spec = isa.BY_OPCODE[op]
-        if spec.format != "array":
-            continue
-        codes = [int(decoded[pc, c]) for c in (C_S1, C_S2, C_S3)]
-        kinds = dict(zip(spec.operand_fields, spec.operand_kinds))
-        used = [kinds.get(name) == "psrc" for name in ("s1", "s2", "s3")]
-        for col, code, u in zip((P_X, P_Y, P_Z), codes, used):
-            out[pc, col] = row_of[code] if (u and code < 10) else mem_bits + 7
-        nbr = 0
-        for code, u in zip(codes, used):
-            if u and code == isa.SRC_LEFT:
-                nbr |= 1
-            if u and code == isa.SRC_RIGHT:
-                nbr |= 2
-        out[pc, P_NBR] = nbr
-        out[pc, P_MEM] = int(spec.mnemonic == "st" or any(
-            u and code == isa.SRC_MEM for code, u in zip(codes, used)))
-        if spec.mnemonic == "lut":
-            out[pc, P_LUTK] = LUT_KINDS.get(int(decoded[pc, C_TT]), LUT_GENERAL)
-        dst = int(decoded[pc, C_DST])
-        out[pc, P_D] = mem_bits + dst if "dst" in kinds else -1
-        # In place: a loop that reads and writes the same row through the same index stays
-        # vectorised, and saves the trip through tmp.
-        name = spec.mnemonic
-        if name == "st":
-            out[pc, P_INPLACE] = 1
-        elif name == "fadd":
-            # A and C are written where they are read only if neither operand is A or C
-            out[pc, P_INPLACE] = int(not {out[pc, P_X], out[pc, P_Y]} & {mem_bits, mem_bits + 2})
-        elif name in _IN_PLACE and (name != "lut" or out[pc, P_LUTK] != LUT_GENERAL):
-            d = out[pc, P_D]
-            rows = [out[pc, P_X], out[pc, P_Y], out[pc, P_Z]]
-            width = 3 if name == "lut" else 1 if name == "not" else 2
-            if name in _SYMMETRIC and d in rows[:width] and rows[0] != d:
-                k = rows.index(d)
-                rows[0], rows[k] = rows[k], rows[0]
-                out[pc, P_X], out[pc, P_Y], out[pc, P_Z] = rows
-            out[pc, P_INPLACE] = int(rows[0] == d)
+        spec = isa.BY_OPCODE[int(decoded[pc, C_OP])]
+        if spec.format == "array":
+            _plan_array(out[pc], spec, row_of, mem_bits)
     return out
+
+
+def _plan_array(row: np.ndarray, spec: isa.Instruction, row_of: dict[int, int],
+                mem_bits: int) -> None:
+    fields = dict(zip(isa.DECODED_COLUMNS, (int(v) for v in row)))
+    if isa.operand_problem(fields) is not None:
+        row[P_BAD] = 1
+        return
+    codes = [int(row[c]) for c in (C_S1, C_S2, C_S3)]
+    kinds = dict(zip(spec.operand_fields, spec.operand_kinds))
+    used = [kinds.get(name) == "psrc" for name in ("s1", "s2", "s3")]
+    for col, code, u in zip((P_X, P_Y, P_Z), codes, used):
+        row[col] = row_of[code] if u else mem_bits + ROW_ZERO
+    row[P_NBR] = (int(any(u and c == isa.SRC_LEFT for c, u in zip(codes, used)))
+                  | 2 * int(any(u and c == isa.SRC_RIGHT for c, u in zip(codes, used))))
+    name = spec.mnemonic
+    row[P_MEM] = int(name == "st" or any(u and c == isa.SRC_MEM for c, u in zip(codes, used)))
+    if name == "lut":
+        row[P_LUTK] = LUT_KINDS.get(int(row[C_TT]), LUT_GENERAL)
+    row[P_D] = mem_bits + ROW_A + int(row[C_DST]) if "dst" in kinds else -1
+    # In place: a loop that reads and writes the same row through the same index stays
+    # vectorised, and saves the trip through tmp.
+    if name == "st":
+        row[P_INPLACE] = 1
+    elif name == "fadd":
+        # A and C are written where they are read only if neither operand is A or C
+        a_c = {mem_bits + ROW_A + REG_A, mem_bits + ROW_A + REG_C}
+        row[P_INPLACE] = int(not {int(row[P_X]), int(row[P_Y])} & a_c)
+    elif name in _IN_PLACE and (name != "lut" or row[P_LUTK] != LUT_GENERAL):
+        d = int(row[P_D])
+        rows = [int(row[P_X]), int(row[P_Y]), int(row[P_Z])]
+        width = 3 if name == "lut" else 1 if name == "not" else 2
+        if name in _SYMMETRIC and d in rows[:width] and rows[0] != d:
+            k = rows.index(d)
+            rows[0], rows[k] = rows[k], rows[0]
+            row[P_X], row[P_Y], row[P_Z] = rows
+        row[P_INPLACE] = int(rows[0] == d)
+
+
+# --- the kernel: row helpers, inlined into it ---------------------------------------------
+# The result of an array instruction goes to tmp first, then to its row (unless computed in
+# place): the word loops then never read and write the same row, which keeps them
+# vectorised.  Each helper returns the row still to be copied from tmp, or -1.
+
+@njit(inline="always")
+def _left(arow, lrow, nw, edge):
+    """left: A of PE c-1; PE 0 reads the edge value."""
+    for w in range(nw - 1):
+        u = np.uint64(w)
+        lrow[u + ONE] = (arow[u + ONE] << ONE) | (arow[u] >> SH63)
+    v = arow[0] << ONE
+    lrow[0] = v | ONE if edge else v
+
+
+@njit(inline="always")
+def _right(arow, rrow, nw, edge, last_w, last_bit):
+    """right: A of PE c+1; PE pes-1 reads the edge value."""
+    for w in range(nw - 1):
+        u = np.uint64(w)
+        rrow[u] = (arow[u] >> ONE) | (arow[u + ONE] << SH63)
+    rrow[nw - 1] = arow[nw - 1] >> ONE
+    v = rrow[last_w] & ~last_bit
+    rrow[last_w] = v | last_bit if edge else v
+
+
+@njit(inline="always")
+def _logic(op, bank, t, d, x, y, inplace, nw):
+    """ld, not and the two-input Boolean functions; -2 for an opcode it does not know."""
+    if op == isa.OP_LD:
+        for w in range(nw):
+            bank[d, w] = bank[x, w]
+        return -1
+    if op == isa.OP_AND:
+        if inplace:
+            for w in range(nw):
+                bank[d, w] = bank[d, w] & bank[y, w]
+            return -1
+        for w in range(nw):
+            t[w] = bank[x, w] & bank[y, w]
+    elif op == isa.OP_OR:
+        if inplace:
+            for w in range(nw):
+                bank[d, w] = bank[d, w] | bank[y, w]
+            return -1
+        for w in range(nw):
+            t[w] = bank[x, w] | bank[y, w]
+    elif op == isa.OP_NOT:
+        for w in range(nw):
+            t[w] = ~bank[x, w]
+    elif op == isa.OP_XOR:
+        for w in range(nw):
+            t[w] = bank[x, w] ^ bank[y, w]
+    elif op == isa.OP_ANDN:
+        for w in range(nw):
+            t[w] = bank[x, w] & ~bank[y, w]
+    elif op == isa.OP_ORN:
+        for w in range(nw):
+            t[w] = bank[x, w] | ~bank[y, w]
+    elif op == isa.OP_NAND:
+        for w in range(nw):
+            t[w] = ~(bank[x, w] & bank[y, w])
+    elif op == isa.OP_NOR:
+        for w in range(nw):
+            t[w] = ~(bank[x, w] | bank[y, w])
+    elif op == isa.OP_XNOR:
+        for w in range(nw):
+            t[w] = ~(bank[x, w] ^ bank[y, w])
+    else:
+        return -2
+    return d
+
+
+@njit(inline="always")
+def _lut_short(lk, bank, t, d, x, y, z, inplace, nw):
+    """lut with a truth table that has a short loop (and3, or3, xor3, majority)."""
+    if inplace and lk == LUT_AND3:
+        for w in range(nw):
+            bank[d, w] = bank[d, w] & bank[y, w] & bank[z, w]
+        return -1
+    if inplace and lk == LUT_OR3:
+        for w in range(nw):
+            bank[d, w] = bank[d, w] | bank[y, w] | bank[z, w]
+        return -1
+    if lk == LUT_AND3:
+        for w in range(nw):
+            t[w] = bank[x, w] & bank[y, w] & bank[z, w]
+    elif lk == LUT_OR3:
+        for w in range(nw):
+            t[w] = bank[x, w] | bank[y, w] | bank[z, w]
+    elif lk == LUT_XOR3:
+        for w in range(nw):
+            t[w] = bank[x, w] ^ bank[y, w] ^ bank[z, w]
+    else:
+        for w in range(nw):
+            p = bank[x, w]
+            q = bank[y, w]
+            r = bank[z, w]
+            t[w] = (p & q) | (p & r) | (q & r)
+    return d
+
+
+@njit(inline="always")
+def _lut_general(tt, bank, t, d, x, y, z, nw):
+    """lut with any truth table."""
+    t0 = ONES if tt & 1 else ZERO
+    t1 = ONES if tt & 2 else ZERO
+    t2 = ONES if tt & 4 else ZERO
+    t3 = ONES if tt & 8 else ZERO
+    t4 = ONES if tt & 16 else ZERO
+    t5 = ONES if tt & 32 else ZERO
+    t6 = ONES if tt & 64 else ZERO
+    t7 = ONES if tt & 128 else ZERO
+    for w in range(nw):
+        p = bank[x, w]
+        q = bank[y, w]
+        r = bank[z, w]
+        nq = ~q
+        nr = ~r
+        g0 = (nq & nr & t0) | (nq & r & t1) | (q & nr & t2) | (q & r & t3)
+        g1 = (nq & nr & t4) | (nq & r & t5) | (q & nr & t6) | (q & r & t7)
+        t[w] = (~p & g0) | (p & g1)
+    return d
+
+
+@njit(inline="always")
+def _fadd(bank, t, t2, x, y, ra, rc, inplace, nw):
+    """fadd: A <- x xor y xor C, C <- majority(x, y, C)."""
+    if inplace:
+        for w in range(nw):
+            xw = bank[x, w]
+            yw = bank[y, w]
+            cw = bank[rc, w]
+            bank[ra, w] = xw ^ yw ^ cw
+            bank[rc, w] = (xw & yw) | (xw & cw) | (yw & cw)
+        return -1
+    for w in range(nw):
+        xw = bank[x, w]
+        yw = bank[y, w]
+        cw = bank[rc, w]
+        t[w] = xw ^ yw ^ cw
+        t2[w] = (xw & yw) | (xw & cw) | (yw & cw)
+    for w in range(nw):
+        bank[rc, w] = t2[w]
+    return ra
+
+
+@njit(inline="always")
+def _store(bank, addr, x, re, nw):
+    """st: memory <- x where E = 1."""
+    for w in range(nw):
+        e = bank[re, w]
+        bank[addr, w] = (bank[addr, w] & ~e) | (bank[x, w] & e)
+
+
+@njit(inline="always")
+def _global_or(arow, nw, last_mask):
+    """gor: 1 if A is 1 in any PE (padding bits ignored)."""
+    f = 0
+    for w in range(nw - 1):
+        if arow[w] != ZERO:
+            f = 1
+    if arow[nw - 1] & last_mask:
+        f = 1
+    return f
+
+
+@njit(inline="always")
+def _controller(prog, pc, op, ctrl, stack, sp, flag):
+    """One controller instruction: (stop code or _GO, next pc, stack pointer)."""
+    next_pc = pc + 1
+    if op == isa.OP_LI:
+        ctrl[prog[pc, C_RA]] = _wrap(prog[pc, C_IMM])
+    elif op == isa.OP_ADDI:
+        ctrl[prog[pc, C_RA]] = _wrap(ctrl[prog[pc, C_RB]] + prog[pc, C_IMM])
+    elif op == isa.OP_LOOP:
+        ra = prog[pc, C_RA]
+        ctrl[ra] = _wrap(ctrl[ra] - 1)
+        if ctrl[ra] != 0:
+            next_pc = prog[pc, C_TARGET]
+    elif (op == isa.OP_BEQ or op == isa.OP_BNE or op == isa.OP_BLT or op == isa.OP_BGE
+          or op == isa.OP_BF or op == isa.OP_BNF):
+        yv = prog[pc, C_IMM] if prog[pc, C_CMPIMM] != 0 else ctrl[prog[pc, C_RB]]
+        if _branch_taken(op, ctrl[prog[pc, C_RA]], yv, flag):
+            next_pc = prog[pc, C_TARGET]
+    elif op == isa.OP_MOV:
+        ctrl[prog[pc, C_RA]] = ctrl[prog[pc, C_RB]]
+    elif op == isa.OP_ADD:
+        ctrl[prog[pc, C_RA]] = _wrap(ctrl[prog[pc, C_RB]] + ctrl[prog[pc, C_RC]])
+    elif op == isa.OP_SUB:
+        ctrl[prog[pc, C_RA]] = _wrap(ctrl[prog[pc, C_RB]] - ctrl[prog[pc, C_RC]])
+    elif op == isa.OP_B:
+        next_pc = prog[pc, C_TARGET]
+    elif op == isa.OP_CALL:
+        if sp >= STACK_DEPTH:
+            return STOP_STACK_OVER, pc, sp
+        stack[sp] = pc + 1
+        return _GO, prog[pc, C_TARGET], sp + 1
+    elif op == isa.OP_RET:
+        if sp == 0:
+            return STOP_STACK_UNDER, pc, sp
+        return _GO, stack[sp - 1], sp - 1
+    elif op == isa.OP_HALT:
+        return STOP_HALT, pc, sp
+    elif op == isa.OP_SYNC:
+        return STOP_SYNC, pc + 1, sp
+    else:
+        return STOP_OPCODE, pc, sp
+    return _GO, next_pc, sp
+
+
+@njit(inline="always")
+def _address(prog, pc, ctrl):
+    """The memory address of an array instruction: base, plus rN if indexed."""
+    addr = prog[pc, C_BASE]
+    if prog[pc, C_IXEN] != 0:
+        addr += ctrl[prog[pc, C_IX]]
+    return addr
+
+
+@njit(inline="always")
+def _unsafe(prog, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, tmp):
+    """True if the arrays or the state could make the kernel index out of bounds."""
+    nw = (pes + 63) // 64
+    return (pes < 1 or bank.shape[1] != nw or bank.shape[0] != mem_bits + BANK_EXTRA_ROWS
+            or mem_bits < 1 or tmp.shape[0] < 2 or tmp.shape[1] < nw
+            or ctrl.shape[0] < N_CTRL or stack.shape[0] < STACK_DEPTH or scal.shape[0] < 6
+            or scal[3] < 0 or scal[3] > STACK_DEPTH or max_cycles < 0
+            or prog.shape[1] != PLAN_COLUMNS)
 
 
 @njit(cache=True)
@@ -115,15 +393,16 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
     by the registers A..E and the scratch rows (see :mod:`ais5000.state`); ``tmp`` is two
     scratch rows outside the bank. ``scal`` holds pc, F, edge, sp, cycles, instructions
     (updated in place). Returns a stop code; on a fault the pc is that of the faulting
-    instruction, which has not executed and is not counted.
+    instruction, which has not executed and is not counted.  Arrays of the wrong shape or a
+    stack pointer outside 0..depth stop it with ``STOP_STATE`` before the first instruction.
     """
+    if _unsafe(prog, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, tmp):
+        return STOP_STATE
     n = prog.shape[0]
     nw = bank.shape[1]
-    ra_ = mem_bits          # row of register A
-    rc_ = mem_bits + 2      # row of register C
-    re_ = mem_bits + 4      # row of register E
-    rleft = mem_bits + 5
-    rright = mem_bits + 6
+    ra_ = mem_bits + ROW_A + REG_A
+    rc_ = mem_bits + ROW_A + REG_C
+    re_ = mem_bits + ROW_A + REG_E
     last_w = (pes - 1) >> 6
     last_bit = ONE << np.uint64((pes - 1) & 63)
     last_mask = last_bit | (last_bit - ONE)
@@ -135,9 +414,10 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
     instructions = scal[5]
     end = cycles + max_cycles
     t = tmp[0]
+    t2 = tmp[1]
     arow = bank[ra_]
-    lrow = bank[rleft]
-    rrow = bank[rright]
+    lrow = bank[mem_bits + ROW_LEFT]
+    rrow = bank[mem_bits + ROW_RIGHT]
     code = STOP_HALT
     while True:
         if pc < 0 or pc >= n:
@@ -148,17 +428,17 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
         if cycles + cost > end:
             code = STOP_BUDGET
             break
-        if op <= OP_EDGE:
-            # ---------------- array instructions ----------------
+        if op <= isa.ARRAY_LAST:
+            if prog[pc, P_BAD] != 0:
+                code = STOP_OPCODE
+                break
             x = prog[pc, P_X]
             y = prog[pc, P_Y]
             z = prog[pc, P_Z]
             d = prog[pc, P_D]
             addr = 0
             if prog[pc, P_MEM] != 0:
-                addr = prog[pc, C_BASE]
-                if prog[pc, C_IXEN] != 0:
-                    addr += ctrl[prog[pc, C_IX]]
+                addr = _address(prog, pc, ctrl)
                 if addr < 0 or addr >= mem_bits:
                     code = STOP_ADDRESS
                     break
@@ -170,217 +450,43 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
                     z = addr
             nbr = prog[pc, P_NBR]
             if nbr & 1:
-                # left: A of PE c-1; PE 0 reads the edge value
-                for w in range(nw - 1):
-                    u = np.uint64(w)
-                    lrow[u + ONE] = (arow[u + ONE] << ONE) | (arow[u] >> SH63)
-                v = arow[0] << ONE
-                lrow[0] = v | ONE if edge else v
+                _left(arow, lrow, nw, edge)
             if nbr & 2:
-                # right: A of PE c+1; PE pes-1 reads the edge value
-                for w in range(nw - 1):
-                    u = np.uint64(w)
-                    rrow[u] = (arow[u] >> ONE) | (arow[u + ONE] << SH63)
-                rrow[nw - 1] = arow[nw - 1] >> ONE
-                v = rrow[last_w] & ~last_bit
-                rrow[last_w] = v | last_bit if edge else v
-            # The result goes to tmp first, then to its row: the loops then never read and
-            # write the same row, which keeps them vectorised.
-            if op == OP_LD:
-                for w in range(nw):
-                    bank[d, w] = bank[x, w]
+                _right(arow, rrow, nw, edge, last_w, last_bit)
+            inplace = prog[pc, P_INPLACE] != 0
+            if op == isa.OP_ST:
+                _store(bank, addr, x, re_, nw)
                 d = -1
-            elif op == OP_AND:
-                if prog[pc, P_INPLACE] != 0:
-                    for w in range(nw):
-                        bank[d, w] = bank[d, w] & bank[y, w]
-                    d = -1
-                else:
-                    for w in range(nw):
-                        t[w] = bank[x, w] & bank[y, w]
-            elif op == OP_ST:
-                for w in range(nw):
-                    e = bank[re_, w]
-                    bank[addr, w] = (bank[addr, w] & ~e) | (bank[x, w] & e)
-                d = -1
-            elif op == OP_LUT and prog[pc, P_LUTK] != LUT_GENERAL:
+            elif op == isa.OP_LUT:
                 lk = prog[pc, P_LUTK]
-                if prog[pc, P_INPLACE] != 0 and lk == LUT_AND3:
-                    for w in range(nw):
-                        bank[d, w] = bank[d, w] & bank[y, w] & bank[z, w]
-                    d = -1
-                elif prog[pc, P_INPLACE] != 0 and lk == LUT_OR3:
-                    for w in range(nw):
-                        bank[d, w] = bank[d, w] | bank[y, w] | bank[z, w]
-                    d = -1
-                elif lk == LUT_AND3:
-                    for w in range(nw):
-                        t[w] = bank[x, w] & bank[y, w] & bank[z, w]
-                elif lk == LUT_OR3:
-                    for w in range(nw):
-                        t[w] = bank[x, w] | bank[y, w] | bank[z, w]
-                elif lk == LUT_XOR3:
-                    for w in range(nw):
-                        t[w] = bank[x, w] ^ bank[y, w] ^ bank[z, w]
+                if lk != LUT_GENERAL:
+                    d = _lut_short(lk, bank, t, d, x, y, z, inplace, nw)
                 else:
-                    for w in range(nw):
-                        p = bank[x, w]
-                        q = bank[y, w]
-                        r = bank[z, w]
-                        t[w] = (p & q) | (p & r) | (q & r)
-            elif op == OP_LUT:
-                tt = prog[pc, C_TT]
-                t0 = ONES if tt & 1 else ZERO
-                t1 = ONES if tt & 2 else ZERO
-                t2 = ONES if tt & 4 else ZERO
-                t3 = ONES if tt & 8 else ZERO
-                t4 = ONES if tt & 16 else ZERO
-                t5 = ONES if tt & 32 else ZERO
-                t6 = ONES if tt & 64 else ZERO
-                t7 = ONES if tt & 128 else ZERO
-                for w in range(nw):
-                    p = bank[x, w]
-                    q = bank[y, w]
-                    r = bank[z, w]
-                    nq = ~q
-                    nr = ~r
-                    g0 = (nq & nr & t0) | (nq & r & t1) | (q & nr & t2) | (q & r & t3)
-                    g1 = (nq & nr & t4) | (nq & r & t5) | (q & nr & t6) | (q & r & t7)
-                    t[w] = (~p & g0) | (p & g1)
-            elif op == OP_OR:
-                if prog[pc, P_INPLACE] != 0:
-                    for w in range(nw):
-                        bank[d, w] = bank[d, w] | bank[y, w]
-                    d = -1
-                else:
-                    for w in range(nw):
-                        t[w] = bank[x, w] | bank[y, w]
-            elif op == OP_FADD and prog[pc, P_INPLACE] != 0:
-                for w in range(nw):
-                    xw = bank[x, w]
-                    yw = bank[y, w]
-                    cw = bank[rc_, w]
-                    bank[ra_, w] = xw ^ yw ^ cw
-                    bank[rc_, w] = (xw & yw) | (xw & cw) | (yw & cw)
+                    d = _lut_general(prog[pc, C_TT], bank, t, d, x, y, z, nw)
+            elif op == isa.OP_FADD:
+                d = _fadd(bank, t, t2, x, y, ra_, rc_, inplace, nw)
+            elif op == isa.OP_GOR:
+                flag = _global_or(arow, nw, last_mask)
                 d = -1
-            elif op == OP_FADD:
-                t2 = tmp[1]
-                for w in range(nw):
-                    xw = bank[x, w]
-                    yw = bank[y, w]
-                    cw = bank[rc_, w]
-                    t[w] = xw ^ yw ^ cw
-                    t2[w] = (xw & yw) | (xw & cw) | (yw & cw)
-                for w in range(nw):
-                    bank[rc_, w] = t2[w]
-                d = ra_
-            elif op == OP_NOT:
-                for w in range(nw):
-                    t[w] = ~bank[x, w]
-            elif op == OP_XOR:
-                for w in range(nw):
-                    t[w] = bank[x, w] ^ bank[y, w]
-            elif op == OP_ANDN:
-                for w in range(nw):
-                    t[w] = bank[x, w] & ~bank[y, w]
-            elif op == OP_ORN:
-                for w in range(nw):
-                    t[w] = bank[x, w] | ~bank[y, w]
-            elif op == OP_NAND:
-                for w in range(nw):
-                    t[w] = ~(bank[x, w] & bank[y, w])
-            elif op == OP_NOR:
-                for w in range(nw):
-                    t[w] = ~(bank[x, w] | bank[y, w])
-            elif op == OP_XNOR:
-                for w in range(nw):
-                    t[w] = ~(bank[x, w] ^ bank[y, w])
-            elif op == OP_GOR:
-                f = 0
-                for w in range(nw - 1):
-                    if bank[ra_, w] != ZERO:
-                        f = 1
-                if bank[ra_, nw - 1] & last_mask:
-                    f = 1
-                flag = f
-                d = -1
-            elif op == OP_EDGE:
+            elif op == isa.OP_EDGE:
                 edge = prog[pc, C_TT] & 1
                 d = -1
             else:
-                code = STOP_OPCODE
-                break
+                d = _logic(op, bank, t, d, x, y, inplace, nw)
+                if d == -2:
+                    code = STOP_OPCODE
+                    break
             if d >= 0:
                 for w in range(nw):
                     bank[d, w] = t[w]
             pc += 1
         else:
-            # ---------------- controller instructions ----------------
-            next_pc = pc + 1
-            if op == OP_LI:
-                ctrl[prog[pc, C_RA]] = prog[pc, C_IMM]
-            elif op == OP_ADDI:
-                ctrl[prog[pc, C_RA]] = ctrl[prog[pc, C_RB]] + prog[pc, C_IMM]
-            elif op == OP_LOOP:
-                ra = prog[pc, C_RA]
-                ctrl[ra] -= 1
-                if ctrl[ra] != 0:
-                    next_pc = prog[pc, C_TARGET]
-            elif op == OP_BEQ or op == OP_BNE or op == OP_BLT or op == OP_BGE:
-                xv = ctrl[prog[pc, C_RA]]
-                yv = prog[pc, C_IMM] if prog[pc, C_CMPIMM] != 0 else ctrl[prog[pc, C_RB]]
-                if op == OP_BEQ:
-                    taken = xv == yv
-                elif op == OP_BNE:
-                    taken = xv != yv
-                elif op == OP_BLT:
-                    taken = xv < yv
-                else:
-                    taken = xv >= yv
-                if taken:
-                    next_pc = prog[pc, C_TARGET]
-            elif op == OP_MOV:
-                ctrl[prog[pc, C_RA]] = ctrl[prog[pc, C_RB]]
-            elif op == OP_ADD:
-                ctrl[prog[pc, C_RA]] = ctrl[prog[pc, C_RB]] + ctrl[prog[pc, C_RC]]
-            elif op == OP_SUB:
-                ctrl[prog[pc, C_RA]] = ctrl[prog[pc, C_RB]] - ctrl[prog[pc, C_RC]]
-            elif op == OP_B:
-                next_pc = prog[pc, C_TARGET]
-            elif op == OP_BF:
-                if flag == 1:
-                    next_pc = prog[pc, C_TARGET]
-            elif op == OP_BNF:
-                if flag == 0:
-                    next_pc = prog[pc, C_TARGET]
-            elif op == OP_CALL:
-                if sp >= STACK_DEPTH:
-                    code = STOP_STACK_OVER
-                    break
-                stack[sp] = pc + 1
-                sp += 1
-                next_pc = prog[pc, C_TARGET]
-            elif op == OP_RET:
-                if sp == 0:
-                    code = STOP_STACK_UNDER
-                    break
-                sp -= 1
-                next_pc = stack[sp]
-            elif op == OP_HALT:
-                cycles += cost
-                instructions += 1
-                code = STOP_HALT
+            code, pc, sp = _controller(prog, pc, op, ctrl, stack, sp, flag)
+            if code != _GO:
+                if code == STOP_HALT or code == STOP_SYNC:
+                    cycles += cost
+                    instructions += 1
                 break
-            elif op == OP_SYNC:
-                cycles += cost
-                instructions += 1
-                pc += 1
-                code = STOP_SYNC
-                break
-            else:
-                code = STOP_OPCODE
-                break
-            pc = next_pc
         cycles += cost
         instructions += 1
     scal[0] = pc

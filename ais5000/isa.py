@@ -69,7 +69,6 @@ FORMATS: dict[str, tuple[Field, ...]] = {
 #: executors: opcode, then the fields of both formats (unused ones are 0).
 DECODED_COLUMNS = ("opcode", "dst", "s1", "s2", "s3", "tt", "ix_en", "ix", "base",
                    "ra", "rb", "rc", "cmp_imm", "target", "imm")
-COL = {name: i for i, name in enumerate(DECODED_COLUMNS)}
 
 # --- operand kinds ------------------------------------------------------------------
 # An operand is "kind:field".  Kinds:
@@ -115,79 +114,223 @@ BOOLEAN2 = {
     "orn": (1, 0, 1, 1), "nand": (1, 1, 1, 0), "nor": (1, 0, 0, 0), "xnor": (1, 0, 0, 1),
 }
 
-_TABLE: list[tuple] = [
-    # mnemonic, format, operands, cycles, semantics, summary
-    ("ld", "array", ("preg:dst", "psrc:s1"), 1, "load", "x <- src"),
-    ("st", "array", ("mem:", "psrc:s1"), 1, "store", "memory <- x where E = 1"),
-    ("not", "array", ("preg:dst", "psrc:s1"), 1, "not", "x <- not s"),
-    ("and", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 and s2"),
-    ("or", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 or s2"),
-    ("xor", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 xor s2"),
-    ("andn", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 and not s2"),
-    ("orn", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 or not s2"),
-    ("nand", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- not (s1 and s2)"),
-    ("nor", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- not (s1 or s2)"),
-    ("xnor", "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- not (s1 xor s2)"),
-    ("lut", "array", ("preg:dst", "tt:tt", "psrc:s1", "psrc:s2", "psrc:s3"), 1, "lut",
-     "x <- bit (s1*4 + s2*2 + s3) of the truth table tt"),
-    ("fadd", "array", ("psrc:s1", "psrc:s2"), 1, "fadd",
-     "a <- s1 xor s2 xor c ; c <- majority(s1, s2, c)"),
-    ("gor", "array", (), 1, "gor", "F <- OR over all PEs of A"),
-    ("edge", "array", ("bit:tt",), 1, "edge", "value the end PEs read for left / right"),
-    ("li", "controller", ("creg:ra", "imm:imm"), 1, "li", "rd <- constant"),
-    ("mov", "controller", ("creg:ra", "creg:rb"), 1, "mov", "rd <- rs"),
-    ("addi", "controller", ("creg:ra", "creg:rb", "imm:imm"), 1, "addi", "rd <- rs + constant"),
-    ("add", "controller", ("creg:ra", "creg:rb", "creg:rc"), 1, "add", "rd <- rs + rt"),
-    ("sub", "controller", ("creg:ra", "creg:rb", "creg:rc"), 1, "sub", "rd <- rs - rt"),
-    ("b", "controller", ("label:target",), 1, "jump", "jump"),
-    ("beq", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
-     "branch if rs == (rt or constant)"),
-    ("bne", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
-     "branch if rs != (rt or constant)"),
-    ("blt", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
-     "branch if rs < (rt or constant)"),
-    ("bge", "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
-     "branch if rs >= (rt or constant)"),
-    ("bf", "controller", ("label:target",), 1, "branch_flag", "branch if F = 1"),
-    ("bnf", "controller", ("label:target",), 1, "branch_flag", "branch if F = 0"),
-    ("loop", "controller", ("creg:ra", "label:target"), 1, "loop",
-     "rd <- rd - 1; branch if rd != 0"),
-    ("call", "controller", ("label:target",), 1, "call", "push the return address; jump"),
-    ("ret", "controller", (), 1, "ret", "pop the return address; jump there"),
-    ("halt", "controller", (), 1, "halt", "stop the machine"),
-    ("sync", "controller", (), 1, "sync",
-     "pause and hand control to the host (it reads or writes PE memory and controller "
-     "registers through the port, then resumes at the next instruction)"),
-]
+def _i(mnemonic: str, opcode: int, fmt: str, operands: tuple[str, ...], cycles: int,
+       semantics: str, summary: str) -> Instruction:
+    return Instruction(mnemonic, opcode, fmt, operands, cycles, semantics, summary)
 
-INSTRUCTIONS: tuple[Instruction, ...] = tuple(
-    Instruction(m, opcode, fmt, ops, cyc, sem, summ)
-    for opcode, (m, fmt, ops, cyc, sem, summ) in enumerate(_TABLE, start=1)
+
+#: The instruction table, one record per instruction. The opcode is part of the record
+#: (object files store it), never derived from the record's position: a new instruction takes
+#: the next free opcode of its format (array 0x01.., controller 0x10..; a test refuses gaps).
+INSTRUCTIONS: tuple[Instruction, ...] = (
+    _i("ld", 0x01, "array", ("preg:dst", "psrc:s1"), 1, "load", "x <- src"),
+    _i("st", 0x02, "array", ("mem:", "psrc:s1"), 1, "store", "memory <- x where E = 1"),
+    _i("not", 0x03, "array", ("preg:dst", "psrc:s1"), 1, "not", "x <- not s"),
+    _i("and", 0x04, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 and s2"),
+    _i("or", 0x05, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 or s2"),
+    _i("xor", 0x06, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2", "x <- s1 xor s2"),
+    _i("andn", 0x07, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2",
+       "x <- s1 and not s2"),
+    _i("orn", 0x08, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2",
+       "x <- s1 or not s2"),
+    _i("nand", 0x09, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2",
+       "x <- not (s1 and s2)"),
+    _i("nor", 0x0A, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2",
+       "x <- not (s1 or s2)"),
+    _i("xnor", 0x0B, "array", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "bool2",
+       "x <- not (s1 xor s2)"),
+    _i("lut", 0x0C, "array", ("preg:dst", "tt:tt", "psrc:s1", "psrc:s2", "psrc:s3"), 1, "lut",
+       "x <- bit (s1*4 + s2*2 + s3) of the truth table tt"),
+    _i("fadd", 0x0D, "array", ("psrc:s1", "psrc:s2"), 1, "fadd",
+       "a <- s1 xor s2 xor c ; c <- majority(s1, s2, c)"),
+    _i("gor", 0x0E, "array", (), 1, "gor", "F <- OR over all PEs of A"),
+    _i("edge", 0x0F, "array", ("bit:tt",), 1, "edge", "value the end PEs read for left / right"),
+    _i("li", 0x10, "controller", ("creg:ra", "imm:imm"), 1, "li", "rd <- constant"),
+    _i("mov", 0x11, "controller", ("creg:ra", "creg:rb"), 1, "mov", "rd <- rs"),
+    _i("addi", 0x12, "controller", ("creg:ra", "creg:rb", "imm:imm"), 1, "addi",
+       "rd <- rs + constant"),
+    _i("add", 0x13, "controller", ("creg:ra", "creg:rb", "creg:rc"), 1, "add", "rd <- rs + rt"),
+    _i("sub", 0x14, "controller", ("creg:ra", "creg:rb", "creg:rc"), 1, "sub", "rd <- rs - rt"),
+    _i("b", 0x15, "controller", ("label:target",), 1, "jump", "jump"),
+    _i("beq", 0x16, "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+       "branch if rs == (rt or constant)"),
+    _i("bne", 0x17, "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+       "branch if rs != (rt or constant)"),
+    _i("blt", 0x18, "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+       "branch if rs < (rt or constant)"),
+    _i("bge", 0x19, "controller", ("creg:ra", "reg_or_imm:rb", "label:target"), 1, "branch",
+       "branch if rs >= (rt or constant)"),
+    _i("bf", 0x1A, "controller", ("label:target",), 1, "branch_flag", "branch if F = 1"),
+    _i("bnf", 0x1B, "controller", ("label:target",), 1, "branch_flag", "branch if F = 0"),
+    _i("loop", 0x1C, "controller", ("creg:ra", "label:target"), 1, "loop",
+       "rd <- rd - 1; branch if rd != 0"),
+    _i("call", 0x1D, "controller", ("label:target",), 1, "call",
+       "push the return address; jump"),
+    _i("ret", 0x1E, "controller", (), 1, "ret", "pop the return address; jump there"),
+    _i("halt", 0x1F, "controller", (), 1, "halt", "stop the machine"),
+    _i("sync", 0x20, "controller", (), 1, "sync",
+       "pause and hand control to the host (it reads or writes PE memory and controller "
+       "registers through the port, then resumes at the next instruction)"),
 )
 BY_MNEMONIC: dict[str, Instruction] = {i.mnemonic: i for i in INSTRUCTIONS}
 BY_OPCODE: dict[int, Instruction] = {i.opcode: i for i in INSTRUCTIONS}
+#: Opcode by mnemonic.
+OP: dict[str, int] = {i.mnemonic: i.opcode for i in INSTRUCTIONS}
 
 # Opcode constants for the executors (numba folds module-level ints into constants).
-OP = {i.mnemonic: i.opcode for i in INSTRUCTIONS}
-OP_LD, OP_ST, OP_NOT = OP["ld"], OP["st"], OP["not"]
-OP_AND, OP_OR, OP_XOR, OP_ANDN = OP["and"], OP["or"], OP["xor"], OP["andn"]
-OP_ORN, OP_NAND, OP_NOR, OP_XNOR = OP["orn"], OP["nand"], OP["nor"], OP["xnor"]
-OP_LUT, OP_FADD, OP_GOR, OP_EDGE = OP["lut"], OP["fadd"], OP["gor"], OP["edge"]
-OP_LI, OP_MOV, OP_ADDI, OP_ADD, OP_SUB = OP["li"], OP["mov"], OP["addi"], OP["add"], OP["sub"]
-OP_B, OP_BEQ, OP_BNE, OP_BLT, OP_BGE = OP["b"], OP["beq"], OP["bne"], OP["blt"], OP["bge"]
-OP_BF, OP_BNF, OP_LOOP, OP_CALL, OP_RET, OP_HALT = (
-    OP["bf"], OP["bnf"], OP["loop"], OP["call"], OP["ret"], OP["halt"])
-OP_SYNC = OP["sync"]
+# Generated from INSTRUCTIONS by `python -m ais5000.isa --constants`; a test keeps it fresh.
+# BEGIN GENERATED OPCODE CONSTANTS
+OP_LD = 0x01
+OP_ST = 0x02
+OP_NOT = 0x03
+OP_AND = 0x04
+OP_OR = 0x05
+OP_XOR = 0x06
+OP_ANDN = 0x07
+OP_ORN = 0x08
+OP_NAND = 0x09
+OP_NOR = 0x0A
+OP_XNOR = 0x0B
+OP_LUT = 0x0C
+OP_FADD = 0x0D
+OP_GOR = 0x0E
+OP_EDGE = 0x0F
+OP_LI = 0x10
+OP_MOV = 0x11
+OP_ADDI = 0x12
+OP_ADD = 0x13
+OP_SUB = 0x14
+OP_B = 0x15
+OP_BEQ = 0x16
+OP_BNE = 0x17
+OP_BLT = 0x18
+OP_BGE = 0x19
+OP_BF = 0x1A
+OP_BNF = 0x1B
+OP_LOOP = 0x1C
+OP_CALL = 0x1D
+OP_RET = 0x1E
+OP_HALT = 0x1F
+OP_SYNC = 0x20
+#: The highest opcode of an array instruction: the array opcodes are 0x01..ARRAY_LAST.
+ARRAY_LAST = 0x0F
+# END GENERATED OPCODE CONSTANTS
 
-#: Memory-operand-bearing instructions: any psrc operand may be [memory]; st always is.
-def uses_memory(fields: dict) -> bool:
+
+def opcode_constants() -> str:
+    """The text of the generated ``OP_*`` block of this module, from :data:`INSTRUCTIONS`.
+
+    Returns
+    -------
+    str
+        The lines between the ``BEGIN`` and ``END GENERATED OPCODE CONSTANTS`` markers.
+
+    Examples
+    --------
+    >>> opcode_constants().splitlines()[0]
+    'OP_LD = 0x01'
+    """
+    lines = [f"OP_{i.mnemonic.upper()} = 0x{i.opcode:02X}" for i in INSTRUCTIONS]
+    last = max(i.opcode for i in INSTRUCTIONS if i.format == "array")
+    lines += ["#: The highest opcode of an array instruction: the array opcodes are "
+              "0x01..ARRAY_LAST.", f"ARRAY_LAST = 0x{last:02X}"]
+    return "\n".join(lines) + "\n"
+
+
+# --- controller registers ------------------------------------------------------------------
+
+#: Width of a controller register: 32-bit two's complement, arithmetic wraps around.
+CTRL_BITS = 32
+CTRL_MIN = -(1 << (CTRL_BITS - 1))
+CTRL_MAX = (1 << (CTRL_BITS - 1)) - 1
+
+
+def wrap(value: int) -> int:
+    """A controller register result wrapped around to :data:`CTRL_BITS` bits (signed).
+
+    Both executors use it (the fast one compiled); ``value`` must fit int64.
+
+    Parameters
+    ----------
+    value : int
+        The exact result of ``li``, ``mov``, ``addi``, ``add``, ``sub`` or ``loop``.
+
+    Returns
+    -------
+    int
+        ``value`` modulo 2**32, in ``CTRL_MIN..CTRL_MAX``.
+
+    Examples
+    --------
+    >>> wrap(CTRL_MAX + 1) == CTRL_MIN, wrap(-5)
+    (True, -5)
+    """
+    return ((value + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+
+
+def branch_taken(opcode: int, x: int, y: int, flag: int) -> bool:
+    """Whether a conditional branch is taken: the one definition both executors use.
+
+    Parameters
+    ----------
+    opcode : int
+        ``beq``, ``bne``, ``blt``, ``bge`` (compare ``x`` with ``y``), ``bf`` or ``bnf``
+        (test ``flag``).
+    x, y : int
+        The compared register and the register or constant it is compared with.
+    flag : int
+        The flag F.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> branch_taken(OP_BLT, 2, 3, 0), branch_taken(OP_BNF, 0, 0, 1)
+    (True, False)
+    """
+    if opcode == OP_BEQ:
+        return x == y
+    if opcode == OP_BNE:
+        return x != y
+    if opcode == OP_BLT:
+        return x < y
+    if opcode == OP_BGE:
+        return x >= y
+    if opcode == OP_BF:
+        return flag == 1
+    return flag == 0
+
+
+def operand_problem(fields: dict[str, int]) -> str | None:
+    """What is wrong with the operand codes of a decoded instruction, or None.
+
+    A register field above ``e`` or a source code above ``mem`` cannot be assembled but can
+    be written into an object file; both executors refuse such an instruction with this text
+    (an ``opcode`` fault) before it executes.
+
+    Parameters
+    ----------
+    fields : dict
+        The output of :func:`decode`.
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> operand_problem(decode(encode("ld", dst=9, s1=0)))
+    'bad destination register code 9'
+    """
     spec = BY_OPCODE[fields["opcode"]]
-    if spec.format != "array":
-        return False
-    if spec.mnemonic == "st":
-        return True
-    return any(fields[f] == SRC_MEM for k, f in zip(spec.operand_kinds, spec.operand_fields)
-               if k == "psrc")
+    for kind, name in zip(spec.operand_kinds, spec.operand_fields):
+        if kind == "preg" and fields[name] >= len(PE_REGISTERS):
+            return f"bad destination register code {fields[name]}"
+        if kind == "psrc" and fields[name] > SRC_MEM:
+            return f"bad source operand code {fields[name]}"
+    return None
 
 
 # --- encode / decode ----------------------------------------------------------------
@@ -235,7 +378,23 @@ def decode(word: int) -> dict[str, int]:
     return out
 
 
-def format_memory(fields: dict, names: dict[int, str] | None = None) -> str:
+def format_memory(fields: dict[str, int]) -> str:
+    """The memory operand of a decoded instruction as assembly text.
+
+    Parameters
+    ----------
+    fields : dict
+        The output of :func:`decode`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> format_memory(decode(encode("ld", dst=0, s1=SRC_MEM, base=-2, ix_en=1, ix=3)))
+    '[r3 - 2]'
+    """
     base = fields["base"]
     if fields["ix_en"]:
         r = f"r{fields['ix']}"
@@ -307,4 +466,9 @@ def isa_markdown() -> str:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    print(isa_markdown(), end="")
+    import sys
+
+    if sys.argv[1:] == ["--constants"]:
+        print(opcode_constants(), end="")
+    else:
+        print(isa_markdown(), end="")

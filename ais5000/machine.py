@@ -13,28 +13,23 @@ from typing import Callable, TextIO
 
 import numpy as np
 
-from . import fast, isa
-from .program import Program, SourceLocation
-from .semantics import SEMANTICS, Step, Stop
-from .state import (S_CYCLES, S_INSTRUCTIONS, S_PC, MachineState, pack_plane, unpack_plane)
+from . import errors, fast, isa
+from .errors import MachineFault, MachineInputError
+from .program import Program
+from .semantics import BY_MNEMONIC as _SEMANTICS
+from .semantics import Step, Stop
+from .state import (MAX_COUNT, S_CYCLES, S_INSTRUCTIONS, S_PC, S_SP, MachineState, pack_plane,
+                    unpack_plane)
 
 #: Clock of the modelled hardware (machine.md: 10 MHz, an assumption).
 CLOCK_HZ = 10_000_000
 #: Default cycle budget of one run: 2e9 cycles = 200 s of hardware time.
 DEFAULT_MAX_CYCLES = 2_000_000_000
+#: The largest cycle budget of one run (cycle counters then never overflow int64).
+MAX_CYCLES = MAX_COUNT
 
-
-class MachineFault(RuntimeError):
-    """The machine stopped on a fault; names the pc, the source file and line, the cycle."""
-
-    def __init__(self, kind: str, message: str, pc: int, location: SourceLocation | None,
-                 cycle: int):
-        where = f" ({location})" if location is not None else ""
-        super().__init__(f"machine fault: {message} at pc {pc}{where}, cycle {cycle}")
-        self.kind = kind
-        self.pc = pc
-        self.location = location
-        self.cycle = cycle
+__all__ = ["CLOCK_HZ", "DEFAULT_MAX_CYCLES", "MAX_CYCLES", "Machine", "MachineFault",
+           "RunStats"]
 
 
 @dataclass
@@ -60,6 +55,41 @@ _STOP_NAMES = {
     fast.STOP_ADDRESS: "address", fast.STOP_PC: "pc", fast.STOP_STACK_OVER: "stack",
     fast.STOP_STACK_UNDER: "stack", fast.STOP_OPCODE: "opcode", fast.STOP_BUDGET: "budget",
 }
+
+
+def check_budget(max_cycles: object) -> int:
+    """The cycle budget of one run, checked: an int from 0 to :data:`MAX_CYCLES`.
+
+    Parameters
+    ----------
+    max_cycles : int or None
+        None means :data:`DEFAULT_MAX_CYCLES`.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    MachineInputError
+        (a ``ValueError``) for anything else.
+
+    Examples
+    --------
+    >>> check_budget(None) == DEFAULT_MAX_CYCLES
+    True
+    >>> check_budget(-5)
+    Traceback (most recent call last):
+    ...
+    ais5000.errors.MachineInputError: max_cycles must be an int from 0 to 2**62, not -5
+    """
+    if max_cycles is None:
+        return DEFAULT_MAX_CYCLES
+    if (isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer))
+            or not 0 <= max_cycles <= MAX_CYCLES):
+        raise MachineInputError(f"max_cycles must be an int from 0 to 2**62, not "
+                                f"{max_cycles!r}")
+    return int(max_cycles)
 
 _COSTS = fast.cost_table()
 
@@ -114,10 +144,41 @@ class Machine:
 
     # --- controller registers ------------------------------------------------------
     def get_register(self, n: int) -> int:
-        return int(self.state.ctrl[n])
+        """The value of controller register ``rn``.
+
+        Examples
+        --------
+        >>> Machine(pes=8, mem_bits=1).get_register(3)
+        0
+        """
+        return int(self.state.ctrl[self._register_number(n)])
 
     def set_register(self, n: int, value: int) -> None:
+        """Set controller register ``rn`` (as the host does through the port after ``sync``).
+
+        Raises
+        ------
+        ValueError
+            If ``n`` is not 0..15 or ``value`` does not fit the 32-bit register.
+
+        Examples
+        --------
+        >>> m = Machine(pes=8, mem_bits=1)
+        >>> m.set_register(2, -7); m.get_register(2)
+        -7
+        """
+        n = self._register_number(n)
+        if not isa.CTRL_MIN <= int(value) <= isa.CTRL_MAX:
+            raise ValueError(f"r{n} = {value} does not fit the {isa.CTRL_BITS}-bit controller "
+                             f"register ({isa.CTRL_MIN}..{isa.CTRL_MAX})")
         self.state.ctrl[n] = np.int64(value)
+
+    @staticmethod
+    def _register_number(n: int) -> int:
+        if not 0 <= int(n) < isa.CONTROLLER_REGISTERS:
+            raise ValueError(f"controller register r{n} does not exist "
+                             f"(r0..r{isa.CONTROLLER_REGISTERS - 1})")
+        return int(n)
 
     # --- host port -----------------------------------------------------------------
     def _check_rows(self, address: int, rows: int) -> None:
@@ -189,7 +250,11 @@ class Machine:
             raise ValueError("no program loaded")
         if self.state.halted:
             raise ValueError("the machine has halted; load a program again to rerun it")
-        budget = DEFAULT_MAX_CYCLES if max_cycles is None else int(max_cycles)
+        budget = check_budget(max_cycles)
+        sp = int(self.state.scalars[S_SP])
+        if not 0 <= sp <= isa.CALL_STACK_DEPTH or self.state.pc < 0:
+            raise MachineInputError(f"machine state: stack pointer {sp} or pc {self.state.pc} "
+                                    f"is outside its range; reload the program or the state")
         executor = executor or ("traced" if trace is not None or profile is not None else "fast")
         if profile is not None and executor != "traced":
             raise ValueError("a profile needs the traced executor")
@@ -229,25 +294,28 @@ class Machine:
             return "halt"
         if code == fast.STOP_SYNC:
             return "sync"
+        if code == fast.STOP_STATE:
+            raise MachineInputError("machine state: the fast executor refused its arrays or "
+                                    "its stack pointer; reload the program or the state")
         raise self._fault(_STOP_NAMES[code], self._fault_message(code, budget))
 
     def _fault_message(self, code: int, budget: int) -> str:
         s = self.state
         pc = s.pc
-        n = len(self.program)
+        assert self.program is not None
         if code == fast.STOP_PC:
-            return f"pc {pc} outside the program (0..{n - 1})"
+            return errors.pc_text(pc, len(self.program))
         if code == fast.STOP_BUDGET:
-            return f"cycle budget of {budget} cycles exceeded (the program did not halt)"
+            return errors.budget_text(budget)
         f = self.program.fields(pc)
         if code == fast.STOP_ADDRESS:
             addr = f["base"] + (int(s.ctrl[f["ix"]]) if f["ix_en"] else 0)
-            return f"address {addr} out of range 0..{s.mem_bits - 1}"
+            return errors.address_text(addr, s.mem_bits)
         if code == fast.STOP_STACK_OVER:
-            return f"call stack overflow (depth {isa.CALL_STACK_DEPTH})"
+            return errors.stack_overflow_text(isa.CALL_STACK_DEPTH)
         if code == fast.STOP_STACK_UNDER:
-            return "ret with an empty call stack"
-        return f"bad instruction {self.program.words[pc]:#018x}"
+            return errors.STACK_UNDERFLOW_TEXT
+        return isa.operand_problem(f) or f"bad instruction {self.program.words[pc]:#018x}"
 
     def _run_traced(self, budget: int, trace, profile=None) -> str:
         s = self.state
@@ -257,6 +325,7 @@ class Machine:
         if trace is not None:
             emit = trace if callable(trace) else (lambda line: trace.write(line + "\n"))
         fields_cache = [prog.fields(i) for i in range(n)]
+        problems = [isa.operand_problem(f) for f in fields_cache]
         labels = {}
         for name, addr in prog.labels.items():
             labels.setdefault(addr, name)
@@ -265,16 +334,18 @@ class Machine:
         while True:
             pc = s.pc
             if not 0 <= pc < n:
-                raise self._fault("pc", f"pc {pc} outside the program (0..{n - 1})")
+                raise self._fault("pc", errors.pc_text(pc, n))
             f = fields_cache[pc]
             spec = isa.BY_OPCODE[f["opcode"]]
             if s.cycles + spec.cycles > end:
-                raise self._fault("budget", f"cycle budget of {budget} cycles exceeded "
-                                            "(the program did not halt)")
+                raise self._fault("budget", errors.budget_text(budget))
+            problem = problems[pc]
+            if problem is not None:
+                raise self._fault("opcode", problem)
             cpu.next_pc = pc + 1
             stop = None
             try:
-                wrote = SEMANTICS[spec.semantics](cpu, f)
+                wrote = _SEMANTICS[spec.mnemonic](cpu, f)
             except Stop as st:
                 if st.reason not in ("halt", "sync"):
                     raise self._fault(st.reason, st.message) from None

@@ -6,15 +6,20 @@ same table in a numba-compiled loop; a property test runs both and compares ever
 
 Each semantic function takes ``(cpu, f)``: ``cpu`` the :class:`Step` context (state plus
 helpers) and ``f`` the decoded fields of the instruction.  It returns a short text of what
-it wrote (for the trace) and may set ``cpu.next_pc`` or raise :class:`Stop`.
+it wrote (for the trace) and may set ``cpu.next_pc`` or raise :class:`Stop`.  It is
+registered for the mnemonics it implements where it is defined, with ``@semantics(...)``;
+its name is the ``semantics`` column of those instructions in the table (a trailing ``_``
+aside), which the decorator checks.
 """
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
-from . import isa
-from .state import (REG_A, REG_E, REGISTER_NAMES, S_EDGE, S_FLAG, S_PC, S_SP,
+from . import errors, isa
+from .state import (REG_A, REG_C, REG_E, REGISTER_NAMES, S_EDGE, S_FLAG, S_PC, S_SP,
                     MachineState, padding_mask)
 
 ONES = np.uint64(0xFFFFFFFFFFFFFFFF)
@@ -32,8 +37,25 @@ class Stop(Exception):
 
 # --- PE-array primitives --------------------------------------------------------------
 
-def neighbour_left(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
-    """What every PE reads as ``left``: A of PE c-1; PE 0 reads the edge value."""
+def neighbour_left(a: np.ndarray, edge: int) -> np.ndarray:
+    """What every PE reads as ``left``: A of PE c-1; PE 0 reads the edge value.
+
+    Parameters
+    ----------
+    a : np.ndarray
+        Register A, bit-packed (uint64 words).
+    edge : int
+        The value PE 0 reads.
+
+    Returns
+    -------
+    np.ndarray
+
+    Examples
+    --------
+    >>> int(neighbour_left(np.array([0b101], np.uint64), 1)[0])
+    11
+    """
     out = a << U1
     out[1:] |= a[:-1] >> U63
     out[0] = (out[0] & ~U1) | np.uint64(edge)
@@ -41,7 +63,26 @@ def neighbour_left(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
 
 
 def neighbour_right(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
-    """What every PE reads as ``right``: A of PE c+1; PE pes-1 reads the edge value."""
+    """What every PE reads as ``right``: A of PE c+1; PE pes-1 reads the edge value.
+
+    Parameters
+    ----------
+    a : np.ndarray
+        Register A, bit-packed (uint64 words).
+    edge : int
+        The value PE ``pes - 1`` reads.
+    pes : int
+        The number of PEs.
+
+    Returns
+    -------
+    np.ndarray
+
+    Examples
+    --------
+    >>> int(neighbour_right(np.array([0b101], np.uint64), 1, 8)[0])
+    130
+    """
     out = a >> U1
     out[:-1] |= a[1:] << U63
     last, bit = divmod(pes - 1, 64)
@@ -51,11 +92,26 @@ def neighbour_right(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
 
 
 def majority(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Bitwise majority of three rows (the carry of a full adder).
+
+    Examples
+    --------
+    >>> r = lambda v: np.array([v], np.uint64)
+    >>> int(majority(r(0b110), r(0b011), r(0b101))[0])
+    7
+    """
     return (x & y) | (x & z) | (y & z)
 
 
 def truth_table(tt: int, s1: np.ndarray, s2: np.ndarray, s3: np.ndarray) -> np.ndarray:
-    """Bit (s1*4 + s2*2 + s3) of the 8-bit truth table, in every PE."""
+    """Bit (s1*4 + s2*2 + s3) of the 8-bit truth table, in every PE.
+
+    Examples
+    --------
+    >>> r = lambda v: np.array([v], np.uint64)
+    >>> int(truth_table(0x80, r(0b11), r(0b01), r(0b11))[0])
+    1
+    """
     out = np.zeros_like(s1)
     for k in range(8):
         if (tt >> k) & 1:
@@ -67,6 +123,14 @@ def truth_table(tt: int, s1: np.ndarray, s2: np.ndarray, s3: np.ndarray) -> np.n
 
 
 def boolean2(name: str, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
+    """The two-input Boolean function ``name`` of :data:`ais5000.isa.BOOLEAN2`, bitwise.
+
+    Examples
+    --------
+    >>> r = lambda v: np.array([v], np.uint64)
+    >>> int(boolean2("andn", r(0b1100), r(0b1010))[0])
+    4
+    """
     t = isa.BOOLEAN2[name]  # outputs for (s1, s2) = 00 01 10 11
     out = np.zeros_like(s1)
     for k, (a, b) in enumerate(((0, 0), (0, 1), (1, 0), (1, 1))):
@@ -88,7 +152,7 @@ class Step:
     def address(self, f: dict) -> int:
         addr = f["base"] + (int(self.s.ctrl[f["ix"]]) if f["ix_en"] else 0)
         if not 0 <= addr < self.s.mem_bits:
-            raise Stop("address", f"address {addr} out of range 0..{self.s.mem_bits - 1}")
+            raise Stop("address", errors.address_text(addr, self.s.mem_bits))
         return addr
 
     def source(self, code: int, f: dict) -> np.ndarray:
@@ -96,20 +160,17 @@ class Step:
         if code <= isa.SRC_E:
             return s.regs[code].copy()
         if code == isa.SRC_LEFT:
-            return neighbour_left(s.regs[REG_A], int(s.scalars[S_EDGE]), s.pes)
+            return neighbour_left(s.regs[REG_A], int(s.scalars[S_EDGE]))
         if code == isa.SRC_RIGHT:
             return neighbour_right(s.regs[REG_A], int(s.scalars[S_EDGE]), s.pes)
         if code == isa.SRC_ZERO:
             return np.zeros(s.words, dtype=np.uint64)
         if code == isa.SRC_ONE:
             return np.full(s.words, ONES, dtype=np.uint64)
-        if code == isa.SRC_MEM:
-            return s.mem[self.address(f)].copy()
-        raise Stop("opcode", f"bad source operand code {code}")
+        # isa.operand_problem has refused any other code before the instruction runs
+        return s.mem[self.address(f)].copy()
 
     def write_register(self, reg: int, value: np.ndarray) -> str:
-        if not 0 <= reg <= REG_E:
-            raise Stop("opcode", f"bad destination register code {reg}")
         self.s.regs[reg] = value
         return f"{REGISTER_NAMES[reg]}:{popcount(value, self.s.pes)}"
 
@@ -119,15 +180,63 @@ class Step:
 
 
 def popcount(row: np.ndarray, pes: int) -> int:
+    """The number of PEs whose bit is 1 in a bit-packed row (for the trace)."""
     return int(np.unpackbits((row & padding_mask(pes)).view(np.uint8)).sum())
 
 
 # --- the semantics, one function per table entry ----------------------------------------
 
+#: mnemonic -> semantic function, filled by :func:`semantics` where each is defined
+BY_MNEMONIC: dict[str, Callable[[Step, dict], str]] = {}
+#: semantics name (the table's ``semantics`` column) -> function
+SEMANTICS: dict[str, Callable[[Step, dict], str]] = {}
+
+
+def semantics(*mnemonics: str) -> Callable[[Callable[[Step, dict], str]],
+                                           Callable[[Step, dict], str]]:
+    """Register the decorated function as the semantics of ``mnemonics``.
+
+    Parameters
+    ----------
+    *mnemonics : str
+        Mnemonics of the instruction table; their ``semantics`` column must be the
+        function's name (a trailing ``_`` aside).
+
+    Returns
+    -------
+    callable
+        The decorator; it returns the function unchanged.
+
+    Raises
+    ------
+    ValueError
+        For a mnemonic not in the table, registered twice, or whose table entry names
+        another function.
+
+    Examples
+    --------
+    >>> BY_MNEMONIC["and"] is BY_MNEMONIC["xnor"] is bool2
+    True
+    """
+    def register(fn: Callable[[Step, dict], str]) -> Callable[[Step, dict], str]:
+        name = fn.__name__.rstrip("_")
+        for m in mnemonics:
+            spec = isa.BY_MNEMONIC.get(m)
+            if spec is None or m in BY_MNEMONIC or spec.semantics != name:
+                raise ValueError(f"@semantics({m!r}) on {fn.__name__}: not in the table, "
+                                 "registered twice, or the table names another function")
+            BY_MNEMONIC[m] = fn
+        SEMANTICS[name] = fn
+        return fn
+    return register
+
+
+@semantics("ld")
 def load(cpu: Step, f: dict) -> str:
     return cpu.write_register(f["dst"], cpu.source(f["s1"], f))
 
 
+@semantics("st")
 def store(cpu: Step, f: dict) -> str:
     value = cpu.source(f["s1"], f)
     addr = cpu.address(f)
@@ -136,85 +245,99 @@ def store(cpu: Step, f: dict) -> str:
     return f"M[{addr}]:{popcount(cpu.s.mem[addr], cpu.s.pes)}"
 
 
+@semantics("not")
 def not_(cpu: Step, f: dict) -> str:
     return cpu.write_register(f["dst"], ~cpu.source(f["s1"], f))
 
 
+@semantics(*isa.BOOLEAN2)
 def bool2(cpu: Step, f: dict) -> str:
     name = isa.BY_OPCODE[f["opcode"]].mnemonic
     value = boolean2(name, cpu.source(f["s1"], f), cpu.source(f["s2"], f))
     return cpu.write_register(f["dst"], value)
 
 
+@semantics("lut")
 def lut(cpu: Step, f: dict) -> str:
     value = truth_table(f["tt"], cpu.source(f["s1"], f), cpu.source(f["s2"], f),
                         cpu.source(f["s3"], f))
     return cpu.write_register(f["dst"], value)
 
 
+@semantics("fadd")
 def fadd(cpu: Step, f: dict) -> str:
     x, y = cpu.source(f["s1"], f), cpu.source(f["s2"], f)
-    c = cpu.s.regs[isa.SRC_C].copy()
-    cpu.s.regs[isa.SRC_C] = majority(x, y, c)
+    c = cpu.s.regs[REG_C].copy()
+    cpu.s.regs[REG_C] = majority(x, y, c)
     cpu.s.regs[REG_A] = x ^ y ^ c
     return (f"A:{popcount(cpu.s.regs[REG_A], cpu.s.pes)} "
-            f"C:{popcount(cpu.s.regs[isa.SRC_C], cpu.s.pes)}")
+            f"C:{popcount(cpu.s.regs[REG_C], cpu.s.pes)}")
 
 
+@semantics("gor")
 def gor(cpu: Step, f: dict) -> str:
     flag = int(bool((cpu.s.regs[REG_A] & padding_mask(cpu.s.pes)).any()))
     cpu.s.scalars[S_FLAG] = flag
     return f"F={flag}"
 
 
+@semantics("edge")
 def edge(cpu: Step, f: dict) -> str:
     cpu.s.scalars[S_EDGE] = f["tt"] & 1
     return f"edge={f['tt'] & 1}"
 
 
 def _set(cpu: Step, rd: int, value: int) -> str:
-    cpu.s.ctrl[rd] = np.int64(value)
+    """Write a controller register, wrapped around to its width."""
+    cpu.s.ctrl[rd] = np.int64(isa.wrap(value))
     return f"r{rd}={int(cpu.s.ctrl[rd])}"
 
 
+@semantics("li")
 def li(cpu: Step, f: dict) -> str:
     return _set(cpu, f["ra"], f["imm"])
 
 
+@semantics("mov")
 def mov(cpu: Step, f: dict) -> str:
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]))
 
 
+@semantics("addi")
 def addi(cpu: Step, f: dict) -> str:
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]) + f["imm"])
 
 
+@semantics("add")
 def add(cpu: Step, f: dict) -> str:
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]) + int(cpu.s.ctrl[f["rc"]]))
 
 
+@semantics("sub")
 def sub(cpu: Step, f: dict) -> str:
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]) - int(cpu.s.ctrl[f["rc"]]))
 
 
+@semantics("b")
 def jump(cpu: Step, f: dict) -> str:
     return cpu.jump(f["target"])
 
 
+@semantics("beq", "bne", "blt", "bge")
 def branch(cpu: Step, f: dict) -> str:
     x = int(cpu.s.ctrl[f["ra"]])
     y = f["imm"] if f["cmp_imm"] else int(cpu.s.ctrl[f["rb"]])
-    op = isa.BY_OPCODE[f["opcode"]].mnemonic
-    taken = {"beq": x == y, "bne": x != y, "blt": x < y, "bge": x >= y}[op]
+    taken = isa.branch_taken(f["opcode"], x, y, int(cpu.s.scalars[S_FLAG]))
     return cpu.jump(f["target"]) if taken else "not taken"
 
 
+@semantics("bf", "bnf")
 def branch_flag(cpu: Step, f: dict) -> str:
-    flag = int(cpu.s.scalars[S_FLAG])
-    want = 1 if isa.BY_OPCODE[f["opcode"]].mnemonic == "bf" else 0
-    return cpu.jump(f["target"]) if flag == want else "not taken"
+    taken = isa.branch_taken(f["opcode"], 0, 0, int(cpu.s.scalars[S_FLAG]))
+    return cpu.jump(f["target"]) if taken else "not taken"
 
 
+@semantics("loop")
 def loop(cpu: Step, f: dict) -> str:
     text = _set(cpu, f["ra"], int(cpu.s.ctrl[f["ra"]]) - 1)
     if cpu.s.ctrl[f["ra"]] != 0:
@@ -222,37 +345,37 @@ def loop(cpu: Step, f: dict) -> str:
     return text
 
 
+@semantics("call")
 def call(cpu: Step, f: dict) -> str:
     sp = int(cpu.s.scalars[S_SP])
     if sp >= isa.CALL_STACK_DEPTH:
-        raise Stop("stack", f"call stack overflow (depth {isa.CALL_STACK_DEPTH})")
+        raise Stop("stack", errors.stack_overflow_text(isa.CALL_STACK_DEPTH))
     cpu.s.stack[sp] = cpu.s.scalars[S_PC] + 1
     cpu.s.scalars[S_SP] = sp + 1
     return cpu.jump(f["target"])
 
 
+@semantics("ret")
 def ret(cpu: Step, f: dict) -> str:
     sp = int(cpu.s.scalars[S_SP])
     if sp == 0:
-        raise Stop("stack", "ret with an empty call stack")
+        raise Stop("stack", errors.STACK_UNDERFLOW_TEXT)
     cpu.s.scalars[S_SP] = sp - 1
     return cpu.jump(int(cpu.s.stack[sp - 1]))
 
 
+@semantics("halt")
 def halt(cpu: Step, f: dict) -> str:
     raise Stop("halt")
 
 
+@semantics("sync")
 def sync(cpu: Step, f: dict) -> str:
     raise Stop("sync")
 
 
-#: semantics name (from the table) -> function
-SEMANTICS = {
-    "load": load, "store": store, "not": not_, "bool2": bool2, "lut": lut, "fadd": fadd,
-    "gor": gor, "edge": edge, "li": li, "mov": mov, "addi": addi, "add": add, "sub": sub,
-    "jump": jump, "branch": branch, "branch_flag": branch_flag, "loop": loop, "call": call,
-    "ret": ret, "halt": halt, "sync": sync,
-}
+_missing = sorted(set(isa.BY_MNEMONIC) - set(BY_MNEMONIC))
+assert not _missing, f"instructions without semantics: {_missing}"
 
-__all__ = ["SEMANTICS", "Step", "Stop", "neighbour_left", "neighbour_right", "S_PC"]
+__all__ = ["BY_MNEMONIC", "SEMANTICS", "Step", "Stop", "semantics", "neighbour_left",
+           "neighbour_right", "majority", "truth_table", "boolean2"]

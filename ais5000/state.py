@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import isa
+from .errors import StateFileError
 
 #: Version of the ``.npz`` state format written by :meth:`MachineState.save`.
 STATE_FORMAT_VERSION = 1
@@ -25,6 +26,7 @@ S_PC, S_FLAG, S_EDGE, S_SP, S_CYCLES, S_INSTRUCTIONS = range(6)
 N_SCALARS = 6
 
 MIN_PES, MAX_PES = 8, 8192
+MAX_MEM_BITS = 1 << 23
 
 # Rows of the bank after PE memory, relative to mem_bits: the registers A..E, then the rows
 # the fast executor uses for neighbour reads and constants.
@@ -88,8 +90,8 @@ class MachineState:
     def __init__(self, pes: int = 1024, mem_bits: int = 32768):
         if not isinstance(pes, (int, np.integer)) or pes % 8 or not MIN_PES <= pes <= MAX_PES:
             raise ValueError(f"pes must be a multiple of 8 from {MIN_PES} to {MAX_PES}, not {pes}")
-        if not isinstance(mem_bits, (int, np.integer)) or not 1 <= mem_bits <= 1 << 23:
-            raise ValueError(f"mem_bits must be from 1 to {1 << 23}, not {mem_bits}")
+        if not isinstance(mem_bits, (int, np.integer)) or not 1 <= mem_bits <= MAX_MEM_BITS:
+            raise ValueError(f"mem_bits must be from 1 to {MAX_MEM_BITS}, not {mem_bits}")
         self.pes = int(pes)
         self.mem_bits = int(mem_bits)
         self.words = words_for(self.pes)
@@ -179,11 +181,37 @@ class MachineState:
         return isinstance(other, MachineState) and self.first_difference(other) is None
 
     def save(self, path: str | Path) -> None:
-        """Save to ``.npz`` (format version :data:`STATE_FORMAT_VERSION`), atomically."""
+        """Save to ``.npz`` (format version :data:`STATE_FORMAT_VERSION`), atomically.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file to write; its folder must exist.
+
+        Raises
+        ------
+        StateFileError
+            If ``path`` is a folder, its folder does not exist or the file cannot be
+            written; no temporary file is left behind.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> d = pathlib.Path(tempfile.mkdtemp())
+        >>> MachineState(pes=8, mem_bits=4).save(d / "s.npz")
+        >>> MachineState.load(d / "s.npz").pes
+        8
+        """
         import io
         import os
         import tempfile
 
+        path = Path(path)
+        if path.is_dir():
+            raise StateFileError(path, "is a folder, not a file")
+        folder = path.parent
+        if not folder.is_dir():
+            raise StateFileError(path, f"folder {folder} does not exist")
         mask = padding_mask(self.pes)
         buf = io.BytesIO()
         np.savez_compressed(buf, format_version=np.int64(STATE_FORMAT_VERSION),
@@ -191,31 +219,181 @@ class MachineState:
                             mem=self.mem & mask, regs=self.regs & mask, ctrl=self.ctrl,
                             stack=self.stack, scalars=self.scalars,
                             io_cycles=np.int64(self.io_cycles), halted=np.bool_(self.halted))
-        path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix="." + path.name, suffix=".tmp")
-        with os.fdopen(fd, "wb") as f:
-            f.write(buf.getvalue())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual permissions
-        os.replace(tmp, path)
+        tmp = None
+        try:
+            fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + path.name, suffix=".tmp")
+            with os.fdopen(fd, "wb") as f:
+                f.write(buf.getvalue())
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual permissions
+            os.replace(tmp, path)
+            tmp = None
+        except OSError as exc:
+            raise StateFileError(path, f"cannot be written ({exc.strerror or exc})") from None
+        finally:
+            if tmp is not None and os.path.exists(tmp):
+                os.unlink(tmp)
 
     @classmethod
     def load(cls, path: str | Path) -> "MachineState":
-        with np.load(path, allow_pickle=False) as z:
-            version = int(z["format_version"]) if "format_version" in z else None
-            if version != STATE_FORMAT_VERSION:
-                raise ValueError(f"{path}: machine state format version {version} is not "
-                                 f"supported (this build reads {STATE_FORMAT_VERSION})")
-            state = cls(int(z["pes"]), int(z["mem_bits"]))
-            state.mem[:] = z["mem"]
-            state.regs[:] = z["regs"]
-            state.ctrl[:] = z["ctrl"]
-            state.stack[:] = z["stack"]
-            state.scalars[:] = z["scalars"]
-            state.io_cycles = int(z["io_cycles"])
-            state.halted = bool(z["halted"])
-        return state
+        """Load a state saved by :meth:`save`, checking every field before using it.
+
+        Parameters
+        ----------
+        path : str or Path
+            An ``.npz`` file written by :meth:`save`.
+
+        Returns
+        -------
+        MachineState
+
+        Raises
+        ------
+        StateFileError
+            (a ``ValueError`` and a ``MachineFault``) naming the file and the first field
+            that is missing, extra, of the wrong type or shape, or out of range; or saying
+            the file is missing, a folder, too large, or not an ``.npz`` archive.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> bad = pathlib.Path(tempfile.mkdtemp()) / "bad.npz"
+        >>> _ = bad.write_text("hello")
+        >>> MachineState.load(bad)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ais5000.errors.StateFileError: machine state ...bad.npz: not an .npz archive
+        """
+        return _load_state(cls, Path(path))
+
+
+# --- loading a state file, defensively -----------------------------------------------------
+
+#: Largest pc (and call-stack entry) a state file may hold; the executors check the pc
+#: against the loaded program at every instruction fetch.
+MAX_PC = (1 << 32) - 1
+#: Largest cycle, instruction and I/O cycle count a state file may hold (and the largest
+#: cycle budget of one run): counters then never overflow int64.
+MAX_COUNT = 1 << 62
+#: Largest ``.npz`` accepted: the uncompressed state of the largest legal machine plus slack.
+MAX_STATE_FILE_BYTES = (MAX_MEM_BITS + BANK_EXTRA_ROWS) * words_for(MAX_PES) * 8 + (1 << 20)
+
+_SCALAR_RANGES = (("pc", 0, MAX_PC), ("flag F", 0, 1), ("edge", 0, 1),
+                  ("stack pointer", 0, isa.CALL_STACK_DEPTH), ("cycles", 0, MAX_COUNT),
+                  ("instructions", 0, MAX_COUNT))
+_FIELDS = ("format_version", "pes", "mem_bits", "mem", "regs", "ctrl", "stack", "scalars",
+           "io_cycles", "halted")
+
+
+def _load_state(cls: type["MachineState"], path: Path) -> "MachineState":
+    import zipfile
+
+    if path.is_dir():
+        raise StateFileError(path, "is a folder, not a state file")
+    if not path.is_file():
+        raise StateFileError(path, "no such file")
+    size = path.stat().st_size
+    if size > MAX_STATE_FILE_BYTES:
+        raise StateFileError(path, f"{size} bytes is larger than any machine state "
+                                   f"({MAX_STATE_FILE_BYTES} bytes at most)")
+    try:
+        with zipfile.ZipFile(path) as z:
+            return _read_members(cls, path, z)
+    except zipfile.BadZipFile:
+        raise StateFileError(path, "not an .npz archive") from None
+    except StateFileError:
+        raise
+    except (OSError, EOFError, ValueError) as exc:
+        raise StateFileError(path, f"unreadable ({exc})") from None
+
+
+def _read_members(cls: type["MachineState"], path: Path, z) -> "MachineState":
+    names = z.namelist()
+    members = {n[:-4]: n for n in names if n.endswith(".npy")}
+
+    def read(name: str, limit: int) -> np.ndarray:
+        info = z.getinfo(members[name])
+        if info.file_size > limit + 4096:
+            raise StateFileError(path, f"field {name!r} is {info.file_size} bytes, more than "
+                                       "its shape allows")
+        with z.open(info) as f:
+            try:
+                return np.lib.format.read_array(f, allow_pickle=False)
+            except (ValueError, OSError, EOFError) as exc:
+                raise StateFileError(path, f"field {name!r} is not a NumPy array ({exc})") \
+                    from None
+
+    def integer(name: str, lo: int, hi: int) -> int:
+        a = read(name, 8)
+        if a.shape != () or a.dtype != np.int64:
+            raise StateFileError(path, f"field {name!r} must be one int64, not "
+                                       f"{a.dtype} of shape {a.shape}")
+        v = int(a)
+        if not lo <= v <= hi:
+            raise StateFileError(path, f"field {name!r} = {v} is outside {lo}..{hi}")
+        return v
+
+    if "format_version" not in members:
+        raise StateFileError(path, "field 'format_version' is missing (not a machine state)")
+    version = integer("format_version", -(1 << 63), (1 << 63) - 1)
+    if version != STATE_FORMAT_VERSION:
+        raise StateFileError(path, f"format version {version} is not supported (this build "
+                                   f"reads {STATE_FORMAT_VERSION})")
+    extra = sorted(set(names) - {f + ".npy" for f in _FIELDS})
+    if extra:
+        raise StateFileError(path, f"unexpected field {extra[0]!r}")
+    for name in _FIELDS:
+        if name not in members:
+            raise StateFileError(path, f"field {name!r} is missing")
+    pes = integer("pes", MIN_PES, MAX_PES)
+    if pes % 8:
+        raise StateFileError(path, f"field 'pes' = {pes} is not a multiple of 8")
+    mem_bits = integer("mem_bits", 1, MAX_MEM_BITS)
+    words = words_for(pes)
+
+    def array(name: str, dtype: type, shape: tuple[int, ...]) -> np.ndarray:
+        a = read(name, int(np.prod(shape)) * 8)
+        if a.dtype != np.dtype(dtype) or a.shape != shape:
+            raise StateFileError(path, f"field {name!r} must be {np.dtype(dtype)} of shape "
+                                       f"{shape}, not {a.dtype} of shape {a.shape}")
+        return a
+
+    mem = array("mem", np.uint64, (mem_bits, words))
+    regs = array("regs", np.uint64, (len(REGISTER_NAMES), words))
+    ctrl = array("ctrl", np.int64, (isa.CONTROLLER_REGISTERS,))
+    bad = np.flatnonzero((ctrl < isa.CTRL_MIN) | (ctrl > isa.CTRL_MAX))
+    if bad.size:
+        k = int(bad[0])
+        raise StateFileError(path, f"field 'ctrl': r{k} = {int(ctrl[k])} does not fit the "
+                                   f"{isa.CTRL_BITS}-bit controller register "
+                                   f"({isa.CTRL_MIN}..{isa.CTRL_MAX})")
+    stack = array("stack", np.int64, (isa.CALL_STACK_DEPTH,))
+    bad = np.flatnonzero((stack < 0) | (stack > MAX_PC))
+    if bad.size:
+        k = int(bad[0])
+        raise StateFileError(path, f"field 'stack': entry {k} = {int(stack[k])} is outside "
+                                   f"0..{MAX_PC}")
+    scalars = array("scalars", np.int64, (N_SCALARS,))
+    for k, (what, lo, hi) in enumerate(_SCALAR_RANGES):
+        if not lo <= int(scalars[k]) <= hi:
+            raise StateFileError(path, f"field 'scalars': {what} = {int(scalars[k])} is "
+                                       f"outside {lo}..{hi}")
+    io_cycles = integer("io_cycles", 0, MAX_COUNT)
+    halted = read("halted", 1)
+    if halted.shape != () or halted.dtype != np.bool_:
+        raise StateFileError(path, f"field 'halted' must be one bool, not {halted.dtype} of "
+                                   f"shape {halted.shape}")
+    state = cls(pes, mem_bits)
+    mask = padding_mask(pes)
+    state.mem[:] = mem & mask
+    state.regs[:] = regs & mask
+    state.ctrl[:] = ctrl
+    state.stack[:] = stack
+    state.scalars[:] = scalars
+    state.io_cycles = io_cycles
+    state.halted = bool(halted)
+    return state
 
 
 def _first_bit(row: np.ndarray) -> int:
