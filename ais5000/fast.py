@@ -154,224 +154,49 @@ def _plan_array(row: np.ndarray, spec: isa.Instruction, row_of: dict[int, int],
         row[P_INPLACE] = int(rows[0] == d)
 
 
-# --- the kernel: row helpers, inlined into it ---------------------------------------------
-# The result of an array instruction goes to tmp first, then to its row (unless computed in
-# place): the word loops then never read and write the same row, which keeps them
-# vectorised.  Each helper returns the row still to be copied from tmp, or -1.
+# --- the kernel ---------------------------------------------------------------------------
+# Helpers inlined into the kernel take values, never arrays: numba counts a reference for
+# every array an inlined helper receives, on every call, which made the word loops of short
+# rows up to twice as slow (see docs/architecture.md).
 
 @njit(inline="always")
-def _left(arow, lrow, nw, edge):
-    """left: A of PE c-1; PE 0 reads the edge value."""
-    for w in range(nw - 1):
-        u = np.uint64(w)
-        lrow[u + ONE] = (arow[u + ONE] << ONE) | (arow[u] >> SH63)
-    v = arow[0] << ONE
-    lrow[0] = v | ONE if edge else v
-
-
-@njit(inline="always")
-def _right(arow, rrow, nw, edge, last_w, last_bit):
-    """right: A of PE c+1; PE pes-1 reads the edge value."""
-    for w in range(nw - 1):
-        u = np.uint64(w)
-        rrow[u] = (arow[u] >> ONE) | (arow[u + ONE] << SH63)
-    rrow[nw - 1] = arow[nw - 1] >> ONE
-    v = rrow[last_w] & ~last_bit
-    rrow[last_w] = v | last_bit if edge else v
-
-
-@njit(inline="always")
-def _logic(op, bank, t, d, x, y, inplace, nw):
-    """ld, not and the two-input Boolean functions; -2 for an opcode it does not know."""
-    if op == isa.OP_LD:
-        for w in range(nw):
-            bank[d, w] = bank[x, w]
-        return -1
-    if op == isa.OP_AND:
-        if inplace:
-            for w in range(nw):
-                bank[d, w] = bank[d, w] & bank[y, w]
-            return -1
-        for w in range(nw):
-            t[w] = bank[x, w] & bank[y, w]
-    elif op == isa.OP_OR:
-        if inplace:
-            for w in range(nw):
-                bank[d, w] = bank[d, w] | bank[y, w]
-            return -1
-        for w in range(nw):
-            t[w] = bank[x, w] | bank[y, w]
-    elif op == isa.OP_NOT:
-        for w in range(nw):
-            t[w] = ~bank[x, w]
-    elif op == isa.OP_XOR:
-        for w in range(nw):
-            t[w] = bank[x, w] ^ bank[y, w]
-    elif op == isa.OP_ANDN:
-        for w in range(nw):
-            t[w] = bank[x, w] & ~bank[y, w]
-    elif op == isa.OP_ORN:
-        for w in range(nw):
-            t[w] = bank[x, w] | ~bank[y, w]
-    elif op == isa.OP_NAND:
-        for w in range(nw):
-            t[w] = ~(bank[x, w] & bank[y, w])
-    elif op == isa.OP_NOR:
-        for w in range(nw):
-            t[w] = ~(bank[x, w] | bank[y, w])
-    elif op == isa.OP_XNOR:
-        for w in range(nw):
-            t[w] = ~(bank[x, w] ^ bank[y, w])
-    else:
-        return -2
-    return d
-
-
-@njit(inline="always")
-def _lut_short(lk, bank, t, d, x, y, z, inplace, nw):
-    """lut with a truth table that has a short loop (and3, or3, xor3, majority)."""
-    if inplace and lk == LUT_AND3:
-        for w in range(nw):
-            bank[d, w] = bank[d, w] & bank[y, w] & bank[z, w]
-        return -1
-    if inplace and lk == LUT_OR3:
-        for w in range(nw):
-            bank[d, w] = bank[d, w] | bank[y, w] | bank[z, w]
-        return -1
-    if lk == LUT_AND3:
-        for w in range(nw):
-            t[w] = bank[x, w] & bank[y, w] & bank[z, w]
-    elif lk == LUT_OR3:
-        for w in range(nw):
-            t[w] = bank[x, w] | bank[y, w] | bank[z, w]
-    elif lk == LUT_XOR3:
-        for w in range(nw):
-            t[w] = bank[x, w] ^ bank[y, w] ^ bank[z, w]
-    else:
-        for w in range(nw):
-            p = bank[x, w]
-            q = bank[y, w]
-            r = bank[z, w]
-            t[w] = (p & q) | (p & r) | (q & r)
-    return d
-
-
-@njit(inline="always")
-def _lut_general(tt, bank, t, d, x, y, z, nw):
-    """lut with any truth table."""
-    t0 = ONES if tt & 1 else ZERO
-    t1 = ONES if tt & 2 else ZERO
-    t2 = ONES if tt & 4 else ZERO
-    t3 = ONES if tt & 8 else ZERO
-    t4 = ONES if tt & 16 else ZERO
-    t5 = ONES if tt & 32 else ZERO
-    t6 = ONES if tt & 64 else ZERO
-    t7 = ONES if tt & 128 else ZERO
-    for w in range(nw):
-        p = bank[x, w]
-        q = bank[y, w]
-        r = bank[z, w]
-        nq = ~q
-        nr = ~r
-        g0 = (nq & nr & t0) | (nq & r & t1) | (q & nr & t2) | (q & r & t3)
-        g1 = (nq & nr & t4) | (nq & r & t5) | (q & nr & t6) | (q & r & t7)
-        t[w] = (~p & g0) | (p & g1)
-    return d
-
-
-@njit(inline="always")
-def _fadd(bank, t, t2, x, y, ra, rc, inplace, nw):
-    """fadd: A <- x xor y xor C, C <- majority(x, y, C)."""
-    if inplace:
-        for w in range(nw):
-            xw = bank[x, w]
-            yw = bank[y, w]
-            cw = bank[rc, w]
-            bank[ra, w] = xw ^ yw ^ cw
-            bank[rc, w] = (xw & yw) | (xw & cw) | (yw & cw)
-        return -1
-    for w in range(nw):
-        xw = bank[x, w]
-        yw = bank[y, w]
-        cw = bank[rc, w]
-        t[w] = xw ^ yw ^ cw
-        t2[w] = (xw & yw) | (xw & cw) | (yw & cw)
-    for w in range(nw):
-        bank[rc, w] = t2[w]
-    return ra
-
-
-@njit(inline="always")
-def _store(bank, addr, x, re, nw):
-    """st: memory <- x where E = 1."""
-    for w in range(nw):
-        e = bank[re, w]
-        bank[addr, w] = (bank[addr, w] & ~e) | (bank[x, w] & e)
-
-
-@njit(inline="always")
-def _global_or(arow, nw, last_mask):
-    """gor: 1 if A is 1 in any PE (padding bits ignored)."""
-    f = 0
-    for w in range(nw - 1):
-        if arow[w] != ZERO:
-            f = 1
-    if arow[nw - 1] & last_mask:
-        f = 1
-    return f
-
-
-@njit(inline="always")
-def _controller(prog, pc, op, ctrl, stack, sp, flag):
-    """One controller instruction: (stop code or _GO, next pc, stack pointer)."""
-    next_pc = pc + 1
+def _controller(op, pc, a, b, c, imm, target, cmp_imm, sp, flag, top):
+    """One controller instruction, on values only (arrays passed to an inlined helper cost
+    a reference count each per call): ``a``, ``b``, ``c`` are registers ra, rb, rc and
+    ``top`` the top of the call stack.  Returns (stop code or _GO, next pc, stack pointer,
+    whether ra is written, its value); the caller pushes pc + 1 when the pointer grows."""
     if op == isa.OP_LI:
-        ctrl[prog[pc, C_RA]] = _wrap(prog[pc, C_IMM])
-    elif op == isa.OP_ADDI:
-        ctrl[prog[pc, C_RA]] = _wrap(ctrl[prog[pc, C_RB]] + prog[pc, C_IMM])
-    elif op == isa.OP_LOOP:
-        ra = prog[pc, C_RA]
-        ctrl[ra] = _wrap(ctrl[ra] - 1)
-        if ctrl[ra] != 0:
-            next_pc = prog[pc, C_TARGET]
-    elif (op == isa.OP_BEQ or op == isa.OP_BNE or op == isa.OP_BLT or op == isa.OP_BGE
-          or op == isa.OP_BF or op == isa.OP_BNF):
-        yv = prog[pc, C_IMM] if prog[pc, C_CMPIMM] != 0 else ctrl[prog[pc, C_RB]]
-        if _branch_taken(op, ctrl[prog[pc, C_RA]], yv, flag):
-            next_pc = prog[pc, C_TARGET]
-    elif op == isa.OP_MOV:
-        ctrl[prog[pc, C_RA]] = ctrl[prog[pc, C_RB]]
-    elif op == isa.OP_ADD:
-        ctrl[prog[pc, C_RA]] = _wrap(ctrl[prog[pc, C_RB]] + ctrl[prog[pc, C_RC]])
-    elif op == isa.OP_SUB:
-        ctrl[prog[pc, C_RA]] = _wrap(ctrl[prog[pc, C_RB]] - ctrl[prog[pc, C_RC]])
-    elif op == isa.OP_B:
-        next_pc = prog[pc, C_TARGET]
-    elif op == isa.OP_CALL:
+        return _GO, pc + 1, sp, True, _wrap(imm)
+    if op == isa.OP_ADDI:
+        return _GO, pc + 1, sp, True, _wrap(b + imm)
+    if op == isa.OP_LOOP:
+        v = _wrap(a - 1)
+        return _GO, target if v != 0 else pc + 1, sp, True, v
+    if (op == isa.OP_BEQ or op == isa.OP_BNE or op == isa.OP_BLT or op == isa.OP_BGE
+            or op == isa.OP_BF or op == isa.OP_BNF):
+        taken = _branch_taken(op, a, imm if cmp_imm != 0 else b, flag)
+        return _GO, target if taken else pc + 1, sp, False, 0
+    if op == isa.OP_MOV:
+        return _GO, pc + 1, sp, True, b
+    if op == isa.OP_ADD:
+        return _GO, pc + 1, sp, True, _wrap(b + c)
+    if op == isa.OP_SUB:
+        return _GO, pc + 1, sp, True, _wrap(b - c)
+    if op == isa.OP_B:
+        return _GO, target, sp, False, 0
+    if op == isa.OP_CALL:
         if sp >= STACK_DEPTH:
-            return STOP_STACK_OVER, pc, sp
-        stack[sp] = pc + 1
-        return _GO, prog[pc, C_TARGET], sp + 1
-    elif op == isa.OP_RET:
+            return STOP_STACK_OVER, pc, sp, False, 0
+        return _GO, target, sp + 1, False, 0
+    if op == isa.OP_RET:
         if sp == 0:
-            return STOP_STACK_UNDER, pc, sp
-        return _GO, stack[sp - 1], sp - 1
-    elif op == isa.OP_HALT:
-        return STOP_HALT, pc, sp
-    elif op == isa.OP_SYNC:
-        return STOP_SYNC, pc + 1, sp
-    else:
-        return STOP_OPCODE, pc, sp
-    return _GO, next_pc, sp
-
-
-@njit(inline="always")
-def _address(prog, pc, ctrl):
-    """The memory address of an array instruction: base, plus rN if indexed."""
-    addr = prog[pc, C_BASE]
-    if prog[pc, C_IXEN] != 0:
-        addr += ctrl[prog[pc, C_IX]]
-    return addr
+            return STOP_STACK_UNDER, pc, sp, False, 0
+        return _GO, top, sp - 1, False, 0
+    if op == isa.OP_HALT:
+        return STOP_HALT, pc, sp, False, 0
+    if op == isa.OP_SYNC:
+        return STOP_SYNC, pc + 1, sp, False, 0
+    return STOP_OPCODE, pc, sp, False, 0
 
 
 @njit(inline="always")
@@ -414,7 +239,6 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
     instructions = scal[5]
     end = cycles + max_cycles
     t = tmp[0]
-    t2 = tmp[1]
     arow = bank[ra_]
     lrow = bank[mem_bits + ROW_LEFT]
     rrow = bank[mem_bits + ROW_RIGHT]
@@ -438,7 +262,9 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
             d = prog[pc, P_D]
             addr = 0
             if prog[pc, P_MEM] != 0:
-                addr = _address(prog, pc, ctrl)
+                addr = prog[pc, C_BASE]
+                if prog[pc, C_IXEN] != 0:
+                    addr += ctrl[prog[pc, C_IX]]
                 if addr < 0 or addr >= mem_bits:
                     code = STOP_ADDRESS
                     break
@@ -450,38 +276,161 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
                     z = addr
             nbr = prog[pc, P_NBR]
             if nbr & 1:
-                _left(arow, lrow, nw, edge)
+                # left: A of PE c-1; PE 0 reads the edge value
+                for w in range(nw - 1):
+                    u = np.uint64(w)
+                    lrow[u + ONE] = (arow[u + ONE] << ONE) | (arow[u] >> SH63)
+                v = arow[0] << ONE
+                lrow[0] = v | ONE if edge else v
             if nbr & 2:
-                _right(arow, rrow, nw, edge, last_w, last_bit)
-            inplace = prog[pc, P_INPLACE] != 0
-            if op == isa.OP_ST:
-                _store(bank, addr, x, re_, nw)
+                # right: A of PE c+1; PE pes-1 reads the edge value
+                for w in range(nw - 1):
+                    u = np.uint64(w)
+                    rrow[u] = (arow[u] >> ONE) | (arow[u + ONE] << SH63)
+                rrow[nw - 1] = arow[nw - 1] >> ONE
+                v = rrow[last_w] & ~last_bit
+                rrow[last_w] = v | last_bit if edge else v
+            # The result goes to tmp first, then to its row: the loops then never read and
+            # write the same row, which keeps them vectorised.
+            if op == isa.OP_LD:
+                for w in range(nw):
+                    bank[d, w] = bank[x, w]
                 d = -1
-            elif op == isa.OP_LUT:
-                lk = prog[pc, P_LUTK]
-                if lk != LUT_GENERAL:
-                    d = _lut_short(lk, bank, t, d, x, y, z, inplace, nw)
+            elif op == isa.OP_AND:
+                if prog[pc, P_INPLACE] != 0:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] & bank[y, w]
+                    d = -1
                 else:
-                    d = _lut_general(prog[pc, C_TT], bank, t, d, x, y, z, nw)
+                    for w in range(nw):
+                        t[w] = bank[x, w] & bank[y, w]
+            elif op == isa.OP_ST:
+                for w in range(nw):
+                    e = bank[re_, w]
+                    bank[addr, w] = (bank[addr, w] & ~e) | (bank[x, w] & e)
+                d = -1
+            elif op == isa.OP_LUT and prog[pc, P_LUTK] != LUT_GENERAL:
+                lk = prog[pc, P_LUTK]
+                if prog[pc, P_INPLACE] != 0 and lk == LUT_AND3:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] & bank[y, w] & bank[z, w]
+                    d = -1
+                elif prog[pc, P_INPLACE] != 0 and lk == LUT_OR3:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] | bank[y, w] | bank[z, w]
+                    d = -1
+                elif lk == LUT_AND3:
+                    for w in range(nw):
+                        t[w] = bank[x, w] & bank[y, w] & bank[z, w]
+                elif lk == LUT_OR3:
+                    for w in range(nw):
+                        t[w] = bank[x, w] | bank[y, w] | bank[z, w]
+                elif lk == LUT_XOR3:
+                    for w in range(nw):
+                        t[w] = bank[x, w] ^ bank[y, w] ^ bank[z, w]
+                else:
+                    for w in range(nw):
+                        p = bank[x, w]
+                        q = bank[y, w]
+                        r = bank[z, w]
+                        t[w] = (p & q) | (p & r) | (q & r)
+            elif op == isa.OP_LUT:
+                tt = prog[pc, C_TT]
+                t0 = ONES if tt & 1 else ZERO
+                t1 = ONES if tt & 2 else ZERO
+                t2 = ONES if tt & 4 else ZERO
+                t3 = ONES if tt & 8 else ZERO
+                t4 = ONES if tt & 16 else ZERO
+                t5 = ONES if tt & 32 else ZERO
+                t6 = ONES if tt & 64 else ZERO
+                t7 = ONES if tt & 128 else ZERO
+                for w in range(nw):
+                    p = bank[x, w]
+                    q = bank[y, w]
+                    r = bank[z, w]
+                    nq = ~q
+                    nr = ~r
+                    g0 = (nq & nr & t0) | (nq & r & t1) | (q & nr & t2) | (q & r & t3)
+                    g1 = (nq & nr & t4) | (nq & r & t5) | (q & nr & t6) | (q & r & t7)
+                    t[w] = (~p & g0) | (p & g1)
+            elif op == isa.OP_OR:
+                if prog[pc, P_INPLACE] != 0:
+                    for w in range(nw):
+                        bank[d, w] = bank[d, w] | bank[y, w]
+                    d = -1
+                else:
+                    for w in range(nw):
+                        t[w] = bank[x, w] | bank[y, w]
+            elif op == isa.OP_FADD and prog[pc, P_INPLACE] != 0:
+                for w in range(nw):
+                    xw = bank[x, w]
+                    yw = bank[y, w]
+                    cw = bank[rc_, w]
+                    bank[ra_, w] = xw ^ yw ^ cw
+                    bank[rc_, w] = (xw & yw) | (xw & cw) | (yw & cw)
+                d = -1
             elif op == isa.OP_FADD:
-                d = _fadd(bank, t, t2, x, y, ra_, rc_, inplace, nw)
+                t2 = tmp[1]
+                for w in range(nw):
+                    xw = bank[x, w]
+                    yw = bank[y, w]
+                    cw = bank[rc_, w]
+                    t[w] = xw ^ yw ^ cw
+                    t2[w] = (xw & yw) | (xw & cw) | (yw & cw)
+                for w in range(nw):
+                    bank[rc_, w] = t2[w]
+                d = ra_
+            elif op == isa.OP_NOT:
+                for w in range(nw):
+                    t[w] = ~bank[x, w]
+            elif op == isa.OP_XOR:
+                for w in range(nw):
+                    t[w] = bank[x, w] ^ bank[y, w]
+            elif op == isa.OP_ANDN:
+                for w in range(nw):
+                    t[w] = bank[x, w] & ~bank[y, w]
+            elif op == isa.OP_ORN:
+                for w in range(nw):
+                    t[w] = bank[x, w] | ~bank[y, w]
+            elif op == isa.OP_NAND:
+                for w in range(nw):
+                    t[w] = ~(bank[x, w] & bank[y, w])
+            elif op == isa.OP_NOR:
+                for w in range(nw):
+                    t[w] = ~(bank[x, w] | bank[y, w])
+            elif op == isa.OP_XNOR:
+                for w in range(nw):
+                    t[w] = ~(bank[x, w] ^ bank[y, w])
             elif op == isa.OP_GOR:
-                flag = _global_or(arow, nw, last_mask)
+                f = 0
+                for w in range(nw - 1):
+                    if bank[ra_, w] != ZERO:
+                        f = 1
+                if bank[ra_, nw - 1] & last_mask:
+                    f = 1
+                flag = f
                 d = -1
             elif op == isa.OP_EDGE:
                 edge = prog[pc, C_TT] & 1
                 d = -1
             else:
-                d = _logic(op, bank, t, d, x, y, inplace, nw)
-                if d == -2:
-                    code = STOP_OPCODE
-                    break
+                code = STOP_OPCODE
+                break
             if d >= 0:
                 for w in range(nw):
                     bank[d, w] = t[w]
             pc += 1
         else:
-            code, pc, sp = _controller(prog, pc, op, ctrl, stack, sp, flag)
+            ra = prog[pc, C_RA]
+            code, next_pc, next_sp, write, value = _controller(
+                op, pc, ctrl[ra], ctrl[prog[pc, C_RB]], ctrl[prog[pc, C_RC]], prog[pc, C_IMM],
+                prog[pc, C_TARGET], prog[pc, C_CMPIMM], sp, flag, stack[sp - 1] if sp > 0 else 0)
+            if write:
+                ctrl[ra] = value
+            if next_sp > sp:
+                stack[sp] = pc + 1
+            sp = next_sp
+            pc = next_pc
             if code != _GO:
                 if code == STOP_HALT or code == STOP_SYNC:
                     cycles += cost
