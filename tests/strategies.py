@@ -48,67 +48,145 @@ def grey_images(draw, max_rows: int = MAX_ROWS, max_cols: int = 1024, min_rows: 
     return img
 
 
-@st.composite
-def machine_programs(draw, mem_bits: int = 32, max_body: int = 24):
-    """Random terminating programs built straight from the instruction table.
+class _Pick:
+    """The two kinds of choice a program generator makes, from Hypothesis or a seeded RNG."""
 
-    Index registers r1..r3 get small values first; a body of random array and controller
-    instructions (with forward branches on F) runs 1..4 times under ``loop r15``; then
-    ``halt`` (or ``sync``). Memory operands stay inside ``mem_bits``.
+    def __init__(self, draw=None, rng=None):
+        self._draw, self._rng = draw, rng
+
+    def integer(self, lo: int, hi: int) -> int:
+        if self._draw is not None:
+            return self._draw(st.integers(lo, hi))
+        return self._rng.randint(lo, hi)
+
+    def choice(self, options):
+        options = list(options)
+        return options[self.integer(0, len(options) - 1)]
+
+    def rarely(self) -> bool:
+        return self.integer(0, 15) == 0
+
+
+#: Controller registers of a generated program: r1..r3 index memory (small values, never
+#: written), r15 counts the one backward loop, the body writes only r4..r14.
+_INDEX_REGISTERS = (1, 2, 3)
+_LOOP_REGISTER = 15
+_WRITABLE = tuple(range(4, 15))
+#: The instructions that end a run or pop the stack: drawn rarely in straight-line code.
+_RARE = {"ret", "halt", "sync"}
+
+
+def _operand_fields(pick: _Pick, spec, pc: int, forward_end: int, subroutines: list[int],
+                    mem_bits: int) -> dict[str, int]:
+    """Field values for every operand of ``spec`` at ``pc``, drawn by operand kind."""
+    from ais5000 import isa
+
+    fields: dict[str, int] = {}
+    memory = spec.mnemonic == "st"
+    for kind, name in zip(spec.operand_kinds, spec.operand_fields):
+        if kind == "preg":
+            fields[name] = pick.integer(0, 15) if pick.rarely() else pick.integer(0, 4)
+        elif kind == "psrc":
+            code = pick.integer(10, 15) if pick.rarely() else pick.integer(0, isa.SRC_MEM)
+            memory = memory or code == isa.SRC_MEM
+            fields[name] = code
+        elif kind == "tt":
+            fields[name] = pick.integer(0, 255)
+        elif kind == "bit":
+            fields[name] = pick.integer(0, 1)
+        elif kind == "creg":
+            writes = name == "ra" and spec.mnemonic not in ("beq", "bne", "blt", "bge")
+            fields[name] = pick.choice(_WRITABLE) if writes else pick.integer(0, 15)
+        elif kind == "imm":
+            f = isa.FORMATS[spec.format][-1]
+            fields[name] = (pick.integer(f.min, f.max) if pick.integer(0, 3) == 0
+                            else pick.integer(-100, 100))
+        elif kind == "reg_or_imm":
+            if pick.integer(0, 1):
+                fields.update(cmp_imm=1, imm=pick.integer(-8, 8))
+            else:
+                fields["rb"] = pick.integer(0, 15)
+        elif kind == "label":
+            if spec.mnemonic == "call":
+                fields[name] = pick.choice(subroutines)
+            elif pick.rarely():
+                fields[name] = pick.integer(0, (1 << 16) - 1)   # anywhere: may leave the code
+            else:
+                fields[name] = pick.integer(pc + 1, forward_end)  # forward only
+    if memory:
+        if pick.rarely():
+            fields["base"] = pick.integer(-4, mem_bits + 4)     # may fault
+        elif pick.integer(0, 1):
+            fields.update(ix_en=1, ix=pick.choice(_INDEX_REGISTERS),
+                          base=pick.integer(0, mem_bits - 8))
+        else:
+            fields["base"] = pick.integer(0, mem_bits - 1)
+    return fields
+
+
+def _instruction(pick: _Pick, pc: int, forward_end: int, subroutines: list[int],
+                 mem_bits: int) -> int:
+    from ais5000 import isa
+
+    spec = pick.choice(isa.INSTRUCTIONS)
+    while spec.mnemonic in _RARE and not pick.rarely():
+        spec = pick.choice(isa.INSTRUCTIONS)
+    if spec.mnemonic == "call" and not subroutines:
+        spec = isa.BY_MNEMONIC["b"]
+    return isa.encode(spec.mnemonic, **_operand_fields(pick, spec, pc, forward_end,
+                                                        subroutines, mem_bits))
+
+
+def build_machine_program(pick: _Pick, mem_bits: int = 32, max_body: int = 24):
+    """A random program over the whole instruction table whose run always ends.
+
+    Layout: index registers r1..r3 get 0..7; a body of instructions drawn from
+    :data:`ais5000.isa.INSTRUCTIONS` (control flow and calls included) runs 1..4 times under
+    ``loop r15``; ``halt``; then up to three subroutines, each a few instructions and
+    ``ret``.  Branches in the body and in subroutines go forward only (now and then to any
+    address, which may leave the program), calls go to a later subroutine, so every run
+    ends: by ``halt``, a fault, or the cycle budget.  Memory operands stay inside
+    ``mem_bits`` except now and then; operand codes are valid except now and then.
     """
     from ais5000 import Program, SourceLocation, isa
 
     E = isa.encode
-    words = [E("li", ra=r, imm=draw(st.integers(0, 7))) for r in (1, 2, 3)]
-    words.append(E("li", ra=15, imm=draw(st.integers(1, 4))))
+    words = [E("li", ra=r, imm=pick.integer(0, 7)) for r in _INDEX_REGISTERS]
+    words.append(E("li", ra=_LOOP_REGISTER, imm=pick.integer(1, 4)))
     body_start = len(words)
-    array_ops = [i.mnemonic for i in isa.INSTRUCTIONS if i.unit == "array"]
-    n = draw(st.integers(1, max_body))
-    for _ in range(n):
-        kind = draw(st.sampled_from(["array"] * 4 + ["controller", "flag"]))
-        if kind == "controller":
-            m = draw(st.sampled_from(["li", "mov", "addi", "add", "sub"]))
-            ra, rb, rc = (draw(st.integers(4, 7)) for _ in range(3))
-            imm = draw(st.integers(-100, 100))
-            fields = {"li": dict(ra=ra, imm=imm), "mov": dict(ra=ra, rb=rb),
-                      "addi": dict(ra=ra, rb=rb, imm=imm), "add": dict(ra=ra, rb=rb, rc=rc),
-                      "sub": dict(ra=ra, rb=rb, rc=rc)}[m]
-            words.append(E(m, **fields))
-            continue
-        if kind == "flag":
-            words.append(E("gor"))
-            m = draw(st.sampled_from(["bf", "bnf"]))
-            words.append(E(m, target=len(words) + 2))
-            continue
-        m = draw(st.sampled_from(array_ops))
-        spec = isa.BY_MNEMONIC[m]
-        fields = {}
-        memory_used = m == "st"
-        for kind_, fname in zip(spec.operand_kinds, spec.operand_fields):
-            if kind_ == "preg":
-                fields[fname] = draw(st.integers(0, 4))
-            elif kind_ == "psrc":
-                code = draw(st.integers(0, 9 if not memory_used else 8))
-                if code == 9:
-                    memory_used = True
-                if m == "st" and code == 9:
-                    code = 0
-                fields[fname] = code
-            elif kind_ in ("tt",):
-                fields[fname] = draw(st.integers(0, 255))
-            elif kind_ == "bit":
-                fields[fname] = draw(st.integers(0, 1))
-        if memory_used:
-            if draw(st.booleans()):
-                fields.update(ix_en=1, ix=draw(st.integers(1, 3)),
-                              base=draw(st.integers(0, mem_bits - 8)))
-            else:
-                fields["base"] = draw(st.integers(0, mem_bits - 1))
-        words.append(E(m, **fields))
-    words.append(E("loop", ra=15, target=body_start))
-    words.append(E(draw(st.sampled_from(["halt", "halt", "sync"]))))
+    n = pick.integer(1, max_body)
+    loop_pc = body_start + n
+    sub_sizes = [pick.integer(1, 4) for _ in range(pick.integer(0, 3))]
+    sub_starts = []
+    at = loop_pc + 2
+    for size in sub_sizes:
+        sub_starts.append(at)
+        at += size + 1
+    for pc in range(body_start, loop_pc):
+        words.append(_instruction(pick, pc, loop_pc, sub_starts, mem_bits))
+    words.append(E("loop", ra=_LOOP_REGISTER, target=body_start))
+    words.append(E("halt"))
+    for k, (start, size) in enumerate(zip(sub_starts, sub_sizes)):
+        ret_pc = start + size
+        for pc in range(start, ret_pc):
+            words.append(_instruction(pick, pc, ret_pc, sub_starts[k + 1:], mem_bits))
+        words.append(E("ret"))
     locations = [SourceLocation("<generated>", i + 1) for i in range(len(words))]
     return Program(words=words, locations=locations)
+
+
+@st.composite
+def machine_programs(draw, mem_bits: int = 32, max_body: int = 24):
+    """Random programs over the whole instruction table (:func:`build_machine_program`)."""
+    return build_machine_program(_Pick(draw=draw), mem_bits, max_body)
+
+
+def seeded_machine_programs(seed: int, count: int, mem_bits: int = 32):
+    """``count`` programs of :func:`build_machine_program` from a seeded RNG."""
+    import random
+
+    rng = random.Random(seed)
+    return [build_machine_program(_Pick(rng=rng), mem_bits) for _ in range(count)]
 
 
 # --- asm ----------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import asm
 from ais5000 import Machine, MachineFault, MachineState, Program, SourceLocation, isa
-from tests.strategies import machine_programs, machine_sizes
+from tests.strategies import machine_programs, machine_sizes, seeded_machine_programs
 
 
 def machine_with(program: Program, pes: int, mem_bits: int, seed: int) -> Machine:
@@ -20,15 +20,112 @@ def machine_with(program: Program, pes: int, mem_bits: int, seed: int) -> Machin
     return m
 
 
-@given(program=machine_programs(), pes=machine_sizes(max_pes=256), seed=st.integers(0, 99))
-def test_fast_and_traced_executors_give_identical_states_and_cycle_counts(program, pes, seed):
+def run_to_the_end(m: Machine, executor: str, budget: int):
+    """Run (again after every sync) until halt, a fault or the budget; what happened."""
+    runs = []
+    while True:
+        try:
+            stats = m.run(max_cycles=budget - (m.cycles), executor=executor)
+        except MachineFault as fault:
+            return runs, (fault.kind, fault.pc, fault.cycle, str(fault))
+        runs.append((stats.stop, stats.cycles, stats.instructions))
+        if stats.stop == "halt":
+            return runs, None
+
+
+@given(program=machine_programs(), pes=machine_sizes(max_pes=256), seed=st.integers(0, 99),
+       budget=st.integers(0, 2000))
+def test_fast_and_traced_executors_give_identical_states_cycle_counts_and_faults(
+        program, pes, seed, budget):
     mem_bits = 32
     fast = machine_with(program, pes, mem_bits, seed)
     traced = machine_with(program, pes, mem_bits, seed)
-    a = fast.run(executor="fast")
-    b = traced.run(executor="traced")
-    assert (a.stop, a.cycles, a.instructions) == (b.stop, b.cycles, b.instructions)
+    a = run_to_the_end(fast, "fast", budget)
+    b = run_to_the_end(traced, "traced", budget)
+    assert a == b
     assert fast.state.first_difference(traced.state) is None
+
+
+def test_the_program_strategy_draws_every_instruction_of_the_table():
+    drawn = set()
+    for program in seeded_machine_programs(seed=5000, count=2000):
+        drawn.update(isa.BY_OPCODE[int(w) >> isa.OPCODE.lo].mnemonic for w in program.words)
+    assert drawn == set(isa.BY_MNEMONIC)
+
+
+def test_seeded_random_programs_agree_on_both_executors_and_often_halt():
+    outcomes = []
+    for k, program in enumerate(seeded_machine_programs(seed=7, count=60)):
+        fast = machine_with(program, 72, 32, k)
+        traced = machine_with(program, 72, 32, k)
+        a = run_to_the_end(fast, "fast", 3000)
+        assert a == run_to_the_end(traced, "traced", 3000), k
+        assert fast.state.first_difference(traced.state) is None, k
+        outcomes.append("halt" if a[1] is None else a[1][0])
+    assert outcomes.count("halt") >= 20 and len(set(outcomes)) >= 3
+
+
+@pytest.mark.parametrize("executor", ["fast", "traced"])
+@pytest.mark.parametrize("source, register, value", [
+    ("li r1, 0x7fffff\nli r2, 256\nadd r3, r1, r1\nadd r3, r3, r3\nadd r3, r3, r3\n"
+     "add r3, r3, r3\nadd r3, r3, r3\nadd r3, r3, r3\nadd r3, r3, r3\nadd r3, r3, r3\n"
+     "add r3, r3, r3\nhalt", 3, (0x7FFFFF << 9) - (1 << 32)),
+    ("li r1, 1\nsub r2, r0, r1\nhalt", 2, -1),
+    ("li r4, 0\nloop r4, next\nnext: halt", 4, -1)])
+def test_controller_register_arithmetic_wraps_at_32_bits_on_both_executors(executor, source,
+                                                                           register, value):
+    m = Machine(pes=8, mem_bits=2)
+    m.load(asm.assemble(source))
+    m.run(executor=executor)
+    assert m.get_register(register) == value
+
+
+@pytest.mark.parametrize("executor", ["fast", "traced"])
+def test_adding_past_the_largest_register_value_wraps_to_the_smallest(executor):
+    m = Machine(pes=8, mem_bits=2)
+    m.load(asm.assemble("sync\naddi r1, r1, 1\nadd r2, r1, r1\nsub r3, r1, r4\nhalt"))
+    assert m.run(executor=executor).stop == "sync"
+    m.set_register(1, isa.CTRL_MAX)
+    m.set_register(4, 1)
+    m.run(executor=executor)
+    assert m.get_register(1) == isa.CTRL_MIN
+    assert m.get_register(2) == 0
+    assert m.get_register(3) == isa.CTRL_MAX
+
+
+@pytest.mark.parametrize("executor", ["fast", "traced"])
+@pytest.mark.parametrize("budget", [-5, -1, 2**62 + 1, 2**63, 2**64, 1.5, "10", True])
+def test_a_cycle_budget_outside_0_to_2_62_is_refused_before_running(executor, budget):
+    m = Machine(pes=8, mem_bits=2)
+    m.load(asm.assemble("halt"))
+    with pytest.raises(ValueError, match=r"max_cycles must be an int from 0 to 2\*\*62, not"):
+        m.run(max_cycles=budget, executor=executor)
+    assert m.cycles == 0
+
+
+@pytest.mark.parametrize("executor", ["fast", "traced"])
+def test_the_largest_budget_and_a_zero_budget_behave_alike_on_both_executors(executor):
+    m = Machine(pes=8, mem_bits=2)
+    m.load(asm.assemble("li r1, 3\nhalt"))
+    assert m.run(max_cycles=2**62, executor=executor).cycles == 2
+    m.load(asm.assemble("li r1, 3\nhalt"))
+    with pytest.raises(MachineFault, match="cycle budget of 0 cycles exceeded") as info:
+        m.run(max_cycles=0, executor=executor)
+    assert (info.value.kind, info.value.pc) == ("budget", 0)
+
+
+@pytest.mark.parametrize("executor", ["fast", "traced"])
+@pytest.mark.parametrize("fields, text", [(dict(dst=9, s1=0), "bad destination register code 9"),
+                                          (dict(dst=0, s1=12), "bad source operand code 12")])
+def test_an_operand_code_no_assembler_writes_is_an_opcode_fault(executor, fields, text):
+    words = [isa.encode("li", ra=1, imm=1), isa.encode("ld", **fields), isa.encode("halt")]
+    program = Program(words=words, locations=[SourceLocation("obj", i + 1) for i in range(3)])
+    m = Machine(pes=8, mem_bits=2)
+    m.load(program)
+    with pytest.raises(MachineFault) as info:
+        m.run(executor=executor)
+    assert str(info.value) == f"machine fault: {text} at pc 1 (obj:2), cycle 1"
+    assert info.value.kind == "opcode"
 
 
 def fault_of(source: str, executor: str, **run_args) -> MachineFault:
