@@ -51,3 +51,67 @@ def test_a_value_too_wide_for_its_field_is_refused():
 def test_docs_isa_md_is_generated_from_the_table_and_up_to_date():
     assert DOCS.read_text() == isa.isa_markdown(), (
         "docs/isa.md is stale: run `python -m ais5000.isa > docs/isa.md`")
+
+
+#: The opcodes object files have used since format version 1 (recorded literally: the
+#: table must keep them, whatever order its records are in).
+OPCODES_OF_OBJECT_FORMAT_1 = {
+    "ld": 0x01, "st": 0x02, "not": 0x03, "and": 0x04, "or": 0x05, "xor": 0x06, "andn": 0x07,
+    "orn": 0x08, "nand": 0x09, "nor": 0x0A, "xnor": 0x0B, "lut": 0x0C, "fadd": 0x0D,
+    "gor": 0x0E, "edge": 0x0F, "li": 0x10, "mov": 0x11, "addi": 0x12, "add": 0x13, "sub": 0x14,
+    "b": 0x15, "beq": 0x16, "bne": 0x17, "blt": 0x18, "bge": 0x19, "bf": 0x1A, "bnf": 0x1B,
+    "loop": 0x1C, "call": 0x1D, "ret": 0x1E, "halt": 0x1F, "sync": 0x20,
+}
+
+
+def test_every_format_has_a_contiguous_run_of_distinct_opcodes():
+    for fmt in isa.FORMATS:
+        codes = sorted(i.opcode for i in isa.INSTRUCTIONS if i.format == fmt)
+        assert len(codes) == len(set(codes)), fmt
+        assert codes == list(range(codes[0], codes[0] + len(codes))), fmt
+    array = [i.opcode for i in isa.INSTRUCTIONS if i.format == "array"]
+    assert min(array) == 1 and max(array) == isa.ARRAY_LAST
+
+
+def test_the_table_keeps_the_opcodes_of_existing_object_files():
+    assert {i.mnemonic: i.opcode for i in isa.INSTRUCTIONS} == OPCODES_OF_OBJECT_FORMAT_1
+
+
+def test_assembled_programs_give_the_words_of_the_old_numbering():
+    import asm
+
+    source = ("li r1, 3\nagain: ld a, [r1 + 2]\nand b, a, left\nlut c, 0x96, a, b, right\n"
+              "st [5], c\ngor\nbf skip\ncall sub\nskip: loop r1, again\nhalt\nsub: ret\n")
+    words = [int(w) for w in asm.assemble(source).words]
+    assert [w >> 56 for w in words] == [OPCODES_OF_OBJECT_FORMAT_1[m] for m in (
+        "li", "ld", "and", "lut", "st", "gor", "bf", "call", "loop", "halt", "ret")]
+    assert words[0] == 0x1010000000000003
+    assert words[2] == 0x0410500000000000
+    assert words[9] == 0x1F00000000000000
+
+
+def test_the_generated_opcode_constants_are_up_to_date():
+    text = Path(isa.__file__).read_text()
+    block = text.split("# BEGIN GENERATED OPCODE CONSTANTS\n")[1].split(
+        "# END GENERATED OPCODE CONSTANTS")[0]
+    assert block == isa.opcode_constants(), (
+        "run `python -m ais5000.isa --constants` and paste it between the markers")
+    for i in isa.INSTRUCTIONS:
+        assert getattr(isa, f"OP_{i.mnemonic.upper()}") == i.opcode
+
+
+def test_every_instruction_has_exactly_one_registered_semantic_function():
+    from ais5000 import semantics
+
+    assert set(semantics.BY_MNEMONIC) == set(isa.BY_MNEMONIC)
+    for i in isa.INSTRUCTIONS:
+        assert semantics.BY_MNEMONIC[i.mnemonic].__name__.rstrip("_") == i.semantics
+    with pytest.raises(ValueError, match="registered twice"):
+        semantics.semantics("and")(semantics.bool2)
+
+
+def test_branch_conditions_are_one_function_shared_by_both_executors():
+    from ais5000 import fast
+
+    assert fast._branch_taken.py_func is isa.branch_taken
+    assert fast._wrap.py_func is isa.wrap
