@@ -20,6 +20,19 @@ try:
 except _metadata.PackageNotFoundError:  # pragma: no cover - not installed
     __version__ = _FALLBACK_VERSION
 
-__all__ = ["isa", "CLOCK_HZ", "DEFAULT_MAX_CYCLES", "MAX_CYCLES", "Machine", "MachineFault",
-           "MachineInputError", "MachineState", "RunStats", "Plane", "Program",
-           "SourceLocation", "StateFileError", "__version__"]
+__all__ = [
+    "CLOCK_HZ",
+    "DEFAULT_MAX_CYCLES",
+    "MAX_CYCLES",
+    "Machine",
+    "MachineFault",
+    "MachineInputError",
+    "MachineState",
+    "Plane",
+    "Program",
+    "RunStats",
+    "SourceLocation",
+    "StateFileError",
+    "__version__",
+    "isa",
+]

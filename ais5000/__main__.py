@@ -21,7 +21,9 @@ def main(argv: list[str] | None = None) -> int:
     --------
     From a shell: ``python -m ais5000 run programs/erode3.asm --help``.
     """
-    from host.cli import main as cli_main  # the machine package never imports host at import
+    from host.cli import (
+        main as cli_main,  # the machine package never imports host at import
+    )
 
     return cli_main(argv)
 

@@ -14,8 +14,17 @@ import numpy as np
 from numba import njit
 
 from . import isa
-from .state import (BANK_EXTRA_ROWS, REG_A, REG_C, REG_E, ROW_A, ROW_LEFT, ROW_ONES,
-                    ROW_RIGHT, ROW_ZERO)
+from .state import (
+    BANK_EXTRA_ROWS,
+    REG_A,
+    REG_C,
+    REG_E,
+    ROW_A,
+    ROW_LEFT,
+    ROW_ONES,
+    ROW_RIGHT,
+    ROW_ZERO,
+)
 
 # Stop codes shared with ais5000.machine (STOP_STATE: the kernel was handed a state or
 # arrays it cannot run safely; Machine checks first, so it is a last line of defence).

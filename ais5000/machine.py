@@ -8,8 +8,9 @@ same states and the same cycle counts.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, TextIO
+from typing import TextIO
 
 import numpy as np
 
@@ -18,8 +19,16 @@ from .errors import MachineFault, MachineInputError
 from .program import Program
 from .semantics import BY_MNEMONIC as _SEMANTICS
 from .semantics import Step, Stop
-from .state import (MAX_COUNT, S_CYCLES, S_INSTRUCTIONS, S_PC, S_SP, MachineState, pack_plane,
-                    unpack_plane)
+from .state import (
+    MAX_COUNT,
+    S_CYCLES,
+    S_INSTRUCTIONS,
+    S_PC,
+    S_SP,
+    MachineState,
+    pack_plane,
+    unpack_plane,
+)
 
 #: Clock of the modelled hardware (machine.md: 10 MHz, an assumption).
 CLOCK_HZ = 10_000_000
@@ -117,7 +126,8 @@ class Machine:
     def __init__(self, pes: int = 1024, mem_bits: int = 32768):
         self.state = MachineState(pes, mem_bits)
         self.program: Program | None = None
-        self._plan_key = None
+        self._plan_key: tuple[int, int] | None = None
+        self._plan = np.zeros((0, fast.PLAN_COLUMNS), dtype=np.int64)
         self._tmp = np.zeros((2, self.state.words), dtype=np.uint64)
 
     # --- configuration -------------------------------------------------------------
@@ -224,7 +234,8 @@ class Machine:
         dtype = np.uint8 if bits <= 8 else np.uint16 if bits <= 16 else np.uint32
         out = np.zeros((rows, width), dtype=dtype)
         for j in range(bits):
-            out |= self.read_plane(address + j * stride, rows, width).astype(dtype) << j
+            out |= np.left_shift(self.read_plane(address + j * stride, rows, width).astype(dtype),
+                                 dtype(j))
         return out
 
     # --- running -------------------------------------------------------------------
@@ -284,6 +295,7 @@ class Machine:
 
     def _run_fast(self, budget: int) -> str:
         s = self.state
+        assert self.program is not None
         key = (id(self.program), s.mem_bits)
         if self._plan_key != key:
             self._plan = fast.plan(self.program.decoded, s.mem_bits)
@@ -320,13 +332,14 @@ class Machine:
     def _run_traced(self, budget: int, trace, profile=None) -> str:
         s = self.state
         prog = self.program
+        assert prog is not None
         n = len(prog)
         emit = None
         if trace is not None:
             emit = trace if callable(trace) else (lambda line: trace.write(line + "\n"))
         fields_cache = [prog.fields(i) for i in range(n)]
         problems = [isa.operand_problem(f) for f in fields_cache]
-        labels = {}
+        labels: dict[int, str] = {}
         for name, addr in prog.labels.items():
             labels.setdefault(addr, name)
         end = s.cycles + budget
@@ -365,7 +378,7 @@ class Machine:
                 return stop
 
     # --- state ---------------------------------------------------------------------
-    def copy(self) -> "Machine":
+    def copy(self) -> Machine:
         other = Machine.__new__(Machine)
         other.state = self.state.copy()
         other.program = self.program

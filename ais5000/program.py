@@ -96,12 +96,6 @@ class Program:
         """One past the highest PE-memory address any plane uses (0 if none)."""
         return max((p.end for p in self.planes.values()), default=0)
 
-    def disassemble_at(self, pc: int) -> str:
-        inverse = {}
-        for name, addr in self.labels.items():
-            inverse.setdefault(addr, name)
-        return isa.format_instruction(self.fields(pc), inverse)
-
     # --- object files ------------------------------------------------------------------
     OBJECT_FORMAT = "ais5000-object"
     OBJECT_VERSION = 1
@@ -123,7 +117,7 @@ class Program:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Program":
+    def from_dict(cls, d: dict) -> Program:
         """Rebuild a program from :meth:`to_dict` output; ValueError if it is not one."""
         if not isinstance(d, dict) or d.get("format") != cls.OBJECT_FORMAT:
             raise ValueError("not an ais5000 object file")

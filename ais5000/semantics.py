@@ -14,13 +14,23 @@ aside), which the decorator checks.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
 from . import errors, isa
-from .state import (REG_A, REG_C, REG_E, REGISTER_NAMES, S_EDGE, S_FLAG, S_PC, S_SP,
-                    MachineState, padding_mask)
+from .state import (
+    REG_A,
+    REG_C,
+    REG_E,
+    REGISTER_NAMES,
+    S_EDGE,
+    S_FLAG,
+    S_PC,
+    S_SP,
+    MachineState,
+    padding_mask,
+)
 
 ONES = np.uint64(0xFFFFFFFFFFFFFFFF)
 U1, U63 = np.uint64(1), np.uint64(63)
@@ -377,5 +387,15 @@ def sync(cpu: Step, f: dict) -> str:
 _missing = sorted(set(isa.BY_MNEMONIC) - set(BY_MNEMONIC))
 assert not _missing, f"instructions without semantics: {_missing}"
 
-__all__ = ["BY_MNEMONIC", "SEMANTICS", "Step", "Stop", "semantics", "neighbour_left",
-           "neighbour_right", "majority", "truth_table", "boolean2"]
+__all__ = [
+    "BY_MNEMONIC",
+    "SEMANTICS",
+    "Step",
+    "Stop",
+    "boolean2",
+    "majority",
+    "neighbour_left",
+    "neighbour_right",
+    "semantics",
+    "truth_table",
+]

@@ -132,7 +132,7 @@ class MachineState:
     instructions = property(lambda s: int(s.scalars[S_INSTRUCTIONS]))
 
     # --- copy, compare, save, load -------------------------------------------------
-    def copy(self) -> "MachineState":
+    def copy(self) -> MachineState:
         other = MachineState.__new__(MachineState)
         other.pes, other.mem_bits, other.words = self.pes, self.mem_bits, self.words
         other._set_bank(self.bank.copy())
@@ -143,7 +143,7 @@ class MachineState:
         other.halted = self.halted
         return other
 
-    def first_difference(self, other: "MachineState") -> Difference | None:
+    def first_difference(self, other: MachineState) -> Difference | None:
         """The first place where two states differ (memory by address then PE), or None."""
         if (self.pes, self.mem_bits) != (other.pes, other.mem_bits):
             return Difference("shape", left=self.pes, right=other.pes)
@@ -236,7 +236,7 @@ class MachineState:
                 os.unlink(tmp)
 
     @classmethod
-    def load(cls, path: str | Path) -> "MachineState":
+    def load(cls, path: str | Path) -> MachineState:
         """Load a state saved by :meth:`save`, checking every field before using it.
 
         Parameters
@@ -286,7 +286,7 @@ _FIELDS = ("format_version", "pes", "mem_bits", "mem", "regs", "ctrl", "stack", 
            "io_cycles", "halted")
 
 
-def _load_state(cls: type["MachineState"], path: Path) -> "MachineState":
+def _load_state(cls: type[MachineState], path: Path) -> MachineState:
     import zipfile
 
     if path.is_dir():
@@ -308,7 +308,7 @@ def _load_state(cls: type["MachineState"], path: Path) -> "MachineState":
         raise StateFileError(path, f"unreadable ({exc})") from None
 
 
-def _read_members(cls: type["MachineState"], path: Path, z) -> "MachineState":
+def _read_members(cls: type[MachineState], path: Path, z) -> MachineState:
     names = z.namelist()
     members = {n[:-4]: n for n in names if n.endswith(".npy")}
 

@@ -67,9 +67,9 @@ def test_seeded_random_programs_agree_on_both_executors_and_often_halt():
 
 @pytest.mark.parametrize("executor", ["fast", "traced"])
 @pytest.mark.parametrize("source, register, value", [
-    ("li r1, 0x7fffff\nli r2, 256\nadd r3, r1, r1\nadd r3, r3, r3\nadd r3, r3, r3\n"
+    (("li r1, 0x7fffff\nli r2, 256\nadd r3, r1, r1\nadd r3, r3, r3\nadd r3, r3, r3\n"
      "add r3, r3, r3\nadd r3, r3, r3\nadd r3, r3, r3\nadd r3, r3, r3\nadd r3, r3, r3\n"
-     "add r3, r3, r3\nhalt", 3, (0x7FFFFF << 9) - (1 << 32)),
+     "add r3, r3, r3\nhalt"), 3, (0x7FFFFF << 9) - (1 << 32)),
     ("li r1, 1\nsub r2, r0, r1\nhalt", 2, -1),
     ("li r4, 0\nloop r4, next\nnext: halt", 4, -1)])
 def test_controller_register_arithmetic_wraps_at_32_bits_on_both_executors(executor, source,
@@ -115,8 +115,8 @@ def test_the_largest_budget_and_a_zero_budget_behave_alike_on_both_executors(exe
 
 
 @pytest.mark.parametrize("executor", ["fast", "traced"])
-@pytest.mark.parametrize("fields, text", [(dict(dst=9, s1=0), "bad destination register code 9"),
-                                          (dict(dst=0, s1=12), "bad source operand code 12")])
+@pytest.mark.parametrize("fields, text", [({"dst": 9, "s1": 0}, "bad destination register code 9"),
+                                          ({"dst": 0, "s1": 12}, "bad source operand code 12")])
 def test_an_operand_code_no_assembler_writes_is_an_opcode_fault(executor, fields, text):
     words = [isa.encode("li", ra=1, imm=1), isa.encode("ld", **fields), isa.encode("halt")]
     program = Program(words=words, locations=[SourceLocation("obj", i + 1) for i in range(3)])

@@ -54,7 +54,7 @@ def reg(m, name):
 @covers("ld", "halt")
 @pytest.mark.parametrize("executor", EXECUTORS)
 def test_ld_loads_a_register_from_memory_in_one_cycle(executor):
-    m, p, st = run("ld b, [P]\nhalt", executor, {"P": [ROW1]})
+    m, _p, st = run("ld b, [P]\nhalt", executor, {"P": [ROW1]})
     assert (reg(m, "b") == ROW1).all()
     assert st.cycles == 2 and st.stop == "halt"
 
@@ -118,7 +118,7 @@ def test_gor_latches_the_wired_or_of_a_and_bf_bnf_branch_on_it(executor, pe):
     row = np.zeros(PES, bool)
     if pe is not None:
         row[pe] = True
-    m, p, st = run("ld a, [P]\ngor\nbf set\nli r1, 0\nbnf done\nset: li r1, 1\ndone: halt",
+    m, _p, st = run("ld a, [P]\ngor\nbf set\nli r1, 0\nbnf done\nset: li r1, 1\ndone: halt",
                    executor, {"P": [row]})
     assert m.get_register(1) == (0 if pe is None else 1)
     assert m.flag == (0 if pe is None else 1)
@@ -142,7 +142,7 @@ def test_edge_sets_what_the_end_pes_read_as_left_and_right(executor, value):
 @covers("li", "mov", "addi", "add", "sub")
 @pytest.mark.parametrize("executor", EXECUTORS)
 def test_controller_arithmetic(executor):
-    m, p, st = run("li r1, 40\nmov r2, r1\naddi r3, r2, -5\nadd r4, r1, r3\nsub r5, r3, r4\n"
+    m, _p, st = run("li r1, 40\nmov r2, r1\naddi r3, r2, -5\nadd r4, r1, r3\nsub r5, r3, r4\n"
                    "li r6, -8388608\nhalt", executor)
     assert [m.get_register(k) for k in range(1, 7)] == [40, 40, 35, 75, -40, -8388608]
     assert st.cycles == 7
@@ -151,7 +151,7 @@ def test_controller_arithmetic(executor):
 @covers("b")
 @pytest.mark.parametrize("executor", EXECUTORS)
 def test_b_jumps(executor):
-    m, p, st = run("b over\nli r1, 1\nover: halt", executor)
+    m, _p, st = run("b over\nli r1, 1\nover: halt", executor)
     assert m.get_register(1) == 0
     assert st.cycles == 2
 
@@ -164,7 +164,7 @@ def test_b_jumps(executor):
 @pytest.mark.parametrize("form", ["register", "constant"])
 def test_compare_and_branch(executor, mnemonic, x, y, taken, form):
     operand = "r2" if form == "register" else str(y)
-    m, p, st = run(f"li r1, {x}\nli r2, {y}\n{mnemonic} r1, {operand}, yes\nli r3, 1\nhalt\n"
+    m, _p, st = run(f"li r1, {x}\nli r2, {y}\n{mnemonic} r1, {operand}, yes\nli r3, 1\nhalt\n"
                    "yes: li r3, 2\nhalt", executor)
     assert m.get_register(3) == (2 if taken else 1)
     assert st.cycles == 5
@@ -173,7 +173,7 @@ def test_compare_and_branch(executor, mnemonic, x, y, taken, form):
 @covers("loop")
 @pytest.mark.parametrize("executor", EXECUTORS)
 def test_loop_decrements_and_branches_until_zero(executor):
-    m, p, st = run("li r1, 5\nagain: addi r2, r2, 1\nloop r1, again\nhalt", executor)
+    m, _p, st = run("li r1, 5\nagain: addi r2, r2, 1\nloop r1, again\nhalt", executor)
     assert m.get_register(2) == 5 and m.get_register(1) == 0
     assert st.cycles == 1 + 5 * 2 + 1
 
@@ -181,7 +181,7 @@ def test_loop_decrements_and_branches_until_zero(executor):
 @covers("call", "ret")
 @pytest.mark.parametrize("executor", EXECUTORS)
 def test_call_and_ret(executor):
-    m, p, st = run("call sub\ncall sub\nhalt\nsub: addi r1, r1, 1\nret", executor)
+    m, _p, st = run("call sub\ncall sub\nhalt\nsub: addi r1, r1, 1\nret", executor)
     assert m.get_register(1) == 2
     assert st.cycles == 2 * 3 + 1
 
