@@ -216,6 +216,11 @@ class Session:
         if not quiet:
             print(f"dask dashboard: {self.client.dashboard_link}", flush=True)
 
+    def warm_up(self) -> None:
+        """Make every worker import the package and load the compiled executor now, so the
+        first blocks do not pay for it."""
+        self.client.run(_warm_up)
+
     def close(self) -> None:
         """Close the client and the LocalCluster it started."""
         self.client.close()
@@ -227,6 +232,12 @@ class Session:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _warm_up() -> None:
+    from host import morphology
+
+    morphology.erode(np.ones((3, 8), bool), "square:3", pes=8)
 
 
 def compute(result: Any, dask_client: Any, *, progress: bool = True) -> Any:
