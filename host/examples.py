@@ -49,6 +49,21 @@ row:    ld   a, [SRC - 2 + r1]
 """
 
 
+#: The tutorial's error example: two memory operands in one instruction.
+BAD_ASM = """\
+; bad.asm: the tutorial's mistake, two memory operands in one instruction
+.plane P, 4
+and a, [P], [P]
+        halt
+"""
+
+
+def _bar() -> np.ndarray:
+    img = np.zeros((6, 8), bool)
+    img[1:4, 2] = True  # a vertical bar three pixels long
+    return img
+
+
 def _horse() -> np.ndarray:
     from skimage import data
 
@@ -97,11 +112,15 @@ def _files() -> dict[str, tuple[str, Callable[[Path], None]]]:
 
     return {
         "horse.png": ("scikit-image's horse silhouette, binary (328x400)", image(_horse)),
-        "in.png": ("the horse at 64x100, binary: the input of prog.asm and first.asm",
+        "in.png": ("the horse at 64x100, binary: the input of prog.asm",
                    image(_in_image)),
+        "bar.png": ("6x8 binary, a vertical bar: the tutorial's input for first.asm",
+                    image(_bar)),
         "camera.png": ("scikit-image's camera at 256x256, grey", image(_camera)),
-        "first.asm": ("the tutorial's first program (needs ROWS from an input)",
+        "first.asm": ("the tutorial's first program (ROWS from the input, or --param ROWS=6)",
                       text(FIRST_ASM)),
+        "bad.asm": ("a program with a mistake: ais5000 asm bad.asm exits 2",
+                    text(BAD_ASM)),
         "prog.asm": ("shift down one row, ROWS = 64 by default", text(PROG_ASM)),
         "points.json": ("12 points (x, y) on a 16x24 image, for ais5000 pond",
                         text(json.dumps(_points()) + "\n")),
@@ -147,7 +166,7 @@ def write_examples(folder: str | os.PathLike, *, force: bool = False) -> list[Pa
     >>> import tempfile
     >>> with tempfile.TemporaryDirectory() as d:
     ...     sorted(p.name for p in write_examples(d))[:3]
-    ['camera.png', 'first.asm', 'horse.png']
+    ['bad.asm', 'bar.png', 'camera.png']
     """
     out = Path(folder)
     if not out.is_dir():
