@@ -15,8 +15,9 @@ The rule (docs/index.md, "Writing commands in the docs", says the same for write
   output is written to FILE).
 - A trailing comment ``# exits N`` says the command must exit with status N; by default
   it must exit 0.  Other trailing comments are ignored.
-- Each document runs in its own empty temporary folder, after ``ais5000 examples .``,
-  its commands in document order, so a command may use an earlier one's output.
+- Each document runs in its own empty temporary folder, after ``ais5000 examples .``
+  (unless its first command is an ``ais5000 examples`` command), its commands in document
+  order, so a command may use an earlier one's output.
 
 Checked for every command: its exit status; that the files it names after ``-o``,
 ``--out``, ``--png``, ``--plot``, ``--frames``, ``--truth`` (also as ``-o NAME=FILE``) and
@@ -230,11 +231,14 @@ def test_the_first_pages_show_commands(doc):
 def test_every_command_of_the_document_runs_as_written(doc, tmp_path):
     folder = tmp_path / "work"
     folder.mkdir()
-    setup = subprocess.run([sys.executable, "-m", "host.cli", "examples", "."], cwd=folder,
-                           env=_env(), capture_output=True, text=True, timeout=TIMEOUT_S)
-    assert setup.returncode == 0, setup.stderr
+    commands = extract((ROOT / doc).read_text(encoding="utf-8"), doc)
+    if _split(commands[0])[0][:1] != ["examples"]:
+        setup = subprocess.run([sys.executable, "-m", "host.cli", "examples", "."],
+                               cwd=folder, env=_env(), capture_output=True, text=True,
+                               timeout=TIMEOUT_S)
+        assert setup.returncode == 0, setup.stderr
     failures: list[str] = []
-    for cmd in extract((ROOT / doc).read_text(encoding="utf-8"), doc):
+    for cmd in commands:
         problems, seconds = run_command(cmd, folder)
         print(f"{seconds:6.1f} s  {cmd.where()}")
         failures += problems
