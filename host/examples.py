@@ -84,7 +84,20 @@ def _camera() -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def _points() -> list[list[int]]:
+def points_json() -> list[list[int]]:
+    """The 12 points (x, y) on a 16x24 image that ``points.json`` holds.
+
+    Returns
+    -------
+    list of [int, int]
+        Distinct (x, y) points, in line-scan order.
+
+    Examples
+    --------
+    >>> pts = points_json()
+    >>> len(pts), all(0 <= x < 24 and 0 <= y < 16 for x, y in pts)
+    (12, True)
+    """
     rng = np.random.default_rng(1989)
     cells = rng.choice(16 * 24, size=12, replace=False)
     return [[int(c % 24), int(c // 24)] for c in sorted(cells)]
@@ -123,7 +136,7 @@ def _files() -> dict[str, tuple[str, Callable[[Path], None]]]:
                     text(BAD_ASM)),
         "prog.asm": ("shift down one row, ROWS = 64 by default", text(PROG_ASM)),
         "points.json": ("12 points (x, y) on a 16x24 image, for ais5000 pond",
-                        text(json.dumps(_points()) + "\n")),
+                        text(json.dumps(points_json()) + "\n")),
         "model.png": ("the horse at half size, dark on light: a model for ais5000 match",
                       model),
         "scene.png": ("the horse rotated, scaled, occluded, among coins: a scene", scene),
