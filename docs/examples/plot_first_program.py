@@ -73,7 +73,7 @@ def main(out: Path) -> dict:
         print("   ", line)
     for name, value in numbers.items():
         print(f"{name} = {value}")
-    for _, line, text, c in lines:
+    for _, line, _, c in lines:
         print(f"line_{line}_cycles = {c}")
     return numbers
 
