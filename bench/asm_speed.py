@@ -1,13 +1,17 @@
 """Assembler speed: a 2000-line program (unrolled 3x3 erosion rows), assembled, listed and
 disassembled, best of a few runs, with the share of the time lark's parser takes.
 
-    PYTHONPATH=. python bench/asm_speed.py [--lines 2000] [--repeat 5]
+    python bench/asm_speed.py [--lines 2000] [--repeat 5]
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's asm
 
 import asm
 from asm.assembler import source_lines
@@ -48,8 +52,10 @@ def best(fn, repeat: int) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--lines", type=int, default=2000)
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--lines", type=int, default=2000,
+                    help="source lines of the program (default 2000)")
+    ap.add_argument("--repeat", type=int, default=5,
+                    help="runs of each step; the best is reported (default 5)")
     args = ap.parse_args()
     text = program_text(args.lines)
     n_lines = text.count("\n")

@@ -1,6 +1,6 @@
 """Cost of single instructions in the fast executor, in nanoseconds of wall time.
 
-Run: ``python bench/instructions.py``
+Run: ``python bench/instructions.py`` (``--help`` for the options)
 
 Each case is a loop of 20 copies of one instruction, run 2e4 times straight through
 ``ais5000.fast.run_kernel``; the figure is the best of 40 runs (the machine is shared: the
@@ -9,6 +9,7 @@ best run is the least disturbed), for rows of 1, 16 and 128 words (64, 1024, 819
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from pathlib import Path
@@ -59,10 +60,20 @@ def cost_ns(word: int, words_per_row: int, reps: int = 20000, trials: int = 40) 
     return best
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    """Print the cost of every instruction of ``CASES`` at 64, 1024 and 8192 PEs."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                 epilog="Prints one row per instruction: ns of wall time per "
+                                        "emulated cycle at 64, 1024 and 8192 PEs.")
+    ap.add_argument("--trials", type=int, default=40,
+                    help="runs per case; the best is reported (default 40)")
+    ap.add_argument("--reps", type=int, default=20000,
+                    help="loop iterations per run (default 20000)")
+    args = ap.parse_args(argv)
     print(f"{'instruction':30s} {'64 PEs':>8s} {'1024 PEs':>9s} {'8192 PEs':>9s}   ns a cycle")
     for name, word in CASES.items():
-        print(f"{name:30s} " + " ".join(f"{cost_ns(word, nw):8.2f} " for nw in (1, 16, 128)))
+        costs = (cost_ns(word, nw, reps=args.reps, trials=args.trials) for nw in (1, 16, 128))
+        print(f"{name:30s} " + " ".join(f"{c:8.2f} " for c in costs))
 
 
 if __name__ == "__main__":

@@ -243,3 +243,13 @@ def test_every_command_of_the_document_runs_as_written(doc, tmp_path):
         print(f"{seconds:6.1f} s  {cmd.where()}")
         failures += problems
     assert not failures, f"{len(failures)} command(s) of {doc} fail:\n" + "\n".join(failures)
+
+
+@pytest.mark.parametrize("script", ["emulator.py", "instructions.py", "asm_speed.py"])
+def test_a_benchmark_answers_help_without_running(script):
+    # docs/benchmarks.md names these scripts; --help must print usage and return at once
+    proc = subprocess.run([sys.executable, str(ROOT / "bench" / script), "--help"],
+                          cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("usage:")
+    assert "ns a cycle" not in proc.stdout and "cycles/s" not in proc.stdout
