@@ -89,7 +89,7 @@ def _expect_pebble_pond(mod: ModuleType) -> dict[str, object]:
     from host import pebble_pond
     from host.examples import points_json
 
-    r = pebble_pond.run(points_json(), mod.SHAPE)
+    r = pebble_pond.run(points_json(), mod.SHAPE, frames=True)  # the same call
     out: dict[str, object] = {"sources": len(r.points), "messages": len(r.messages),
                               "cycles": r.stats["cycles"], "steps": r.stats["steps"],
                               "equals_reference": True}
