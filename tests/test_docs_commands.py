@@ -13,8 +13,8 @@ The rule (docs/index.md, "Writing commands in the docs", says the same for write
   checkout, without a shell); other ``$ `` lines (``$ python ...``) are left alone.  A
   command may end in ``| ...`` (what follows the pipe is not run) or ``> FILE`` (the
   output is written to FILE).
-- A trailing comment ``# exits N`` says the command must exit with status N; by default
-  it must exit 0.  Other trailing comments are ignored.
+- A trailing comment starting ``# exits N`` says the command must exit with status N; by
+  default it must exit 0.  Other trailing comments are ignored.
 - Each document runs in its own empty temporary folder, after ``ais5000 examples .``
   (unless its first command is an ``ais5000 examples`` command), its commands in document
   order, so a command may use an earlier one's output.
@@ -50,7 +50,7 @@ FILE_SUFFIXES = {".png", ".npy", ".json", ".gif", ".aso", ".asm", ".txt", ".csv"
 #: Seconds one command may take before the test gives up on it (the docs' commands are
 #: chosen to take well under 20 s; this only stops a hung command).
 TIMEOUT_S = 300
-EXITS = re.compile(r"#\s*exits\s+(\d+)\s*$")
+EXITS = re.compile(r"#\s*exits\s+(\d+)\b")
 
 
 @dataclass
@@ -198,16 +198,18 @@ def run_command(cmd: Command, folder: Path) -> tuple[list[str], float]:
 
 def test_the_rule_on_a_sample():
     sample = "\n".join([
-        "```", "ais5000 examples .", "ais5000 asm bad.asm   # exits 2", "python x.py", "```",
+        "```", "ais5000 examples .", "ais5000 asm bad.asm   # exits 2: a caret", "python x.py",
+        "```",
         "```text", "ais5000 asm FILE [-o OUT]", "```",
         "```console", "$ ais5000 run a.asm --stats", "cycles 3 ...", "$ ls", "a.asm", "```",
         "```python", "ais5000 = 1", "```",
     ])
     cmds = extract(sample, "sample.md")
-    assert [c.text for c in cmds] == ["ais5000 examples .", "ais5000 asm bad.asm   # exits 2",
+    assert [c.text for c in cmds] == ["ais5000 examples .",
+                                      "ais5000 asm bad.asm   # exits 2: a caret",
                                       "ais5000 run a.asm --stats"]
     assert [c.expected_status for c in cmds] == [0, 2, 0]
-    assert [c.line for c in cmds] == [2, 3, 10]
+    assert [c.line for c in cmds] == [2, 3, 11]
     assert cmds[2].shown == ["cycles 3 ..."]
     assert _shown_line_found("cycles 3 ...", ["cycles 3  emulator 1.2 ms"])
     assert not _shown_line_found("cycles 3 ...", ["cycles 4  emulator 1.2 ms"])
