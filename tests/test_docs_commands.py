@@ -209,7 +209,7 @@ def test_the_rule_on_a_sample():
                                       "ais5000 asm bad.asm   # exits 2: a caret",
                                       "ais5000 run a.asm --stats"]
     assert [c.expected_status for c in cmds] == [0, 2, 0]
-    assert [c.line for c in cmds] == [2, 3, 11]
+    assert [c.line for c in cmds] == [2, 3, 10]
     assert cmds[2].shown == ["cycles 3 ..."]
     assert _shown_line_found("cycles 3 ...", ["cycles 3  emulator 1.2 ms"])
     assert not _shown_line_found("cycles 3 ...", ["cycles 4  emulator 1.2 ms"])
