@@ -82,12 +82,12 @@ def model_coverage(model: Model, pose: Pose, shape) -> np.ndarray:
 
 def _ground(rng, shape) -> tuple[np.ndarray, float]:
     h, w = shape
-    base = rng.uniform(105, 150)
+    base = rng.uniform(90, 135)
     tex = ndimage.gaussian_filter(rng.normal(0, 1, shape), rng.uniform(2, 8))
-    tex *= rng.uniform(6, 14) / max(tex.std(), 1e-9)
+    tex *= rng.uniform(4, 9) / max(tex.std(), 1e-9)
     yy, xx = np.mgrid[0:h, 0:w]
     a = rng.uniform(0, 2 * np.pi)
-    grad = (np.cos(a) * xx + np.sin(a) * yy) / max(h, w) * rng.uniform(-25, 25)
+    grad = (np.cos(a) * xx + np.sin(a) * yy) / max(h, w) * rng.uniform(-15, 15)
     return base + tex + grad, base
 
 
@@ -242,7 +242,7 @@ def _draw_objects(rng, img, placed, shape):
         img *= 1 - (1 - dark) * cov
     tops = []
     for model, pose, _ in placed:
-        level = rng.uniform(190, 240)
+        level = rng.uniform(200, 245)
         for poly in model.parts.values():
             cov = fill_polygons(shape, [pose.apply(poly)])
             shade = level + rng.uniform(-8, 8)

@@ -1,0 +1,375 @@
+"""The photointerpretation pipeline: segment, extract features per region, match the library.
+
+Each region's features are explained, one object at a time, by the library model of least
+representation size (the rule of :func:`host.matching.mrm.recognize`: the match's size plus
+the bits of a transform and of the model's name); the "no model" hypothesis (every
+feature unmodelled, N S_a bits) wins when no model pays for its transform and name, and the
+modelled features are removed before the next object in the region is sought.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from host.errors import UserError
+from host.matching.mrm import FeatureSet, Match, Recognition, match
+from host.photointerp.regionfeatures import check_kind, concat, model_features, region_features
+from host.photointerp.segment import segment
+from host.scenes.models import Model, Pose, load_library
+
+
+@dataclass
+class Detection:
+    """A detected object.
+
+    Attributes
+    ----------
+    model : str
+        The library model's name.
+    pose : Pose
+        Model coordinates -> image pixels (x = column, y = row); ``pose.apply(xy)``.
+    bits : float
+        Representation size of the region's features with this model (transform and name
+        bits included).
+    pairs : list of (int, int)
+        (model feature, scene feature) correspondences; scene indices refer to
+        ``Detections.scene_features``.
+    no_model_bits : float
+        The size of the same features with no model.
+    region : int
+        The region (1-based label) it was found in.
+
+    Examples
+    --------
+    >>> d = Detection("airliner", Pose(1.0, 2.0, 0.0, 1.0), 40.0, [(0, 3)], 60.0, 1)
+    >>> d.as_dict()["model"], round(d.saving, 1)
+    ('airliner', 20.0)
+    """
+
+    model: str
+    pose: Pose
+    bits: float
+    pairs: list
+    no_model_bits: float = math.nan
+    region: int = 0
+
+    @property
+    def saving(self) -> float:
+        """Bits saved against the no-model hypothesis."""
+        return self.no_model_bits - self.bits
+
+    def as_dict(self) -> dict:
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict
+
+        Examples
+        --------
+        >>> Detection("a", Pose(0.0, 0.0, 0.0, 1.0), 1.0, []).as_dict()["pose"]["scale"]
+        1.0
+        """
+        return {"model": self.model, "pose": self.pose.as_dict(), "bits": self.bits,
+                "no_model_bits": self.no_model_bits, "pairs": [list(p) for p in self.pairs],
+                "region": self.region}
+
+
+class Detections(list):
+    """A list of :class:`Detection` with ``stats`` (timings, array cycles, feature counts)
+    and ``scene_features`` (the concatenated region features the pairs index into)."""
+
+    def __init__(self, items=(), stats=None, scene_features=None):
+        super().__init__(items)
+        self.stats = stats or {}
+        self.scene_features = scene_features
+
+
+#: Scales at which the models are rendered and their features extracted (ratio 1.2);
+#: each rendering is matched within SCALE_WINDOW of its scale.
+SCALES = (0.6, 0.72, 0.86, 1.03, 1.24, 1.49, 1.79)
+SCALE_WINDOW = 1.12
+#: A rendering is tried on a region whose area is within these factors of its own.
+AREA_RANGE = (0.45, 1.3)
+
+
+@dataclass
+class _Library:
+    models: dict
+    features: dict = field(default_factory=dict)
+    offsets: dict = field(default_factory=dict)
+
+
+def _library(library, features: str) -> _Library:
+    if isinstance(library, _Library):
+        return library
+    if isinstance(library, str) or hasattr(library, "__fspath__"):
+        models = load_library(library)
+    elif isinstance(library, dict):
+        models = load_library(library)
+    else:
+        raise UserError("library must be a library name, a folder or a mapping of names "
+                        "to models, polygons or silhouettes")
+    lib = _Library(models)
+    for name, m in models.items():
+        for g in SCALES:
+            try:
+                fs, off = model_features(m, features, scale=g)
+            except UserError:
+                continue
+            lib.features[name, g], lib.offsets[name, g] = fs, off
+    return lib
+
+
+def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0) -> Pose:
+    """The model -> image pose of a match of a model rendering to scene features.
+
+    ``m.transform`` maps scene pixels into the rendering's pixels, which are
+    ``scale * model_xy + offset``; with ``pairs_xy`` (model rendering positions, scene positions of
+    the matched pairs, three or more) the pose is refined by least squares over the pairs,
+    dropping pairs more than 2.5 times the median residual away.
+
+    Parameters
+    ----------
+    m : Match
+    offset : (2,) array
+    pairs_xy : (P, 2) array, (P, 2) array, optional
+    scale : float
+        The rendering's pixels per model unit.
+
+    Returns
+    -------
+    Pose
+
+    Examples
+    --------
+    >>> from host.matching.mrm import Transform
+    >>> m = Match(Transform(-10.0, 0.0, 0.0, 1.0), [], 0.0)
+    >>> pose_of(m, np.array([2.0, 3.0])).as_dict()
+    {'x': 12.0, 'y': 3.0, 'theta': 0.0, 'scale': 1.0}
+    """
+    inv = m.transform.inverse()
+    z = inv.z
+    t = z * complex(offset[0], offset[1]) + complex(inv.tu, inv.tv)
+    pose = Pose(t.real, t.imag, math.atan2(z.imag, z.real), abs(z) * scale)
+    if pairs_xy is None or len(pairs_xy[0]) < 3:
+        return pose
+    src = (np.asarray(pairs_xy[0], float) - np.asarray(offset, float)) / scale
+    dst = np.asarray(pairs_xy[1], float)
+    keep = np.ones(len(src), bool)
+    for _ in range(2):
+        p = similarity_lsq(src[keep], dst[keep])
+        res = np.linalg.norm(p.apply(src) - dst, axis=1)
+        new = res <= max(2.5 * np.median(res), 1.5)
+        if new.sum() < 3 or (new == keep).all():
+            break
+        keep = new
+    return similarity_lsq(src[keep], dst[keep])
+
+
+def similarity_lsq(src, dst) -> Pose:
+    """The least-squares similarity taking ``src`` to ``dst`` (two or more points).
+
+    Parameters
+    ----------
+    src, dst : (P, 2) array_like
+
+    Returns
+    -------
+    Pose
+
+    Examples
+    --------
+    >>> p = Pose(3.0, -1.0, 0.4, 1.3)
+    >>> q = similarity_lsq([[0, 0], [5, 0], [0, 4]], p.apply([[0, 0], [5, 0], [0, 4]]))
+    >>> round(q.theta, 6), round(q.scale, 6)
+    (0.4, 1.3)
+    """
+    a = np.asarray(src, float) @ [1, 1j]
+    b = np.asarray(dst, float) @ [1, 1j]
+    am, bm = a.mean(), b.mean()
+    da, db = a - am, b - bm
+    z = np.vdot(da, db) / max(np.vdot(da, da).real, 1e-12)
+    t = bm - z * am
+    return Pose(float(t.real), float(t.imag), float(math.atan2(z.imag, z.real)), float(abs(z)))
+
+
+_LIB_CACHE: dict = {}
+
+
+def prepare_library(library="default", features: str = "skeleton") -> _Library:
+    """Load a library and extract its models' features once (reusable across scenes).
+
+    Parameters
+    ----------
+    library : str, os.PathLike or mapping
+        See :func:`host.scenes.load_library`.
+    features : {"skeleton", "edges", "both"}
+
+    Returns
+    -------
+    object
+        Pass it to :func:`detect` as ``library``.
+
+    Examples
+    --------
+    >>> lib = prepare_library("default", "skeleton")
+    >>> len(lib.models) >= 8
+    True
+    """
+    check_kind(features)
+    if isinstance(library, str):
+        key = (library, features)
+        if key not in _LIB_CACHE:
+            _LIB_CACHE[key] = _library(library, features)
+        return _LIB_CACHE[key]
+    return _library(library, features)
+
+
+def _cap(fs: FeatureSet, n: int) -> FeatureSet:
+    """At most ``n`` features: the longest branches/segments and the highest-degree nodes."""
+    if len(fs) <= n:
+        return fs
+    att = fs.attributes
+    score = np.where(np.isnan(att[:, -2]), att[:, 0] * 10.0, att[:, -2])
+    keep = np.sort(np.argsort(-np.nan_to_num(score), kind="stable")[:n])
+    return fs.subset(keep)
+
+
+def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
+    """Successive (model, scale, Match, data indices, bits, no-model bits) explaining a
+    region's features."""
+    lo, hi = opts["scale"]
+    keys = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW
+            and AREA_RANGE[0] * area <= lib.models[n].area() * g * g <= AREA_RANGE[1] * area]
+    name_bits = math.log2(len(lib.models)) if len(lib.models) > 1 else 0.0
+    left = np.arange(len(fs))
+    out = []
+    while keys and len(out) < opts["max_instances"] and len(left) >= 3:
+        sub = fs.subset(left)
+        no_model = len(sub) * opts["s_a"]
+        best = None
+        for key in keys:
+            try:
+                m = match(lib.features[key], sub, s_a=opts["s_a"], method=opts["method"],
+                          scale=(1.0 / SCALE_WINDOW, SCALE_WINDOW),
+                          **({"prescreen": opts["prescreen"]}
+                             if opts["method"] == "approximate" else {}))
+            except UserError:       # no two-on-two transform within the scale bounds
+                continue
+            size = m.bits + opts["transform_bits"] + name_bits
+            if best is None or size < best[2]:
+                best = (key, m, size)
+        if best is None or best[2] >= no_model or best[1].n_matched < 3:
+            break
+        key, m, size = best
+        out.append((key, m, left.copy(), size, no_model))
+        used = {d for _, d in m.pairs}
+        left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
+    return out
+
+
+def detect(image, library="default", *, features: str = "skeleton", s_a: float = 5.5,
+           transform_bits: float = 12.0, scale=(0.55, 1.75), max_instances: int = 3,
+           max_features: int = 60, min_area: int = 40, level: float | None = None,
+           method: str = "approximate", prescreen: int = 40, seed: int = 0) -> Detections:
+    """Find the library's objects in a grey-level aerial image.
+
+    Steps: contrast enhancement and a grey-level threshold, the opening and the skeleton on
+    the emulated array (:func:`host.photointerp.segment.segment`), per region the skeleton
+    graph and/or edge features (:func:`host.photointerp.regionfeatures.region_features`,
+    at most ``max_features`` per region), then minimum representation matching of every
+    model against the region, one object at a time (see the module docstring), and each
+    match's pairs turned into a pose.
+
+    Parameters
+    ----------
+    image : (H, W) array_like
+        Grey-level scene, objects brighter than the ground.
+    library : str, os.PathLike or mapping
+        ``"default"``, a folder of model files, a mapping of names to models, polygons or
+        binary silhouettes, or the result of :func:`prepare_library`.
+    features : {"skeleton", "edges", "both"}
+    s_a : float
+        S_a, bits of an unmodelled feature.
+    transform_bits : float
+        Bits to state a transform; a detection must save more than this plus the model's
+        name.  Smaller than ``recognize``'s 24: the scale is known to within
+        ``SCALE_WINDOW`` from the rendering that matched.
+    scale : (low, high)
+        Range of object scales searched.
+    max_instances : int
+        Objects sought per region.
+    max_features : int
+        Feature cap per region.
+    min_area : int
+        Smallest region (pixels).
+    level : float, optional
+        Threshold on the enhanced image (default: automatic).
+    method : {"exact", "approximate"}
+        The MRM search (``host.matching.mrm.match``); ``approximate`` (default) evaluates
+        the ``prescreen`` most promising two-on-two transforms of each model rendering.
+    prescreen : int
+    seed : int
+        Seed of the edge extractor's Hough transform.
+
+    Returns
+    -------
+    Detections
+        A list of :class:`Detection`; ``.stats`` has ``cycles`` (array compute cycles),
+        ``regions``, ``features``, ``segment_s``, ``features_s``, ``match_s``, ``total_s``.
+
+    Raises
+    ------
+    UserError
+        Bad image, library or option.
+
+    Examples
+    --------
+    >>> from host.scenes import generate
+    >>> img, truth = generate(5, size=(160, 160), objects=1, clutter=0, difficulty="easy")
+    >>> [d.model for d in detect(img)] == [o.model for o in truth.objects]
+    True
+    """
+    t0 = time.perf_counter()
+    check_kind(features)
+    if not (0 < scale[0] < scale[1]):
+        raise UserError(f"scale range {scale!r} must satisfy 0 < low < high")
+    if method not in ("exact", "approximate"):
+        raise UserError(f"method must be 'exact' or 'approximate', got {method!r} "
+                        "(the report's global optimisation is not implemented)")
+    lib = prepare_library(library, features) if not isinstance(library, _Library) else library
+    t1 = time.perf_counter()
+    seg = segment(image, level=level, min_area=min_area)
+    t2 = time.perf_counter()
+    region_sets = [_cap(region_features(seg, k, features, seed=seed), max_features)
+                   for k in range(1, len(seg.regions) + 1)]
+    scene = concat(region_sets, None)
+    starts = np.cumsum([0] + [len(f) for f in region_sets])
+    t3 = time.perf_counter()
+    opts = dict(scale=scale, max_instances=max_instances, transform_bits=transform_bits,
+                s_a=s_a, method=method, prescreen=prescreen)
+    found = Detections()
+    for k, fs in enumerate(region_sets, start=1):
+        area = float((seg.labels[seg.regions[k - 1]] == k).sum())
+        if len(fs) < 3:
+            continue
+        for key, m, left, bits, nobits in _explain_region(lib, fs, area, opts):
+            name, g = key
+            pairs = [(i, int(left[d])) for i, d in m.pairs]
+            mxy = lib.features[key].xy[[i for i, _ in pairs]]
+            sxy = fs.xy[[d for _, d in pairs]]
+            pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g)
+            found.append(Detection(name, pose, float(bits),
+                                   [(i, int(starts[k - 1] + d)) for i, d in pairs],
+                                   float(nobits), k))
+    t4 = time.perf_counter()
+    found.scene_features = scene
+    found.stats = dict(seg.stats, regions=len(seg.regions), features=len(scene),
+                       level=seg.level, library_s=t1 - t0, segment_s=t2 - t1,
+                       features_s=t3 - t2, match_s=t4 - t3, total_s=t4 - t0)
+    return found
