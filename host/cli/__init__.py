@@ -22,6 +22,8 @@ SUBCOMMAND_MODULES = [
     "host.cli.pond",
     "host.cli.classify",
     "host.cli.match",
+    "host.cli.scene",
+    "host.cli.detect",
 ]
 
 

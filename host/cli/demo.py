@@ -8,4 +8,5 @@ The first entry is the default.
 DEMOS: dict[str, str] = {
     "erode": "host.morphology.demo:run",
     "match": "host.matching.demo:run",
+    "detect": "host.photointerp.demo:run",
 }
