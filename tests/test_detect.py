@@ -1,0 +1,91 @@
+"""host.photointerp: detection on easy and empty scenes, poses, the CLI."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from host.photointerp import detect, outline_error, similarity_lsq
+from host.scenes import Pose, generate, load_library
+
+SMALL = ("airliner", "fighter", "fuel-tanks")
+
+
+def _small_library():
+    lib = load_library()
+    return {n: lib[n] for n in SMALL}
+
+
+def test_similarity_lsq_recovers_a_pose():
+    rng = np.random.default_rng(0)
+    p = Pose(*rng.uniform(-20, 20, 2), rng.uniform(-3, 3), rng.uniform(0.5, 2))
+    src = rng.uniform(-30, 30, (6, 2))
+    q = similarity_lsq(src, p.apply(src))
+    assert np.allclose(q.apply(src), p.apply(src), atol=1e-6)
+
+
+@pytest.mark.slow
+def test_detect_single_unoccluded_object():
+    lib = _small_library()
+    hits = 0
+    for seed in (21, 22, 23):
+        img, truth = generate(seed, size=(256, 256), objects=1, clutter=0,
+                              difficulty="easy", library=lib)
+        found = detect(img, lib)
+        obj = truth.objects[0]
+        right = [d for d in found if d.model == obj.model
+                 and outline_error(lib[obj.model], d.pose, obj.pose) < 3.0]
+        hits += bool(right)
+        assert found.stats["cycles"] > 0
+    assert hits >= 2
+
+
+def test_empty_scene_gives_no_detection():
+    lib = _small_library()
+    img, truth = generate(5, size=(192, 192), difficulty="empty", clutter=0, library=lib)
+    assert truth.objects == []
+    assert [d for d in detect(img, lib)] == [] or truth.distractors
+    flat = np.full((192, 192), 110, np.uint8) + np.random.default_rng(1).integers(
+        0, 6, (192, 192)).astype(np.uint8)
+    assert list(detect(flat, lib)) == []
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "host.cli", *args], capture_output=True,
+                          text=True)
+
+
+@pytest.mark.slow
+def test_cli_detect_writes_files(tmp_path):
+    s, t = tmp_path / "s.png", tmp_path / "t.json"
+    lib = tmp_path / "lib"
+    lib.mkdir()
+    for n, m in _small_library().items():
+        m.save(lib / f"{n}.json")
+    assert _cli("scene", "--seed", "21", "--size", "192", "192", "--objects", "1",
+                "--clutter", "0", "--difficulty", "easy", "--library", str(lib), "-o", str(s),
+                "--truth", str(t)).returncode == 0
+    out, png = tmp_path / "d.json", tmp_path / "d.png"
+    r = _cli("detect", str(s), "--library", str(lib), "--truth", str(t), "--plot", str(png),
+             "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert png.stat().st_size > 0
+    assert "detections" in json.loads(out.read_text())
+
+
+@pytest.mark.slow      # two subprocesses, each importing the emulator (~15 s here)
+@pytest.mark.parametrize("args", [["detect", "/nonexistent.png"],
+                                  ["detect", "IMG", "--features", "corners"],
+                                  ["detect", "IMG", "--library", "/nonexistent"],
+                                  ["detect", "IMG", "--truth", "/nonexistent.json"]])
+def test_cli_detect_bad_input_is_one_line(tmp_path, args):
+    img = tmp_path / "s.png"
+    _cli("scene", "--seed", "1", "--size", "64", "64", "-o", str(img))
+    args = [str(img) if a == "IMG" else a for a in args]
+    plot = tmp_path / "p.png"
+    r = _cli(*args, "--plot", str(plot))
+    assert r.returncode == 2
+    assert r.stderr.startswith("ais5000: error:") and len(r.stderr.strip().splitlines()) == 1
+    assert not plot.exists()
