@@ -107,7 +107,7 @@ def grid_baselines(image, lib, *, chamfer=False, threshold=None):
         for s in GRID_SCALES:
             for a in ANGLES:
                 pose0 = Pose(0.0, 0.0, math.radians(a), s)
-                t, mask, off = _rotated_template(m, pose0)
+                t, _mask, off = _rotated_template(m, pose0)
                 if t.shape[0] >= img.shape[0] or t.shape[1] >= img.shape[1]:
                     continue
                 if chamfer:

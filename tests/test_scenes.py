@@ -10,8 +10,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from host.errors import UserError
-from host.scenes import (DIFFICULTIES, Pose, generate, load_library, load_model,
-                         model_coverage, model_from_image)
+from host.scenes import (
+    DIFFICULTIES,
+    Pose,
+    generate,
+    load_library,
+    load_model,
+    model_coverage,
+    model_from_image,
+)
 from tests.strategies_scenes import poses, seeds
 
 
@@ -49,8 +56,8 @@ def test_truth_matches_the_rendering():
         for obj in truth.objects:
             cov = model_coverage(lib[obj.model], obj.pose, img.shape)
             inside = img[cov > 0.99]
-            ring = (model_coverage(lib[obj.model], Pose(obj.pose.x, obj.pose.y, obj.pose.theta,
-                                                        obj.pose.scale * 1.3), img.shape) > 0.5) & (cov == 0)
+            big = Pose(obj.pose.x, obj.pose.y, obj.pose.theta, obj.pose.scale * 1.3)
+            ring = (model_coverage(lib[obj.model], big, img.shape) > 0.5) & (cov == 0)
             assert inside.size > 50
             assert np.median(inside) > np.median(img[ring]) + 30
 

@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from host.errors import UserError
-from host.matching.mrm import FeatureSet, Match, Recognition, match
+from host.matching.mrm import FeatureSet, Match, match
 from host.photointerp.regionfeatures import check_kind, concat, model_features, region_features
 from host.photointerp.segment import segment
-from host.scenes.models import Model, Pose, load_library
+from host.scenes.models import Pose, load_library
 
 
 @dataclass
@@ -107,9 +107,7 @@ class _Library:
 def _library(library, features: str) -> _Library:
     if isinstance(library, _Library):
         return library
-    if isinstance(library, str) or hasattr(library, "__fspath__"):
-        models = load_library(library)
-    elif isinstance(library, dict):
+    if isinstance(library, str) or hasattr(library, "__fspath__") or isinstance(library, dict):
         models = load_library(library)
     else:
         raise UserError("library must be a library name, a folder or a mapping of names "
@@ -248,7 +246,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             and AREA_RANGE[0] * area <= lib.models[n].area() * g * g <= AREA_RANGE[1] * area]
     name_bits = math.log2(len(lib.models)) if len(lib.models) > 1 else 0.0
     left = np.arange(len(fs))
-    out = []
+    out: list[tuple] = []
     while keys and len(out) < opts["max_instances"] and len(left) >= 3:
         sub = fs.subset(left)
         no_model = len(sub) * opts["s_a"]

@@ -15,7 +15,7 @@ from host.scenes.models import Model
 
 FEATURE_KINDS = ("skeleton", "edges", "both")
 #: Edge extraction settings (the objects are small: short segments, small gaps).
-EDGE_OPTIONS = dict(sigma=1.2, line_length=7, line_gap=2, hough_threshold=6, join=3.0)
+EDGE_OPTIONS: dict = dict(sigma=1.2, line_length=7, line_gap=2, hough_threshold=6, join=3.0)
 MIN_BRANCH = 4.0
 MARGIN = 4
 
@@ -200,7 +200,7 @@ def model_features(model: Model, features: str, *, scale: float = 1.0,
     if key in _MODEL_CACHE:
         return _MODEL_CACHE[key]
     mask, off = model.mask(scale=scale, margin=8)
-    npes = pes or max(8, int(math.ceil(mask.shape[1] / 8)) * 8)
+    npes = pes or max(8, math.ceil(mask.shape[1] / 8) * 8)
     out = []
     if features in ("skeleton", "both"):
         plane = np.asarray(morphology.opening(mask, "square:3", pes=npes), bool)

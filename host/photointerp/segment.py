@@ -144,7 +144,7 @@ def segment(image, *, level: float | None = None, smooth: float = 1.0,
         enh = ndimage.gaussian_filter(enh, smooth)
     lev = object_level(enh) if level is None else float(level)
     plane = enh > lev
-    npes = pes or max(8, int(math.ceil(img.shape[1] / 8)) * 8)
+    npes = pes or max(8, math.ceil(img.shape[1] / 8) * 8)
     stats = {"cycles": 0, "io_cycles": 0, "opening_cycles": 0, "skeleton_cycles": 0}
     if opening:
         plane, st = morphology.opening(plane, opening, pes=npes, return_stats=True)

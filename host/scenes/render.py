@@ -217,7 +217,7 @@ def _plan(rng, lib: dict, difficulty: str, n_objects, n_clutter):
         pairs = [p for p in LOOKALIKE_PAIRS if p[0] in lib and p[1] in lib]
         if pairs:
             a, b = pairs[int(rng.integers(len(pairs)))]
-            plan = [(lib[a], "free", False), (lib[b], "free", False)] + plan[:max(0, n - 2)]
+            plan = [(lib[a], "free", False), (lib[b], "free", False), *plan[:max(0, n - 2)]]
         for _ in range(int(rng.integers(1, 3))):
             m = lib[names[int(rng.integers(len(names)))]]
             plan.append((_distractor(rng, m), "free", True))
@@ -346,7 +346,8 @@ def generate(seed: int, *, size=(512, 512), objects: int | None = None,
 
 
 def _truth(seed, shape, difficulty, placed, tops, library) -> Truth:
-    objs, dis = [], []
+    objs: list[TruthObject] = []
+    dis: list[TruthObject] = []
     for k, (model, pose, is_dis) in enumerate(placed):
         later = np.zeros(shape, bool)
         for t in tops[k + 1:]:
