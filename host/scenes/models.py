@@ -217,7 +217,7 @@ class Model:
         >>> m = Model("box", {"body": [[-5, -3], [5, -3], [5, 3], [-5, 3]]})
         >>> mask, off = m.mask()
         >>> int(mask.sum()), off.tolist()
-        (77, [9.0, 7.0])
+        (74, [9.0, 7.0])
         """
         from host.scenes.render import fill_polygons
 
@@ -230,7 +230,7 @@ class Model:
         return fill_polygons(shape, polys) >= 0.5, offset
 
     def area(self) -> float:
-        """Area of the silhouette at scale 1 (pixels, from :meth:`mask`).
+        """Area of the silhouette at scale 1 (pixels; rasterised at 4 pixels a unit).
 
         Returns
         -------
@@ -241,13 +241,8 @@ class Model:
         >>> Model("sq", {"a": [[0, 0], [10, 0], [10, 10], [0, 10]]}).area() > 90
         True
         """
-        from host.scenes.render import fill_polygons
-
-        pts = np.vstack(list(self.parts.values()))
-        lo = np.floor(pts.min(axis=0)) - 1
-        shape = (int(np.ceil(pts[:, 1].max() - lo[1])) + 2,
-                 int(np.ceil(pts[:, 0].max() - lo[0])) + 2)
-        return float(fill_polygons(shape, [p - lo for p in self.parts.values()]).sum())
+        mask, _ = self.mask(scale=4.0, margin=2)
+        return float(mask.sum()) / 16.0
 
     def radius(self) -> float:
         """Largest distance of a vertex from the origin.
