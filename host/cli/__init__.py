@@ -22,8 +22,10 @@ SUBCOMMAND_MODULES = [
     "host.cli.pond",
     "host.cli.classify",
     "host.cli.match",
-    "host.cli.examples",
+    "host.cli.scene",
+    "host.cli.detect",
     "host.cli.batch",
+    "host.cli.examples",
 ]
 
 
