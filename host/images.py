@@ -3,17 +3,44 @@
 Every command and function that turns a file into a plane or an 8-bit image goes through
 here, so that a threshold means the same everywhere: a pixel is set when its value is
 greater than the threshold (``image > T``), as with ``image > skimage.filters.threshold_otsu(image)``.
+
+Files are read by content, not by suffix: a ``.npy`` array starts with ``\\x93NUMPY``,
+anything else is decoded with Pillow.  Sizes are bounded before decoding
+(:data:`MAX_INPUT_BYTES`, :data:`MAX_PIXELS`).  Images that are not 8-bit are converted
+only when that is lossless (every value an integer in 0..255); otherwise they are refused.
+Outputs are PNG or ``.npy`` only: both are lossless, so a written result is exact.
 """
 
 from __future__ import annotations
 
+import io
 import os
+import stat
+import warnings
 from pathlib import Path
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from host.errors import UserError
-from host.files import atomic_write_bytes
+from host.files import atomic_write_bytes, check_output_path
+
+#: Largest input file read, in bytes (1 GiB).
+MAX_INPUT_BYTES = 1 << 30
+#: Largest input image or array, in pixels (8192 x 8192, the widest machine squared).
+MAX_PIXELS = 8192 * 8192
+#: Suffixes an image or array output may have (both lossless).
+OUTPUT_SUFFIXES = (".png", ".npy")
+#: Lossy formats refused as outputs, with their suffixes.
+LOSSY_SUFFIXES = {".jpg": "JPEG", ".jpeg": "JPEG", ".jpe": "JPEG", ".jfif": "JPEG",
+                  ".webp": "WebP"}
+#: Image formats Pillow may decode as inputs.
+INPUT_FORMATS = ("PNG", "PPM", "BMP", "TIFF", "GIF", "JPEG", "WEBP")
+
+_NPY_MAGIC = b"\x93NUMPY"
+_ZIP_MAGIC = b"PK\x03\x04"
+_GREY_MODES = ("1", "L", "P", "PA", "LA", "RGB", "RGBA", "RGBX", "CMYK", "YCbCr", "LAB",
+               "HSV")
 
 
 def to_plane(array: np.ndarray, threshold: float | None = None, what: str = "image") -> np.ndarray:
@@ -61,64 +88,274 @@ def to_plane(array: np.ndarray, threshold: float | None = None, what: str = "ima
                     "threshold it first, e.g. --threshold 127 (pixels > 127 become 1)")
 
 
-def load_array(path: str | os.PathLike) -> np.ndarray:
-    """Load a ``.npy`` file or an image (PNG, ...) as a NumPy array.
-
-    PNG images come back as uint8 (grey; colour images are converted to grey) or bool
-    when they hold only 0 and 255 / 0 and 1 and the caller asks for a plane.
-    """
-    path = Path(path)
-    if not path.exists():
-        raise UserError(f"{path}: no such file")
-    suffix = path.suffix.lower()
+def _stat_input(text: str) -> os.stat_result:
+    if not text:
+        raise UserError("input: the path is empty")
+    if "\x00" in text:
+        raise UserError(f"{text!r}: the path contains a NUL character")
     try:
-        if suffix == ".npy":
-            return np.load(path, allow_pickle=False)
-        import cv2
+        st = os.stat(text)
+    except FileNotFoundError:
+        raise UserError(f"{text}: no such file") from None
+    except PermissionError:
+        raise UserError(f"{text}: permission denied") from None
+    except OSError as exc:
+        raise UserError(f"{text}: cannot read it ({(exc.strerror or str(exc)).lower()})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise UserError(f"{text}: is a folder, not an image or array file")
+    if not stat.S_ISREG(st.st_mode):
+        raise UserError(f"{text}: not a regular file (inputs are read from regular files)")
+    if st.st_size > MAX_INPUT_BYTES:
+        raise UserError(f"{text}: the file is {st.st_size} bytes, more than the limit of "
+                        f"{MAX_INPUT_BYTES} bytes")
+    if st.st_size == 0:
+        raise UserError(f"{text}: the file is empty")
+    return st
 
-        img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    except UserError:
-        raise
-    except Exception as exc:
-        raise UserError(f"{path}: cannot read it as an array or image ({exc})") from None
-    if img is None:
-        raise UserError(f"{path}: cannot read it as an image (PNG, PGM, ... or .npy)")
-    if img.ndim == 3:
-        import cv2
 
-        code = cv2.COLOR_BGRA2GRAY if img.shape[2] == 4 else cv2.COLOR_BGR2GRAY
-        img = cv2.cvtColor(img, code)
-    if img.dtype != np.uint8:
-        if img.dtype == np.uint16:
-            img = (img >> 8).astype(np.uint8)
+def _check_shape(text: str, shape: tuple[int, ...]) -> None:
+    if len(shape) != 2:
+        raise UserError(f"{text}: expected a 2-D array (rows, columns), got shape {shape}")
+    pixels = int(np.prod(shape, dtype=np.int64))
+    if pixels > MAX_PIXELS:
+        raise UserError(f"{text}: {shape[0]}x{shape[1]} = {pixels} pixels, more than the "
+                        f"limit of {MAX_PIXELS}")
+
+
+def _read_npy(f: BinaryIO, text: str) -> np.ndarray:
+    fmt = np.lib.format
+    try:
+        version = fmt.read_magic(f)
+        if version == (1, 0):
+            shape, _, dtype = fmt.read_array_header_1_0(f)
         else:
-            raise UserError(f"{path}: unsupported image type {img.dtype}")
-    return img
+            shape, _, dtype = fmt.read_array_header_2_0(f)
+    except (ValueError, OSError, EOFError, SyntaxError) as exc:
+        raise UserError(f"{text}: not a valid .npy file ({exc})") from None
+    if dtype.names is not None or dtype.subdtype is not None:
+        raise UserError(f"{text}: a structured array (dtype {dtype}) is not an image; "
+                        "save a plain 2-D bool, integer or float array")
+    if dtype.kind not in "biuf":
+        kinds = {"O": "object", "c": "complex", "U": "string", "S": "bytes", "V": "raw",
+                 "M": "datetime", "m": "timedelta"}
+        raise UserError(f"{text}: a {kinds.get(dtype.kind, dtype.kind)} array (dtype {dtype}) "
+                        "is not an image; save a bool, integer or float array")
+    _check_shape(text, tuple(shape))
+    f.seek(0)
+    try:
+        arr = np.load(f, allow_pickle=False)
+    except (ValueError, OSError, EOFError) as exc:
+        raise UserError(f"{text}: a truncated or corrupt .npy file ({exc})") from None
+    if arr.dtype.kind == "f" and arr.size and not np.isfinite(arr).all():
+        raise UserError(f"{text}: the array holds NaN or infinite values")
+    return arr
 
 
-def save_array(path: str | os.PathLike, array: np.ndarray) -> None:
-    """Save ``.npy`` or an image (bool planes as 0/255 PNG), atomically."""
-    path = Path(path)
-    suffix = path.suffix.lower()
-    arr = np.asarray(array)
-    if suffix == ".npy":
-        import io
+def _lossless_uint8(arr: np.ndarray, text: str, kind: str) -> np.ndarray:
+    if arr.size == 0:
+        return arr.astype(np.uint8)
+    lo, hi = arr.min(), arr.max()
+    integral = np.issubdtype(arr.dtype, np.integer) or bool(np.all(np.floor(arr) == arr))
+    if lo < 0 or hi > 255 or not integral:
+        raise UserError(f"{text}: a {kind} image with values {lo}..{hi} does not fit 8 bits "
+                        "without loss; convert it to 8 bits yourself or give a .npy array")
+    return arr.astype(np.uint8)
 
-        buf = io.BytesIO()
-        np.save(buf, arr, allow_pickle=False)
-        atomic_write_bytes(path, buf.getvalue())
-        return
-    import cv2
 
+def _image_array(img: Any, text: str) -> np.ndarray:
+    mode = img.mode
+    if mode == "L":
+        return np.asarray(img, dtype=np.uint8)
+    if mode in _GREY_MODES:
+        rawmodes = [t[3] if len(t) > 3 else "" for t in getattr(img, "tile", [])]
+        if any(";16" in str(r) for r in rawmodes):
+            raise UserError(f"{text}: a 16-bit colour image is not supported; convert it to "
+                            "an 8-bit grey image")
+        return np.asarray(img.convert("L"), dtype=np.uint8)
+    if mode.startswith("I") or mode == "F":
+        kind = "16-bit" if mode.startswith("I;16") else "32-bit integer" if mode == "I" \
+            else "floating-point"
+        return _lossless_uint8(np.asarray(img), text, kind)
+    raise UserError(f"{text}: unsupported image mode {mode!r}; give an 8-bit grey image")
+
+
+def _read_image(f: BinaryIO, text: str) -> np.ndarray:
+    from PIL import Image, UnidentifiedImageError
+
+    Image.MAX_IMAGE_PIXELS = MAX_PIXELS
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", Image.DecompressionBombWarning)
+        try:
+            img = Image.open(f, formats=INPUT_FORMATS)
+        except UnidentifiedImageError:
+            raise UserError(f"{text}: cannot read it as an image (PNG, PGM, ... or .npy)") \
+                from None
+        except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+            raise UserError(f"{text}: the image has more than the limit of {MAX_PIXELS} "
+                            "pixels") from None
+        except (OSError, ValueError, SyntaxError) as exc:
+            raise UserError(f"{text}: a corrupt image ({exc})") from None
+        width, height = img.size
+        _check_shape(text, (height, width))
+        if getattr(img, "n_frames", 1) > 1:
+            raise UserError(f"{text}: the image has {img.n_frames} frames; give a single image")
+        try:
+            img.load()
+            return _image_array(img, text)
+        except UserError:
+            raise
+        except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+            raise UserError(f"{text}: the image has more than the limit of {MAX_PIXELS} "
+                            "pixels") from None
+        except (OSError, ValueError, SyntaxError, EOFError) as exc:
+            raise UserError(f"{text}: a truncated or corrupt image ({exc})") from None
+
+
+def load_array(path: str | os.PathLike) -> np.ndarray:
+    """Load a ``.npy`` array or an image (PNG, PGM, ...) as a 2-D NumPy array.
+
+    The content decides, not the suffix.  Images come back as uint8 grey (colour images
+    are converted to grey; 16-bit and other images only when every value fits 0..255);
+    ``.npy`` files come back as saved (bool, integer or float, 2-D).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A regular file of at most :data:`MAX_INPUT_BYTES` bytes and :data:`MAX_PIXELS`
+        pixels.
+
+    Returns
+    -------
+    numpy.ndarray
+        A 2-D array.
+
+    Raises
+    ------
+    host.errors.UserError
+        If the file is missing, unreadable ("permission denied"), a folder or a special
+        file, too large, not an image or ``.npy`` array, a zip archive, corrupt, not 2-D,
+        of an unsupported dtype, or not convertible to 8 bits without loss.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "a.npy")
+    >>> np.save(p, np.eye(2, dtype=bool))
+    >>> load_array(p).tolist()
+    [[True, False], [False, True]]
+    >>> load_array(os.path.dirname(p))
+    Traceback (most recent call last):
+    ...
+    host.errors.UserError: ...: is a folder, not an image or array file
+    """
+    text = os.fspath(path)
+    _stat_input(text)
+    try:
+        f = open(text, "rb")  # noqa: SIM115 - closed below
+    except PermissionError:
+        raise UserError(f"{text}: permission denied") from None
+    except OSError as exc:
+        raise UserError(f"{text}: cannot read it ({(exc.strerror or str(exc)).lower()})") from None
+    with f:
+        head = f.read(8)
+        f.seek(0)
+        if head.startswith(_NPY_MAGIC):
+            return _read_npy(f, text)
+        if head.startswith(_ZIP_MAGIC):
+            raise UserError(f"{text}: a zip archive (an .npz?), not a .npy array or an image; "
+                            "save one array with numpy.save")
+        return _read_image(f, text)
+
+
+def check_output_image(path: str | os.PathLike, what: str = "output") -> Path:
+    """Check an image/array output path before running: lossless suffix, writable place.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The output path; its suffix must be one of :data:`OUTPUT_SUFFIXES`.
+    what : str
+        What the path is (e.g. ``--output DST``), for the messages.
+
+    Returns
+    -------
+    pathlib.Path
+        The file that will be replaced (symbolic links resolved).
+
+    Raises
+    ------
+    host.errors.UserError
+        For a lossy format (JPEG), an unknown suffix, or anything
+        :func:`host.files.check_output_path` refuses.
+
+    Examples
+    --------
+    >>> check_output_image("result.jpg")
+    Traceback (most recent call last):
+    ...
+    host.errors.UserError: output result.jpg: JPEG is lossy and would change the result; write .png or .npy
+    """
+    suffix = Path(os.fspath(path)).suffix.lower()
+    if suffix in LOSSY_SUFFIXES:
+        raise UserError(f"{what} {os.fspath(path)}: {LOSSY_SUFFIXES[suffix]} is lossy and "
+                        "would change the result; write .png or .npy")
+    return check_output_path(path, suffixes=OUTPUT_SUFFIXES, what=what)
+
+
+def _png_bytes(arr: np.ndarray, text: str) -> bytes:
+    from PIL import Image
+
+    if arr.ndim != 2:
+        raise UserError(f"{text}: a PNG holds a 2-D grey image, not shape {arr.shape}; "
+                        "write a .npy file")
     if arr.dtype == bool:
         arr = arr.astype(np.uint8) * 255
     elif arr.dtype != np.uint8:
-        if arr.min() < 0 or arr.max() > 255:
-            raise UserError(f"{path}: values {arr.min()}..{arr.max()} do not fit an 8-bit image; "
-                            "use a .npy output")
+        if arr.dtype.kind not in "iuf":
+            raise UserError(f"{text}: cannot write a {arr.dtype} array as PNG; write .npy")
+        if arr.size and (arr.min() < 0 or arr.max() > 255
+                         or not np.all(np.floor(arr) == arr)):
+            raise UserError(f"{text}: values {arr.min()}..{arr.max()} do not fit an 8-bit "
+                            "image; use a .npy output")
         arr = arr.astype(np.uint8)
-    ext = suffix if suffix else ".png"
-    ok, enc = cv2.imencode(ext, arr)
-    if not ok:
-        raise UserError(f"{path}: cannot encode an image with suffix {suffix!r}")
-    atomic_write_bytes(path, enc.tobytes())
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(arr)).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def save_array(path: str | os.PathLike, array: np.ndarray, *, what: str = "output") -> None:
+    """Save a ``.npy`` array or a PNG image (bool planes as 0/255), atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``*.npy`` or ``*.png`` (see :func:`check_output_image`).
+    array : numpy.ndarray
+        The data; a PNG takes a 2-D array whose values fit 0..255.
+    what : str
+        What the path is, for the messages.
+
+    Raises
+    ------
+    host.errors.UserError
+        If the path is refused or the values do not fit the format.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "plane.png")
+    >>> save_array(p, np.eye(2, dtype=bool))
+    >>> load_array(p).tolist()
+    [[255, 0], [0, 255]]
+    """
+    check_output_image(path, what)
+    text = os.fspath(path)
+    arr = np.asarray(array)
+    if Path(text).suffix.lower() == ".npy":
+        if arr.dtype.kind == "O":
+            raise UserError(f"{what} {text}: cannot save an object array")
+        buf = io.BytesIO()
+        np.save(buf, arr, allow_pickle=False)
+        atomic_write_bytes(path, buf.getvalue(), what=what)
+        return
+    atomic_write_bytes(path, _png_bytes(arr, f"{what} {text}"), what=what)

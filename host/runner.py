@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 import asm
 import programs as bundled
-from ais5000 import CLOCK_HZ, Machine, Program
+from ais5000 import CLOCK_HZ, DEFAULT_MAX_CYCLES, Machine, MachineFault, Program
 from host.errors import UserError
 
 #: Parameters the runner fills from the inputs' shape when a program declares them.
@@ -42,14 +43,191 @@ class Result:
     profile: np.ndarray | None = field(default=None, repr=False)
 
 
-def load_program(program, *, params: Mapping[str, int] | None = None,
-                 shape: tuple[int, int] | None = None) -> Program:
+#: Largest program file read (source or object file), in bytes.
+MAX_PROGRAM_BYTES = 16 << 20
+#: Largest cycle budget a run may be given (1e12 cycles = 27.8 hours at 10 MHz).
+MAX_CYCLES_LIMIT = 10**12
+#: Default cycle budget of a run with a trace or a profile (the traced executor runs
+#: about a million cycles a second and writes a line per instruction).
+TRACED_DEFAULT_MAX_CYCLES = 10_000_000
+#: The machine runs in slices of at most this many cycles, so that Ctrl-C (which Python
+#: delivers between slices) stops a fast run within a fraction of a second.
+SLICE_CYCLES = 10_000_000
+_PATH_SUFFIXES = (".asm", ".aso", ".json", ".inc", ".s", ".txt")
+
+
+def is_object_text(text: str) -> bool:
+    """Whether ``text`` is an object file: JSON starting with ``{`` (after white space).
+
+    Parameters
+    ----------
+    text : str
+        The content of a program file.
+
+    Returns
+    -------
+    bool
+        True for an object file, False for an assembly source.
+
+    Examples
+    --------
+    >>> is_object_text('  {"format": "ais5000-object"}')
+    True
+    >>> is_object_text("halt\\n")
+    False
+    """
+    return text.lstrip().startswith("{")
+
+
+def read_program_text(path: str | os.PathLike) -> str:
+    """The text of a program file (source or object file), with one-line errors.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A regular UTF-8 file of at most :data:`MAX_PROGRAM_BYTES` bytes.
+
+    Returns
+    -------
+    str
+        Its content.
+
+    Raises
+    ------
+    host.errors.UserError
+        If the file is missing, a folder or special file, unreadable ("permission
+        denied"), too large or not UTF-8.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "a.asm")
+    >>> _ = open(p, "w").write("halt\\n")
+    >>> read_program_text(p)
+    'halt\\n'
+    """
+    text = os.fspath(path)
+    try:
+        st = os.stat(text)
+        if stat.S_ISDIR(st.st_mode):
+            raise UserError(f"{text}: is a folder, not a program")
+        if not stat.S_ISREG(st.st_mode):
+            raise UserError(f"{text}: not a regular file (programs are read from regular "
+                            "files)")
+        if st.st_size > MAX_PROGRAM_BYTES:
+            raise UserError(f"{text}: the file is {st.st_size} bytes, more than the limit of "
+                            f"{MAX_PROGRAM_BYTES} bytes for a program")
+        with open(text, "rb") as f:
+            data = f.read(MAX_PROGRAM_BYTES + 1)
+    except FileNotFoundError:
+        raise UserError(f"{text}: no such program file") from None
+    except PermissionError:
+        raise UserError(f"{text}: permission denied") from None
+    except OSError as exc:
+        raise UserError(f"{text}: cannot read it ({(exc.strerror or str(exc)).lower()})") \
+            from None
+    except ValueError:  # an embedded NUL character
+        raise UserError(f"{text!r}: not a valid path") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise UserError(f"{text}: not UTF-8 text (byte {exc.start}); neither an assembly "
+                        "source nor an object file") from None
+
+
+def object_from_text(text: str, where: str) -> Program:
+    """An assembled :class:`Program` from the JSON text of an object file.
+
+    Parameters
+    ----------
+    text : str
+        The file's content.
+    where : str
+        The file's name, for the messages.
+
+    Returns
+    -------
+    ais5000.Program
+        The program.
+
+    Raises
+    ------
+    host.errors.UserError
+        If the text is not JSON or not a valid object file.
+
+    Examples
+    --------
+    >>> object_from_text("{", "a.aso")
+    Traceback (most recent call last):
+    ...
+    host.errors.UserError: a.aso: not an ais5000 object file (invalid JSON: ... at line 1)
+    """
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise UserError(f"{where}: not an ais5000 object file (invalid JSON: {exc.msg} at "
+                        f"line {exc.lineno})") from None
+    except RecursionError:
+        raise UserError(f"{where}: not an ais5000 object file (JSON nested too "
+                        "deeply)") from None
+    try:
+        return Program.from_dict(data)
+    except (ValueError, TypeError, KeyError, AttributeError, IndexError) as exc:
+        raise UserError(f"{where}: not a valid ais5000 object file ({exc})") from None
+
+
+def _include_kw(include_path: Sequence[str | os.PathLike] | None) -> dict[str, Any]:
+    return {} if include_path is None else {"include_path": list(include_path)}
+
+
+def _looks_like_path(program: str | os.PathLike) -> bool:
+    if isinstance(program, os.PathLike):
+        return True
+    text = str(program)
+    return "\n" not in text and (os.path.sep in text or text.endswith(_PATH_SUFFIXES)
+                                 or os.path.lexists(text))
+
+
+def load_program(program: Program | str | os.PathLike, *,
+                 params: Mapping[str, int] | None = None,
+                 shape: tuple[int, int] | None = None,
+                 include_path: Sequence[str | os.PathLike] | None = None) -> Program:
     """Resolve ``program`` to an assembled :class:`Program`.
 
-    ``program`` is a Program, a path to an ``.asm`` source or an ``ais5000 asm`` object
-    file, the name of a bundled program (``programs/``), or source text (anything with a
-    newline).  ``ROWS`` / ``COLS`` are filled from ``shape`` where the source declares them
-    and ``params`` does not give them.
+    Parameters
+    ----------
+    program : Program, str or os.PathLike
+        A Program; a path to a program file (an assembly source or an ``ais5000 asm``
+        object file: the content decides, an object file is JSON starting with ``{``);
+        the name of a bundled program (``programs/``); or source text (anything with a
+        newline).
+    params : mapping, optional
+        Values of ``.param`` names.
+    shape : (rows, cols), optional
+        The inputs' shape: fills ``ROWS`` / ``COLS`` where the source declares them and
+        ``params`` does not give them.
+    include_path : sequence of paths, optional
+        Folders searched for ``.include`` files (passed to the assembler only if given).
+
+    Returns
+    -------
+    ais5000.Program
+        The assembled program.
+
+    Raises
+    ------
+    host.errors.UserError
+        For a missing or unreadable file, an unknown bundled name, params for an object
+        file, or ``ROWS``/``COLS`` needed but not known.
+    asm.AsmError
+        For an error in the source.
+
+    Examples
+    --------
+    >>> load_program("invert", shape=(4, 8)).name
+    'invert.asm'
+    >>> len(load_program(".plane P, 1\\nhalt\\n"))
+    1
     """
     params = dict(params or {})
     if isinstance(program, Program):
@@ -60,58 +238,53 @@ def load_program(program, *, params: Mapping[str, int] | None = None,
     if not isinstance(program, (str, os.PathLike)):
         raise UserError(f"program must be a path, a bundled program name, source text or a "
                         f"Program, not {type(program).__name__}")
-    text = str(program)
     path: str | None = None
-    if isinstance(program, os.PathLike) or ("\n" not in text and (
-            text.endswith((".asm", ".aso", ".json", ".inc")) or os.path.sep in text)):
-        p = Path(text)
-        if not p.is_file():
-            raise UserError(f"{p}: no such program file")
-        if p.suffix in (".aso", ".json"):
-            return _load_object(p, params)
-        path = str(p)
-        source = p.read_text(encoding="utf-8", errors="replace")
-    elif "\n" not in text:
-        ref = bundled.path(text)
+    if _looks_like_path(program):
+        path = os.fspath(program)
+        source = read_program_text(path)
+        if is_object_text(source):
+            if params:
+                raise UserError(f"{path}: an object file is already assembled; --param "
+                                "does not apply")
+            return object_from_text(source, path)
+    elif "\n" not in str(program):
+        ref = bundled.path(str(program))
         if ref is None:
-            raise UserError(f"no program file or bundled program named {text!r} "
+            raise UserError(f"no program file or bundled program named {str(program)!r} "
                             f"(bundled: {', '.join(bundled.names()) or 'none'})")
         path = str(ref)
         source = ref.read_text(encoding="utf-8")
     else:
-        source = text
-    declared = asm.declared_params(source, path=path)
+        source = str(program)
+    _fill_shape_params(source, path, params, shape, include_path)
+    return asm.assemble(source, params=params, path=path, **_include_kw(include_path))
+
+
+def _fill_shape_params(source: str, path: str | None, params: dict[str, int],
+                       shape: tuple[int, int] | None,
+                       include_path: Sequence[str | os.PathLike] | None) -> None:
+    declared = asm.declared_params(source, path=path, **_include_kw(include_path))
     if shape is not None:
         for name, value in zip(SHAPE_PARAMS, shape):
             if name in declared and name not in params:
                 params[name] = int(value)
-    else:
-        for name in SHAPE_PARAMS:
-            if declared.get(name, 0) is None and name not in params:
-                raise UserError(f"{name} comes from the input images' shape and no input image "
-                                f"was given: supply the program's inputs, or set {name} "
-                                f"(--param {name}=N, params={{'{name}': N}})")
-    return asm.assemble(source, params=params, path=path)
-
-
-def _load_object(path: Path, params) -> Program:
-    if params:
-        raise UserError(f"{path}: an object file is already assembled; --param does not apply")
-    try:
-        return Program.from_dict(json.loads(path.read_text(encoding="utf-8")))
-    except (ValueError, UnicodeDecodeError) as exc:
-        raise UserError(f"{path}: {exc}") from None
+        return
+    for name in SHAPE_PARAMS:
+        if declared.get(name, 0) is None and name not in params:
+            raise UserError(f"{name} comes from the input images' shape and no input image "
+                            f"was given: supply the program's inputs, or set {name} "
+                            f"(--param {name}=N on the command line)")
 
 
 def _input_shape(inputs: Mapping[str, np.ndarray]) -> tuple[int, int] | None:
     for value in inputs.values():
         arr = np.asarray(value)
         if arr.ndim == 2:
-            return arr.shape
+            return (int(arr.shape[0]), int(arr.shape[1]))
     return None
 
 
-def _check_plane_input(name: str, value, bits: int, rows: int, pes: int) -> np.ndarray:
+def _check_plane_input(name: str, value: Any, bits: int, rows: int, pes: int) -> np.ndarray:
     arr = np.asarray(value)
     if arr.ndim != 2:
         raise UserError(f"input {name}: expected a 2-D image, got shape {arr.shape}")
@@ -119,22 +292,14 @@ def _check_plane_input(name: str, value, bits: int, rows: int, pes: int) -> np.n
         raise UserError(f"input {name}: the image is empty (shape {arr.shape})")
     if arr.shape[0] != rows:
         raise UserError(f"input {name}: the image has {arr.shape[0]} rows but the program's "
-                        f"plane {name} has {rows} (pass params={{'ROWS': {arr.shape[0]}}})")
+                        f"plane {name} has {rows} (set ROWS={arr.shape[0]}: --param "
+                        f"ROWS={arr.shape[0]})")
     if arr.shape[1] > pes:
         raise UserError(f"input {name}: the image is {arr.shape[1]} columns wide but the "
                         f"machine has {pes} PEs (use a machine with more PEs, or the strip "
                         "wrappers of host.morphology)")
     if bits == 1:
-        if arr.dtype == bool:
-            return arr
-        if not (np.issubdtype(arr.dtype, np.integer)):
-            raise UserError(f"input {name}: a binary plane needs a bool or integer array, "
-                            f"not {arr.dtype}")
-        if arr.size and (arr.min() < 0 or arr.max() > 1):
-            raise UserError(f"input {name}: a binary plane is expected but the image has "
-                            f"values {arr.min()}..{arr.max()}; threshold it first "
-                            f"(e.g. image > 127)")
-        return arr.astype(bool)
+        return _binary_input(name, arr)
     if arr.dtype == bool or not np.issubdtype(arr.dtype, np.integer):
         raise UserError(f"input {name}: a {bits}-bit plane needs an unsigned integer image "
                         f"(uint8 for 8 bits), not {arr.dtype}")
@@ -144,12 +309,163 @@ def _check_plane_input(name: str, value, bits: int, rows: int, pes: int) -> np.n
     return arr
 
 
-def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
+def _binary_input(name: str, arr: np.ndarray) -> np.ndarray:
+    if arr.dtype == bool:
+        return arr
+    if not (np.issubdtype(arr.dtype, np.integer)):
+        raise UserError(f"input {name}: a binary plane needs a bool or integer array, "
+                        f"not {arr.dtype}")
+    if arr.size and (arr.min() < 0 or arr.max() > 1):
+        raise UserError(f"input {name}: a binary plane is expected but the image has "
+                        f"values {arr.min()}..{arr.max()}; threshold it first "
+                        f"(e.g. image > 127)")
+    return arr.astype(bool)
+
+
+def check_max_cycles(max_cycles: int | None) -> None:
+    """Refuse a cycle budget outside 1..:data:`MAX_CYCLES_LIMIT`.
+
+    Parameters
+    ----------
+    max_cycles : int or None
+        The budget (None: the default).
+
+    Raises
+    ------
+    host.errors.UserError
+        If it is not an integer in the range.
+
+    Examples
+    --------
+    >>> check_max_cycles(1000)
+    >>> check_max_cycles(-5)
+    Traceback (most recent call last):
+    ...
+    host.errors.UserError: max_cycles -5 is outside 1..1000000000000
+    """
+    if max_cycles is None:
+        return
+    if isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer)) \
+            or not 1 <= max_cycles <= MAX_CYCLES_LIMIT:
+        raise UserError(f"max_cycles {max_cycles!r} is outside 1..{MAX_CYCLES_LIMIT}")
+
+
+def _check_inputs_named(prog: Program, inputs: Mapping[str, Any]) -> None:
+    unknown = [n for n in inputs if n not in prog.inputs]
+    if unknown:
+        raise UserError(f"unknown input {unknown[0]!r} (the program's inputs are: "
+                        f"{', '.join(prog.inputs) or 'none'})")
+    missing = [n for n in prog.inputs if n not in inputs]
+    if missing:
+        raise UserError(f"input {missing[0]!r} is not supplied (the program's inputs are: "
+                        f"{', '.join(prog.inputs)})")
+
+
+def _make_machine(prog: Program, pes: int, mem_bits: int | None) -> Machine:
+    if mem_bits is None:
+        mem_bits = max(32768, prog.mem_required)
+    try:
+        machine = Machine(pes=pes, mem_bits=mem_bits)
+    except (ValueError, TypeError) as exc:
+        raise UserError(str(exc)) from None
+    if prog.mem_required > mem_bits:
+        raise UserError(f"the program needs {prog.mem_required} bits of PE memory but the "
+                        f"machine has {mem_bits}")
+    machine.load(prog)
+    return machine
+
+
+def _write_inputs(machine: Machine, prog: Program, inputs: Mapping[str, Any],
+                  width: int | None) -> int:
+    """Write the inputs through the host port; the outputs' width."""
+    out_width = width
+    for name in prog.inputs:
+        plane = prog.planes[name]
+        arr = _check_plane_input(name, inputs[name], plane.bits, plane.rows, machine.pes)
+        if out_width is None:
+            out_width = arr.shape[1]
+        if plane.bits == 1:
+            machine.write_plane(plane.address, arr)
+        else:
+            machine.write_planes(plane.address, plane.rows + 2, arr, plane.bits)
+    return machine.pes if out_width is None else out_width
+
+
+@dataclass
+class _Totals:
+    cycles: int = 0
+    instructions: int = 0
+    syncs: int = 0
+    wall: float = 0.0
+    executor: str | None = None
+
+
+def _run_slice(machine: Machine, budget: int, totals: _Totals, **kw: Any) -> str | None:
+    """One slice of at most ``budget`` cycles: "halt", "sync", or None (budget reached)."""
+    c0, i0, t0 = machine.cycles, machine.instructions, time.perf_counter()
+    try:
+        st = machine.run(max_cycles=budget, **kw)
+    except MachineFault as exc:
+        if exc.kind != "budget":
+            raise
+        stop = None
+    else:
+        stop = st.stop
+        totals.executor = st.executor
+    totals.cycles += machine.cycles - c0
+    totals.instructions += machine.instructions - i0
+    totals.wall += time.perf_counter() - t0
+    return stop
+
+
+def _budget_fault(machine: Machine, prog: Program, budget: int) -> MachineFault:
+    pc = machine.pc
+    loc = prog.locations[pc] if 0 <= pc < len(prog) else None
+    return MachineFault("budget", f"cycle budget of {budget} cycles exceeded (the program "
+                                  "did not halt)", pc, loc, machine.cycles)
+
+
+def _run_to_halt(machine: Machine, prog: Program, budget: int,
+                 on_sync: Callable[[Machine], None] | None, **kw: Any) -> _Totals:
+    """Run in slices of :data:`SLICE_CYCLES` until ``halt``, handing over at every sync."""
+    totals = _Totals()
+    while True:
+        left = budget - totals.cycles
+        chunk = min(SLICE_CYCLES, left)
+        stop = _run_slice(machine, chunk, totals, **kw)
+        if stop == "halt":
+            break
+        if stop is None:
+            if chunk >= left:
+                raise _budget_fault(machine, prog, budget)
+            continue
+        totals.syncs += 1
+        if on_sync is not None:
+            on_sync(machine)
+    totals.executor = totals.executor or kw.get("executor") or "fast"
+    return totals
+
+
+def _read_outputs(machine: Machine, prog: Program, width: int) -> dict[str, np.ndarray]:
+    outputs = {}
+    for name in prog.outputs:
+        plane = prog.planes[name]
+        if plane.bits == 1:
+            outputs[name] = machine.read_plane(plane.address, plane.rows, width)
+        else:
+            outputs[name] = machine.read_planes(plane.address, plane.rows + 2, plane.rows,
+                                                width, plane.bits)
+    return outputs
+
+
+def run_program(program: Program | str | os.PathLike,
+                inputs: Mapping[str, np.ndarray] | None = None, *,
                 params: Mapping[str, int] | None = None, pes: int = 1024,
                 mem_bits: int | None = None, max_cycles: int | None = None,
-                width: int | None = None, trace=None, executor: str | None = None,
+                width: int | None = None, trace: Any = None, executor: str | None = None,
                 on_sync: Callable[[Machine], None] | None = None,
-                profile: bool = False) -> Result:
+                profile: bool = False,
+                include_path: Sequence[str | os.PathLike] | None = None) -> Result:
     """Assemble (if needed), load inputs, run to ``halt`` and read the outputs.
 
     Parameters
@@ -159,17 +475,28 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
     params : values for ``.param`` names; ``ROWS`` and ``COLS`` default to the inputs' shape.
     pes : number of PEs (a multiple of 8, 8..8192).
     mem_bits : bits of memory per PE (default: 32768, or more if the program needs it).
-    max_cycles : cycle budget (default :data:`ais5000.DEFAULT_MAX_CYCLES`).
+    max_cycles : cycle budget, 1..:data:`MAX_CYCLES_LIMIT` (default
+        :data:`ais5000.DEFAULT_MAX_CYCLES`, or :data:`TRACED_DEFAULT_MAX_CYCLES` with a
+        trace or a profile).  The machine runs in slices of :data:`SLICE_CYCLES` cycles, so
+        Ctrl-C stops a run quickly; the cycle counts are the same as in one call.
     width : columns of the outputs (default: the inputs' width, else ``pes``).
     trace : text file or callable for one trace line per instruction (traced executor).
     executor : "fast" or "traced".
     on_sync : called with the machine at every ``sync``; without it a ``sync`` just resumes.
     profile : count the cycles spent at every instruction (traced executor); the counts are
         in ``Result.profile`` (one entry per instruction) and :func:`profile_by_line`.
+    include_path : folders searched for ``.include`` files (passed on only if given).
 
     Returns
     -------
     Result
+
+    Raises
+    ------
+    host.errors.UserError
+        For bad inputs, parameters or machine sizes.
+    ais5000.MachineFault
+        If the program faults or runs past the budget.
 
     Examples
     --------
@@ -177,87 +504,61 @@ def run_program(program, inputs: Mapping[str, np.ndarray] | None = None, *,
     >>> from host import run_program
     >>> img = np.eye(4, dtype=bool)
     >>> r = run_program("invert", {"SRC": img}, pes=8)
-    >>> (r.outputs["DST"] == ~img).all()
+    >>> bool((r.outputs["DST"] == ~img).all())
     True
     """
+    check_max_cycles(max_cycles)
     inputs = dict(inputs or {})
-    shape = _input_shape(inputs)
-    prog = load_program(program, params=params, shape=shape)
-    unknown = [n for n in inputs if n not in prog.inputs]
-    if unknown:
-        raise UserError(f"unknown input {unknown[0]!r} (the program's inputs are: "
-                        f"{', '.join(prog.inputs) or 'none'})")
-    missing = [n for n in prog.inputs if n not in inputs]
-    if missing:
-        raise UserError(f"input {missing[0]!r} is not supplied (the program's inputs are: "
-                        f"{', '.join(prog.inputs)})")
-    if mem_bits is None:
-        mem_bits = max(32768, prog.mem_required)
-    try:
-        machine = Machine(pes=pes, mem_bits=mem_bits)
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
-    if prog.mem_required > mem_bits:
-        raise UserError(f"the program needs {prog.mem_required} bits of PE memory but the "
-                        f"machine has {mem_bits}")
-    machine.load(prog)
+    prog = load_program(program, params=params, shape=_input_shape(inputs),
+                        include_path=include_path)
+    _check_inputs_named(prog, inputs)
+    machine = _make_machine(prog, pes, mem_bits)
     t0 = time.perf_counter()
-    out_width = width
-    for name in prog.inputs:
-        plane = prog.planes[name]
-        arr = _check_plane_input(name, inputs[name], plane.bits, plane.rows, pes)
-        if out_width is None:
-            out_width = arr.shape[1]
-        if plane.bits == 1:
-            machine.write_plane(plane.address, arr)
-        else:
-            machine.write_planes(plane.address, plane.rows + 2, arr, plane.bits)
-    if out_width is None:
-        out_width = pes
+    out_width = _write_inputs(machine, prog, inputs, width)
     counts = np.zeros(len(prog), dtype=np.int64) if profile else None
-    cycles = 0
-    instructions = 0
-    syncs = 0
-    run_wall = 0.0
-    used = None
-    while True:
-        st = machine.run(max_cycles=None if max_cycles is None else max_cycles - cycles,
-                         trace=trace, executor=executor, profile=counts)
-        cycles += st.cycles
-        instructions += st.instructions
-        run_wall += st.wall_s
-        used = st.executor
-        if st.stop == "halt":
-            break
-        syncs += 1
-        if on_sync is not None:
-            on_sync(machine)
-    outputs = {}
-    for name in prog.outputs:
-        plane = prog.planes[name]
-        if plane.bits == 1:
-            outputs[name] = machine.read_plane(plane.address, plane.rows, out_width)
-        else:
-            outputs[name] = machine.read_planes(plane.address, plane.rows + 2, plane.rows,
-                                                out_width, plane.bits)
-    wall = time.perf_counter() - t0
+    if max_cycles is None:
+        traced = trace is not None or profile or executor == "traced"
+        max_cycles = TRACED_DEFAULT_MAX_CYCLES if traced else DEFAULT_MAX_CYCLES
+    totals = _run_to_halt(machine, prog, int(max_cycles), on_sync, trace=trace,
+                          executor=executor, profile=counts)
+    outputs = _read_outputs(machine, prog, out_width)
     stats = {
-        "cycles": cycles,
-        "instructions": instructions,
+        "cycles": totals.cycles,
+        "instructions": totals.instructions,
         "io_cycles": machine.io_cycles,
-        "wall_s": wall,
-        "run_wall_s": run_wall,
-        "hw_s": cycles / CLOCK_HZ,
+        "wall_s": time.perf_counter() - t0,
+        "run_wall_s": totals.wall,
+        "hw_s": totals.cycles / CLOCK_HZ,
         "io_hw_s": machine.io_cycles / CLOCK_HZ,
-        "syncs": syncs,
-        "executor": used,
+        "syncs": totals.syncs,
+        "executor": totals.executor,
         "pes": pes,
     }
     return Result(outputs=outputs, stats=stats, program=prog, machine=machine, profile=counts)
 
 
 def profile_by_line(program: Program, counts: np.ndarray) -> list[tuple[str, int, str, int]]:
-    """Cycles per source line: (file, line, text, cycles), in program order, lines that ran."""
+    """Cycles per source line: (file, line, text, cycles), in program order, lines that ran.
+
+    Parameters
+    ----------
+    program : ais5000.Program
+        The program that ran.
+    counts : numpy.ndarray
+        Cycles per instruction (``Result.profile``).
+
+    Returns
+    -------
+    list of (str, int, str, int)
+        One entry per source line that spent cycles.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = run_program("invert", {"SRC": np.eye(2, dtype=bool)}, pes=8, profile=True)
+    >>> sum(c for *_, c in profile_by_line(r.program, r.profile)) == r.stats["cycles"]
+    True
+    """
     totals: dict[tuple[str, int], list] = {}
     for pc, cycles in enumerate(counts):
         loc = program.locations[pc]
@@ -267,6 +568,25 @@ def profile_by_line(program: Program, counts: np.ndarray) -> list[tuple[str, int
 
 
 def format_stats(stats: dict) -> str:
+    """One line of run statistics (cycles, instructions, I/O, hardware and emulator time).
+
+    Parameters
+    ----------
+    stats : dict
+        ``Result.stats``.
+
+    Returns
+    -------
+    str
+        The line.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = run_program("invert", {"SRC": np.eye(2, dtype=bool)}, pes=8)
+    >>> format_stats(r.stats).startswith("cycles ")
+    True
+    """
     return (f"cycles {stats['cycles']}  instructions {stats['instructions']}  "
             f"io_cycles {stats['io_cycles']}  hardware {stats['hw_s'] * 1e3:.3f} ms at 10 MHz "
             f"(+{stats['io_hw_s'] * 1e3:.3f} ms I/O)  emulator {stats['wall_s'] * 1e3:.1f} ms")
