@@ -2,7 +2,8 @@
 
 Every command and function that turns a file into a plane or an 8-bit image goes through
 here, so that a threshold means the same everywhere: a pixel is set when its value is
-greater than the threshold (``image > T``), as with ``image > skimage.filters.threshold_otsu(image)``.
+greater than the threshold (``image > T``), as with
+``image > skimage.filters.threshold_otsu(image)``.
 
 Files are read by content, not by suffix: a ``.npy`` array starts with ``\\x93NUMPY``,
 anything else is decoded with Pillow.  Sizes are bounded before decoding
@@ -290,10 +291,10 @@ def check_output_image(path: str | os.PathLike, what: str = "output") -> Path:
 
     Examples
     --------
-    >>> check_output_image("result.jpg")
+    >>> check_output_image("result.jpg")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    host.errors.UserError: output result.jpg: JPEG is lossy and would change the result; write .png or .npy
+    host.errors.UserError: output result.jpg: JPEG is lossy and would change the result; ...
     """
     suffix = Path(os.fspath(path)).suffix.lower()
     if suffix in LOSSY_SUFFIXES:

@@ -119,6 +119,8 @@ def read_program_text(path: str | os.PathLike) -> str:
                             f"{MAX_PROGRAM_BYTES} bytes for a program")
         with open(text, "rb") as f:
             data = f.read(MAX_PROGRAM_BYTES + 1)
+    except UserError:
+        raise
     except FileNotFoundError:
         raise UserError(f"{text}: no such program file") from None
     except PermissionError:
@@ -172,8 +174,11 @@ def object_from_text(text: str, where: str) -> Program:
                         "deeply)") from None
     try:
         return Program.from_dict(data)
-    except (ValueError, TypeError, KeyError, AttributeError, IndexError) as exc:
-        raise UserError(f"{where}: not a valid ais5000 object file ({exc})") from None
+    except ValueError as exc:
+        raise UserError(f"{where}: {exc}") from None
+    except (TypeError, KeyError, AttributeError, IndexError) as exc:
+        raise UserError(f"{where}: malformed ais5000 object file ({type(exc).__name__}: "
+                        f"{exc})") from None
 
 
 def _include_kw(include_path: Sequence[str | os.PathLike] | None) -> dict[str, Any]:

@@ -120,8 +120,8 @@ def test_an_assembly_error_exits_2_with_its_place_first_and_writes_nothing(tmp_p
 
 
 @pytest.mark.parametrize("args, needle", [
-    (["asm", "missing.asm"], "missing.asm: no such file"),
-    (["disasm", "missing.aso"], "missing.aso: no such file"),
+    (["asm", "missing.asm"], "missing.asm: no such program file"),
+    (["disasm", "missing.aso"], "missing.aso: no such program file"),
 ])
 def test_a_missing_file_exits_2(args, needle, capsys):
     assert_clean_failure(*run(args, capsys), needle)
@@ -156,7 +156,5 @@ def test_the_installed_command_line_shows_no_traceback_for_bad_input(tmp_path):
 
 def test_asm_and_disasm_have_help(capsys):
     for command in ("asm", "disasm"):
-        with pytest.raises(SystemExit) as info:
-            main([command, "--help"])
-        assert info.value.code == 0
+        assert main([command, "--help"]) == 0
         assert "FILE" in capsys.readouterr().out

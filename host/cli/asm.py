@@ -2,21 +2,49 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
 import re
 import sys
-from pathlib import Path
+from typing import Any
 
 import asm
 from ais5000.program import Program
+from host.cli import add_include_dir, include_path
 from host.errors import UserError
-from host.files import atomic_write_json
+from host.files import atomic_write_json, check_output_path
+from host.runner import is_object_text, object_from_text, read_program_text
+
+#: Suffixes an object file may have.
+OBJECT_SUFFIXES = (".aso", ".json")
 
 _PARAM = re.compile(r"([A-Za-z_.][A-Za-z0-9_.]*)=(.*)\Z")
 
 
 def parse_params(items: list[str] | None) -> dict[str, int]:
-    """``["ROWS=64", "K=0x10"]`` -> ``{"ROWS": 64, "K": 16}``; UserError naming a bad one."""
+    """``["ROWS=64", "K=0x10"]`` -> ``{"ROWS": 64, "K": 16}``; UserError naming a bad one.
+
+    Parameters
+    ----------
+    items : list of str or None
+        The ``--param`` values as given.
+
+    Returns
+    -------
+    dict
+        Name -> integer.
+
+    Raises
+    ------
+    host.errors.UserError
+        For a malformed item, a value that is not an integer, or a name given twice.
+
+    Examples
+    --------
+    >>> parse_params(["ROWS=64", "K=0x10"])
+    {'ROWS': 64, 'K': 16}
+    """
     params: dict[str, int] = {}
     for item in items or []:
         m = _PARAM.match(item)
@@ -34,37 +62,52 @@ def parse_params(items: list[str] | None) -> dict[str, int]:
     return params
 
 
-def _read_object(path: Path, text: str) -> Program:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise UserError(f"{path}: not an ais5000 object file (invalid JSON: {exc.msg} at "
-                        f"line {exc.lineno})") from None
-    try:
-        return Program.from_dict(data)
-    except ValueError as exc:
-        raise UserError(f"{path}: {exc}") from None
+def load_program(path: str, params: dict[str, int] | None = None,
+                 include_path: list[str] | None = None) -> Program:
+    """An object file (JSON starting with ``{``) or an assembly source, by content.
 
+    The same rule as :func:`host.runner.load_program` for files.
 
-def load_program(path: str, params: dict[str, int] | None = None) -> Program:
-    """An object file (JSON from ``asm -o``) or an assembly source, by content."""
-    p = Path(path)
-    if not p.exists():
-        raise UserError(f"{path}: no such file")
-    if p.is_dir():
-        raise UserError(f"{path}: is a folder, not a program")
-    try:
-        text = p.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise UserError(f"{path}: not UTF-8 text (neither a source nor an object file)") from None
-    except OSError as exc:
-        raise UserError(f"{path}: cannot read it ({exc.strerror or exc})") from None
-    if text.lstrip().startswith("{"):
+    Parameters
+    ----------
+    path : str
+        The file.
+    params : dict, optional
+        ``.param`` values (sources only).
+    include_path : list of str, optional
+        Folders searched for ``.include`` files (passed on only if given).
+
+    Returns
+    -------
+    ais5000.Program
+        The program.
+
+    Raises
+    ------
+    host.errors.UserError
+        For an unreadable file, a bad object file, or params with an object file.
+    asm.AsmError
+        For an error in a source.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> p = os.path.join(tempfile.mkdtemp(), "h.asm")
+    >>> _ = open(p, "w").write("halt\\n")
+    >>> len(load_program(p))
+    1
+    """
+    text = read_program_text(path)
+    if is_object_text(text):
         if params:
             raise UserError(f"{path}: --param applies to sources; an object file is "
                             "already assembled")
-        return _read_object(p, text)
-    return asm.assemble(text, params=params, path=str(path))
+        return object_from_text(text, path)
+    return asm.assemble(text, params=params, path=str(path), **_include_kw(include_path))
+
+
+def _include_kw(include_path: list[str] | None) -> dict[str, Any]:
+    return {} if include_path is None else {"include_path": include_path}
 
 
 def _summary(program: Program, out: str | None) -> dict:
@@ -82,14 +125,49 @@ def _summary(program: Program, out: str | None) -> dict:
     }
 
 
-def cmd_asm(args) -> int:
+def cmd_asm(args: argparse.Namespace) -> int:
+    """``ais5000 asm``: assemble, then write the object file / print a listing or summary.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    host.errors.UserError
+        For a bad file, parameter or output path (checked before assembling).
+    asm.AsmError
+        For an error in the source.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.cli import main
+    >>> p = os.path.join(tempfile.mkdtemp(), "h.asm")
+    >>> _ = open(p, "w").write("halt\\n")
+    >>> main(["asm", p])  # doctest: +ELLIPSIS
+    h.asm: 1 instructions, no planes
+    0
+    """
     params = parse_params(args.param)
-    path = Path(args.file)
-    if not path.exists():
-        raise UserError(f"{args.file}: no such file")
-    program = asm.assemble_file(args.file, params=params)
     if args.output:
-        atomic_write_json(args.output, program.to_dict())
+        target = check_output_path(args.output, suffixes=OBJECT_SUFFIXES, what="--output")
+        if target.exists() and os.path.exists(args.file) and os.path.samefile(target, args.file):
+            raise UserError(f"--output {args.output}: the same file as the source {args.file}")
+    text = read_program_text(args.file)
+    if is_object_text(text):
+        raise UserError(f"{args.file}: an object file, not an assembly source (it is already "
+                        "assembled; 'ais5000 disasm' prints it)")
+    program = asm.assemble(text, params=params, path=str(args.file),
+                           **_include_kw(include_path(args)))
+    if args.output:
+        atomic_write_json(args.output, program.to_dict(), what="--output")
     if args.json:
         info = _summary(program, args.output)
         if args.listing:
@@ -105,9 +183,37 @@ def cmd_asm(args) -> int:
     return 0
 
 
-def cmd_disasm(args) -> int:
+def cmd_disasm(args: argparse.Namespace) -> int:
+    """``ais5000 disasm``: print assembly text for an object file or a source.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    host.errors.UserError
+        For a bad file or parameter.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.cli import main
+    >>> p = os.path.join(tempfile.mkdtemp(), "h.asm")
+    >>> _ = open(p, "w").write("halt\\n")
+    >>> main(["disasm", p])  # doctest: +ELLIPSIS
+    ; disassembly of h.asm (1 instructions) by asm.disassemble
+            halt ...
+    0
+    """
     params = parse_params(args.param)
-    program = load_program(args.file, params)
+    program = load_program(args.file, params, include_path(args))
     text = asm.disassemble(program)
     if args.json:
         print(json.dumps({"program": program.name, "instructions": len(program),
@@ -117,20 +223,38 @@ def cmd_disasm(args) -> int:
     return 0
 
 
-def register(subparsers) -> None:
-    """Add ``asm`` and ``disasm`` to the ``ais5000`` command line."""
+def register(subparsers: Any) -> None:
+    """Add ``asm`` and ``disasm`` to the ``ais5000`` command line.
+
+    Parameters
+    ----------
+    subparsers : argparse subparsers action
+        From ``parser.add_subparsers()``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> parser = argparse.ArgumentParser(prog="ais5000")
+    >>> register(parser.add_subparsers())
+    >>> parser.parse_args(["asm", "a.asm", "-I", "lib"]).include_dir
+    ['lib']
+    """
     p = subparsers.add_parser(
         "asm", help="assemble a source file (object file, listing)",
         description="Assemble an AIS-5000 assembly source. Exit 2 with file:line:column on "
                     "an error.")
     p.add_argument("file", metavar="FILE", help="assembly source (.asm)")
-    p.add_argument("-o", "--output", metavar="OUT.aso",
-                   help="write the object file (JSON of the program)")
+    p.add_argument("-o", "--output", metavar="OUT.aso", default=None,
+                   help="write the object file (JSON of the program; .aso or .json; "
+                        "default: %(default)s, none)")
     p.add_argument("--listing", action="store_true",
-                   help="print address, encoding, cycles, file:line and source per instruction")
+                   help="print address, encoding, cycles, file:line and source per instruction "
+                        "(default %(default)s)")
     p.add_argument("--param", action="append", metavar="K=V",
-                   help="value for a .param of the program (repeatable)")
-    p.add_argument("--json", action="store_true", help="print a JSON summary")
+                   help="value for a .param of the program (repeatable; default: none)")
+    p.add_argument("--json", action="store_true",
+                   help="print a JSON summary (default %(default)s)")
+    add_include_dir(p)
     p.set_defaults(func=cmd_asm)
 
     d = subparsers.add_parser(
@@ -138,6 +262,8 @@ def register(subparsers) -> None:
         description="Print assembly text that assembles back to the same words.")
     d.add_argument("file", metavar="FILE", help="object file (from asm -o) or .asm source")
     d.add_argument("--param", action="append", metavar="K=V",
-                   help="value for a .param when FILE is a source (repeatable)")
-    d.add_argument("--json", action="store_true", help="print the text inside a JSON object")
+                   help="value for a .param when FILE is a source (repeatable; default: none)")
+    d.add_argument("--json", action="store_true",
+                   help="print the text inside a JSON object (default %(default)s)")
+    add_include_dir(d)
     d.set_defaults(func=cmd_disasm)
