@@ -110,12 +110,6 @@ def check_output_path(path: str | os.PathLike, *, suffixes: Sequence[str] | None
     given = Path(text)
     if text.endswith(os.sep) or given.is_dir():
         raise UserError(f"{what} {text}: is a folder, not a file")
-    if suffixes is not None:
-        suffix = given.suffix.lower()
-        if suffix not in suffixes:
-            shown = repr(suffix) if suffix else "no suffix"
-            raise UserError(f"{what} {text}: unknown output suffix {shown} "
-                            f"(write {' or '.join(suffixes)})")
     target = Path(os.path.realpath(text))
     try:
         st = os.stat(target)
@@ -130,6 +124,11 @@ def check_output_path(path: str | os.PathLike, *, suffixes: Sequence[str] | None
         if st.st_nlink > 1:
             raise UserError(f"{what} {text}: the file has {st.st_nlink} hard links; replacing "
                             "it would break them (remove it first or choose another name)")
+    if suffixes is not None:
+        suffix = given.suffix.lower()
+        if suffix not in suffixes:
+            shown = f"unknown output suffix {suffix!r}" if suffix else "no suffix"
+            raise UserError(f"{what} {text}: {shown} (write {' or '.join(suffixes)})")
     folder = target.parent
     if not folder.is_dir():
         raise UserError(f"{what} {text}: the folder {given.parent} does not exist")

@@ -198,8 +198,9 @@ def _read_image(f: BinaryIO, text: str) -> np.ndarray:
             raise UserError(f"{text}: a corrupt image ({exc})") from None
         width, height = img.size
         _check_shape(text, (height, width))
-        if getattr(img, "n_frames", 1) > 1:
-            raise UserError(f"{text}: the image has {img.n_frames} frames; give a single image")
+        frames = int(getattr(img, "n_frames", 1))
+        if frames > 1:
+            raise UserError(f"{text}: the image has {frames} frames; give a single image")
         try:
             img.load()
             return _image_array(img, text)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import stat
@@ -50,9 +51,15 @@ MAX_CYCLES_LIMIT = 10**12
 #: Default cycle budget of a run with a trace or a profile (the traced executor runs
 #: about a million cycles a second and writes a line per instruction).
 TRACED_DEFAULT_MAX_CYCLES = 10_000_000
-#: The machine runs in slices of at most this many cycles, so that Ctrl-C (which Python
-#: delivers between slices) stops a fast run within a fraction of a second.
-SLICE_CYCLES = 10_000_000
+#: The machine runs in slices, so that Ctrl-C (which Python delivers between slices) stops a
+#: fast run within a fraction of a second: the first slice is :data:`SLICE_CYCLES` cycles,
+#: then each slice is sized from the last one's speed to take about :data:`SLICE_SECONDS`
+#: (between :data:`MIN_SLICE_CYCLES` and :data:`MAX_SLICE_CYCLES`).  Slicing changes no
+#: result and no cycle count.
+SLICE_CYCLES = 1_000_000
+SLICE_SECONDS = 0.1
+MIN_SLICE_CYCLES = 10_000
+MAX_SLICE_CYCLES = 100_000_000
 _PATH_SUFFIXES = (".asm", ".aso", ".json", ".inc", ".s", ".txt")
 
 
@@ -181,8 +188,47 @@ def object_from_text(text: str, where: str) -> Program:
                         f"{exc})") from None
 
 
-def _include_kw(include_path: Sequence[str | os.PathLike] | None) -> dict[str, Any]:
-    return {} if include_path is None else {"include_path": list(include_path)}
+def include_kwargs(func: Callable[..., Any],
+                   include_path: Sequence[str | os.PathLike] | None, *,
+                   required: bool = True) -> dict[str, Any]:
+    """``{"include_path": [...]}`` for ``func`` when given (``{}`` when None).
+
+    Parameters
+    ----------
+    func : callable
+        The assembler function that will receive it (``asm.assemble`` ...).
+    include_path : sequence of paths or None
+        The ``-I`` folders.
+    required : bool
+        Whether ``func`` must take them (else they are left out when it does not).
+
+    Returns
+    -------
+    dict
+        Keyword arguments to pass on.
+
+    Raises
+    ------
+    host.errors.UserError
+        If folders are given but ``func`` takes no ``include_path``.
+
+    Examples
+    --------
+    >>> include_kwargs(asm.assemble, None)
+    {}
+    """
+    if include_path is None:
+        return {}
+    try:
+        takes = "include_path" in inspect.signature(func).parameters
+    except (TypeError, ValueError):
+        takes = True
+    if not takes and not required:
+        return {}
+    if not takes:
+        raise UserError("--include-dir: this version of the assembler does not search "
+                        "include folders (asm.assemble has no include_path)")
+    return {"include_path": [os.fspath(d) for d in include_path]}
 
 
 def _looks_like_path(program: str | os.PathLike) -> bool:
@@ -262,13 +308,16 @@ def load_program(program: Program | str | os.PathLike, *,
     else:
         source = str(program)
     _fill_shape_params(source, path, params, shape, include_path)
-    return asm.assemble(source, params=params, path=path, **_include_kw(include_path))
+    return asm.assemble(source, params=params, path=path,
+                        **include_kwargs(asm.assemble, include_path))
 
 
 def _fill_shape_params(source: str, path: str | None, params: dict[str, int],
                        shape: tuple[int, int] | None,
                        include_path: Sequence[str | os.PathLike] | None) -> None:
-    declared = asm.declared_params(source, path=path, **_include_kw(include_path))
+    declared = asm.declared_params(source, path=path,
+                                   **include_kwargs(asm.declared_params, include_path,
+                                                   required=False))
     if shape is not None:
         for name, value in zip(SHAPE_PARAMS, shape):
             if name in declared and name not in params:
@@ -430,14 +479,26 @@ def _budget_fault(machine: Machine, prog: Program, budget: int) -> MachineFault:
                                   "did not halt)", pc, loc, machine.cycles)
 
 
+def _next_slice(cycles: int, seconds: float, size: int) -> int:
+    """The next slice's size: about :data:`SLICE_SECONDS` at the last slice's speed."""
+    if cycles < size // 2:  # stopped early at a sync: keep the size
+        return size
+    rate = cycles / max(seconds, 1e-6)
+    target = int(rate * SLICE_SECONDS)
+    return max(MIN_SLICE_CYCLES, min(MAX_SLICE_CYCLES, target, 4 * size))
+
+
 def _run_to_halt(machine: Machine, prog: Program, budget: int,
                  on_sync: Callable[[Machine], None] | None, **kw: Any) -> _Totals:
-    """Run in slices of :data:`SLICE_CYCLES` until ``halt``, handing over at every sync."""
+    """Run in slices (see :data:`SLICE_CYCLES`) until ``halt``, handing over at every sync."""
     totals = _Totals()
+    size = SLICE_CYCLES
     while True:
         left = budget - totals.cycles
-        chunk = min(SLICE_CYCLES, left)
+        chunk = min(size, left)
+        c0, t0 = totals.cycles, time.perf_counter()
         stop = _run_slice(machine, chunk, totals, **kw)
+        size = _next_slice(totals.cycles - c0, time.perf_counter() - t0, size)
         if stop == "halt":
             break
         if stop is None:

@@ -324,6 +324,18 @@ def _quiet_stdout() -> None:
         os.dup2(devnull, sys.stdout.fileno())
 
 
+def _exit_now(code: int) -> None:
+    """Flush and leave at once (after Ctrl-C, interpreter shutdown takes ~0.6 s with numba).
+
+    Nothing is left to clean up: outputs are written atomically and their temporary files
+    were removed while the interrupt unwound.
+    """
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(code)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``ais5000`` command line.
 
@@ -364,6 +376,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except KeyboardInterrupt:
         print("ais5000: interrupted", file=sys.stderr)
+        if argv is None:  # the real command line: leave now, not after a slow shutdown
+            _exit_now(130)
         return 130
     except SystemExit as exc:  # --help and --version exit through argparse
         return exc.code if isinstance(exc.code, int) else 0

@@ -14,7 +14,7 @@ from ais5000.program import Program
 from host.cli import add_include_dir, include_path
 from host.errors import UserError
 from host.files import atomic_write_json, check_output_path
-from host.runner import is_object_text, object_from_text, read_program_text
+from host.runner import include_kwargs, is_object_text, object_from_text, read_program_text
 
 #: Suffixes an object file may have.
 OBJECT_SUFFIXES = (".aso", ".json")
@@ -103,11 +103,8 @@ def load_program(path: str, params: dict[str, int] | None = None,
             raise UserError(f"{path}: --param applies to sources; an object file is "
                             "already assembled")
         return object_from_text(text, path)
-    return asm.assemble(text, params=params, path=str(path), **_include_kw(include_path))
-
-
-def _include_kw(include_path: list[str] | None) -> dict[str, Any]:
-    return {} if include_path is None else {"include_path": include_path}
+    return asm.assemble(text, params=params, path=str(path),
+                        **include_kwargs(asm.assemble, include_path))
 
 
 def _summary(program: Program, out: str | None) -> dict:
@@ -165,7 +162,7 @@ def cmd_asm(args: argparse.Namespace) -> int:
         raise UserError(f"{args.file}: an object file, not an assembly source (it is already "
                         "assembled; 'ais5000 disasm' prints it)")
     program = asm.assemble(text, params=params, path=str(args.file),
-                           **_include_kw(include_path(args)))
+                           **include_kwargs(asm.assemble, include_path(args)))
     if args.output:
         atomic_write_json(args.output, program.to_dict(), what="--output")
     if args.json:

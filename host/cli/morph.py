@@ -8,11 +8,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Any
 
 import numpy as np
 
 from host import images as hio
 from host import morphology
+from host.cli import check_outputs, pes_count
 from host.errors import UserError
 
 BINARY_OPS = ("erode", "dilate", "opening", "closing", "hit_or_miss", "thin", "skeletonize",
@@ -23,7 +25,22 @@ WITH_FOOTPRINT = ("erode", "dilate", "opening", "closing", "hit_or_miss", "recon
                   "grey_erode", "grey_dilate")
 
 
-def register(sub) -> None:
+def register(sub: Any) -> None:
+    """Add ``morph`` to the ``ais5000`` command line.
+
+    Parameters
+    ----------
+    sub : argparse subparsers action
+        From ``parser.add_subparsers()``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> parser = argparse.ArgumentParser(prog="ais5000")
+    >>> register(parser.add_subparsers())
+    >>> parser.parse_args(["morph", "erode", "a.png", "b.png"]).footprint
+    'square:3'
+    """
     p = sub.add_parser(
         "morph", help="run a morphology operation on the emulated machine",
         description="Run a morphology operation on the emulated AIS-5000 and write the "
@@ -39,19 +56,25 @@ def register(sub) -> None:
     p.add_argument("output", metavar="OUTPUT", help="output image (PNG or .npy; distance "
                                                     "values above 255 need .npy)")
     p.add_argument("--footprint", "-f", default="square:3", metavar="SPEC",
-                   help="footprint (default square:3)")
+                   help="footprint (default %(default)s)")
     p.add_argument("--miss", default=None, metavar="SPEC",
                    help="hit_or_miss: the footprint that must be clear (default: the "
                         "complement of --footprint)")
     p.add_argument("--mask", default=None, metavar="PATH",
-                   help="reconstruct: the mask image")
+                   help="reconstruct: the mask image (default: %(default)s; required)")
     p.add_argument("--metric", default="chessboard",
-                   choices=("chessboard", "taxicab", "octagonal"), help="distance metric")
+                   choices=("chessboard", "taxicab", "octagonal"),
+                   help="distance metric (default %(default)s)")
     p.add_argument("--threshold", type=int, default=None, metavar="T",
-                   help="binary operations: take pixel > T as foreground")
-    p.add_argument("--pes", type=int, default=1024, help="number of PEs (default 1024)")
-    p.add_argument("--stats", action="store_true", help="print cycles and hardware time")
-    p.add_argument("--json", action="store_true", help="print the statistics as JSON")
+                   help="binary operations: take pixel > T as foreground (default: "
+                        "%(default)s, images must be 0/1 or 0/255)")
+    p.add_argument("--pes", type=pes_count, default=1024, metavar="N",
+                   help="number of PEs, a multiple of 8 from 8 to 8192; wider images run "
+                        "in strips (default %(default)s)")
+    p.add_argument("--stats", action="store_true",
+                   help="print cycles and hardware time (default %(default)s)")
+    p.add_argument("--json", action="store_true",
+                   help="print the statistics as JSON (default %(default)s)")
     p.set_defaults(func=handler)
 
 
@@ -59,12 +82,42 @@ def _binary(arr: np.ndarray, threshold: int | None, what: str) -> np.ndarray:
     return hio.to_plane(arr, threshold, what)
 
 
-def handler(args) -> int:
+def handler(args: argparse.Namespace) -> int:
+    """``ais5000 morph OP INPUT OUTPUT``: check the output, run the operation, write it.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    host.errors.UserError
+        For an unknown operation, a bad image or footprint, or an output path refused
+        (checked before running: PNG or .npy only, never a lossy format).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.cli import main
+    >>> folder = tempfile.mkdtemp()
+    >>> np.save(os.path.join(folder, "a.npy"), np.ones((3, 3), bool))
+    >>> main(["morph", "erode", f"{folder}/a.npy", f"{folder}/b.npy"])
+    0
+    >>> np.load(f"{folder}/b.npy").astype(int).tolist()
+    [[0, 0, 0], [0, 1, 0], [0, 0, 0]]
+    """
     op = args.op
     if op not in OPS:
         raise UserError(f"morph: unknown operation {op!r} (choose from {', '.join(OPS)})")
     if args.footprint != "square:3" and op not in WITH_FOOTPRINT:
         raise UserError(f"morph {op}: takes no --footprint")
+    check_outputs({"OUTPUT": args.output})
     image = hio.load_array(args.input)
     kw = dict(pes=args.pes, return_stats=True)
     if op in GREY_OPS:
@@ -93,7 +146,7 @@ def handler(args) -> int:
                         "write a .npy file")
     if op == "distance" and not args.output.lower().endswith(".npy"):
         out = np.where(out < 0, 0, out).astype(np.uint8)
-    hio.save_array(args.output, out)
+    hio.save_array(args.output, out, what="OUTPUT")
     record = {"op": op, "input": args.input, "output": args.output,
               "footprint": args.footprint if op in WITH_FOOTPRINT else None,
               "shape": list(out.shape), "pes": args.pes,

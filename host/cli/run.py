@@ -69,14 +69,15 @@ def parse_assignments(items: list[str] | None, what: str, *,
     """
     out: dict[str, Any] = {}
     for item in items or []:
-        name, sep, value = item.partition("=")
-        if not sep or not name or not value:
+        name, sep, text = item.partition("=")
+        if not sep or not name or not text:
             raise UserError(f"{what} {item!r} is malformed: write NAME=VALUE")
+        value: Any = text
         if integer:
             try:
-                value = int(value, 0)
+                value = int(text, 0)
             except ValueError:
-                raise UserError(f"{what} {item!r}: {value!r} is not an integer") from None
+                raise UserError(f"{what} {item!r}: {text!r} is not an integer") from None
         if name in out:
             raise UserError(f"{what} {name} is given twice")
         out[name] = value
