@@ -163,13 +163,18 @@ def _lossless_uint8(arr: np.ndarray, text: str, kind: str) -> np.ndarray:
     return arr.astype(np.uint8)
 
 
-def _image_array(img: Any, text: str) -> np.ndarray:
+def _sixteen_bit_tiles(img: Any) -> bool:
+    """Whether the file stores 16 bits a sample (Pillow would reduce colour ones to 8)."""
+    rawmodes = [t[3] if len(t) > 3 else "" for t in getattr(img, "tile", None) or []]
+    return any(";16" in str(r) for r in rawmodes)
+
+
+def _image_array(img: Any, text: str, sixteen: bool) -> np.ndarray:
     mode = img.mode
     if mode == "L":
         return np.asarray(img, dtype=np.uint8)
     if mode in _GREY_MODES:
-        rawmodes = [t[3] if len(t) > 3 else "" for t in getattr(img, "tile", [])]
-        if any(";16" in str(r) for r in rawmodes):
+        if sixteen:
             raise UserError(f"{text}: a 16-bit colour image is not supported; convert it to "
                             "an 8-bit grey image")
         return np.asarray(img.convert("L"), dtype=np.uint8)
@@ -201,9 +206,10 @@ def _read_image(f: BinaryIO, text: str) -> np.ndarray:
         frames = int(getattr(img, "n_frames", 1))
         if frames > 1:
             raise UserError(f"{text}: the image has {frames} frames; give a single image")
+        sixteen = _sixteen_bit_tiles(img)
         try:
             img.load()
-            return _image_array(img, text)
+            return _image_array(img, text, sixteen)
         except UserError:
             raise
         except (Image.DecompressionBombError, Image.DecompressionBombWarning):

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from host.files import atomic_write_bytes
+from host.files import atomic_write_bytes, check_output_path
 
 
 def pyplot() -> Any:
@@ -25,6 +25,11 @@ def pyplot() -> Any:
     -------
     module
         ``matplotlib.pyplot``.
+
+    Examples
+    --------
+    >>> pyplot().get_backend().lower()
+    'agg'
     """
     import matplotlib
 
@@ -47,7 +52,29 @@ def save_figure(fig: Any, path: str | os.PathLike, *, dpi: int = 100, tight: boo
         Resolution.
     tight : bool
         Crop to the drawn area (``bbox_inches="tight"``).
+
+    Raises
+    ------
+    host.errors.UserError
+        If the path is refused (see :func:`host.files.check_output_path`: a folder, a
+        special file, a missing folder ...); it is checked before drawing.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> plt = pyplot()
+    >>> fig, ax = plt.subplots()
+    >>> _ = ax.plot([0, 1], [0, 1], label="y = x")
+    >>> p = os.path.join(tempfile.mkdtemp(), "line.png")
+    >>> save_figure(fig, p)
+    >>> open(p, "rb").read(4)
+    b'\\x89PNG'
     """
+    try:
+        check_output_path(path, suffixes=(".png",), what="picture")
+    except BaseException:
+        pyplot().close(fig)
+        raise
     buf = io.BytesIO()
     try:
         fig.savefig(buf, format="png", dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
