@@ -75,7 +75,7 @@ def test_run_json_reports_cycles_and_io_cycles(work, capsys):
 
 
 def test_trace_prints_one_line_per_instruction_up_to_the_limit(work, capsys):
-    code, out, err = run_cli(capsys, "trace", "down.asm", "-i", "SRC=in.png", "--pes", "16",
+    code, out, _err = run_cli(capsys, "trace", "down.asm", "-i", "SRC=in.png", "--pes", "16",
                              "--limit", "4")
     assert code == 0
     lines = out.splitlines()
@@ -99,7 +99,8 @@ def test_trace_prints_one_line_per_instruction_up_to_the_limit(work, capsys):
      ["cycle budget of 5000 cycles exceeded", "at pc", "spin.asm:1", "cycle 5000",
       "--max-cycles"]),
     (["run", "down.asm", "-i", "SRC=in.png", "-o", "NOPE=out.png"], ["no such output"]),
-    (["run", "down.asm", "-i", "SRC=in.png", "--pes", "12"], ["argument --pes: 12 is not a multiple of 8"]),
+    (["run", "down.asm", "-i", "SRC=in.png", "--pes", "12"],
+     ["argument --pes: 12 is not a multiple of 8"]),
     (["demo", "nosuchdemo"], ["no demo named 'nosuchdemo'"]),
     (["frobnicate"], ["invalid choice"]),
 ])
@@ -109,8 +110,8 @@ def test_bad_input_exits_2_with_one_line_and_leaves_no_output_file(work, capsys,
     (work / "spin.asm").write_text("spin: b spin\n")
     before = set(p.name for p in work.iterdir())
     if argv[:2] == ["run", "down.asm"] and "-o" not in argv:
-        argv = argv + ["-o", "DST=result.png"]
-    code, out, err = run_cli(capsys, *argv)
+        argv = [*argv, "-o", "DST=result.png"]
+    code, _out, err = run_cli(capsys, *argv)
     assert_one_line_error(code, err, *fragments)
     after = set(p.name for p in work.iterdir())
     assert after == before, after - before
@@ -118,7 +119,7 @@ def test_bad_input_exits_2_with_one_line_and_leaves_no_output_file(work, capsys,
 
 def test_an_assembler_error_names_file_line_and_column_then_shows_a_caret(work, capsys):
     (work / "bad.asm").write_text("halt\n  frob a, b\n")
-    code, out, err = run_cli(capsys, "run", "bad.asm")
+    code, _out, err = run_cli(capsys, "run", "bad.asm")
     assert code == 2
     first, source, caret = err.rstrip("\n").splitlines()
     assert first.startswith("ais5000: error: bad.asm:2:3: ")
@@ -146,7 +147,7 @@ def test_run_profile_prints_cycles_per_source_line(work, capsys):
 
 def test_output_files_get_the_usual_permissions_not_the_temporary_files(work, capsys):
     import os
-    code, out, err = run_cli(capsys, "run", "down.asm", "-i", "SRC=in.png", "-o", "DST=out.png",
+    code, _out, err = run_cli(capsys, "run", "down.asm", "-i", "SRC=in.png", "-o", "DST=out.png",
                              "--pes", "16")
     assert code == 0, err
     umask = os.umask(0)

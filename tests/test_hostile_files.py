@@ -115,7 +115,7 @@ def test_a_symlink_is_followed_the_target_is_replaced_and_the_link_stays(work, c
     target.write_bytes(b"old")
     os.chmod(target, 0o600)
     os.symlink(target, work / "link.npy")
-    code, out, err = run_invert(capsys, "link.npy")
+    code, _out, err = run_invert(capsys, "link.npy")
     assert code == 0, err
     assert (work / "link.npy").is_symlink() and os.readlink(work / "link.npy") == str(target)
     assert (np.load(target) == ~np.eye(8, dtype=bool)).all()
@@ -223,7 +223,7 @@ def test_a_really_read_only_folder_is_refused(work, capsys):
 
 def test_every_output_is_checked_before_the_run_so_the_first_is_not_written(work, capsys):
     before = snapshot(work)
-    code, out, err = cli(capsys, "run", "two.asm", "-i", "SRC=in.npy", "-o", "OA=first.png",
+    code, _out, err = cli(capsys, "run", "two.asm", "-i", "SRC=in.npy", "-o", "OA=first.png",
                          "-o", "OB=x.txt")
     one_line_error(code, err, "--output OB x.txt", "unknown output suffix")
     assert snapshot(work) == before
@@ -231,7 +231,7 @@ def test_every_output_is_checked_before_the_run_so_the_first_is_not_written(work
 
 def test_two_outputs_to_one_file_are_refused(work, capsys):
     before = snapshot(work)
-    code, out, err = cli(capsys, "run", "two.asm", "-i", "SRC=in.npy", "-o", "OA=same.png",
+    code, _out, err = cli(capsys, "run", "two.asm", "-i", "SRC=in.npy", "-o", "OA=same.png",
                          "-o", "OB=same.png")
     one_line_error(code, err, "the same file as --output OA")
     assert snapshot(work) == before
@@ -239,7 +239,7 @@ def test_two_outputs_to_one_file_are_refused(work, capsys):
 
 def test_morph_refuses_jpeg_naming_png_and_npy(work, capsys):
     before = snapshot(work)
-    code, out, err = cli(capsys, "morph", "erode", "in.npy", "out.jpg")
+    code, _out, err = cli(capsys, "morph", "erode", "in.npy", "out.jpg")
     one_line_error(code, err, "JPEG is lossy", ".png or .npy")
     assert snapshot(work) == before
 
@@ -319,7 +319,7 @@ def test_bad_npy_inputs_are_one_line_each(work, capsys):
     cases = _bad_npy(work)
     for name, fragments in cases.items():
         before = snapshot(work)
-        code, out, err = cli(capsys, "run", "invert", "-i", f"SRC={name}", "-o", "DST=o.png")
+        code, _out, err = cli(capsys, "run", "invert", "-i", f"SRC={name}", "-o", "DST=o.png")
         one_line_error(code, err, name, *[f for f in fragments if f])
         assert snapshot(work) == before
 
@@ -438,7 +438,7 @@ def test_input_bytes_and_pixels_are_bounded_before_decoding(work, capsys, monkey
 def test_images_are_read_without_opencv_messages(work, capfd):
     (work / "junk.png").write_bytes(b"\x89PNG\r\n\x1a\n" + b"garbage" * 10)
     code = main(["run", "invert", "-i", "SRC=junk.png"])
-    out, err = capfd.readouterr()
+    _out, err = capfd.readouterr()
     assert code == 2
     assert err.count("\n") == 1 and err.startswith("ais5000: error: junk.png")
     assert "[ERROR" not in err and "WARN" not in err

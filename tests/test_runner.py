@@ -59,7 +59,7 @@ def test_a_program_can_be_a_path_an_object_file_source_text_or_a_program(tmp_pat
 
 
 def test_an_unknown_program_name_lists_the_bundled_programs():
-    with pytest.raises(UserError, match="no program file or bundled program named 'nope'.*copy"):
+    with pytest.raises(UserError, match=r"no program file or bundled program named 'nope'.*copy"):
         load_program("nope")
 
 
