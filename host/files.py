@@ -108,7 +108,11 @@ def check_output_path(path: str | os.PathLike, *, suffixes: Sequence[str] | None
     if "\x00" in text:
         raise UserError(f"{what} {text!r}: the path contains a NUL character")
     given = Path(text)
-    if text.endswith(os.sep) or given.is_dir():
+    try:
+        is_dir = given.is_dir()
+    except OSError as exc:  # a name too long, ...
+        raise UserError(f"{what} {text}: {_os_reason(exc)}") from None
+    if text.endswith(os.sep) or is_dir:
         raise UserError(f"{what} {text}: is a folder, not a file")
     target = Path(os.path.realpath(text))
     try:

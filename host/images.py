@@ -137,10 +137,10 @@ def _read_npy(f: BinaryIO, text: str) -> np.ndarray:
         raise UserError(f"{text}: a structured array (dtype {dtype}) is not an image; "
                         "save a plain 2-D bool, integer or float array")
     if dtype.kind not in "biuf":
-        kinds = {"O": "object", "c": "complex", "U": "string", "S": "bytes", "V": "raw",
-                 "M": "datetime", "m": "timedelta"}
-        raise UserError(f"{text}: a {kinds.get(dtype.kind, dtype.kind)} array (dtype {dtype}) "
-                        "is not an image; save a bool, integer or float array")
+        kinds = {"O": "an object", "c": "a complex", "U": "a string", "S": "a bytes",
+                 "V": "a raw", "M": "a datetime", "m": "a timedelta"}
+        raise UserError(f"{text}: {kinds.get(dtype.kind, 'an unsupported')} array (dtype "
+                        f"{dtype}) is not an image; save a bool, integer or float array")
     _check_shape(text, tuple(shape))
     f.seek(0)
     try:
