@@ -156,5 +156,7 @@ def test_the_installed_command_line_shows_no_traceback_for_bad_input(tmp_path):
 
 def test_asm_and_disasm_have_help(capsys):
     for command in ("asm", "disasm"):
-        assert main([command, "--help"]) == 0
+        with pytest.raises(SystemExit) as info:
+            main([command, "--help"])
+        assert info.value.code == 0
         assert "FILE" in capsys.readouterr().out

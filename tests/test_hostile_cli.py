@@ -52,8 +52,10 @@ def one_line_error(code, err, *fragments):
 def test_version_prints_the_package_version(capsys):
     from importlib.metadata import version
 
-    code, out, err = cli(capsys, "--version")
-    assert code == 0 and err == ""
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    out, err = capsys.readouterr()
+    assert info.value.code == 0 and err == ""
     assert out.strip() == f"ais5000 {version('ais5000')}"
 
 
@@ -122,7 +124,9 @@ def test_traced_runs_default_to_a_small_budget_and_say_how_to_raise_it(work, cap
 
 
 def test_trace_help_shows_its_own_default_budget(capsys):
-    assert main(["trace", "--help"]) == 0
+    with pytest.raises(SystemExit) as info:
+        main(["trace", "--help"])
+    assert info.value.code == 0
     assert f"{runner.TRACED_DEFAULT_MAX_CYCLES:.0e}" in capsys.readouterr().out
 
 

@@ -1,7 +1,8 @@
 """A fuzz of the command line: random subcommands with random flags, values and paths drawn
 from a hostile vocabulary (tests/strategies_hostile.py), run in a fresh folder each time.
 
-Whatever the arguments: the exit status is 0 or 2 (never 130, never a crash); an exit 2
+Whatever the arguments: the exit status is 0 or 2 (never 130, never a crash; ``--help`` and
+``--version`` exit 0 through argparse's ``SystemExit``); an exit 2
 prints exactly one ``ais5000: error:`` line (an assembler error may add its source line and
 caret, indented); there is no traceback; and no file appears or changes except the declared
 outputs of a successful run.
@@ -76,10 +77,14 @@ def test_any_command_line_exits_0_or_2_with_one_line_and_no_stray_file(args):
         os.chdir(root)
         try:
             with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                code = main(list(args))
+                try:
+                    code = main(list(args))
+                except SystemExit as exc:  # --help and --version, as argparse does
+                    code = exc.code
         finally:
             os.chdir(cwd)
         after = _tree(root)
+        allowed = _allowed(root, list(args))
     event(f"{args[0] if args else '(none)'} exit {code}")
     assert code in (0, 2), (args, code, err.getvalue())
     _check_stderr(code, err.getvalue())
@@ -88,4 +93,4 @@ def test_any_command_line_exits_0_or_2_with_one_line_and_no_stray_file(args):
     if code == 2:
         assert not changed, (args, changed, err.getvalue())
     else:
-        assert changed <= _allowed(root, list(args)), (args, changed)
+        assert changed <= allowed, (args, changed)

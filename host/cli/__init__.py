@@ -350,6 +350,11 @@ def main(argv: list[str] | None = None) -> int:
         0 on success, 2 on bad input (one ``ais5000: error: ...`` line on stderr), 130
         when interrupted (``ais5000: interrupted``).
 
+    Raises
+    ------
+    SystemExit
+        With status 0 after ``--help`` or ``--version`` (argparse's behaviour).
+
     Examples
     --------
     >>> main(["run", "--max-cycles", "-5", "invert"])
@@ -379,5 +384,4 @@ def main(argv: list[str] | None = None) -> int:
         if argv is None:  # the real command line: leave now, not after a slow shutdown
             _exit_now(130)
         return 130
-    except SystemExit as exc:  # --help and --version exit through argparse
-        return exc.code if isinstance(exc.code, int) else 0
+    # --help and --version leave through argparse's SystemExit(0), as callers expect
