@@ -120,8 +120,8 @@ def test_an_assembly_error_exits_2_with_its_place_first_and_writes_nothing(tmp_p
 
 
 @pytest.mark.parametrize("args, needle", [
-    (["asm", "missing.asm"], "missing.asm: no such file"),
-    (["disasm", "missing.aso"], "missing.aso: no such file"),
+    (["asm", "missing.asm"], "missing.asm: no such program file"),
+    (["disasm", "missing.aso"], "missing.aso: no such program file"),
 ])
 def test_a_missing_file_exits_2(args, needle, capsys):
     assert_clean_failure(*run(args, capsys), needle)
