@@ -145,8 +145,6 @@ def object_from_text(text: str, where: str) -> Program:
     except RecursionError:
         raise UserError(f"{where}: not an ais5000 object file (JSON nested too "
                         "deeply)") from None
-    import asm
-
     try:
         asm.validate_object(data, file=where)
     except asm.AsmError as exc:
