@@ -130,9 +130,11 @@ def test_a_missing_file_exits_2(args, needle, capsys):
 def test_disasm_of_a_broken_object_file_exits_2(tmp_path, capsys):
     broken = tmp_path / "b.aso"
     broken.write_text('{"format": "ais5000-object", "version": 1, "words": ["zz"]}')
-    assert_clean_failure(*run(["disasm", broken], capsys), "object file field 'words[0]': expected 1..16 hex digits")
+    assert_clean_failure(*run(["disasm", broken], capsys),
+                         "object file field 'words[0]': expected 1..16 hex digits")
     broken.write_text('{"format": "something else"}')
-    assert_clean_failure(*run(["disasm", broken], capsys), "not an ais5000 object file")
+    assert_clean_failure(*run(["disasm", broken], capsys),
+                         "object file field 'format': expected 'ais5000-object'")
     broken.write_text("{not json")
     assert_clean_failure(*run(["disasm", broken], capsys), "invalid JSON")
 
