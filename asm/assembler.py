@@ -502,7 +502,8 @@ class Assembler:
             value = None
         else:
             raise error_at(st.name, f"parameter {name} needs a value "
-                                    f"(pass params={{'{name}': ...}})")
+                                    f"(--param {name}=N on the command line, params={{'{name}': N}} "
+                                    f"from Python)")
         self.define(st.name, value, "parameter")
         if value is not None:
             self.param_values[name] = value
