@@ -501,9 +501,8 @@ class Assembler:
         elif self.declare_only:
             value = None
         else:
-            raise error_at(st.name, f"parameter {name} needs a value "
-                                    f"(--param {name}=N on the command line, params={{'{name}': N}} "
-                                    f"from Python)")
+            raise error_at(st.name, f"parameter {name} needs a value (--param {name}=N on "
+                                    f"the command line, params={{'{name}': N}} from Python)")
         self.define(st.name, value, "parameter")
         if value is not None:
             self.param_values[name] = value
