@@ -1,6 +1,6 @@
 """Footprints (structuring elements) for the morphology programs, and their decompositions.
 
-A footprint is an odd-sized boolean array of at most 15 x 15 pixels whose centre is the
+A footprint is an odd-sized boolean array of at most 99 x 99 pixels (:data:`MAX_SIZE`) whose centre is the
 middle pixel. Named footprints follow scikit-image's shapes:
 
 =================  ==========================================================================
@@ -35,8 +35,9 @@ import numpy as np
 
 from host.errors import UserError
 
-#: The largest footprint the programs support (rows, columns).
-MAX_SIZE = 15
+#: The largest footprint the programs support (rows, columns). Footprints without a 3x3
+#: decomposition run as unions of translates, whose cost grows with the number of row runs.
+MAX_SIZE = 99
 
 #: The 3x3 steps a decomposition is made of.
 STEPS: dict[str, np.ndarray] = {
@@ -159,6 +160,38 @@ def _line(length: int, angle: float) -> np.ndarray:
     return out
 
 
+def _size_of_named(kind: str, args: list[str], spec: str) -> int | None:
+    """The larger side of a named footprint, from its arguments alone (None: unknown kind,
+    or arguments :func:`named` rejects with its own message)."""
+    try:
+        nums = [int(a) for a in args]
+    except ValueError:
+        if kind == "line" and len(args) == 2:
+            try:
+                nums = [int(args[0])]
+            except ValueError:
+                return None
+        else:
+            return None
+    if not nums:
+        return None
+    if kind in ("square", "cross", "line", "rectangle"):
+        return max(nums)
+    if kind in ("disk", "diamond"):
+        return 2 * nums[0] + 1
+    if kind == "octagon" and len(nums) == 2:
+        return 2 * nums[0] + 1 + 2 * nums[1]
+    return None
+
+
+def _check_named_size(kind: str, args: list[str], spec: str) -> None:
+    """Refuse a named footprint larger than :data:`MAX_SIZE` before building its array."""
+    size = _size_of_named(kind, args, spec)
+    if size is not None and size > MAX_SIZE:
+        raise UserError(f"footprint {spec!r} is {size} pixels across, larger than the "
+                        f"supported {MAX_SIZE}x{MAX_SIZE}")
+
+
 def named(spec: str) -> Footprint:
     """Build a named footprint from a spec such as ``"disk:3"``; UserError if malformed."""
     from skimage import morphology as skm
@@ -169,6 +202,7 @@ def named(spec: str) -> Footprint:
     kind, _, rest = spec.partition(":")
     kind = kind.strip().lower()
     args = [a.strip() for a in rest.split(",")]
+    _check_named_size(kind, args, spec)
     if kind == "square":
         (k,) = _ints(args, 1, spec)
         _odd(k, "the size", spec)
@@ -216,10 +250,10 @@ def named(spec: str) -> Footprint:
         except ValueError:
             raise UserError(f"footprint {spec!r}: expected line:LENGTH,ANGLE with an integer "
                             "length and an angle in degrees") from None
+        if not math.isfinite(angle):
+            raise UserError(f"footprint {spec!r}: the angle must be a finite number of "
+                            f"degrees, not {args[1]!r}")
         _odd(length, "the length", spec)
-        if length > MAX_SIZE:
-            raise UserError(f"footprint {spec!r}: {length} pixels is longer than the supported "
-                            f"{MAX_SIZE}")
         arr = _line(length, angle)
         a = angle % 180
         step = {0: "hline3", 45: "diag3", 90: "vline3", 135: "antidiag3"}.get(a)
@@ -274,7 +308,8 @@ def as_footprint(value, *, name: str | None = None) -> Footprint:
     Raises
     ------
     UserError
-        if the footprint is empty, even-sized, larger than 15 x 15, not 2-D or not 0/1.
+        if the footprint is empty, even-sized, larger than :data:`MAX_SIZE` on a side, not
+        2-D or not 0/1.
     """
     if isinstance(value, Footprint):
         return _checked(value, value.name)

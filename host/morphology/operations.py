@@ -199,10 +199,14 @@ def _binary(operation: str, image, footprint, pes, return_stats, miss=None):
         if miss is None:
             miss_arr = ~fp.array
             mfp = as_footprint(miss_arr, name=f"not {fp.name}") if miss_arr.any() else None
+        elif isinstance(miss, (str, Footprint)):
+            mfp = as_footprint(miss)
         else:
-            marr = np.asarray(miss.array if isinstance(miss, Footprint) else
-                              as_footprint(miss).array)
-            mfp = as_footprint(marr, name="miss") if marr.any() else None
+            # an all-zero miss is no condition: SciPy then returns the erosion by hit
+            marr = np.asarray(miss)
+            all_zero = marr.ndim == 2 and marr.size and np.isin(marr, (0, 1)).all() \
+                and not marr.any()
+            mfp = None if all_zero else as_footprint(marr, name="miss")
     if operation in ("opening", "closing") and image.shape[1] > pes:
         # in strips, the two halves run apart so each needs a halo of one radius only
         first, second = ("erode", "dilate") if operation == "opening" else ("dilate", "erode")
