@@ -22,6 +22,7 @@ SUBCOMMAND_MODULES = [
     "host.cli.pond",
     "host.cli.classify",
     "host.cli.match",
+    "host.cli.verify",
 ]
 
 

@@ -30,6 +30,31 @@ from host.morphology.operations import (
                                         thin,
 )
 
-__all__ = ["DEFAULT_PES", "binary_image", "closing", "dilate", "distance", "erode",
+from host.morphology.ndimage import (
+                                      binary_closing,
+                                      binary_dilation,
+                                      binary_erosion,
+                                      binary_hit_or_miss,
+                                      binary_opening,
+                                      binary_propagation,
+)
+from host.morphology.ndimage_grey import (
+                                           black_tophat,
+                                           distance_transform_cdt,
+                                           grey_closing,
+                                           grey_dilation,
+                                           grey_erosion,
+                                           grey_opening,
+                                           morphological_gradient,
+                                           white_tophat,
+)
+
+#: SciPy's names (scipy.ndimage), run on the emulated array
+NDIMAGE = ["binary_closing", "binary_dilation", "binary_erosion", "binary_hit_or_miss",
+           "binary_opening", "binary_propagation", "black_tophat", "distance_transform_cdt",
+           "grey_closing", "grey_dilation", "grey_erosion", "grey_opening",
+           "morphological_gradient", "white_tophat"]
+
+__all__ = [*NDIMAGE, "DEFAULT_PES", "binary_image", "closing", "dilate", "distance", "erode",
            "grey_dilate", "grey_erode", "grey_image", "hit_or_miss", "opening", "reconstruct",
            "skeletonize", "strip_bounds", "thin"]

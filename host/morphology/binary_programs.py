@@ -4,7 +4,7 @@ distance transforms (the generators behind :mod:`host.morphology.operations`).""
 from __future__ import annotations
 
 from host.morphology.footprints import Footprint
-from host.morphology.source import TT_AND3, TT_OR3, Source, at, copy_pass
+from host.morphology.source import TT_AND3, TT_MUX, TT_OR3, Source, at, copy_pass
 
 
 # --- binary 3x3 steps -------------------------------------------------------------------
@@ -433,3 +433,40 @@ def distance_program(steps: list[str], bits: int) -> Source:
     return src
 
 
+
+
+def offsets_program(op: str, offsets: tuple, border: int = 0, *, masked: bool = False,
+                    miss: tuple | None = None) -> Source:
+    """One step of SciPy's binary morphology on the array: DST = op ("and" erosion, "or"
+    dilation) over the offsets d of SRC(p + d), the image extended by ``border``.
+
+    With ``masked`` the one-plane input MASK selects the pixels that change: DST = MASK ?
+    result : SRC (one more pass, 4 cycles a row). With ``miss`` (offsets, op "and") it is
+    SciPy's hit-or-miss: DST = the erosion by the offsets (border 0) and not the OR over
+    the miss offsets (the outside counts as clear).
+
+    Examples
+    --------
+    >>> src = offsets_program("and", ((0, -1), (0, 0), (0, 1)), border=1)
+    >>> src.cost[1]
+    6
+    """
+    src = Source(f"{'erosion' if op == 'and' else 'dilation'} by {len(offsets)} offsets, "
+                 f"border {border}{', masked' if masked else ''}"
+                 f"{', hit-or-miss' if miss else ''}")
+    src.input("SRC")
+    src.output("DST")
+    valid_columns(src)
+    target = src.plane("T") if (masked or miss) else "DST"
+    stage(src, "SRC", target, op, offsets, None, border, "X")
+    if miss:
+        grown = src.plane("MISS")
+        stage(src, "SRC", grown, "or", miss, None, 0, "M")
+        enable(src, "valid")
+        combine_pass(src, [(target, False), (grown, True)], "DST", "and")
+    elif masked:
+        src.input("MASK")
+        enable(src, "valid")
+        src.row_loop([[f"ld   b, {at(target)}", f"ld   c, {at('SRC')}",
+                       f"lut  a, {TT_MUX:#04x}, {at('MASK')}, b, c", f"st   {at('DST')}, a"]])
+    return src

@@ -1,0 +1,49 @@
+"""Subcommand ``verify``: differential check of host.morphology against SciPy / scikit-image.
+
+``ais5000 verify [--cases N] [--seed S] [--ops OP ...] [--pes P] [--json]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from host import verify as hv
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "verify", help="check every morphology operation against SciPy / scikit-image",
+        description="Run N random cases of every host.morphology operation on the emulated "
+                    "machine and compare with SciPy / scikit-image; print a table and, for "
+                    "each mismatch, a minimised reproducer as runnable Python.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--cases", type=int, default=300, help="cases per operation (default 300)")
+    p.add_argument("--seed", type=int, default=None, help="NumPy seed (default: random, "
+                                                          "printed)")
+    p.add_argument("--ops", nargs="+", default=None, metavar="OP",
+                   help="operations (default all: " + ", ".join(hv.OPS) + ")")
+    p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--executors", action="store_true",
+                   help="not available: needs a program strategy usable without pytest")
+    p.set_defaults(func=handler)
+
+
+def handler(args) -> int:
+    from host.errors import UserError
+
+    if args.executors:
+        raise UserError("verify --executors: tests/strategies.py has no program strategy "
+                        "usable without pytest yet")
+    report = hv.verify(cases=args.cases, seed=args.seed, ops=args.ops, pes=args.pes,
+                       progress=not args.json)
+    if args.json:
+        json.dump(report, sys.stdout, indent=1)
+        print()
+    else:
+        print(hv.table(report))
+        for r in report["reproducers"]:
+            print("\n# mismatch:\n" + r)
+    return 1 if any(r["mismatches"] for r in report["rows"]) else 0

@@ -1,0 +1,353 @@
+"""The grey-level half of the ``scipy.ndimage`` drop-in (:mod:`host.morphology.ndimage`):
+flat grey erosion, dilation, opening, closing, gradient, top-hats, and the chamfer
+distance transform, on the emulated array.
+
+Boundary modes: the host extends the image by the footprint's reach with SciPy's rule for
+``mode`` ('reflect', 'mirror', 'nearest', 'wrap', 'constant' with ``cval``) and the array
+computes the minimum / maximum over the footprint by bit-serial compare-and-select passes;
+the host keeps the image's part. The differences of gradient and top-hats are taken on the
+host (uint8, as SciPy does for uint8 images, where they never wrap).
+
+Examples
+--------
+>>> import numpy as np
+>>> a = np.array([[5, 1, 7], [9, 4, 3]], np.uint8)
+>>> grey_erosion(a, size=(3, 3), pes=8).tolist()
+[[1, 1, 1], [1, 1, 1]]
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from host.errors import UserError
+from host.morphology import generator as morphgen
+from host.morphology.footprints import MAX_SIZE, Footprint
+from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
+from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
+from host.morphology.operations import distance as _distance
+
+
+def _grey_input(input) -> np.ndarray:
+    arr = _input2d(input)
+    if arr.dtype == bool:
+        return arr.astype(np.uint8)
+    if arr.dtype != np.uint8:
+        if np.issubdtype(arr.dtype, np.integer) and (arr.min() >= 0 and arr.max() <= 255):
+            return arr.astype(np.uint8)
+        raise UserError(f"input: grey morphology on the array takes 8-bit images (uint8, or "
+                        f"integers 0..255), not {arr.dtype} with values "
+                        f"{arr.min()}..{arr.max()}")
+    return arr
+
+
+def _flat_footprint(size, footprint, structure) -> np.ndarray:
+    if structure is not None:
+        s = np.asarray(structure)
+        if s.size and s.any():
+            raise UserError("structure: non-flat grey structures are not supported on the "
+                            "array (only flat footprints: size= or footprint=)")
+        if footprint is None and size is None:
+            return np.ones(s.shape, bool)
+    if footprint is not None:
+        fp = np.asarray(footprint)
+        if fp.ndim != 2:
+            raise UserError(f"footprint: a 2-D footprint is needed, not {fp.ndim}-D")
+        fp = fp != 0
+    elif size is not None:
+        shape = tuple(int(v) for v in np.broadcast_to(np.asarray(size), (2,)))
+        if min(shape) < 1:
+            raise UserError(f"size: {size!r} must be positive")
+        if max(shape) > MAX_SIZE:
+            raise UserError(f"size: {shape} is larger than the supported {MAX_SIZE}x{MAX_SIZE}")
+        fp = np.ones(shape, bool)
+    else:
+        raise UserError("size, footprint or structure must be given")
+    if max(fp.shape) > MAX_SIZE:
+        raise UserError(f"footprint: {fp.shape} is larger than the supported "
+                        f"{MAX_SIZE}x{MAX_SIZE}")
+    if not fp.any():
+        raise UserError("footprint: the footprint has no set element")
+    return fp
+
+
+def _centred(offs: tuple) -> tuple[Footprint, int, int]:
+    """A centred odd footprint holding the offsets, and its reach (rows, columns)."""
+    ry = max(abs(dy) for dy, _ in offs)
+    rx = max(abs(dx) for _, dx in offs)
+    arr = np.zeros((2 * ry + 1, 2 * rx + 1), bool)
+    for dy, dx in offs:
+        arr[dy + ry, dx + rx] = True
+    return Footprint(arr, "array", None), ry, rx
+
+
+def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes):
+    t0 = time.perf_counter()
+    pes = _pes(pes)
+    img = _grey_input(input)
+    fp = _flat_footprint(size, footprint, structure)
+    org = _origin(origin, fp.shape)
+    if mode not in PAD_MODES:
+        raise UserError(f"mode: {mode!r} is not one of {', '.join(PAD_MODES)}")
+    offs = offsets(fp, org, "and" if op == "min" else "or")
+    # the min program reads the footprint's offsets, the max program their reflection
+    cfp, ry, rx = _centred(offs if op == "min" else tuple((-a, -b) for a, b in offs))
+    h, w = img.shape
+    if PAD_MODES[mode] == "constant":
+        if not (float(cval).is_integer() and 0 <= cval <= 255):
+            raise UserError(f"cval: {cval!r} is not a uint8 value (0..255)")
+        padded = np.pad(img, ((ry, ry), (rx, rx)), mode="constant",
+                        constant_values=int(cval))
+    else:
+        padded = np.pad(img, ((ry, ry), (rx, rx)), mode=PAD_MODES[mode])
+    src = morphgen.grey_program(cfp, op)
+    (out,), stats = _run_strips(src.text(), {"SRC": padded}, ["DST"], pes, rx)
+    result = np.ascontiguousarray(out[ry:ry + h, rx:rx + w])
+    return _put(result, output), _stats(_merge(None, stats), t0, 1)
+
+
+def grey_erosion(input, size=None, footprint=None, structure=None, output=None,
+                 mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                 return_stats: bool = False):
+    """``scipy.ndimage.grey_erosion`` with a flat footprint, on the emulated array.
+
+    Parameters
+    ----------
+    input : 2-D uint8 (or bool, or integers 0..255) image.
+    size, footprint : the flat footprint (a shape of ones, or a 2-D array), up to 99 x 99.
+    structure : only a flat (all-zero) structure is accepted; non-flat is refused.
+    mode, cval : SciPy's boundary modes; the host extends the image by them.
+    origin : as in SciPy.
+
+    Returns
+    -------
+    out : uint8 array, or ``(out, stats)``.
+
+    Raises
+    ------
+    UserError
+        for non-flat structures, images that are not 8-bit, unknown modes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[5, 1, 7], [9, 4, 3]], np.uint8)
+    >>> grey_erosion(a, size=3, mode="constant", cval=0, pes=8).tolist()
+    [[0, 0, 0], [0, 0, 0]]
+    """
+    out, stats = _grey("min", input, size, footprint, structure, output, mode, cval, origin,
+                       pes)
+    return (out, stats) if return_stats else out
+
+
+def grey_dilation(input, size=None, footprint=None, structure=None, output=None,
+                  mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                  return_stats: bool = False):
+    """``scipy.ndimage.grey_dilation`` with a flat footprint, on the emulated array.
+
+    Parameters, returns and errors as :func:`grey_erosion`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[5, 1, 7], [9, 4, 3]], np.uint8)
+    >>> grey_dilation(a, footprint=[[0, 1, 0], [1, 1, 1], [0, 1, 0]], pes=8).tolist()
+    [[9, 7, 7], [9, 9, 7]]
+    """
+    out, stats = _grey("max", input, size, footprint, structure, output, mode, cval, origin,
+                       pes)
+    return (out, stats) if return_stats else out
+
+
+def _two(first, second, input, size, footprint, structure, mode, cval, origin, pes):
+    a, s1 = first(input, size, footprint, structure, None, mode, cval, origin, pes=pes,
+                  return_stats=True)
+    b, s2 = second(a, size, footprint, structure, None, mode, cval, origin, pes=pes,
+                   return_stats=True)
+    return b, _merge(_merge(None, s1), s2)
+
+
+def grey_opening(input, size=None, footprint=None, structure=None, output=None,
+                 mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                 return_stats: bool = False):
+    """``scipy.ndimage.grey_opening``: grey erosion then dilation.
+
+    Returns
+    -------
+    out : uint8 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[0, 9, 0], [0, 0, 0]], np.uint8)
+    >>> grey_opening(a, size=(1, 3), pes=8).tolist()
+    [[0, 0, 0], [0, 0, 0]]
+    """
+    out, stats = _two(grey_erosion, grey_dilation, input, size, footprint, structure, mode,
+                      cval, origin, pes)
+    out = _put(out, output)
+    return (out, stats) if return_stats else out
+
+
+def grey_closing(input, size=None, footprint=None, structure=None, output=None,
+                 mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                 return_stats: bool = False):
+    """``scipy.ndimage.grey_closing``: grey dilation then erosion.
+
+    Returns
+    -------
+    out : uint8 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[9, 0, 9], [9, 9, 9]], np.uint8)
+    >>> grey_closing(a, size=(1, 3), pes=8).tolist()
+    [[9, 9, 9], [9, 9, 9]]
+    """
+    out, stats = _two(grey_dilation, grey_erosion, input, size, footprint, structure, mode,
+                      cval, origin, pes)
+    out = _put(out, output)
+    return (out, stats) if return_stats else out
+
+
+def _difference(kind, input, size, footprint, structure, output, mode, cval, origin, pes,
+                return_stats):
+    img = _grey_input(input)
+    if kind == "gradient":
+        hi, s1 = grey_dilation(img, size, footprint, structure, None, mode, cval, origin,
+                               pes=pes, return_stats=True)
+        lo, s2 = grey_erosion(img, size, footprint, structure, None, mode, cval, origin,
+                              pes=pes, return_stats=True)
+        stats = _merge(_merge(None, s1), s2)
+    elif kind == "white":
+        lo, stats = grey_opening(img, size, footprint, structure, None, mode, cval, origin,
+                                 pes=pes, return_stats=True)
+        hi = img
+    else:
+        hi, stats = grey_closing(img, size, footprint, structure, None, mode, cval, origin,
+                                 pes=pes, return_stats=True)
+        lo = img
+    out = _put(hi - lo, output)
+    return (out, stats) if return_stats else out
+
+
+def morphological_gradient(input, size=None, footprint=None, structure=None, output=None,
+                           mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                           return_stats: bool = False):
+    """``scipy.ndimage.morphological_gradient``: grey dilation minus grey erosion.
+
+    Returns
+    -------
+    out : uint8 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[0, 0, 9, 9]], np.uint8)
+    >>> morphological_gradient(a, size=(1, 3), pes=8).tolist()
+    [[0, 9, 9, 0]]
+    """
+    return _difference("gradient", input, size, footprint, structure, output, mode, cval,
+                       origin, pes, return_stats)
+
+
+def white_tophat(input, size=None, footprint=None, structure=None, output=None,
+                 mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                 return_stats: bool = False):
+    """``scipy.ndimage.white_tophat``: the image minus its grey opening.
+
+    Returns
+    -------
+    out : uint8 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[1, 9, 1, 1]], np.uint8)
+    >>> white_tophat(a, size=(1, 3), pes=8).tolist()
+    [[0, 8, 0, 0]]
+    """
+    return _difference("white", input, size, footprint, structure, output, mode, cval,
+                       origin, pes, return_stats)
+
+
+def black_tophat(input, size=None, footprint=None, structure=None, output=None,
+                 mode="reflect", cval=0.0, origin=0, *, pes: int = DEFAULT_PES,
+                 return_stats: bool = False):
+    """``scipy.ndimage.black_tophat``: the grey closing minus the image.
+
+    Returns
+    -------
+    out : uint8 array, or ``(out, stats)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[9, 1, 9, 9]], np.uint8)
+    >>> black_tophat(a, size=(1, 3), pes=8).tolist()
+    [[0, 8, 0, 0]]
+    """
+    return _difference("black", input, size, footprint, structure, output, mode, cval,
+                       origin, pes, return_stats)
+
+
+_METRICS = {"chessboard": "chessboard", "taxicab": "taxicab", "cityblock": "taxicab",
+            "manhattan": "taxicab"}
+
+
+def distance_transform_cdt(input, metric="chessboard", return_distances=True,
+                           return_indices=False, distances=None, indices=None, *,
+                           pes: int = DEFAULT_PES, return_stats: bool = False):
+    """``scipy.ndimage.distance_transform_cdt`` (2-D, chessboard or taxicab) on the array.
+
+    The array counts how many successive erosions with border value 1 keep each pixel
+    (:func:`host.morphology.distance`); ``metric`` may also be SciPy's 3x3 square or cross
+    structure. ``return_indices`` is refused: the nearest background pixel SciPy reports
+    depends on the scan order of its two-pass chamfer algorithm, which the array's
+    parallel erosions do not reproduce.
+
+    Returns
+    -------
+    dist : int32 array (or it is written into ``distances``), or ``(dist, stats)``.
+
+    Raises
+    ------
+    UserError
+        for ``return_indices=True``, other metrics, or images that are not 2-D.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.ones((3, 5), bool); a[1, 0] = False
+    >>> distance_transform_cdt(a, "taxicab", pes=8).tolist()
+    [[1, 2, 3, 4, 5], [0, 1, 2, 3, 4], [1, 2, 3, 4, 5]]
+    """
+    if return_indices or indices is not None:
+        raise UserError("distance_transform_cdt: return_indices is not supported on the "
+                        "array (SciPy's tie-breaking follows its scan order)")
+    if not return_distances:
+        raise UserError("distance_transform_cdt: at least one of return_distances / "
+                        "return_indices must be True")
+    if isinstance(metric, str):
+        if metric not in _METRICS:
+            raise UserError(f"metric: {metric!r} is not chessboard, taxicab, cityblock or "
+                            "manhattan")
+        name = _METRICS[metric]
+    else:
+        m = np.asarray(metric) != 0
+        if m.shape == (3, 3) and m.all():
+            name = "chessboard"
+        elif m.shape == (3, 3) and (m == np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]],
+                                                   bool)).all():
+            name = "taxicab"
+        else:
+            raise UserError("metric: only the 3x3 square and cross structures are supported")
+    img = _input2d(input) != 0
+    out, stats = _distance(img, name, pes=pes, return_stats=True)
+    if isinstance(distances, np.ndarray):
+        distances[...] = out
+        out = distances
+    return (out, stats) if return_stats else out

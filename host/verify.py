@@ -1,0 +1,226 @@
+"""Differential verification: every host.morphology operation against SciPy / scikit-image
+on random cases, with a minimised reproducer for every mismatch.
+
+Cases are small (images up to 8 x 24, footprints up to 7 x 7) and drawn with NumPy from
+one seed. The border-0 binary operations (erode, dilate, opening, closing, hit_or_miss)
+run several cases in one machine run: the images sit side by side, separated by zero
+columns and followed by zero rows at least as wide as the operation's reach, which is
+exactly the border 0 every one of them has.
+
+Examples
+--------
+>>> report = verify(cases=8, seed=1, ops=["dilate"], pes=64, progress=False)
+>>> report["rows"][0]["cases"], report["rows"][0]["mismatches"]
+(8, 0)
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from host import morphology as hm
+from host.errors import UserError
+
+BATCHED = ("erode", "dilate", "opening", "closing", "hit_or_miss")
+OPS = (*BATCHED, "binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation",
+       "thin", "skeletonize", "distance_transform_cdt")
+
+
+def _footprint(rng: np.random.Generator, odd: bool = True, size: int = 7) -> np.ndarray:
+    h, w = (int(rng.integers(0, size // 2 + 1)) * 2 + 1 if odd else int(rng.integers(1, size))
+            for _ in range(2))
+    fp = rng.random((h, w)) < rng.choice([0.2, 0.5, 1.0])
+    if not fp.any():
+        fp[h // 2, int(rng.integers(0, w))] = True
+    return fp
+
+
+def _image(rng: np.random.Generator, rows: int = 8, cols: int = 24) -> np.ndarray:
+    h, w = int(rng.integers(1, rows + 1)), int(rng.integers(1, cols + 1))
+    return rng.random((h, w)) < rng.choice([0.1, 0.5, 0.9])
+
+
+def _reference(op: str) -> Callable:
+    from scipy import ndimage as ndi
+    from skimage import morphology as skm
+
+    return {
+        "erode": lambda im, fp, miss=None: ndi.binary_erosion(im, fp),
+        "dilate": lambda im, fp, miss=None: ndi.binary_dilation(im, fp),
+        "opening": lambda im, fp, miss=None: ndi.binary_opening(im, fp),
+        "closing": lambda im, fp, miss=None: ndi.binary_closing(im, fp),
+        "hit_or_miss": lambda im, fp, miss=None: ndi.binary_hit_or_miss(im, fp, miss),
+        "thin": lambda im: skm.thin(im), "skeletonize": lambda im: skm.skeletonize(im),
+    }[op]
+
+
+def _batched(op: str, cases: list, pes: int) -> list[bool]:
+    """Run cases with one footprint in one machine run; True where a case matches."""
+    fp, miss = cases[0][1], cases[0][2]
+    reach = max(fp.shape[0], fp.shape[1], *(miss.shape if miss is not None else (0,)))
+    gap = 2 * reach if op in ("opening", "closing") else reach
+    rows = max(im.shape[0] for im, _, _ in cases) + gap
+    big = np.zeros((rows, sum(im.shape[1] + gap for im, _, _ in cases)), bool)
+    x = 0
+    spans = []
+    for im, _, _ in cases:
+        big[:im.shape[0], x:x + im.shape[1]] = im
+        spans.append((x, im.shape))
+        x += im.shape[1] + gap
+    if op == "hit_or_miss":
+        out = hm.hit_or_miss(big, fp, miss, pes=pes)
+    else:
+        out = getattr(hm, op)(big, fp, pes=pes)
+    ref = _reference(op)
+    return [bool((out[:s[0], x0:x0 + s[1]] == ref(im, fp, miss)).all())
+            for (x0, s), (im, _, _) in zip(spans, cases)]
+
+
+def _single(op: str, case: dict, pes: int) -> bool:
+    from scipy import ndimage as ndi
+
+    im = case["image"]
+    if op in ("thin", "skeletonize"):
+        return bool((getattr(hm, op)(im, pes=pes) == _reference(op)(im)).all())
+    if op == "distance_transform_cdt":
+        m = case["metric"]
+        return bool((hm.distance_transform_cdt(im, m, pes=pes)
+                     == ndi.distance_transform_cdt(im, m)).all())
+    kw = {k: case[k] for k in case if k not in ("image", "grey")}
+    if op.startswith("grey"):
+        return bool((getattr(hm, op)(case["grey"], pes=pes, **kw)
+                     == getattr(ndi, op)(case["grey"], **kw)).all())
+    return bool((getattr(hm, op)(im, pes=pes, **kw) == getattr(ndi, op)(im, **kw)).all())
+
+
+def _draw_single(op: str, rng: np.random.Generator) -> dict:
+    im = _image(rng)
+    if op in ("thin", "skeletonize"):
+        return {"image": im}
+    if op == "distance_transform_cdt":
+        return {"image": im, "metric": str(rng.choice(["chessboard", "taxicab"]))}
+    fp = _footprint(rng, odd=False, size=5)
+    origin = tuple(int(rng.integers(-(n // 2), (n - 1) // 2 + 1)) for n in fp.shape)
+    if op.startswith("grey"):
+        grey = rng.integers(0, 256, im.shape).astype(np.uint8)
+        return {"image": im, "grey": grey, "footprint": fp, "origin": origin,
+                "mode": str(rng.choice(["reflect", "mirror", "nearest", "wrap", "constant"])),
+                "cval": int(rng.integers(0, 256))}
+    return {"image": im, "structure": fp, "origin": origin,
+            "border_value": int(rng.integers(0, 2)), "iterations": int(rng.integers(-1, 3)) or 1,
+            "mask": (rng.random(im.shape) < 0.7) if rng.random() < 0.4 else None}
+
+
+def shrink(op: str, image: np.ndarray, fp: np.ndarray, miss, pes: int):
+    """The smallest image (and footprint) found by deleting rows and columns that still
+    mismatches: a greedy pass over the image's rows and columns, then the footprint's."""
+    def bad(im, f, m) -> bool:
+        try:
+            return not _batched(op, [(im, f, m)], pes)[0]
+        except UserError:
+            return False
+
+    changed = True
+    while changed:
+        changed = False
+        for axis in (0, 1):
+            k = 0
+            while image.shape[axis] > 1 and k < image.shape[axis]:
+                trial = np.delete(image, k, axis)
+                if bad(trial, fp, miss):
+                    image, changed = trial, True
+                else:
+                    k += 1
+    return image, fp, miss
+
+
+def reproducer(op: str, image, fp, miss) -> str:
+    """Runnable Python that shows a mismatch."""
+    args = f"np.array({fp.astype(int).tolist()})"
+    if op == "hit_or_miss":
+        args += ", None" if miss is None else f", np.array({miss.astype(int).tolist()})"
+    ref = {"erode": "binary_erosion", "dilate": "binary_dilation", "opening": "binary_opening",
+           "closing": "binary_closing", "hit_or_miss": "binary_hit_or_miss"}[op]
+    return ("import numpy as np; from scipy import ndimage; from host import morphology\n"
+            f"img = np.array({image.astype(int).tolist()}, bool)\n"
+            f"print(morphology.{op}(img, {args}).astype(int))\n"
+            f"print(ndimage.{ref}(img, {args}).astype(int))")
+
+
+def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
+           progress: bool = True, batch: int = 16) -> dict:
+    """Run ``cases`` random cases per operation; returns the report (rows, mismatches).
+
+    Parameters
+    ----------
+    cases : cases per operation.
+    seed : the NumPy seed (None: drawn at random; the report holds it).
+    ops : operation names (default :data:`OPS`).
+    pes : PEs of the emulated machine.
+    progress : show a tqdm bar.
+    batch : cases per machine run for the batched operations.
+
+    Returns
+    -------
+    dict with ``seed``, ``rows`` (op, cases, mismatches, seconds) and ``reproducers``.
+
+    Raises
+    ------
+    UserError
+        for an unknown operation or a bad count.
+
+    Examples
+    --------
+    >>> verify(cases=4, seed=2, ops=["erode"], pes=64, progress=False)["seed"]
+    2
+    """
+    from tqdm import tqdm
+
+    if seed is None:
+        seed = int(np.random.SeedSequence().entropy % (2**31))
+    ops = list(ops or OPS)
+    unknown = [o for o in ops if o not in OPS]
+    if unknown:
+        raise UserError(f"verify: unknown operation {unknown[0]!r} (known: {', '.join(OPS)})")
+    if cases < 1:
+        raise UserError(f"verify: --cases must be at least 1, not {cases}")
+    rng = np.random.default_rng(seed)
+    rows, repros = [], []
+    bar = tqdm(total=cases * len(ops), disable=not progress, unit="case")
+    for op in ops:
+        t0, bad, done = time.perf_counter(), 0, 0
+        while done < cases:
+            if op in BATCHED:
+                fp = _footprint(rng)
+                miss = None
+                if op == "hit_or_miss" and rng.random() < 0.7:
+                    miss = (rng.random(fp.shape) < 0.3) & ~fp
+                n = min(batch, cases - done)
+                group = [(_image(rng), fp, miss) for _ in range(n)]
+                for ok, (im, f, m) in zip(_batched(op, group, pes), group):
+                    if not ok:
+                        bad += 1
+                        if len(repros) < 10:
+                            repros.append(reproducer(op, *shrink(op, im, f, m, pes)))
+            else:
+                n = 1
+                if not _single(op, _draw_single(op, rng), pes):
+                    bad += 1
+            done += n
+            bar.update(n)
+        rows.append({"op": op, "cases": done, "mismatches": bad,
+                     "seconds": round(time.perf_counter() - t0, 2)})
+    bar.close()
+    return {"seed": seed, "pes": pes, "rows": rows, "reproducers": repros}
+
+
+def table(report: dict) -> str:
+    """The summary table of a report."""
+    lines = [f"seed {report['seed']}, {report['pes']} PEs",
+             f"{'operation':24s} {'cases':>8s} {'mismatches':>10s} {'time s':>8s}"]
+    for r in report["rows"]:
+        lines.append(f"{r['op']:24s} {r['cases']:8d} {r['mismatches']:10d} {r['seconds']:8.1f}")
+    return "\n".join(lines)
