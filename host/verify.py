@@ -2,8 +2,8 @@
 on random cases, with a minimised reproducer for every mismatch.
 
 Cases are small (images up to 8 x 24, footprints up to 7 x 7) and drawn with NumPy from
-one seed. The border-0 binary operations (erode, dilate, opening, closing, hit_or_miss)
-run several cases in one machine run: the images sit side by side, separated by zero
+one seed. The one-stage border-0 binary operations (erode, dilate, hit_or_miss) run
+several cases in one machine run: the images sit side by side, separated by zero
 columns and followed by zero rows at least as wide as the operation's reach, which is
 exactly the border 0 every one of them has.
 
@@ -24,8 +24,10 @@ import numpy as np
 from host import morphology as hm
 from host.errors import UserError
 
-BATCHED = ("erode", "dilate", "opening", "closing", "hit_or_miss")
-OPS = (*BATCHED, "binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation",
+#: one-stage operations: zero gaps between cases are exactly their border 0 (a two-stage
+#: opening or closing would carry its first stage's spill across the gap)
+BATCHED = ("erode", "dilate", "hit_or_miss")
+OPS = (*BATCHED, "opening", "closing", "binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation",
        "thin", "skeletonize", "distance_transform_cdt")
 
 
@@ -85,6 +87,12 @@ def _single(op: str, case: dict, pes: int) -> bool:
     im = case["image"]
     if op in ("thin", "skeletonize"):
         return bool((getattr(hm, op)(im, pes=pes) == _reference(op)(im)).all())
+    if op in ("opening", "closing"):
+        fp = case["structure"]
+        if not (getattr(hm, op)(im, fp, pes=pes) == _reference(op)(im, fp)).all():
+            case["repro"] = reproducer(op, *shrink(op, im, fp, None, pes))
+            return False
+        return True
     if op == "distance_transform_cdt":
         m = case["metric"]
         return bool((hm.distance_transform_cdt(im, m, pes=pes)
@@ -102,6 +110,8 @@ def _draw_single(op: str, rng: np.random.Generator) -> dict:
         return {"image": im}
     if op == "distance_transform_cdt":
         return {"image": im, "metric": str(rng.choice(["chessboard", "taxicab"]))}
+    if op in ("opening", "closing"):
+        return {"image": im, "structure": _footprint(rng)}
     fp = _footprint(rng, odd=False, size=5)
     origin = tuple(int(rng.integers(-(n // 2), (n - 1) // 2 + 1)) for n in fp.shape)
     if op.startswith("grey"):
@@ -119,7 +129,8 @@ def shrink(op: str, image: np.ndarray, fp: np.ndarray, miss, pes: int):
     mismatches: a greedy pass over the image's rows and columns, then the footprint's."""
     def bad(im, f, m) -> bool:
         try:
-            return not _batched(op, [(im, f, m)], pes)[0]
+            args = (im, f, m) if op == "hit_or_miss" else (im, f)
+            return not (getattr(hm, op)(*args, pes=pes) == _reference(op)(im, f, m)).all()
         except UserError:
             return False
 
@@ -207,8 +218,11 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
                             repros.append(reproducer(op, *shrink(op, im, f, m, pes)))
             else:
                 n = 1
-                if not _single(op, _draw_single(op, rng), pes):
+                case = _draw_single(op, rng)
+                if not _single(op, case, pes):
                     bad += 1
+                    if "repro" in case and len(repros) < 10:
+                        repros.append(case["repro"])
             done += n
             bar.update(n)
         rows.append({"op": op, "cases": done, "mismatches": bad,
