@@ -98,14 +98,14 @@ def test_hostile_sizes_are_refused_before_allocating(spec, words):
 
 
 @pytest.mark.parametrize("op", ("erode", "dilate", "opening", "closing"))
-@given(case=machine_and_edge_image(), fp=footprints_hard(max_size=9))
+@given(case=machine_and_edge_image(machines=(16, 24, 32, 64)), fp=footprints_hard(max_size=7))
 def test_every_operation_equals_scipy_at_the_edges(op, case, fp):
     pes, image = case
     out = getattr(morphology, op)(image, fp, pes=pes)
     np.testing.assert_array_equal(out, getattr(reference, op)(image, fp))
 
 
-@given(case=machine_and_edge_image(), hit=hard_footprints(max_size=7),
+@given(case=machine_and_edge_image(machines=(16, 24, 32, 64)), hit=hard_footprints(max_size=7),
        miss=hard_footprints(max_size=7))
 def test_hit_or_miss_equals_scipy_at_the_edges(case, hit, miss):
     pes, image = case

@@ -175,7 +175,9 @@ def _size_of_named(kind: str, args: list[str], spec: str) -> int | None:
             return None
     if not nums:
         return None
-    if kind in ("square", "cross", "line", "rectangle"):
+    if kind == "line":
+        return nums[0]
+    if kind in ("square", "cross", "rectangle"):
         return max(nums)
     if kind in ("disk", "diamond"):
         return 2 * nums[0] + 1
