@@ -26,8 +26,8 @@ def test_bad_binary_images_are_user_errors(image, message):
 
 @pytest.mark.parametrize("footprint, message", [
     ("square:4", "even size has no centre"), (np.ones((2, 3)), "even size"),
-    (np.zeros((3, 3)), "empty"), ("disk:8", "larger than the supported 15x15"),
-    (np.ones((17, 1)), "larger than"), ("blob:3", "unknown shape"), ("square:", "integers"),
+    (np.zeros((3, 3)), "empty"), ("disk:50", "larger than the supported 99x99"),
+    (np.ones((101, 1)), "larger than"), ("blob:3", "unknown shape"), ("square:", "integers"),
     ([[0, 2, 0]], "only 0 and 1"), ("/no/such/file.npy", "no such file"),
 ])
 def test_bad_footprints_are_user_errors(footprint, message):

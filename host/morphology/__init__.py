@@ -12,6 +12,24 @@ program on the emulated machine and returns a NumPy array; ``return_stats=True``
 [[0, 0, 0, 0], [0, 1, 1, 0], [0, 0, 0, 0]]
 """
 
+from host.morphology.ndimage import (
+                                        binary_closing,
+                                        binary_dilation,
+                                        binary_erosion,
+                                        binary_hit_or_miss,
+                                        binary_opening,
+                                        binary_propagation,
+)
+from host.morphology.ndimage_grey import (
+                                        black_tophat,
+                                        distance_transform_cdt,
+                                        grey_closing,
+                                        grey_dilation,
+                                        grey_erosion,
+                                        grey_opening,
+                                        morphological_gradient,
+                                        white_tophat,
+)
 from host.morphology.operations import (
                                         DEFAULT_PES,
                                         binary_image,
@@ -28,25 +46,6 @@ from host.morphology.operations import (
                                         skeletonize,
                                         strip_bounds,
                                         thin,
-)
-
-from host.morphology.ndimage import (
-                                      binary_closing,
-                                      binary_dilation,
-                                      binary_erosion,
-                                      binary_hit_or_miss,
-                                      binary_opening,
-                                      binary_propagation,
-)
-from host.morphology.ndimage_grey import (
-                                           black_tophat,
-                                           distance_transform_cdt,
-                                           grey_closing,
-                                           grey_dilation,
-                                           grey_erosion,
-                                           grey_opening,
-                                           morphological_gradient,
-                                           white_tophat,
 )
 
 #: SciPy's names (scipy.ndimage), run on the emulated array

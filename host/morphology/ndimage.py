@@ -25,9 +25,8 @@ import time
 import numpy as np
 
 from host.errors import UserError
-from host.morphology import generator as morphgen
 from host.morphology.binary_programs import offsets_program
-from host.morphology.footprints import MAX_SIZE, Footprint
+from host.morphology.footprints import MAX_SIZE
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 
 CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
