@@ -36,6 +36,7 @@ SUBCOMMAND_MODULES = [
     "host.cli.detect",
     "host.cli.batch",
     "host.cli.examples",
+    "host.cli.verify",
 ]
 
 #: Largest emulated PE memory a command builds, in bytes of host memory (2 GiB).
