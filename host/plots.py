@@ -75,45 +75,90 @@ def erosion_picture(path: str | os.PathLike, before: np.ndarray, after: np.ndarr
 
 def gabriel_picture(path: str | os.PathLike, result: Any, edges: Sequence[tuple[int, int]],
                     k: int) -> None:
-    """The GG(k) edges of a Pebble_Pond result, with the meeting points of each edge."""
+    """The GG(k) edges of a Pebble_Pond result, with the meeting points of each edge.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : PondResult
+        ``host.pebble_pond.run``'s result (its points, shape, metric and messages).
+    edges : sequence of (i, j)
+        The GG(k) edges.
+    k : int
+        The order (for the title).
+    """
     plt = pyplot()
     rows, cols = result.shape
     xy = result.points
     by_pair = {(m.i, m.j): m for m in result.messages}
-    fig, ax = plt.subplots(figsize=(6, 6 * rows / max(cols, 1) + 0.5))
-    for i, j in edges:
-        ax.plot([xy[i, 0], xy[j, 0]], [xy[i, 1], xy[j, 1]], "-", color="tab:blue", lw=1)
-        m = by_pair[(i, j)]
-        ax.plot(m.x, m.y, "s", color="tab:orange", ms=3)
-    ax.plot(xy[:, 0], xy[:, 1], "o", color="black", ms=4)
+    fig, ax = plt.subplots(figsize=(6, 6 * rows / max(cols, 1) + 0.8))
+    for n_, (i, j) in enumerate(edges):
+        ax.plot([xy[i, 0], xy[j, 0]], [xy[i, 1], xy[j, 1]], "-", color="#0072B2", lw=1,
+                label=f"GG({k}) edge" if n_ == 0 else None)
+    mids = [by_pair[e] for e in edges if e in by_pair]
+    if mids:
+        ax.plot([m.x for m in mids], [m.y for m in mids], "s", color="#E69F00", ms=3,
+                label="edge midpoint (x, y of the message)")
+    ax.plot(xy[:, 0], xy[:, 1], "o", color="black", ms=4, label="source (id in line-scan order)")
     for k_, (x, y) in enumerate(xy):
         if len(xy) <= 40:
             ax.annotate(str(k_), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7)
     ax.set_xlim(-0.5, cols - 0.5)
     ax.set_ylim(rows - 0.5, -0.5)
     ax.set_aspect("equal")
+    ax.set_xlabel("x (column = PE)")
+    ax.set_ylabel("y (row)")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
     ax.set_title(f"GG({k}) from Pebble_Pond messages ({result.metric}): {len(edges)} edges")
     fig.tight_layout()
     save_figure(fig, path)
 
 
 def wave_frame_images(result: Any) -> list[np.ndarray]:
-    """RGB frames of a Pebble_Pond run: grey = how many waves cover a pixel, red = sources."""
+    """RGB frames of a Pebble_Pond run, each labelled with its step in its top-left corner:
+    grey = how many waves cover a pixel (darker = more), red = sources.
+
+    Parameters
+    ----------
+    result : PondResult
+        A result of ``run(..., frames=True)``.
+
+    Returns
+    -------
+    list of (H, W, 3) uint8 arrays, frame t showing the waves of step t.
+    """
+    from PIL import Image, ImageDraw
+
     out = []
     n = max(len(result.points), 1)
-    for waves in result.frames:
+    for t, waves in enumerate(result.frames):
         count = waves.sum(axis=0).astype(float) / n
         grey = (255 * (1 - 0.85 * count)).astype(np.uint8)
         rgb = np.stack([grey, grey, grey], axis=-1)
         if len(result.points):
-            rgb[result.points[:, 1], result.points[:, 0]] = (220, 20, 20)
+            rgb[result.points[:, 1], result.points[:, 0]] = (213, 94, 0)
         scale = max(1, 256 // max(result.shape))
-        out.append(np.kron(rgb, np.ones((scale, scale, 1), dtype=np.uint8)))
+        big = np.kron(rgb, np.ones((scale, scale, 1), dtype=np.uint8))
+        pad = np.full((12, big.shape[1], 3), 255, dtype=np.uint8)
+        im = Image.fromarray(np.concatenate([pad, big], axis=0))
+        ImageDraw.Draw(im).text((2, 0), f"t = {t}", fill=(0, 0, 0))
+        out.append(np.asarray(im))
     return out
 
 
 def wave_frames_picture(path: str | os.PathLike, result: Any) -> None:
-    """The waves of a Pebble_Pond run: an animated GIF (``.gif``) or a PNG strip."""
+    """The waves of a Pebble_Pond run: an animated GIF (``.gif``, every step, each frame
+    labelled) or a PNG grid of every step (at most 24; beyond that 24 evenly spaced steps,
+    each labelled, and the title says which).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``.gif`` or ``.png``.
+    result : PondResult
+        A result of ``run(..., frames=True)``.
+    """
     images = wave_frame_images(result)
     if Path(path).suffix.lower() == ".gif":
         from PIL import Image
@@ -125,12 +170,19 @@ def wave_frames_picture(path: str | os.PathLike, result: Any) -> None:
         atomic_write_bytes(path, buf.getvalue())
         return
     plt = pyplot()
-    pick = np.unique(np.linspace(0, len(images) - 1, min(len(images), 8)).round().astype(int))
-    fig, axes = plt.subplots(1, len(pick), figsize=(2.2 * len(pick), 2.6), squeeze=False)
-    for ax, k in zip(axes[0], pick):
-        ax.imshow(images[k], interpolation="nearest")
-        ax.set_title(f"t = {k}", fontsize=9)
+    pick = np.unique(np.linspace(0, len(images) - 1, min(len(images), 24)).round().astype(int))
+    ncol = min(len(pick), 8)
+    nrow = -(-len(pick) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(2.2 * ncol, 2.5 * nrow + 0.6), squeeze=False)
+    for ax in axes.ravel():
         ax.axis("off")
+    for ax, k in zip(axes.ravel(), pick):
+        ax.imshow(images[k][12:], interpolation="nearest")
+        ax.set_title(f"t = {k}", fontsize=9)
+    every = len(pick) == len(images)
+    fig.suptitle(f"Pebble_Pond waves read from the array ({result.metric}): "
+                 + ("every step" if every else f"{len(pick)} of {len(images)} steps, as labelled")
+                 + "; grey = waves covering a pixel, orange = sources", fontsize=9)
     fig.tight_layout()
     save_figure(fig, path)
 

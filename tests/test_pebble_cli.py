@@ -52,7 +52,8 @@ def test_pond_reads_a_binary_image_and_writes_png_and_gif(tmp_path, capsys):
     ("[[1, 1], [1, 1]]", "8x8", "duplicate point"),
     ("[[1, 1], [9, 1]]", "8x8", "outside the 8x8 image"),
     ("[[1, 1], [2]]", "8x8", "not a pair"),
-    ("{\"nope\": 1}", "8x8", "expected a list"),
+    ("{\"nope\": 1}", "8x8", "unknown key 'nope'"),
+    ("{\"shape\": [8, 8]}", "8x8", "expected a list"),
     ("[[1, 1]]", "8by8", "malformed"),
 ])
 def test_pond_bad_input_is_a_one_line_error_with_exit_2(tmp_path, capsys, content, shape,
@@ -78,5 +79,136 @@ def test_pond_a_field_overflowing_the_42_bit_encoding_exits_2_unless_saturated(t
     args = ["pond", str(src), "--shape", "1x261", "--pes", "512", "--class-bit", "0"]
     assert main(args) == 2
     assert "field t = 130 does not fit its 7-bit field (0..127)" in capsys.readouterr().err
-    assert main(args + ["--saturate"]) == 0
+    assert main([*args, "--saturate"]) == 0
     assert "1111111" in capsys.readouterr().out
+
+
+# --- hostile input --------------------------------------------------------------------------
+
+def _one_line_error(capsys, *needles):
+    err = capsys.readouterr().err
+    assert err.startswith("ais5000: error:") and len(err.splitlines()) == 1, err
+    assert "Traceback" not in err
+    for needle in needles:
+        assert needle in err, err
+    return err
+
+
+@pytest.mark.parametrize("content,message", [
+    ("[1, 2, 3]", "entry 0 is 1, not a pair [x, y]"),
+    ("1e30", "expected a list of [x, y] points"),
+    ("[[16.7, 2]]", "x is 16.7, not an integer"),
+    ("[[true, 2]]", "x is true, not an integer"),
+    ("{\"points\": [[1, 1]], \"shape\": 5}", "\"shape\" must be [rows, cols]"),
+    ("{\"points\": [[1, 1]], \"shape\": \"16by16\"}", "malformed"),
+    ("{\"points\": [[1, 1]], \"sahpe\": [4, 4]}", "unknown key 'sahpe'"),
+    ("[" * 100000 + "]" * 100000, "nested too deeply"),
+])
+def test_hostile_json_is_refused_in_one_line(tmp_path, capsys, content, message):
+    src = tmp_path / "bad.json"
+    src.write_text(content)
+    assert main(["pond", str(src), "--shape", "32x32"]) == 2
+    _one_line_error(capsys, message)
+
+
+def test_a_string_shape_in_the_json_is_parsed_whole(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps({"points": [[1, 1], [14, 15]], "shape": "16x16"}))
+    assert main(["pond", str(src), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["shape"] == [16, 16]
+
+
+def test_a_semicolon_csv_gives_its_points(tmp_path, capsys):
+    src = tmp_path / "pts.csv"
+    src.write_text("x;y\n0;0\n6;0\n3;5\n")
+    assert main(["pond", str(src), "--shape", "8x8", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["points"] == [[0, 0], [6, 0], [3, 5]] and len(doc["messages"]) == 3
+
+
+def test_a_csv_line_that_is_not_two_integers_names_its_line(tmp_path, capsys):
+    src = tmp_path / "pts.csv"
+    src.write_text("x,y\n0,0\n6.5,0\n")
+    assert main(["pond", str(src), "--shape", "8x8"]) == 2
+    _one_line_error(capsys, "pts.csv:3:", "not two integers")
+
+
+def test_a_folder_is_not_a_point_file(tmp_path, capsys):
+    assert main(["pond", str(tmp_path), "--shape", "8x8"]) == 2
+    _one_line_error(capsys, "is a folder")
+
+
+@pytest.mark.parametrize("horizon", ["0", "99999999999", "33"])
+def test_a_horizon_out_of_range_names_the_range(tmp_path, capsys, horizon):
+    src = tmp_path / "pts.json"
+    src.write_text("[[1, 1], [5, 5]]")
+    assert main(["pond", str(src), "--shape", "16x16", "--horizon", horizon]) == 2
+    _one_line_error(capsys, "--horizon must be 1..32 on a 16x16 image")
+
+
+def test_frames_too_big_are_refused_before_anything_runs(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps([[x, 5] for x in range(0, 1000, 20)]))
+    assert main(["pond", str(src), "--shape", "1024x1024", "--frames",
+                 str(tmp_path / "w.gif")]) == 2
+    _one_line_error(capsys, "--frames:", "GiB; the limit is 1.0 GiB")
+    assert not (tmp_path / "w.gif").exists()
+
+
+def test_too_many_points_and_too_big_images_are_refused_with_the_limit(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps([[x, y] for x in range(60) for y in range(60)]))
+    assert main(["pond", str(src), "--shape", "64x64"]) == 2
+    _one_line_error(capsys, "3600 points", "at most 3000")
+    assert main(["pond", str(src), "--shape", "100000x64"]) == 2
+    _one_line_error(capsys, "rows must be 1..8192")
+
+
+def test_unknown_products_and_formats_are_refused(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text("[[1, 1], [5, 5]]")
+    assert main(["pond", str(src), "--shape", "8x8", "--products", "vt2,nope"]) == 2
+    _one_line_error(capsys, "unknown product 'nope'")
+    assert main(["pond", str(src), "--shape", "8x8", "--class-bit", "1", "--format",
+                 "i3x"]) == 2
+    _one_line_error(capsys, "'i3x' is not a field and a width")
+
+
+def test_auto_format_encodes_ids_past_15(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps([[x, y] for x in range(0, 40, 8) for y in range(0, 32, 8)]))
+    args = ["pond", str(src), "--shape", "40x40", "--class-bit", "1"]
+    assert main(args) == 2
+    _one_line_error(capsys, "field j = 16 does not fit its 4-bit field (0..15) of --format "
+                    "report; use --format auto")
+    assert main([*args, "--format", "auto", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    from host.pebble_pond import MessageFormat
+
+    fmt = MessageFormat.parse(doc["format"]["spec"])
+    assert doc["format"]["width"] == fmt.width == len(doc["bits"][0])
+    assert [decode(b, fmt)[0].as_dict() for b in doc["bits"]] == doc["messages"]
+
+
+def test_products_are_printed_drawn_and_in_the_json(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps([[5, 5], [9, 5], [8, 4], [2, 12], [13, 13], [7, 10]]))
+    png = tmp_path / "g.png"
+    names = "vt2,covariance,collinear,coconvex,crossings,triggers"
+    assert main(["pond", str(src), "--shape", "16x16", "--products", names, "--png",
+                 str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "# VT(2):" in out and "# co-variance:" in out and "# crossing clusters" in out
+    for name in names.split(","):
+        assert (tmp_path / f"g-{name}.png").read_bytes()[:4] == b"\x89PNG"
+    assert main(["pond", str(src), "--shape", "16x16", "--products", names, "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert set(doc["products"]) == set(names.split(","))
+    assert doc["ids"].startswith("line-scan order")
+
+
+def test_the_help_says_ids_are_renumbered_and_gives_defaults(capsys):
+    with pytest.raises(SystemExit):
+        main(["pond", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "renumbered in line-scan order" in out and "(default: octagonal" in out

@@ -69,7 +69,7 @@ def by_pair(messages):
 def test_translation_changes_only_the_midpoint_coordinates(case, metric, ox, oy):
     points, (rows, cols) = case
     a = run(points, (rows, cols), metric=metric, pes=64).messages
-    b = run(points + [ox, oy], (rows + oy, cols + ox), metric=metric, pes=64).messages
+    b = run(points + np.array([ox, oy]), (rows + oy, cols + ox), metric=metric, pes=64).messages
     assert [(m.t, m.i, m.j, m.waves, m.theta) for m in a] == \
         [(m.t, m.i, m.j, m.waves, m.theta) for m in b]
     assert [(m.x + ox, m.y + oy) for m in a] == [(m.x, m.y) for m in b]
@@ -79,7 +79,6 @@ def test_translation_changes_only_the_midpoint_coordinates(case, metric, ox, oy)
        st.randoms(use_true_random=False))
 def test_shuffling_the_input_points_changes_nothing(case, metric, rnd):
     points, shape = case
-    shuffled = points.copy()
     order = list(range(len(points)))
     rnd.shuffle(order)
     assert run(points[order], shape, metric=metric, pes=32).messages == \

@@ -30,7 +30,7 @@ def test_gabriel_graphs_grow_with_k_and_end_at_the_complete_graph(case, metric):
     msgs = reference_messages(points, shape, metric=metric)
     n = len(points)
     graphs = [gabriel_graph(msgs, k) for k in range(max(n - 1, 1))]
-    for a, b in zip(graphs, graphs[1:]):
+    for a, b in itertools.pairwise(graphs):
         assert a <= b
     assert graphs[-1] == set(itertools.combinations(range(n), 2))
 

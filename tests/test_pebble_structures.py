@@ -3,7 +3,6 @@ off the array's own wave planes."""
 
 from __future__ import annotations
 
-
 import numpy as np
 from hypothesis import given, settings
 
@@ -171,6 +170,10 @@ def test_the_arrival_array_read_off_the_arrays_wave_planes_is_the_closed_form(ca
     assert crossing_clusters(got, cut=len(r.frames)) == crossing_clusters(want,
                                                                           cut=len(r.frames))
     assert coconvex_sets(got, cut=len(r.frames)) == coconvex_sets(want, cut=len(r.frames))
+    # run(arrival=True) keeps only the arrival array, read off the same planes
+    a = run(points, shape, metric=metric, pes=16, arrival=True, horizon=sum(shape))
+    assert np.array_equal(a.arrival, got) and a.stats["frames"] == len(r.frames)
+    assert a.frames is None and a.messages == r.messages
 
 
 def test_the_simulated_waves_give_the_same_arrival_array():

@@ -2,181 +2,210 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from host import images
 from host.errors import UserError
-from host.plots import gabriel_picture, wave_frames_picture
+from host.pebble_pond.inputs import LIMITS, load_points, parse_shape
 
-
-def parse_shape(text: str) -> tuple[int, int]:
-    """``"HxW"`` -> (H, W)."""
-    rows, sep, cols = text.lower().partition("x")
-    try:
-        shape = (int(rows), int(cols))
-    except ValueError:
-        raise UserError(f"--shape {text!r} is malformed: write ROWSxCOLS, e.g. 128x128") from None
-    if not sep or shape[0] < 1 or shape[1] < 1:
-        raise UserError(f"--shape {text!r} is malformed: write ROWSxCOLS, e.g. 128x128")
-    return shape
-
-
-def _points_from_rows(rows, where: str) -> np.ndarray:
-    pts = []
-    for k, row in enumerate(rows):
-        if len(row) != 2:
-            raise UserError(f"{where}: entry {k} is {row!r}, not a pair x, y")
-        try:
-            x, y = (int(str(v).strip()) for v in row)
-        except ValueError:
-            raise UserError(f"{where}: entry {k} ({row!r}) is not two integers") from None
-        pts.append((x, y))
-    return np.array(pts, dtype=np.int64).reshape(-1, 2)
-
-
-def load_points(path: str, shape: tuple[int, int] | None):
-    """Read INPUT: a binary image (.npy or PNG: nonzero pixels are sources), an (n, 2) .npy
-    array of (x, y), a JSON list of [x, y] (or {"points": [...], "shape": [H, W]}) or a CSV
-    of x,y lines.  Returns (points or image, shape or None)."""
-    p = Path(path)
-    if not p.exists():
-        raise UserError(f"{p}: no such file")
-    suffix = p.suffix.lower()
-    if suffix == ".json":
-        try:
-            data = json.loads(p.read_text(encoding="utf-8"))
-        except (ValueError, UnicodeDecodeError) as exc:
-            raise UserError(f"{p}: not valid JSON ({exc})") from None
-        if isinstance(data, dict):
-            if shape is None and "shape" in data:
-                try:
-                    shape = (int(data["shape"][0]), int(data["shape"][1]))
-                except (TypeError, ValueError, IndexError, KeyError):
-                    raise UserError(f"{p}: \"shape\" must be [rows, cols]") from None
-            data = data.get("points")
-        if not isinstance(data, list):
-            raise UserError(f"{p}: expected a list of [x, y] points or "
-                            "{\"points\": [...], \"shape\": [rows, cols]}")
-        return _points_from_rows(data, str(p)), shape
-    if suffix in (".csv", ".txt"):
-        text = p.read_text(encoding="utf-8", errors="replace")
-        rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
-        if rows and not rows[0][0].strip().lstrip("-").isdigit():
-            rows = rows[1:]  # a header line
-        return _points_from_rows(rows, str(p)), shape
-    arr = images.load_array(p)
-    if arr.ndim == 2 and arr.shape[1] == 2 and suffix == ".npy" and arr.dtype != bool \
-            and np.issubdtype(arr.dtype, np.integer) and arr.size and arr.max() > 1:
-        return arr.astype(np.int64), shape  # (n, 2) points, not a 2-column 0/1 image
-    if arr.ndim != 2:
-        raise UserError(f"{p}: expected a 2-D image or an (n, 2) array of points, got "
-                        f"shape {arr.shape}")
-    img = arr != 0
-    if shape is not None and tuple(shape) != img.shape:
-        raise UserError(f"{p}: the image is {img.shape[0]}x{img.shape[1]} but --shape is "
-                        f"{shape[0]}x{shape[1]}")
-    return img, None
+# the old import path of these helpers
+__all__ = ["cmd_pond", "load_points", "parse_shape", "register"]
 
 
 def register(sub) -> None:
+    from host.pebble_pond import METRICS
+    from host.pebble_pond.catalogue import PRODUCTS
+
     p = sub.add_parser(
         "pond", help="Pebble_Pond wavefront messages of a point set (on the array)",
         description="Spread a wave from every source point on the emulated AIS-5000 and "
-                    "print one message per meeting pair, in order of arrival, as the seed "
-                    "paper's tables do: t i j x y #-wave theta.")
+                    "print one message per meeting pair, in order of arrival, as the 1989 "
+                    "report's tables do: t i j x y #-wave theta.  Point ids are renumbered "
+                    "in line-scan order (sorted by row y, then column x), whatever the "
+                    "input's order; --json lists the points by id.  Limits: "
+                    f"{LIMITS['points']} points ({LIMITS['pair_points']} when every pair's "
+                    f"message is asked for, i.e. without --max-order), images up to "
+                    f"{LIMITS['rows']}x{LIMITS['cols']} and no wider than --pes, "
+                    f"{LIMITS['frame_bytes'] >> 20} MiB of wave frames.")
     p.add_argument("input", metavar="INPUT",
                    help="a binary image (.npy or PNG; nonzero pixels are sources), or points: "
-                        "a JSON list of [x, y], a CSV of x,y lines, an (n, 2) .npy array")
+                        "a JSON list of [x, y] integers (or {\"points\": [...], \"shape\": "
+                        "[rows, cols] or \"ROWSxCOLS\"}), a CSV of x,y lines (',', ';', tab "
+                        "or spaces), an (n, 2) .npy array")
     p.add_argument("--shape", metavar="HxW", default=None,
-                   help="image shape for a point list (default: the points' bounding box)")
-    from host.pebble_pond import METRICS
-
+                   help="image shape for a point list (default: the file's \"shape\", else "
+                        "the points' bounding box from (0, 0))")
     p.add_argument("--metric", default="octagonal", choices=list(METRICS),
-                   help="wave schedule (default octagonal, square first)")
+                   help="wave schedule (default: octagonal, square first)")
     p.add_argument("--horizon", type=int, default=None, metavar="N",
-                   help="last step to run (default: until every pair has met)")
+                   help="last step to run, 1..rows+cols (default: until every pair has met)")
     p.add_argument("--k", type=int, default=0, metavar="K",
-                   help="order of the Gabriel graph to report and draw (default 0)")
-    p.add_argument("--pes", type=int, default=1024, help="number of PEs (default 1024)")
+                   help="order of the Gabriel graph to report and draw (default: 0)")
+    p.add_argument("--pes", type=int, default=1024,
+                   help="number of PEs, at least the image width (default: 1024)")
     p.add_argument("--multipass", action="store_true",
                    help="when the sources' wave planes do not fit in PE memory at once, run "
-                        "several passes over groups of sources")
+                        "several passes over groups of sources (default: refuse)")
+    p.add_argument("--products", metavar="LIST", default=None,
+                   help="comma-separated products to compute and print (and draw with "
+                        "--png): " + "; ".join(f"{k}: {v}" for k, v in PRODUCTS.items()))
     p.add_argument("--class-bit", type=int, choices=(0, 1), default=None,
-                   help="also print each message as the seed's 42-bit string with this class")
+                   help="also print each message encoded, with this class bit")
+    p.add_argument("--format", default="report", metavar="FMT",
+                   help="field widths of the encoded messages: 'report' (the 1989 report's "
+                        "42 bits: t7,i4,j4,x7,y7,waves4,theta8 + class), 'auto' (wide "
+                        "enough for these points, image and horizon) or a list like "
+                        "t9,i10,j10 (default: report)")
     p.add_argument("--saturate", action="store_true",
                    help="with --class-bit: clamp fields that overflow instead of failing")
-    p.add_argument("--json", action="store_true", help="print everything as JSON")
+    p.add_argument("--json", action="store_true",
+                   help="print everything as one JSON document (default: tables)")
     p.add_argument("--png", metavar="OUT.png", default=None,
-                   help="draw the points, the GG(k) edges and their midpoints")
+                   help="draw the points, the GG(k) edges and their midpoints; each product "
+                        "of --products goes to OUT-<product>.png")
     p.add_argument("--frames", metavar="OUT", default=None,
                    help="the waves spreading, read from the array after every step: an "
-                        "animated GIF (OUT.gif) or a strip of frames (OUT.png)")
+                        "animated GIF (OUT.gif) or a grid of labelled steps (OUT.png)")
     p.set_defaults(func=cmd_pond)
 
 
-def cmd_pond(args) -> int:
-    from host.pebble_pond import encode, run
-    from host.pebble_pond.products import gabriel_graph, meeting_histogram, nearest_neighbours
+def _message_format(text: str, n: int, shape, horizon):
+    from host.pebble_pond.formats import REPORT_FORMAT, MessageFormat
 
-    shape = parse_shape(args.shape) if args.shape else None
-    points, shape = load_points(args.input, shape)
-    if not isinstance(points, np.ndarray) or points.dtype != bool:
-        if shape is None:
-            if len(points) == 0:
-                raise UserError(f"{args.input}: no points and no --shape")
-            if points.min() < 0:
-                raise UserError(f"{args.input}: a point has a negative coordinate")
-            shape = (int(points[:, 1].max()) + 1, int(points[:, 0].max()) + 1)
+    if text == "report":
+        return REPORT_FORMAT
+    if text == "auto":
+        return MessageFormat.fit(n, shape, horizon=horizon)
+    return MessageFormat.parse(text)
+
+
+def _resolve_shape(args, points, shape):
+    if isinstance(points, np.ndarray) and points.dtype == bool:
+        return points.shape
+    if shape is None:
+        if len(points) == 0:
+            raise UserError(f"{args.input}: no points and no --shape")
+        if points.min() < 0:
+            k = int(np.argmin(points.min(axis=1)))
+            raise UserError(f"{args.input}: point {k} ({points[k, 0]}, {points[k, 1]}) has a "
+                            f"negative coordinate")
+        shape = parse_shape(f"{int(points[:, 1].max()) + 1}x{int(points[:, 0].max()) + 1}",
+                            f"{args.input}: the points' bounding box")
+    return shape
+
+
+def _check(args, n: int, shape, products) -> None:
+    from host.pebble_pond.catalogue import needs_waves
+
+    rows, cols = shape
     if args.k < 0:
         raise UserError(f"--k must be 0 or more, not {args.k}")
+    if args.pes < 1:
+        raise UserError(f"--pes must be at least 1, not {args.pes}")
+    if args.horizon is not None and not 1 <= args.horizon <= rows + cols:
+        raise UserError(f"--horizon must be 1..{rows + cols} on a {rows}x{cols} image (by "
+                        f"then every wave covers it), not {args.horizon}")
+    if n > LIMITS["pair_points"]:
+        raise UserError(f"{args.input}: {n} points; every pair's message is asked for, so at "
+                        f"most {LIMITS['pair_points']} are accepted")
     for out in (args.png, args.frames):
         if out is not None and not Path(out).parent.resolve().is_dir():
             raise UserError(f"{out}: the folder {Path(out).parent} does not exist")
     if args.frames is not None and Path(args.frames).suffix.lower() not in (".gif", ".png"):
         raise UserError(f"--frames {args.frames}: the name must end in .gif or .png")
-    result = run(points, shape, metric=args.metric, horizon=args.horizon, pes=args.pes,
-                 frames=args.frames is not None, multipass=args.multipass)
+    steps = args.horizon or (rows + cols) // 2 + 2
+    if args.frames is not None:
+        need = steps * n * rows * cols
+        if need > LIMITS["frame_bytes"]:
+            raise UserError(f"--frames: {n} wave planes of {rows}x{cols} over up to {steps} "
+                            f"steps need {need / 2**30:.1f} GiB; the limit is "
+                            f"{LIMITS['frame_bytes'] / 2**30:.1f} GiB (use fewer points, a "
+                            f"smaller image or a --horizon)")
+    if needs_waves(products):
+        need = 4 * n * rows * cols
+        if need > LIMITS["frame_bytes"]:
+            raise UserError(f"--products {','.join(products)}: the arrival array of {n} "
+                            f"waves on {rows}x{cols} needs {need / 2**30:.1f} GiB; the limit "
+                            f"is {LIMITS['frame_bytes'] / 2**30:.1f} GiB")
+
+
+def cmd_pond(args) -> int:
+    from host.pebble_pond import encode, run
+    from host.pebble_pond.catalogue import compute, needs_waves, parse_products, picture
+    from host.pebble_pond.products import meeting_histogram, nearest_neighbours
+
+    shape = parse_shape(args.shape) if args.shape else None
+    points, shape = load_points(args.input, shape)
+    shape = _resolve_shape(args, points, shape)
+    n = int(points.sum()) if points.dtype == bool else len(points)
+    products = parse_products(args.products) if args.products else []
+    _check(args, n, shape, products)
+    fmt = _message_format(args.format, n, shape, args.horizon)
+    waves = needs_waves(products)
+    result = run(points, shape, metric=args.metric, pes=args.pes,
+                 horizon=args.horizon if args.horizon or not waves else sum(shape),
+                 frames=args.frames is not None and not waves, arrival=waves,
+                 multipass=args.multipass)
+    if waves and args.frames is not None:
+        frames_result = run(points, shape, metric=args.metric, pes=args.pes,
+                            horizon=args.horizon, frames=True)
+    else:
+        frames_result = result
     msgs = result.messages
     bits = None
     if args.class_bit is not None:
-        bits = [encode(m, args.class_bit, saturate=args.saturate) for m in msgs]
-    n = len(result.points)
-    gg = sorted(gabriel_graph(msgs, args.k))
+        try:
+            bits = [encode(m, args.class_bit, saturate=args.saturate, fmt=fmt) for m in msgs]
+        except UserError as exc:
+            head = str(exc).split(";")[0]
+            raise UserError(f"{head} of --format {args.format}; use --format auto for wider "
+                            f"fields, or --saturate to clamp") from None
+    values = {name: compute(name, result, k=args.k) for name in ["gabriel", *products]}
     if args.png:
-        gabriel_picture(args.png, result, gg, args.k)
+        picture("gabriel", result, values["gabriel"][0], args.png)
+        stem = Path(args.png)
+        for name in products:
+            if name != "gabriel":
+                picture(name, result, values[name][0],
+                        stem.with_name(f"{stem.stem}-{name}{stem.suffix}"))
     if args.frames:
-        wave_frames_picture(args.frames, result)
+        from host.plots import wave_frames_picture
+
+        wave_frames_picture(args.frames, frames_result)
     stats = dict(result.stats)
     if args.json:
         doc = {"shape": list(result.shape), "metric": args.metric, "horizon": args.horizon,
+               "ids": "line-scan order: sorted by y, then x; points[k] is source k",
                "points": result.points.tolist(),
                "messages": [m.as_dict() for m in msgs],
-               "gabriel_graph": {"k": args.k, "edges": [list(e) for e in gg]},
+               "gabriel_graph": values["gabriel"][0],
                "nearest_neighbours": nearest_neighbours(msgs, n).tolist(),
                "meeting_histogram": meeting_histogram(msgs, args.horizon).tolist(),
+               "products": {name: values[name][0] for name in products},
                "stats": stats}
         if bits is not None:
+            doc["format"] = {"spec": fmt.spec(), "width": fmt.width,
+                             "slices": {k: [s.start, s.stop] for k, s in fmt.slices().items()}}
             doc["bits"] = bits
-        json.dump(doc, sys.stdout, indent=2)
+        json.dump(doc, sys.stdout, indent=1)
         sys.stdout.write("\n")
         return 0
     rows, cols = result.shape
-    print(f"# {n} sources on {rows}x{cols}, {args.metric}; messages in order of arrival")
+    print(f"# {n} sources on {rows}x{cols}, {args.metric}; ids in line-scan order (by y, "
+          f"then x); messages in order of arrival")
+    if bits is not None:
+        print(f"# encoding: {fmt.spec()} + class, {fmt.width} bits")
     print(f"{'t':>4} {'i':>4} {'j':>4} {'x':>4} {'y':>4} {'#-wave':>6} {'theta':>5}"
           + ("  bits" if bits else ""))
     for k, m in enumerate(msgs):
         print(f"{m.t:>4} {m.i:>4} {m.j:>4} {m.x:>4} {m.y:>4} {m.waves:>6} {m.theta:>5}"
               + (f"  {bits[k]}" if bits else ""))
-    print(f"# GG({args.k}): {len(gg)} edges: " + " ".join(f"{i}-{j}" for i, j in gg))
+    for name in ["gabriel", *[p for p in products if p != "gabriel"]]:
+        print(values[name][1])
     print(f"# {stats['cycles']} cycles ({stats['hw_s'] * 1e3:.3f} ms at 10 MHz), "
           f"{stats['io_cycles']} I/O cycles, {stats['steps']} steps, "
           f"emulated in {stats['wall_s']:.3f} s")
     return 0
-
-

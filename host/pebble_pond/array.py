@@ -120,6 +120,9 @@ class PondResult:
     frames : with ``frames=True``, a (steps, n, rows, cols) bool array of the waves read
         from the array: frame t holds the waves of step t (frame 0 the sources), up to the
         step before the last (the last step only tests pairs, it does not dilate).
+    arrival : with ``arrival=True``, the (n, rows, cols) int32 arrival array read off the
+        same wave planes step by step without keeping them (see
+        :func:`host.pebble_pond.arrival_from_frames`; ``stats["frames"]`` is the cut).
     """
 
     messages: list[Message]
@@ -128,12 +131,13 @@ class PondResult:
     metric: str
     stats: dict
     frames: np.ndarray | None = field(default=None, repr=False)
+    arrival: np.ndarray | None = field(default=None, repr=False)
 
 
 def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = None,
         pes: int = 1024, mem_bits: int = 32768, frames: bool = False,
         max_cycles: int | None = None, multipass: bool = False,
-        progress=None) -> PondResult:
+        progress=None, arrival: bool = False) -> PondResult:
     """Compute the Pebble_Pond messages on the emulated AIS-5000.
 
     Parameters
@@ -161,6 +165,10 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         waves field).  Without it, too many sources is a UserError.
     progress : callable, optional
         Called with a one-line string before each pass of a multi-pass run.
+    arrival : bool
+        Read the wave planes after every step like ``frames`` but keep only the step at
+        which each wave first covers each pixel (``.arrival``, 4 bytes a pixel per source
+        instead of one a step).
 
     Returns
     -------
@@ -186,21 +194,28 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     if cols > pes:
         raise UserError(f"the image is {cols} columns wide but the array has {pes} PEs "
                         f"(one PE per column)")
-    if horizon is not None and int(horizon) < 1:
-        raise UserError(f"the horizon must be at least 1 step, not {horizon}")
+    if horizon is not None and not 1 <= int(horizon) <= rows + cols:
+        raise UserError(f"the horizon must be 1..{rows + cols} steps on a {rows}x{cols} image "
+                        f"(by then every wave covers the image), not {horizon}")
     need = memory_needed(n, (rows, cols))
     if need <= mem_bits:
         ps = _Pass(xy, (rows, cols), metric, pes, mem_bits, max_cycles)
-        events = ps.meetings(horizon=horizon, frames=frames)
+        acc = _Arrival(n, (rows, cols)) if arrival else None
+        if acc is not None:
+            ps.on_frame = acc.add
+        events = ps.meetings(horizon=horizon, frames=frames or arrival)
         messages = [_message(xy, t, i, j, w) for t, i, j, w in events]
         stats = ps.stats(passes=1, mem_bits_used=need, sources=n,
                          pairs=n * (n - 1) // 2, pes=pes)
         out = PondResult(arrival_order(messages), xy, (rows, cols), metric, stats)
-        if frames:
+        if frames and acc is None:
             out.frames = np.stack(ps.frames) if ps.frames else None
+        if acc is not None:
+            out.arrival = acc.done()
+            out.stats["frames"] = acc.steps
         return out
     fit = max_sources((rows, cols), mem_bits)
-    if multipass and frames:
+    if multipass and (frames or arrival):
         raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
                         f"(at most {fit} fit in one pass): frames are only read from a "
                         f"single-pass run")
@@ -229,6 +244,7 @@ class _Pass:
         self.cycles = self.io_cycles = self.instructions = self.syncs = self.steps = 0
         self.wall = 0.0
         self.frames: list[np.ndarray] = []
+        self.on_frame = self.frames.append
 
     def _load(self, prog: Program, entries_xy=None):
         rows, cols = self.shape
@@ -289,14 +305,14 @@ class _Pass:
         _write_packed(m, prog.planes["PMX"].address, (xy[ii, 0] + xy[jj, 0]) // 2,
                       prog.params["MXBITS"], pr, cols)
         if frames:
-            self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
+            self.on_frame(_read_waves(m, self.waves0, self.stride, n, rows, cols))
         events = []
         remaining = np.bincount(np.concatenate([ii[act > 0], jj[act > 0]]), minlength=n)
         frozen = np.zeros(prog.params["SROWS"] * cols, dtype=np.int64)
         while self._run() != "halt":
             self.syncs += 1
             if _is_step_sync(prog, m.pc):
-                self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
+                self.on_frame(_read_waves(m, self.waves0, self.stride, n, rows, cols))
                 continue
             i = (m.get_register(5) - self.waves0) // self.stride
             j = (m.get_register(6) - self.waves0) // self.stride
@@ -346,6 +362,24 @@ class _Pass:
              "io_hw_s": self.io_cycles / CLOCK_HZ, "program_words": len(self.prog)}
         d.update(extra)
         return d
+
+
+class _Arrival:
+    """Accumulates the arrival array from the wave planes of consecutive steps."""
+
+    NEVER = np.iinfo(np.int32).max
+
+    def __init__(self, n: int, shape) -> None:
+        self.a = np.full((n, *shape), self.NEVER, dtype=np.int32)
+        self.steps = 0
+
+    def add(self, waves: np.ndarray) -> None:
+        self.a[waves & (self.a == self.NEVER)] = self.steps
+        self.steps += 1
+
+    def done(self) -> np.ndarray:
+        self.a[self.a == self.NEVER] = self.steps
+        return self.a
 
 
 def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
@@ -469,7 +503,8 @@ def _is_step_sync(prog: Program, pc: int) -> bool:
 
 def _write_packed(machine: Machine, address: int, values, bits: int, prows: int,
                   cols: int) -> None:
-    """Write a packed table: bit b of entry p in PE p % cols of row address + b*prows + p // cols."""
+    """Write a packed table: bit b of entry p in PE p % cols of row
+    address + b*prows + p // cols."""
     values = np.asarray(values, dtype=np.int64)
     padded = np.zeros(prows * cols, dtype=np.int64)
     padded[:len(values)] = values

@@ -62,7 +62,7 @@ def voronoi_labels(points, shape=None, *, metric: str = "octagonal") -> np.ndarr
     """
     reach = arrival_steps(points, shape, metric=metric)
     if len(reach) == 0:
-        xy, (rows, cols) = as_points(points, shape)
+        _, (rows, cols) = as_points(points, shape)
         return np.full((rows, cols), -1, dtype=np.int64)
     return np.argmin(reach, axis=0).astype(np.int64)  # argmin keeps the first minimum
 

@@ -141,7 +141,7 @@ def theta_degrees(dx: int, dy: int) -> int:
     (0, 90, 108)
     """
     a = math.degrees(math.atan2(dx, dy)) % 180.0
-    return int(math.floor(a + 0.5)) % 180
+    return math.floor(a + 0.5) % 180
 
 
 def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
@@ -183,9 +183,9 @@ def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
             arr = arr.reshape(0, 2)
         if arr.ndim != 2 or arr.shape[1] != 2:
             raise UserError(f"points must be an (n, 2) array of (x, y), not shape {arr.shape}")
-        if not np.issubdtype(arr.dtype, np.integer):
-            if not np.issubdtype(arr.dtype, np.floating) or not np.all(arr == np.round(arr)):
-                raise UserError("point coordinates must be integers (pixel column x, row y)")
+        if not np.issubdtype(arr.dtype, np.integer) and (
+                not np.issubdtype(arr.dtype, np.floating) or not np.all(arr == np.round(arr))):
+            raise UserError("point coordinates must be integers (pixel column x, row y)")
         xy = arr.astype(np.int64)
     rows, cols = (int(shape[0]), int(shape[1]))
     if rows < 1 or cols < 1:
