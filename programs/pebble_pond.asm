@@ -29,7 +29,10 @@
 .param NSRC
 .param NPAIRS
 .param HORIZON
-.param METRIC            ; 0 octagonal square first, 1 octagonal cross first, 2 chessboard, 3 city-block
+.param METRIC            ; 0 octagonal square first, 1 octagonal cross first, 2 chessboard, 3 city-block,
+                         ; 4 the periodic pattern in PAT (bit (t-1) mod PLEN: 1 square, 0 cross)
+.param PLEN, 1           ; METRIC 4: the pattern's period
+.param PATROWS, 1        ; METRIC 4: rows of the packed table PAT
 .param MYBITS            ; bits of a row number (ROWS - 1)
 .param MXBITS            ; bits of a column number (COLS - 1)
 .param PROWS             ; rows of a packed pair table: ceil(NPAIRS / COLS), at least 1
@@ -52,6 +55,7 @@
 .plane SRCY, SROWS * MYBITS
 .plane PT, PROWS * TBITS * MODE + 1 - MODE
 .plane FROZEN, SROWS     ; 1 bit per source: its wave is no longer needed, skip its dilation
+.plane PAT, PATROWS      ; METRIC 4: the element of each step of the period
 
 ; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, in the column
 ; whose one-hot row D holds (ld d, [r11] first): and, gor, bnf (+ addi) = 3-4 cycles a bit
@@ -166,9 +170,28 @@ kind:   li   r0, METRIC
         beq  r0, 3, kind_done
         mov  r14, r7                ; octagonal, square first: square on odd t
         beq  r0, 0, kind_done
+        bne  r0, 1, kind_table
         li   r14, 1                 ; cross first: square on even t
         sub  r14, r14, r7
 kind_done:
+        ret
+kind_table:                         ; r14 <- entry (t-1) mod PLEN of PAT (r1, r10, r11, D change)
+        addi r1, r12, -1
+kind_mod:
+        blt  r1, PLEN, kind_row
+        addi r1, r1, -PLEN
+        b    kind_mod
+kind_row:
+        li   r10, 0
+        addi r11, r1, ONEHOT
+kind_col:
+        blt  r11, ONEHOT + COLS, kind_read
+        addi r11, r11, -COLS
+        addi r10, r10, 1
+        b    kind_col
+kind_read:
+        ld   d, [r11]
+        READBITS r14, PAT, 1, PATROWS
         ret
 
 ; --- the pair tests of step t ---------------------------------------------------------

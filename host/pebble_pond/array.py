@@ -27,10 +27,13 @@ from host.pebble_pond.reference import (
 )
 
 #: The METRIC parameter of the program for each schedule.
-METRIC_CODES = {"octagonal": 0, "octagonal-cross-first": 1, "chessboard": 2, "city-block": 3}
+METRIC_CODES = {"octagonal": 0, "octagonal-cross-first": 1, "chessboard": 2, "city-block": 3,
+                "octagonal-2of5": 4, "octagonal-5of12": 4}  # 4: the pattern table PAT
 #: The program's label-address limit (16-bit branch targets) is far away: the program is
 #: fixed, about 300 words, whatever the number of sources.
 PROGRAM = "pebble_pond"
+#: The largest horizon: the program compares the step with it as a 24-bit immediate.
+MAX_HORIZON = 1 << 22
 
 
 def _bits(v: int) -> int:
@@ -50,26 +53,39 @@ def _tbits(shape) -> int:
     return _bits(shape[0] + shape[1])
 
 
-def memory_needed(n: int, shape, *, entries: int | None = None) -> int:
+def memory_needed(n: int, shape, *, entries: int | None = None,
+                  metric: str = "octagonal") -> int:
     """Bits of PE memory the program needs for ``n`` sources on a ``shape`` image.
 
-    With ``entries``, for a count-only pass of a multi-pass run probing that many midpoints.
+    With ``entries``, for a count-only pass of a multi-pass run probing that many midpoints;
+    ``metric`` for the rows of its pattern table.
+
+    >>> memory_needed(3, (16, 16))
+    100
     """
     p = _layout(n, shape, entries)
     waves = p["NSRC"] * (p["ROWS"] + 1) - 1 + 2
     tables = (p["COLS"] + 2) + (p["PROWS"] + 2) + (p["PROWS"] * p["MYBITS"] + 2) + \
         (p["PROWS"] * p["MXBITS"] + 2) + (p["SROWS"] * p["MYBITS"] + 2)
     pt = p["PROWS"] * _tbits(shape) if entries is not None else 1
-    return waves + tables + pt + 2 + p["SROWS"] + 2
+    return waves + tables + pt + 2 + p["SROWS"] + 2 + _pattern_rows(metric, p["COLS"]) + 2
 
 
-def max_sources(shape, mem_bits: int = 32768) -> int:
+def _pattern_rows(metric: str, cols: int) -> int:
+    if METRIC_CODES.get(metric) != 4:
+        return 1
+    from host.pebble_pond.schedules import PATTERNS
+
+    return -(-len(PATTERNS[metric]) // cols)
+
+
+def max_sources(shape, mem_bits: int = 32768, *, metric: str = "octagonal") -> int:
     """The most sources whose waves fit in ``mem_bits`` bits of PE memory on ``shape``
     in one pass (``run(..., multipass=True)`` handles more)."""
     lo, hi = 0, mem_bits
     while lo < hi:
         mid = (lo + hi + 1) // 2
-        if memory_needed(mid, shape) <= mem_bits:
+        if memory_needed(mid, shape, metric=metric) <= mem_bits:
             lo = mid
         else:
             hi = mid - 1
@@ -97,6 +113,11 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     p["CROSS"] = int(cross)
     p["NOCOUNT"] = int(not count)
     p["METRIC"] = METRIC_CODES[check_metric(metric)]
+    if p["METRIC"] == 4:
+        from host.pebble_pond.schedules import PATTERNS
+
+        p["PLEN"] = len(PATTERNS[metric])
+        p["PATROWS"] = -(-p["PLEN"] // p["COLS"])
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
     p["RUNOUT"] = int(run_out and horizon is not None)
@@ -194,10 +215,10 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     if cols > pes:
         raise UserError(f"the image is {cols} columns wide but the array has {pes} PEs "
                         f"(one PE per column)")
-    if horizon is not None and not 1 <= int(horizon) <= rows + cols:
-        raise UserError(f"the horizon must be 1..{rows + cols} steps on a {rows}x{cols} image "
-                        f"(by then every wave covers the image), not {horizon}")
-    need = memory_needed(n, (rows, cols))
+    if horizon is not None and not 1 <= int(horizon) <= MAX_HORIZON:
+        raise UserError(f"the horizon must be 1..{MAX_HORIZON} steps (a {rows}x{cols} image is "
+                        f"covered by step {rows + cols}), not {horizon}")
+    need = memory_needed(n, (rows, cols), metric=metric)
     if need <= mem_bits:
         ps = _Pass(xy, (rows, cols), metric, pes, mem_bits, max_cycles)
         acc = _Arrival(n, (rows, cols)) if arrival else None
@@ -214,7 +235,7 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
             out.arrival = acc.done()
             out.stats["frames"] = acc.steps
         return out
-    fit = max_sources((rows, cols), mem_bits)
+    fit = max_sources((rows, cols), mem_bits, metric=metric)
     if multipass and (frames or arrival):
         raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
                         f"(at most {fit} fit in one pass): frames are only read from a "
@@ -262,6 +283,12 @@ class _Pass:
             row = np.zeros((1, cols), dtype=bool)
             row[0, x] = True
             m.write_plane(self.waves0 + k * self.stride + int(y), row)
+        if prog.params["METRIC"] == 4:  # one bit per step of the period: 1 = square
+            from host.pebble_pond.schedules import PATTERNS
+
+            _write_packed(m, prog.planes["PAT"].address,
+                          [int(e == "square") for e in PATTERNS[self.metric]], 1,
+                          prog.params["PATROWS"], cols)
         _write_packed(m, prog.planes["SRCY"].address, xy[:, 1] if n else np.zeros(1, np.int64),
                       prog.params["MYBITS"], prog.params["SROWS"], cols)
         self.machine = m
@@ -431,7 +458,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
         exclude = [[local[s_] for s_ in pair if s_ in local] for pair in pairs]
         my = np.array([(xy[i, 1] + xy[j, 1]) // 2 for i, j in pairs], dtype=np.int64)
         mx = np.array([(xy[i, 0] + xy[j, 0]) // 2 for i, j in pairs], dtype=np.int64)
-        room = _max_entries(len(sub), shape, mem_bits)
+        room = _max_entries(len(sub), shape, mem_bits, metric)
         if room < 1:
             raise UserError(f"a count pass of {len(sub)} sources does not fit in {mem_bits} "
                             f"bits of PE memory")
@@ -447,7 +474,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
     messages = [_message(xy, v[0], i, j, v[1]) for (i, j), v in found.items()]
     stats = total.stats(passes=passes, groups=ng, group_size=g, sources=n,
                         pairs=n * (n - 1) // 2, pes=pes,
-                        mem_bits_used=memory_needed(min(2 * g, n), shape))
+                        mem_bits_used=memory_needed(min(2 * g, n), shape, metric=metric))
     return PondResult(arrival_order(messages), xy, shape, metric, stats)
 
 
@@ -475,11 +502,11 @@ def _spatial_groups(xy, g: int) -> list[np.ndarray]:
     return [np.sort(order[k:k + g]) for k in range(0, len(xy), g)]
 
 
-def _max_entries(n: int, shape, mem_bits: int) -> int:
+def _max_entries(n: int, shape, mem_bits: int, metric: str = "octagonal") -> int:
     lo, hi = 0, 1 << 22
     while lo < hi:
         mid = (lo + hi + 1) // 2
-        if memory_needed(n, shape, entries=mid) <= mem_bits:
+        if memory_needed(n, shape, entries=mid, metric=metric) <= mem_bits:
             lo = mid
         else:
             hi = mid - 1

@@ -21,7 +21,17 @@ METRICS = {
     "octagonal-cross-first": "octagonal, cross first: cross, square, cross, square, ...",
     "chessboard": "a 3x3 square every step",
     "city-block": "a 3x3 cross every step",
+    "octagonal-2of5": "octagonal, 2 squares in 5 steps: cross, square, cross, square, cross, "
+                      "... (closer to the Euclidean disc: square share 0.4, the regular "
+                      "octagon's is 0.414)",
+    "octagonal-5of12": "octagonal, 5 squares in 12 steps: cross, square, cross, square, cross, "
+                       "square, cross, cross, square, cross, square, cross, ...",
 }
+
+
+#: The schedules with the closed forms below; the others go through
+#: ``host.pebble_pond.schedules`` (the same formulas from the elements' support values).
+_CLOSED_FORMS = ("octagonal", "octagonal-cross-first", "chessboard", "city-block")
 
 
 @dataclass(frozen=True, order=True)
@@ -73,6 +83,10 @@ def schedule(metric: str, steps: int) -> list[str]:
     ['square', 'cross', 'square', 'cross']
     """
     check_metric(metric)
+    if metric not in _CLOSED_FORMS:
+        from host.pebble_pond.schedules import element_of_step
+
+        return [element_of_step(metric, t) for t in range(1, steps + 1)]
     out = []
     for t in range(1, steps + 1):
         if metric == "chessboard":
@@ -97,6 +111,10 @@ def tau(dx, dy, metric: str = "octagonal"):
     (3, 4)
     """
     check_metric(metric)
+    if metric not in _CLOSED_FORMS:
+        from host.pebble_pond.schedules import schedule_tau
+
+        return schedule_tau(dx, dy, metric)
     adx, ady = np.abs(dx), np.abs(dy)
     m = np.maximum(adx, ady)
     s = adx + ady
@@ -120,6 +138,10 @@ def meeting_step(dx, dy, metric: str = "octagonal"):
     (9, 2)
     """
     check_metric(metric)
+    if metric not in _CLOSED_FORMS:
+        from host.pebble_pond.schedules import schedule_meeting_step
+
+        return schedule_meeting_step(dx, dy, metric)
     adx, ady = np.abs(dx), np.abs(dy)
     hm = -(-np.maximum(adx, ady) // 2)
     hs = -(-(adx + ady) // 2)

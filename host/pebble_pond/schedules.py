@@ -1,0 +1,117 @@
+"""Wave schedules: which structuring element each step dilates by, and the closed forms.
+
+A schedule is a periodic sequence of 3x3-or-larger lattice elements, each symmetric about
+its centre.  After t steps a wave is the digital Minkowski sum E_1 + ... + E_t; in the plane
+the lattice points of a Minkowski sum of lattice polygons are the sums of their lattice
+points, so the wave is the set of lattice points v with ``|<u, v>| <= H_t(u)`` for the
+normals u of all the elements' edges, where ``H_t(u)`` adds up the elements' support
+values ``max_e <u, e>``.  That gives the reach step ``tau`` and the meeting step (the waves
+of sources v apart overlap once v lies in the doubled wave) in closed form, for any
+schedule.  The simulation (``host.pebble_pond.waves``) and the array agree (tested).
+
+Elements: ``square`` (3x3), ``cross`` (3x3 plus-shape), and the segments ``h`` (x +- 1),
+``v`` (y +- 1), ``d`` (+-(1, 1)), ``a`` (+-(1, -1)) and the knight segments ``k1`` +-(2, 1),
+``k2`` +-(1, 2), ``k3`` +-(2, -1), ``k4`` +-(1, -2) (5 x 3 and 3 x 5 neighbourhoods).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+#: Element name -> its offsets (dx, dy), the centre first.
+ELEMENTS: dict[str, tuple[tuple[int, int], ...]] = {
+    "square": tuple((x, y) for y in (-1, 0, 1) for x in (-1, 0, 1)),
+    "cross": ((0, 0), (-1, 0), (1, 0), (0, -1), (0, 1)),
+    "h": ((0, 0), (-1, 0), (1, 0)),
+    "v": ((0, 0), (0, -1), (0, 1)),
+    "d": ((0, 0), (-1, -1), (1, 1)),
+    "a": ((0, 0), (1, -1), (-1, 1)),
+    "k1": ((0, 0), (2, 1), (-2, -1)),
+    "k2": ((0, 0), (1, 2), (-1, -2)),
+    "k3": ((0, 0), (2, -1), (-2, 1)),
+    "k4": ((0, 0), (1, -2), (-1, 2)),
+}
+#: The edge normals of every element and of their sums (one of each +- pair).
+NORMALS = np.array([(1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (1, 2), (2, -1), (1, -2)],
+                   dtype=np.int64)
+
+#: Metric name -> the period of its schedule (the element of step t is period[(t-1) % P]).
+PATTERNS: dict[str, tuple[str, ...]] = {
+    "octagonal": ("square", "cross"),
+    "octagonal-cross-first": ("cross", "square"),
+    "chessboard": ("square",),
+    "city-block": ("cross",),
+    "octagonal-2of5": ("cross", "square", "cross", "square", "cross"),
+    "octagonal-5of12": ("cross", "square", "cross", "square", "cross", "square", "cross",
+                        "cross", "square", "cross", "square", "cross"),
+    "hexadecagonal": ("h", "v", "h", "v", "h", "v", "d", "a", "d", "a", "k1", "k2", "k3", "k4"),
+    "segments-octagonal": ("h", "v", "d", "a", "h", "v"),
+}
+
+
+#: The schedules the array program runs (3x3 squares and crosses only); the others are
+#: host-side closed forms (their segment elements have no array kernel).
+ARRAY_METRICS = ("octagonal", "octagonal-cross-first", "chessboard", "city-block",
+                 "octagonal-2of5", "octagonal-5of12")
+
+
+def support(element: str) -> np.ndarray:
+    """``max_e <u, e>`` over the element's offsets, for each u of :data:`NORMALS`.
+
+    >>> support("square").tolist()
+    [1, 1, 2, 2, 3, 3, 3, 3]
+    """
+    off = np.array(ELEMENTS[element], dtype=np.int64)
+    return (off @ NORMALS.T).max(axis=0)
+
+
+@lru_cache(maxsize=32)
+def _cumulative(metric: str, steps: int) -> np.ndarray:
+    pat = PATTERNS[metric]
+    h = np.stack([support(e) for e in pat])
+    reps = -(-steps // len(pat))
+    per = np.tile(h, (reps, 1))[:steps]
+    return np.vstack([np.zeros((1, len(NORMALS)), dtype=np.int64), np.cumsum(per, axis=0)])
+
+
+def element_of_step(metric: str, t: int) -> str:
+    """The element step t (from 1) dilates by.
+
+    >>> [element_of_step("octagonal", t) for t in (1, 2, 3)]
+    ['square', 'cross', 'square']
+    """
+    pat = PATTERNS[metric]
+    return pat[(t - 1) % len(pat)]
+
+
+def _steps_for(dx, dy, metric: str, scale: int):
+    dx = np.asarray(dx, dtype=np.int64)
+    dy = np.asarray(dy, dtype=np.int64)
+    top = int(np.max(np.abs(dx)) + np.max(np.abs(dy))) if dx.size else 0
+    # the slowest direction grows by at least 1 per period
+    steps = (top // scale + 2) * len(PATTERNS[metric]) + 2
+    cum = _cumulative(metric, steps)
+    out = np.zeros(np.broadcast(dx, dy).shape, dtype=np.int64)
+    for k, (ux, uy) in enumerate(NORMALS):
+        out = np.maximum(out, np.searchsorted(scale * cum[:, k], np.abs(ux * dx + uy * dy)))
+    return out
+
+
+def schedule_tau(dx, dy, metric: str):
+    """The step at which a wave of ``metric`` first covers offset (dx, dy) (elementwise).
+
+    >>> int(schedule_tau(3, 1, "octagonal")), int(schedule_tau(3, 1, "hexadecagonal"))
+    (3, 4)
+    """
+    return _steps_for(dx, dy, metric, 1)
+
+
+def schedule_meeting_step(dx, dy, metric: str):
+    """The first step at which the waves of two sources (dx, dy) apart overlap.
+
+    >>> int(schedule_meeting_step(0, 17, "octagonal"))
+    9
+    """
+    return _steps_for(dx, dy, metric, 2)
