@@ -158,7 +158,8 @@ class PondResult:
 def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = None,
         pes: int = 1024, mem_bits: int = 32768, frames: bool = False,
         max_cycles: int | None = None, multipass: bool = False,
-        progress=None, arrival: bool = False) -> PondResult:
+        progress=None, arrival: bool = False, max_order: int | None = None,
+        algorithm: str = "auto") -> PondResult:
     """Compute the Pebble_Pond messages on the emulated AIS-5000.
 
     Parameters
@@ -190,6 +191,13 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         Read the wave planes after every step like ``frames`` but keep only the step at
         which each wave first covers each pixel (``.arrival``, 4 bytes a pixel per source
         instead of one a step).
+    max_order : int, optional
+        Keep only the messages of pairs of order <= max_order (``waves <= max_order``: the
+        edges of GG(max_order)).  Default: every pair.
+    algorithm : str
+        ``"auto"`` or ``"planes"``: one wave plane per source (``programs/pebble_pond.asm``),
+        the only array algorithm there is.  ``"labels"`` (order-K label propagation) is
+        refused: docs/pebble_pond.md, "Scale", says why it is not built.
 
     Returns
     -------
@@ -210,6 +218,25 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     [(1, 0, 2, 0, 45), (2, 0, 1, 0, 108), (2, 1, 2, 1, 90)]
     """
     check_metric(metric)
+    if algorithm not in ("auto", "planes", "labels"):
+        raise UserError(f"unknown algorithm {algorithm!r}; choose auto, planes or labels")
+    if algorithm == "labels":
+        raise UserError("algorithm 'labels' (order-K label propagation) is not available: no "
+                        "array program for it exists (docs/pebble_pond.md, \"Scale\"); use "
+                        "'planes' (with multipass=True for many sources)")
+    if max_order is not None and max_order < 0:
+        raise UserError(f"max_order must be 0 or more, not {max_order}")
+    out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                      multipass, progress, arrival)
+    if max_order is not None:
+        out.messages = [m for m in out.messages if m.waves <= max_order]
+        out.stats["max_order"] = int(max_order)
+    out.stats["algorithm"] = "planes"
+    return out
+
+
+def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                multipass, progress, arrival) -> PondResult:
     xy, (rows, cols) = as_points(points, shape)
     n = len(xy)
     if cols > pes:
