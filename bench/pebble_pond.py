@@ -1,13 +1,19 @@
 """Pebble_Pond on the emulated AIS-5000: cycles and wall time until every pair has met.
 
-Usage: ``python bench/pebble_pond.py [--quick] [--no-quality]``
+Usage: ``python bench/pebble_pond.py [--quick] [--no-quality] [--only SECTION] [--seed S]``
 
-Prints markdown tables (for docs/benchmarks.md):
+Prints markdown tables (for docs/benchmarks_pond.md):
 1. the three sizes of the issue (16 points on 128x128, 64 on 256x256, 256 on 512x512) on
    1024 PEs: compute cycles, I/O cycles, hardware time at 10 MHz, emulator wall time, and
    whether the messages equal the brute-force reference;
 2. how cycles grow with n (fixed image) and with the image size (fixed n);
-3. the digital GG(k) against the Euclidean GG(k): mean Jaccard and recall per k and metric.
+3. the digital GG(k) against the Euclidean GG(k): mean Jaccard and recall per k and metric;
+4. (``--only euclid``) side by side: the Euclidean GG(0..2) from scipy.spatial.Delaunay plus
+   exact emptiness tests, the brute-force reference and the array: wall times, ratios and
+   agreement;
+5. (``--only schedules``) every schedule (and the host-only hexadecagonal ones): mean
+   Jaccard of GG(0..2) against the Euclidean ones and the cycles per step on the array.
+Evaluation seeds are drawn at run time (or given with --seed) and printed.
 Each case is run once warm (the numba executor is compiled and the program assembled by a
 small run first).  Progress goes to stderr.
 """
@@ -24,7 +30,10 @@ sys.path.insert(0, __file__.rsplit("/bench/", 1)[0])
 
 from host.errors import UserError
 from host.pebble_pond import (
+    METRICS,
     compare_with_euclidean,
+    gabriel_graph,
+    graph_agreement,
     max_sources,
     program_for,
     reference_messages,
@@ -58,13 +67,132 @@ def measure(n: int, size: int, *, metric: str = "octagonal", seed: int = 0,
             "passes": s.get("passes", 1)}
 
 
+def _timed(fn, *a, **kw):
+    t0 = time.perf_counter()
+    out = fn(*a, **kw)
+    return out, time.perf_counter() - t0
+
+
+def _jaccards(msgs, eu) -> list[float]:
+    return [graph_agreement(gabriel_graph(msgs, k), eu[k])["jaccard"] for k in range(3)]
+
+
+def euclid_section(seed: int, quick: bool) -> None:
+    """The Euclidean GG(0..2) (Delaunay + exact emptiness) beside the digital ones."""
+    from host.pebble_pond.euclidean import euclidean_gabriel_graphs
+
+    print(f"\n## Euclidean GG(0..2) (Delaunay + exact emptiness) beside the digital waves "
+          f"(octagonal), seed {seed}\n")
+    print("| points | image | Euclidean (Delaunay) | reference (host brute force) | array "
+          "(emulator wall) | array (hardware at 10 MHz) | array / Euclidean wall | "
+          "hardware / Euclidean | Jaccard k=0 / 1 / 2 | array = reference |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    euclidean_gabriel_graphs(random_points(8, (32, 32), 1), (32, 32))  # imports, warm
+    cases = [(16, 128), (64, 256), (200, 128)] + ([] if quick else [(1000, 1024)])
+    for k, (n, size) in enumerate(cases):
+        pts = random_points(n, (size, size), seed + k)
+        print(f"  {n} points on {size}x{size} ...", file=sys.stderr)
+        eu, te = _timed(euclidean_gabriel_graphs, pts, (size, size))
+        ref, tr = _timed(reference_messages, pts, (size, size))
+        fits = n <= max_sources((size, size))
+        if fits:
+            program_for(n, (size, size))
+            r, ta = _timed(run, pts, (size, size))
+            equal = r.messages == ref
+            hw = r.stats["hw_s"]
+            cells = (f"{ta:.3f} s | {hw * 1e3:.1f} ms | {ta / te:.0f} | {hw / te:.2f}")
+        else:
+            equal = "not run"
+            cells = (f"not run: {n} sources need {-(-n // (max_sources((size, size)) // 2))} "
+                     f"groups of multi-pass | - | - | -")
+        jac = " / ".join(f"{j:.3f}" for j in _jaccards(ref, eu))
+        print(f"| {n} | {size}x{size} | {te * 1e3:.1f} ms | {tr:.3f} s | {cells} | {jac} | "
+              f"{equal} |")
+
+
+def schedules_section(seed: int, quick: bool) -> None:
+    """Mean Jaccard of GG(0..2) per schedule, and its cost per step on the array."""
+    from host.pebble_pond.euclidean import euclidean_gabriel_graphs
+    from host.pebble_pond.products import euclidean_inside_counts
+    from host.pebble_pond.schedules import PATTERNS, schedule_meeting_step, schedule_tau
+
+    sets = 4 if quick else 12
+    print(f"\n## Schedules against the Euclidean GG(0..2): {sets} random sets of 50-100 "
+          f"points on 256x256, seeds {seed}..{seed + sets - 1}\n")
+    print("| schedule | period | on the array | mean Jaccard GG(0..2) | worst set | "
+          "cycles / step (64 points, 256x256) | steps to the last meeting |")
+    print("|---|---|---|---|---|---|---|")
+    cases = []
+    for k in range(sets):
+        rng = np.random.default_rng(seed + k)
+        n = int(rng.integers(50, 101))
+        cases.append(random_points(n, (256, 256), seed + k))
+    eus = [euclidean_gabriel_graphs(c, (256, 256)) for c in cases]
+    probe = random_points(64, (256, 256), seed + sets)
+    for metric, pat in PATTERNS.items():
+        print(f"  {metric} ...", file=sys.stderr)
+        per_set = []
+        for c, eu in zip(cases, eus):
+            if metric in METRICS:
+                msgs = reference_messages(c, (256, 256), metric=metric)
+                per_set.append(np.mean(_jaccards(msgs, eu)))
+            else:  # host closed forms only: the same definitions, vectorised here
+                per_set.append(np.mean(_host_only_jaccards(c, eu, metric, schedule_tau,
+                                                           schedule_meeting_step)))
+        if metric in METRICS:
+            program_for(64, (256, 256), metric=metric)
+            r = run(probe, (256, 256), metric=metric)
+            cost = f"{r.stats['cycles'] / r.stats['steps']:,.0f} | {r.stats['steps']}"
+            where = "yes"
+        else:
+            cost = "- | -"
+            where = "no (segment elements: no array kernel)"
+        print(f"| {metric} | {len(pat)} | {where} | {np.mean(per_set):.4f} | "
+              f"{min(per_set):.4f} | {cost} |")
+    del euclidean_inside_counts
+
+
+def _host_only_jaccards(xy, eu, metric, tau_fn, meet_fn) -> list[float]:
+    from host.pebble_pond import as_points
+
+    xy, _ = as_points(xy, (256, 256))
+    ii, jj = np.triu_indices(len(xy), 1)
+    d = xy[jj] - xy[ii]
+    t = meet_fn(d[:, 0], d[:, 1], metric)
+    mid = (xy[ii] + xy[jj]) // 2
+    reach = tau_fn(mid[:, None, 0] - xy[None, :, 0], mid[:, None, 1] - xy[None, :, 1], metric)
+    cov = reach <= (t[:, None] - 1)
+    rows = np.arange(len(ii))
+    cov[rows, ii] = False
+    cov[rows, jj] = False
+    waves = cov.sum(axis=1)
+    out = []
+    for k in range(3):
+        dig = {(int(a), int(b)) for a, b, w in zip(ii, jj, waves) if w <= k}
+        out.append(graph_agreement(dig, eu[k])["jaccard"])
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer growth points and sets")
     ap.add_argument("--no-quality", action="store_true", help="skip the GG(k) comparison")
+    ap.add_argument("--only", choices=("all", "speed", "euclid", "schedules"), default="all",
+                    help="run one section (default: all)")
+    ap.add_argument("--seed", type=int, default=None,
+                    help="first evaluation seed (default: drawn at random and printed)")
     args = ap.parse_args(argv)
+    seed = args.seed if args.seed is not None else \
+        int(np.random.SeedSequence().entropy % 1_000_000)
+    print(f"evaluation seed: {seed}")
     print("warming up (numba compile)...", file=sys.stderr)
     run(random_points(4, (16, 16), 0), (16, 16))
+    if args.only in ("all", "euclid"):
+        euclid_section(seed, args.quick)
+    if args.only in ("all", "schedules"):
+        schedules_section(seed + 100, args.quick)
+    if args.only != "all" and args.only != "speed":
+        return 0
 
     print("## Until every pair has met, octagonal, 1024 PEs\n")
     print("| points | image | steps | cycles | hardware at 10 MHz | I/O cycles | emulator wall | "

@@ -1,4 +1,4 @@
-; pebble_pond: Pebble_Pond wavefront messages (design/pebble_pond.md, docs/pebble_pond.md).
+; pebble_pond: Pebble_Pond wavefront messages (docs/pebble_pond.md).
 ;
 ; One wave plane per source.  Step t (from 1): first the pair tests, on the waves of step
 ; t-1 looking one dilation ahead; then every wave is dilated by the t-th structuring

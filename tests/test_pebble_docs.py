@@ -9,7 +9,10 @@ import pytest
 
 MODULES = ["host.pebble_pond.reference", "host.pebble_pond.encoding",
            "host.pebble_pond.products", "host.pebble_pond.report_examples",
-           "host.pebble_pond.array"]
+           "host.pebble_pond.array", "host.pebble_pond.formats",
+           "host.pebble_pond.statistics", "host.pebble_pond.structures",
+           "host.pebble_pond.schedules", "host.pebble_pond.euclidean",
+           "host.pebble_pond.inputs", "host.pebble_pond.catalogue"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -127,7 +127,7 @@ def test_a_mirror_permutes_ids_and_maps_theta_to_180_minus_theta(case, metric):
             assert mb.waves == ma.waves and mb.x == cols - 1 - ma.x
 
 
-# --- the seed's examples on the array -----------------------------------------------------
+# --- the 1989 report's examples on the array -----------------------------------------------------
 def test_the_seeds_vertical_and_horizontal_sets_on_the_array():
     v = run(report_examples.VERTICAL, report_examples.SHAPE, pes=32).messages
     assert [(m.i, m.j, m.x, m.y, m.waves, m.theta) for m in v] == [

@@ -1,4 +1,4 @@
-"""The brute-force Pebble_Pond reference against an explicit wave simulation and the seed."""
+"""The brute-force Pebble_Pond reference against an explicit wave simulation and the 1989 report."""
 
 from __future__ import annotations
 
@@ -97,7 +97,7 @@ def test_meeting_step_is_the_least_max_of_the_two_reach_steps(metric):
             assert meeting_step(dx, dy, metric) == best, (dx, dy)
 
 
-# --- the seed paper's worked examples ---------------------------------------------------
+# --- the 1989 report's worked examples ---------------------------------------------------
 SEED_VERTICAL = seed_examples.VERTICAL
 SEED_HORIZONTAL = seed_examples.HORIZONTAL
 

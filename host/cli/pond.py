@@ -46,6 +46,12 @@ def register(sub) -> None:
                    help="order of the Gabriel graph to report and draw (default: 0)")
     p.add_argument("--pes", type=int, default=1024,
                    help="number of PEs, at least the image width (default: 1024)")
+    p.add_argument("--max-order", type=int, default=None, metavar="K",
+                   help="keep only the messages of pairs of order <= K (GG(K) edges; default: "
+                        "every pair)")
+    p.add_argument("--algorithm", default="auto", choices=("auto", "planes", "labels"),
+                   help="array algorithm: planes (one wave plane per source, the only one "
+                        "built; auto picks it) or labels (refused: not built) (default: auto)")
     p.add_argument("--multipass", action="store_true",
                    help="when the sources' wave planes do not fit in PE memory at once, run "
                         "several passes over groups of sources (default: refuse)")
@@ -148,7 +154,8 @@ def cmd_pond(args) -> int:
     result = run(points, shape, metric=args.metric, pes=args.pes,
                  horizon=args.horizon if args.horizon or not waves else sum(shape),
                  frames=args.frames is not None and not waves, arrival=waves,
-                 multipass=args.multipass)
+                 multipass=args.multipass, max_order=args.max_order,
+                 algorithm=args.algorithm)
     if waves and args.frames is not None:
         frames_result = run(points, shape, metric=args.metric, pes=args.pes,
                             horizon=args.horizon, frames=True)

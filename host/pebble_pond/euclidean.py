@@ -14,6 +14,8 @@ candidates are therefore the pairs within ``k + 1 + slack`` hops of the Delaunay
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from host.pebble_pond.reference import as_points
@@ -26,7 +28,7 @@ def _delaunay_neighbours(xy: np.ndarray) -> list[set[int]]:
         return nbrs
     if n < 3 or np.linalg.matrix_rank(xy[1:] - xy[0]) < 2:  # collinear: a path
         order = np.lexsort((xy[:, 1], xy[:, 0]))
-        for a, b in zip(order[:-1], order[1:]):
+        for a, b in itertools.pairwise(order):
             nbrs[int(a)].add(int(b))
             nbrs[int(b)].add(int(a))
         return nbrs

@@ -44,7 +44,7 @@ def nearest_neighbours(messages, n: int) -> np.ndarray:
 def meeting_histogram(messages, horizon: int | None = None) -> np.ndarray:
     """How many pairs meet at each step: ``h[t]`` for t = 0..horizon (h[0] is 0).
 
-    The seed's orientation-free estimate of the pairwise co-variance in r.
+    The 1989 report's orientation-free estimate of the pairwise co-variance in r.
     """
     top = max((m.t for m in messages), default=0) if horizon is None else horizon
     h = np.zeros(top + 1, dtype=np.int64)

@@ -1,4 +1,4 @@
-"""Pebble_Pond straight from the definitions (``design/pebble_pond.md``): brute force.
+"""Pebble_Pond straight from the definitions: brute force.
 
 Everything here is host arithmetic on the source coordinates, with no wave simulation: the
 reach step ``tau`` of each digital metric, the closed forms of the meeting step, the
@@ -47,7 +47,7 @@ class Message:
     x, y : int
         The edge midpoint pixel, ``floor((x_i + x_j) / 2)``, ``floor((y_i + y_j) / 2)``.
     waves : int
-        The seed's #-wave: how many other sources' waves covered the midpoint before step t.
+        The 1989 report's #-wave: how many other sources' waves covered the midpoint before step t.
     theta : int
         The edge's angle to the vertical axis in whole degrees, 0..179.
     """

@@ -103,7 +103,7 @@ def schedule_tau(dx, dy, metric: str):
     """The step at which a wave of ``metric`` first covers offset (dx, dy) (elementwise).
 
     >>> int(schedule_tau(3, 1, "octagonal")), int(schedule_tau(3, 1, "hexadecagonal"))
-    (3, 4)
+    (3, 5)
     """
     return _steps_for(dx, dy, metric, 1)
 
