@@ -95,6 +95,7 @@ def max_sources(shape, mem_bits: int = 32768, *, metric: str = "octagonal") -> i
 @lru_cache(maxsize=64)
 def _assemble(params: tuple) -> Program:
     ref = programs.path(PROGRAM)
+    assert ref is not None, PROGRAM
     return asm.assemble(ref.read_text(encoding="utf-8"), params=dict(params), path=str(ref))
 
 

@@ -105,9 +105,9 @@ def compute(name: str, result: Any, *, k: int = 0) -> tuple[Any, str]:
                 f"# co-variance: {int(h1.sum())} pairs over steps 1..{len(h1) - 1}, "
                 f"{h2.shape[1]} theta bins")
     if name == "collinear":
-        sets = collinear_sets(msgs, k=max(k, 1))
-        return ([list(s) for s in sets], f"# collinear sets: {len(sets)}"
-                + (": " + " ".join("-".join(map(str, s)) for s in sets) if sets else ""))
+        lines = collinear_sets(msgs, k=max(k, 1))
+        return ([list(s) for s in lines], f"# collinear sets: {len(lines)}"
+                + (": " + " ".join("-".join(map(str, s)) for s in lines) if lines else ""))
     if name == "coconvex":
         enc = coconvex_sets(result.arrival, cut=cut)
         return ([e.as_dict() for e in enc], f"# co-convex sets: {len(enc)}"

@@ -107,6 +107,6 @@ def euclidean_gabriel_graphs(points, shape=None, *, k_max: int = 2,
     counts = np.bincount(pair[vx * vx + vy * vy < d2[pair]], minlength=len(ii))
     # i and j lie on their own circle, never strictly inside
     for k in range(k_max + 1):
-        keep = counts <= k
-        out[k] = set(zip(ii[keep].tolist(), jj[keep].tolist()))
+        sel = counts <= k
+        out[k] = set(zip(ii[sel].tolist(), jj[sel].tolist()))
     return out

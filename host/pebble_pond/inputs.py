@@ -108,7 +108,7 @@ def points_from_text(text: str, where: str) -> np.ndarray:
     >>> points_from_text("x;y\\n1;2\\n3;4\\n", "p.csv").tolist()
     [[1, 2], [3, 4]]
     """
-    pts = []
+    pts: list[tuple[int, int]] = []
     for lineno, line in enumerate(text.splitlines(), start=1):
         body = line.split("#", 1)[0].strip()
         if not body:

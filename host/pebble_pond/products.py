@@ -97,7 +97,7 @@ def cocircularity_events(points, shape=None, *, metric: str = "octagonal",
     list of CocircularityEvent, by (t, y, x).
     """
     reach = arrival_steps(points, shape, metric=metric)
-    out = []
+    out: list[CocircularityEvent] = []
     if len(reach) < min_waves:
         return out
     first = reach.min(axis=0)
@@ -195,7 +195,8 @@ def compare_with_euclidean(*, metrics=("octagonal", "octagonal-cross-first", "ch
     out = {}
     for metric in metrics:
         check_metric(metric)
-        acc = {k: {"jaccard": [], "recall": []} for k in orders}
+        acc: dict[int, dict[str, list[float]]] = {k: {"jaccard": [], "recall": []}
+                                                   for k in orders}
         for c, e in zip(cases, eu):
             msgs = reference_messages(c, shape, metric=metric)
             for k in orders:

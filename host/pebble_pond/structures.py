@@ -342,7 +342,8 @@ def coconvex_sets(arrival, *, min_sources: int = 3,
         return out
     first = arrival.min(axis=0)
     top = _cut(arrival) if cut is None else cut
-    prev_labels, prev_open = None, None
+    prev_labels: np.ndarray | None = None
+    prev_open: set[int] = set()
     for t in range(0, int(min(first.max(), top - 1)) + 1):
         free = first > t
         labels, count = ndimage.label(free, structure=_FOUR)
