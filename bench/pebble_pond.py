@@ -113,7 +113,6 @@ def euclid_section(seed: int, quick: bool) -> None:
 def schedules_section(seed: int, quick: bool) -> None:
     """Mean Jaccard of GG(0..2) per schedule, and its cost per step on the array."""
     from host.pebble_pond.euclidean import euclidean_gabriel_graphs
-    from host.pebble_pond.products import euclidean_inside_counts
     from host.pebble_pond.schedules import PATTERNS, schedule_meeting_step, schedule_tau
 
     sets = 4 if quick else 12
@@ -149,7 +148,6 @@ def schedules_section(seed: int, quick: bool) -> None:
             where = "no (segment elements: no array kernel)"
         print(f"| {metric} | {len(pat)} | {where} | {np.mean(per_set):.4f} | "
               f"{min(per_set):.4f} | {cost} |")
-    del euclidean_inside_counts
 
 
 def _host_only_jaccards(xy, eu, metric, tau_fn, meet_fn) -> list[float]:
@@ -191,8 +189,13 @@ def main(argv=None) -> int:
         euclid_section(seed, args.quick)
     if args.only in ("all", "schedules"):
         schedules_section(seed + 100, args.quick)
-    if args.only != "all" and args.only != "speed":
-        return 0
+    if args.only in ("all", "speed"):
+        speed_section(args)
+    return 0
+
+
+def speed_section(args) -> None:
+    """The cycle and wall-time tables, and the quality table unless --no-quality."""
 
     print("## Until every pair has met, octagonal, 1024 PEs\n")
     print("| points | image | steps | cycles | hardware at 10 MHz | I/O cycles | emulator wall | "
@@ -257,7 +260,6 @@ def main(argv=None) -> int:
             cells = " | ".join(f"{v['jaccard']:.3f} / {v['recall']:.3f}" for v in by_k.values())
             mean = np.mean([v["jaccard"] for v in by_k.values()])
             print(f"| {metric} | {cells} | {mean:.3f} |")
-    return 0
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@ MODULES = ["host.pebble_pond.reference", "host.pebble_pond.encoding",
            "host.pebble_pond.array", "host.pebble_pond.formats",
            "host.pebble_pond.statistics", "host.pebble_pond.structures",
            "host.pebble_pond.schedules", "host.pebble_pond.euclidean",
-           "host.pebble_pond.inputs", "host.pebble_pond.catalogue"]
+           "host.pebble_pond.inputs", "host.pebble_pond.catalogue", "host.pebble_pond.plots",
+           "host.pebble_pond.waves"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -81,7 +81,11 @@ def _pattern_rows(metric: str, cols: int) -> int:
 
 def max_sources(shape, mem_bits: int = 32768, *, metric: str = "octagonal") -> int:
     """The most sources whose waves fit in ``mem_bits`` bits of PE memory on ``shape``
-    in one pass (``run(..., multipass=True)`` handles more)."""
+    in one pass (``run(..., multipass=True)`` handles more).
+
+    >>> max_sources((512, 512))
+    62
+    """
     lo, hi = 0, mem_bits
     while lo < hi:
         mid = (lo + hi + 1) // 2
@@ -108,6 +112,9 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     = c > 0: test only the pairs of a source below c with one from c on (the pair tables
     hold those, i-major); ``count=False``: meetings report t only.  The number of meetings
     (or midpoints) to wait for is not a parameter: the host puts it in r13 before the run.
+
+    >>> program_for(3, (16, 16), metric="octagonal-2of5").params["PLEN"]
+    5
     """
     p = _layout(n, shape, entries if entries is not None else
                 (cross * (n - cross) if cross else None))

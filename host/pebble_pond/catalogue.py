@@ -133,6 +133,15 @@ def picture(name: str, result: Any, value: Any, path: str | os.PathLike) -> None
     result : PondResult
     value : the first item :func:`compute` returned
     path : str or os.PathLike
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.pebble_pond import run
+    >>> r = run([(1, 1), (5, 2), (3, 6)], (8, 8), pes=8)
+    >>> out = os.path.join(tempfile.mkdtemp(), "t.png")
+    >>> picture("triggers", r, compute("triggers", r)[0], out); os.path.getsize(out) > 0
+    True
     """
     import numpy as np
 

@@ -57,22 +57,38 @@ class MessageFormat:
             raise UserError(f"the theta field needs 8 bits for 0..179, not {self.theta}")
 
     def widths(self) -> dict[str, int]:
-        """Field name -> width, most significant first, the class bit last."""
+        """Field name -> width, most significant first, the class bit last.
+
+        >>> list(MessageFormat().widths().values())
+        [7, 4, 4, 7, 7, 4, 8, 1]
+        """
         return {"t": self.t, "i": self.i, "j": self.j, "x": self.x, "y": self.y,
                 "waves": self.waves, "theta": self.theta, "class": 1}
 
     @property
     def width(self) -> int:
-        """The total width of an encoded message in bits."""
+        """The total width of an encoded message in bits.
+
+        >>> MessageFormat(i=10, j=10).width
+        54
+        """
         return sum(self.widths().values())
 
     @property
     def fields(self) -> tuple[tuple[str, int], ...]:
-        """(name, width) pairs, most significant first."""
+        """(name, width) pairs, most significant first.
+
+        >>> MessageFormat().fields[0]
+        ('t', 7)
+        """
         return tuple(self.widths().items())
 
     def slices(self) -> dict[str, slice]:
-        """Field name -> the slice of the encoded string that holds it."""
+        """Field name -> the slice of the encoded string that holds it.
+
+        >>> MessageFormat().slices()["i"]
+        slice(7, 11, None)
+        """
         out, pos = {}, 0
         for name, w in self.widths().items():
             out[name] = slice(pos, pos + w)

@@ -141,6 +141,14 @@ def load_points(path: str, shape: tuple[int, int] | None):
     UserError
         For a missing file, a folder, a file over the size limit, and every malformed
         document, with the file's name and the place.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "p.csv")
+    >>> _ = open(path, "w").write("x;y\\n1;2\\n")
+    >>> pts, shape = load_points(path, (4, 4)); pts.tolist(), shape
+    ([[1, 2]], (4, 4))
     """
     from host import images
 

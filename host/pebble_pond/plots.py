@@ -53,6 +53,16 @@ def voronoi_picture(path: str | os.PathLike, result: Any, sets: np.ndarray) -> N
     path : str or os.PathLike
     result : PondResult
     sets : (rows, cols, k) array from :func:`host.pebble_pond.higher_order_voronoi`
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.pebble_pond import run
+    >>> r = run([(1, 1), (5, 2), (3, 6), (6, 6)], (8, 8), pes=8, arrival=True, horizon=16)
+    >>> out = os.path.join(tempfile.mkdtemp(), "p.png")
+    >>> from host.pebble_pond import higher_order_voronoi
+    >>> voronoi_picture(out, r, higher_order_voronoi(r.arrival, 2)); os.path.getsize(out) > 0
+    True
     """
     from host.pebble_pond.structures import voronoi_regions
 
@@ -82,6 +92,17 @@ def covariance_picture(path: str | os.PathLike, h2: np.ndarray, h1: np.ndarray,
     path : str or os.PathLike
     h2, h1 : arrays from :func:`host.pebble_pond.covariance_histogram`
     metric : str
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.pebble_pond import run
+    >>> r = run([(1, 1), (5, 2), (3, 6), (6, 6)], (8, 8), pes=8, arrival=True, horizon=16)
+    >>> out = os.path.join(tempfile.mkdtemp(), "p.png")
+    >>> from host.pebble_pond import covariance_histogram
+    >>> covariance_picture(out, *covariance_histogram(r.messages), r.metric)
+    >>> os.path.getsize(out) > 0
+    True
     """
     plt = pyplot()
     fig, (a2, a1) = plt.subplots(1, 2, figsize=(11, 4.2),
@@ -116,6 +137,15 @@ def sets_picture(path: str | os.PathLike, result: Any, sets: Sequence[Sequence[i
     ordered : bool
         Collinear sets are joined along their principal direction; co-convex ones as a
         closed ring around their centroid.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.pebble_pond import run
+    >>> r = run([(1, 1), (5, 2), (3, 6), (6, 6)], (8, 8), pes=8, arrival=True, horizon=16)
+    >>> out = os.path.join(tempfile.mkdtemp(), "p.png")
+    >>> sets_picture(out, r, [(0, 1, 3)], "collinear"); os.path.getsize(out) > 0
+    True
     """
     xy = result.points
     fig, ax = _axes(result, f"{what} sets from Pebble_Pond ({result.metric}): {len(sets)}")
@@ -146,6 +176,17 @@ def events_picture(path: str | os.PathLike, result: Any, events: Sequence[Any],
     events : CrossingCluster or Enclosure objects (fields t, x, y, sources)
     what : str
         The title's name for them.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.pebble_pond import run
+    >>> r = run([(1, 1), (5, 2), (3, 6), (6, 6)], (8, 8), pes=8, arrival=True, horizon=16)
+    >>> out = os.path.join(tempfile.mkdtemp(), "p.png")
+    >>> from host.pebble_pond import crossing_clusters
+    >>> events_picture(out, r, crossing_clusters(r.arrival, min_sources=2), "crossings")
+    >>> os.path.getsize(out) > 0
+    True
     """
     plt = pyplot()
     fig, ax = _axes(result, f"{what} ({result.metric}): {len(events)}")
@@ -174,6 +215,17 @@ def triggers_picture(path: str | os.PathLike, h1: np.ndarray, trig: Sequence[Any
     h1 : the meeting histogram
     trig : Trigger objects from :func:`host.pebble_pond.triggers`
     metric : str
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from host.pebble_pond import run
+    >>> r = run([(1, 1), (5, 2), (3, 6), (6, 6)], (8, 8), pes=8, arrival=True, horizon=16)
+    >>> out = os.path.join(tempfile.mkdtemp(), "p.png")
+    >>> from host.pebble_pond import meeting_histogram, triggers
+    >>> triggers_picture(out, meeting_histogram(r.messages), triggers(r.messages), r.metric)
+    >>> os.path.getsize(out) > 0
+    True
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))

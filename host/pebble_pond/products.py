@@ -45,6 +45,10 @@ def meeting_histogram(messages, horizon: int | None = None) -> np.ndarray:
     """How many pairs meet at each step: ``h[t]`` for t = 0..horizon (h[0] is 0).
 
     The 1989 report's orientation-free estimate of the pairwise co-variance in r.
+
+    >>> from host.pebble_pond import reference_messages
+    >>> meeting_histogram(reference_messages([(0, 0), (4, 0), (8, 0)], (1, 9))).tolist()
+    [0, 0, 2, 0, 1]
     """
     top = max((m.t for m in messages), default=0) if horizon is None else horizon
     h = np.zeros(top + 1, dtype=np.int64)
@@ -59,6 +63,9 @@ def voronoi_labels(points, shape=None, *, metric: str = "octagonal") -> np.ndarr
 
     Ties (several waves reaching a pixel in the same step) go to the lowest id, i.e. the
     first source in line-scan order.  An image without sources gives all -1.
+
+    >>> voronoi_labels([(0, 0), (4, 0)], (1, 5)).tolist()
+    [[0, 0, 0, 1, 1]]
     """
     reach = arrival_steps(points, shape, metric=metric)
     if len(reach) == 0:
@@ -95,6 +102,11 @@ def cocircularity_events(points, shape=None, *, metric: str = "octagonal",
     Returns
     -------
     list of CocircularityEvent, by (t, y, x).
+
+    Examples
+    --------
+    >>> cocircularity_events([(0, 4), (8, 4), (4, 0)], (9, 9))[:1]
+    [CocircularityEvent(t=4, x=4, y=4, sources=(0, 1, 2))]
     """
     reach = arrival_steps(points, shape, metric=metric)
     out: list[CocircularityEvent] = []
@@ -129,6 +141,9 @@ def euclidean_gabriel_graph(points, k: int = 0, shape=None) -> set[tuple[int, in
 
     Edge (i, j) is in GG(k) when at most k other sources r lie strictly inside the circle on
     diameter ij: ``|2 p_r - p_i - p_j|^2 < |p_i - p_j|^2``.
+
+    >>> sorted(euclidean_gabriel_graph([(0, 0), (4, 0), (2, 1)], 0, (5, 5)))
+    [(0, 2), (1, 2)]
     """
     if shape is None:
         arr = np.asarray(points)
@@ -142,7 +157,11 @@ def euclidean_gabriel_graph(points, k: int = 0, shape=None) -> set[tuple[int, in
 
 def euclidean_inside_counts(points, shape) -> dict[tuple[int, int], int]:
     """For every pair (i, j), how many other sources lie strictly inside the circle on
-    diameter ij (integer arithmetic, exact)."""
+    diameter ij (integer arithmetic, exact).
+
+    >>> euclidean_inside_counts([(0, 0), (4, 0), (2, 1)], (5, 5))[(0, 1)]
+    1
+    """
     xy, _ = as_points(points, shape)
     n = len(xy)
     ii, jj = np.triu_indices(n, k=1)
@@ -162,7 +181,11 @@ def euclidean_inside_counts(points, shape) -> dict[tuple[int, int], int]:
 
 
 def graph_agreement(digital: set, euclidean: set) -> dict[str, float]:
-    """Jaccard index |D & E| / |D | E| and recall |D & E| / |E| of two edge sets."""
+    """Jaccard index |D & E| / |D | E| and recall |D & E| / |E| of two edge sets.
+
+    >>> graph_agreement({(0, 1)}, {(0, 1), (1, 2)})["jaccard"]
+    0.5
+    """
     union = digital | euclidean
     both = digital & euclidean
     return {"jaccard": len(both) / len(union) if union else 1.0,
@@ -178,6 +201,11 @@ def compare_with_euclidean(*, metrics=("octagonal", "octagonal-cross-first", "ch
 
     Random sets of ``min_points..max_points`` distinct points on a ``shape`` lattice, the
     same sets for every metric.  Returns ``{metric: {k: {"jaccard": ..., "recall": ...}}}``.
+
+    >>> r = compare_with_euclidean(metrics=("octagonal",), orders=(0,), sets=1, min_points=5,
+    ...                            max_points=5, shape=(16, 16))
+    >>> sorted(r["octagonal"][0])
+    ['jaccard', 'recall']
     """
     from host.pebble_pond.reference import reference_messages
 
@@ -227,6 +255,11 @@ def voronoi_from_waves(frames) -> np.ndarray:
 
     ``frames`` is (steps + 1, n, rows, cols) bool, step 0 the sources.  The label of a pixel
     is the lowest id among the waves that cover it first; -1 where no wave arrived.
+
+    >>> from host.pebble_pond.waves import simulate_waves
+    >>> f = np.stack([w.copy() for _, w in simulate_waves([(0, 0), (4, 0)], (1, 5), steps=3)])
+    >>> voronoi_from_waves(f).tolist()
+    [[0, 0, 0, 1, 1]]
     """
     frames = np.asarray(frames, dtype=bool)
     steps, n, rows, cols = frames.shape
@@ -239,7 +272,14 @@ def voronoi_from_waves(frames) -> np.ndarray:
 
 def cocircularity_from_waves(frames, *, min_waves: int = 3,
                              first_only: bool = True) -> list[CocircularityEvent]:
-    """Co-circularity events read off wave planes over time (see :func:`cocircularity_events`)."""
+    """Co-circularity events read off wave planes over time (see :func:`cocircularity_events`).
+
+    >>> from host.pebble_pond.waves import simulate_waves
+    >>> pts = [(0, 4), (8, 4), (4, 0)]
+    >>> f = np.stack([w.copy() for _, w in simulate_waves(pts, (9, 9), steps=6)])
+    >>> cocircularity_from_waves(f)[:1]
+    [CocircularityEvent(t=4, x=4, y=4, sources=(0, 1, 2))]
+    """
     frames = np.asarray(frames, dtype=bool)
     out = []
     for t in range(len(frames)):

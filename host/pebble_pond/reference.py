@@ -61,7 +61,11 @@ class Message:
     theta: int
 
     def as_dict(self) -> dict:
-        """The fields as a plain dict (for JSON)."""
+        """The fields as a plain dict (for JSON).
+
+        >>> Message(2, 0, 1, 2, 0, 0, 90).as_dict()["theta"]
+        90
+        """
         return asdict(self)
 
     def __str__(self) -> str:
@@ -70,7 +74,11 @@ class Message:
 
 
 def check_metric(metric: str) -> str:
-    """Return ``metric`` if it names a schedule, else raise UserError listing them."""
+    """Return ``metric`` if it names a schedule, else raise UserError listing them.
+
+    >>> check_metric("octagonal")
+    'octagonal'
+    """
     if metric not in METRICS:
         raise UserError(f"unknown metric {metric!r}; choose one of {', '.join(METRICS)}")
     return metric
@@ -187,6 +195,11 @@ def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
     ------
     UserError
         For a malformed array, a point outside the shape, or a duplicate point.
+
+    Examples
+    --------
+    >>> as_points([(3, 1), (0, 2), (1, 0)], (4, 4))[0].tolist()
+    [[1, 0], [3, 1], [0, 2]]
     """
     arr = np.asarray(points)
     if arr.dtype == bool:
@@ -227,7 +240,12 @@ def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
 
 
 def arrival_order(messages) -> list[Message]:
-    """Messages in order of arrival: by t, then by (i, j)."""
+    """Messages in order of arrival: by t, then by (i, j).
+
+    >>> ms = reference_messages([(0, 0), (4, 0), (8, 0)], (1, 9))
+    >>> [(m.t, m.i, m.j) for m in arrival_order(ms[::-1])]
+    [(2, 0, 1), (2, 1, 2), (4, 0, 2)]
+    """
     return sorted(messages, key=lambda m: (m.t, m.i, m.j))
 
 

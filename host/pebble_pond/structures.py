@@ -167,7 +167,11 @@ class CrossingCluster:
     sources: tuple[int, ...]
 
     def as_dict(self) -> dict:
-        """The fields as a plain dict (for JSON)."""
+        """The fields as a plain dict (for JSON).
+
+        >>> CrossingCluster(3, 4, 5, 2, (0, 1, 2)).as_dict()["sources"]
+        [0, 1, 2]
+        """
         return {"t": self.t, "x": self.x, "y": self.y, "pixels": self.pixels,
                 "sources": list(self.sources)}
 
@@ -298,7 +302,11 @@ class Enclosure:
     sources: tuple[int, ...]
 
     def as_dict(self) -> dict:
-        """The fields as a plain dict (for JSON)."""
+        """The fields as a plain dict (for JSON).
+
+        >>> Enclosure(4, 4, 4, 1, (0, 1, 2, 3)).as_dict()["t"]
+        4
+        """
         return {"t": self.t, "x": self.x, "y": self.y, "pixels": self.pixels,
                 "sources": list(self.sources)}
 

@@ -19,7 +19,11 @@ CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 
 
 def footprint(kind: str) -> np.ndarray:
-    """The 3x3 structuring element ``"square"`` or ``"cross"``."""
+    """The 3x3 structuring element ``"square"`` or ``"cross"``.
+
+    >>> footprint("cross").astype(int).tolist()
+    [[0, 1, 0], [1, 1, 1], [0, 1, 0]]
+    """
     return {"square": SQUARE, "cross": CROSS}[kind]
 
 
@@ -30,6 +34,9 @@ def simulate_waves(points, shape=None, *, metric: str = "octagonal",
     ``waves`` is an (n, rows, cols) boolean array, plane k the wave of source k (line-scan
     order); at t = 0 each plane holds only its source.  The array is reused between steps:
     copy it to keep it.
+
+    >>> [int(w.sum()) for _, w in simulate_waves([(1, 1)], (3, 3), steps=2)]
+    [1, 9, 9]
     """
     check_metric(metric)
     xy, (rows, cols) = as_points(points, shape)
@@ -47,6 +54,9 @@ def arrival_steps(points, shape=None, *, metric: str = "octagonal") -> np.ndarra
     """(n, rows, cols) int array: the step at which each source's wave reaches each pixel.
 
     From the closed form ``tau`` (no simulation); the simulation agrees (tested).
+
+    >>> arrival_steps([(1, 0)], (1, 3)).tolist()
+    [[[1, 0, 1]]]
     """
     xy, (rows, cols) = as_points(points, shape)
     yy, xx = np.mgrid[0:rows, 0:cols]
