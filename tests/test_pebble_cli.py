@@ -212,3 +212,24 @@ def test_the_help_says_ids_are_renumbered_and_gives_defaults(capsys):
         main(["pond", "--help"])
     out = " ".join(capsys.readouterr().out.split())
     assert "renumbered in line-scan order" in out and "(default: octagonal" in out
+
+
+def test_huge_machines_and_images_are_refused_before_they_are_allocated(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text("[[1, 1], [5, 5]]")
+    assert main(["pond", str(src), "--shape", "8x8", "--pes", "1000000000"]) == 2
+    _one_line_error(capsys, "--pes must be 1..8192")
+    big = tmp_path / "big.npy"
+    np.save(big, np.zeros((9000, 10), dtype=bool))
+    assert main(["pond", str(big)]) == 2
+    _one_line_error(capsys, "the image 9000x10: rows must be 1..8192")
+    from PIL import Image
+
+    png = tmp_path / "big.png"
+    Image.new("1", (9000, 4)).save(png)
+    assert main(["pond", str(png)]) == 2
+    _one_line_error(capsys, "the image 4x9000", "columns 1..8192")
+    junk = tmp_path / "junk.png"
+    junk.write_bytes(b"not a png")
+    assert main(["pond", str(junk)]) == 2
+    _one_line_error(capsys, "cannot read it as an image")

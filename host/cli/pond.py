@@ -109,8 +109,8 @@ def _check(args, n: int, shape, products) -> None:
     rows, cols = shape
     if args.k < 0:
         raise UserError(f"--k must be 0 or more, not {args.k}")
-    if args.pes < 1:
-        raise UserError(f"--pes must be at least 1, not {args.pes}")
+    if not 1 <= args.pes <= LIMITS["cols"]:
+        raise UserError(f"--pes must be 1..{LIMITS['cols']}, not {args.pes}")
     if args.horizon is not None and not 1 <= args.horizon <= rows + cols:
         raise UserError(f"--horizon must be 1..{rows + cols} on a {rows}x{cols} image (by "
                         f"then every wave covers it), not {args.horizon}")

@@ -131,6 +131,30 @@ def _first_line(text: str) -> int:
     return 0
 
 
+def _check_array_size(p: Path, suffix: str) -> None:
+    """Refuse an array or image larger than the limits before decoding it."""
+    if suffix == ".npy":
+        try:
+            shape = np.load(p, mmap_mode="r", allow_pickle=False).shape
+        except Exception as exc:  # any failure to read is the file's
+            raise UserError(f"{p}: cannot read it as a .npy array ({exc})") from None
+        if len(shape) == 2 and shape[1] == 2:
+            _check_count(shape[0], str(p))
+            return
+    else:
+        try:
+            from PIL import Image
+
+            with Image.open(p) as im:
+                shape = (im.size[1], im.size[0])
+        except Exception as exc:  # any failure to read is the file's
+            raise UserError(f"{p}: cannot read it as an image (PNG, PGM, ... or .npy): "
+                            f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
+                            ) from None
+    if len(shape) == 2:
+        parse_shape(f"{shape[0]}x{shape[1]}", f"{p}: the image")
+
+
 def load_points(path: str, shape: tuple[int, int] | None):
     """Read INPUT: a binary image (.npy or PNG: nonzero pixels are sources), an (n, 2)
     .npy array of (x, y), a JSON list of [x, y] (or {"points": [...], "shape": [H, W]}) or
@@ -179,6 +203,7 @@ def load_points(path: str, shape: tuple[int, int] | None):
         except UnicodeDecodeError:
             raise UserError(f"{p}: not UTF-8 text") from None
         return points_from_text(text, str(p)), shape
+    _check_array_size(p, suffix)
     arr = images.load_array(p)
     if arr.ndim == 2 and arr.shape[1] == 2 and suffix == ".npy" and arr.dtype != bool \
             and np.issubdtype(arr.dtype, np.integer) and arr.size and arr.max() > 1:
