@@ -27,10 +27,13 @@ from host.pebble_pond.reference import (
 )
 
 #: The METRIC parameter of the program for each schedule.
-METRIC_CODES = {"octagonal": 0, "octagonal-cross-first": 1, "chessboard": 2, "city-block": 3}
+METRIC_CODES = {"octagonal": 0, "octagonal-cross-first": 1, "chessboard": 2, "city-block": 3,
+                "octagonal-2of5": 4, "octagonal-5of12": 4}  # 4: the pattern table PAT
 #: The program's label-address limit (16-bit branch targets) is far away: the program is
 #: fixed, about 300 words, whatever the number of sources.
 PROGRAM = "pebble_pond"
+#: The largest horizon: the program compares the step with it as a 24-bit immediate.
+MAX_HORIZON = 1 << 22
 
 
 def _bits(v: int) -> int:
@@ -50,26 +53,43 @@ def _tbits(shape) -> int:
     return _bits(shape[0] + shape[1])
 
 
-def memory_needed(n: int, shape, *, entries: int | None = None) -> int:
+def memory_needed(n: int, shape, *, entries: int | None = None,
+                  metric: str = "octagonal") -> int:
     """Bits of PE memory the program needs for ``n`` sources on a ``shape`` image.
 
-    With ``entries``, for a count-only pass of a multi-pass run probing that many midpoints.
+    With ``entries``, for a count-only pass of a multi-pass run probing that many midpoints;
+    ``metric`` for the rows of its pattern table.
+
+    >>> memory_needed(3, (16, 16))
+    100
     """
     p = _layout(n, shape, entries)
     waves = p["NSRC"] * (p["ROWS"] + 1) - 1 + 2
     tables = (p["COLS"] + 2) + (p["PROWS"] + 2) + (p["PROWS"] * p["MYBITS"] + 2) + \
         (p["PROWS"] * p["MXBITS"] + 2) + (p["SROWS"] * p["MYBITS"] + 2)
     pt = p["PROWS"] * _tbits(shape) if entries is not None else 1
-    return waves + tables + pt + 2 + p["SROWS"] + 2
+    return waves + tables + pt + 2 + p["SROWS"] + 2 + _pattern_rows(metric, p["COLS"]) + 2
 
 
-def max_sources(shape, mem_bits: int = 32768) -> int:
+def _pattern_rows(metric: str, cols: int) -> int:
+    if METRIC_CODES.get(metric) != 4:
+        return 1
+    from host.pebble_pond.schedules import PATTERNS
+
+    return -(-len(PATTERNS[metric]) // cols)
+
+
+def max_sources(shape, mem_bits: int = 32768, *, metric: str = "octagonal") -> int:
     """The most sources whose waves fit in ``mem_bits`` bits of PE memory on ``shape``
-    in one pass (``run(..., multipass=True)`` handles more)."""
+    in one pass (``run(..., multipass=True)`` handles more).
+
+    >>> max_sources((512, 512))
+    62
+    """
     lo, hi = 0, mem_bits
     while lo < hi:
         mid = (lo + hi + 1) // 2
-        if memory_needed(mid, shape) <= mem_bits:
+        if memory_needed(mid, shape, metric=metric) <= mem_bits:
             lo = mid
         else:
             hi = mid - 1
@@ -79,6 +99,7 @@ def max_sources(shape, mem_bits: int = 32768) -> int:
 @lru_cache(maxsize=64)
 def _assemble(params: tuple) -> Program:
     ref = programs.path(PROGRAM)
+    assert ref is not None, PROGRAM
     return asm.assemble(ref.read_text(encoding="utf-8"), params=dict(params), path=str(ref))
 
 
@@ -91,12 +112,20 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     = c > 0: test only the pairs of a source below c with one from c on (the pair tables
     hold those, i-major); ``count=False``: meetings report t only.  The number of meetings
     (or midpoints) to wait for is not a parameter: the host puts it in r13 before the run.
+
+    >>> program_for(3, (16, 16), metric="octagonal-2of5").params["PLEN"]
+    5
     """
     p = _layout(n, shape, entries if entries is not None else
                 (cross * (n - cross) if cross else None))
     p["CROSS"] = int(cross)
     p["NOCOUNT"] = int(not count)
     p["METRIC"] = METRIC_CODES[check_metric(metric)]
+    if p["METRIC"] == 4:
+        from host.pebble_pond.schedules import PATTERNS
+
+        p["PLEN"] = len(PATTERNS[metric])
+        p["PATROWS"] = -(-p["PLEN"] // p["COLS"])
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
     p["RUNOUT"] = int(run_out and horizon is not None)
@@ -120,6 +149,9 @@ class PondResult:
     frames : with ``frames=True``, a (steps, n, rows, cols) bool array of the waves read
         from the array: frame t holds the waves of step t (frame 0 the sources), up to the
         step before the last (the last step only tests pairs, it does not dilate).
+    arrival : with ``arrival=True``, the (n, rows, cols) int32 arrival array read off the
+        same wave planes step by step without keeping them (see
+        :func:`host.pebble_pond.arrival_from_frames`; ``stats["frames"]`` is the cut).
     """
 
     messages: list[Message]
@@ -128,12 +160,14 @@ class PondResult:
     metric: str
     stats: dict
     frames: np.ndarray | None = field(default=None, repr=False)
+    arrival: np.ndarray | None = field(default=None, repr=False)
 
 
 def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = None,
         pes: int = 1024, mem_bits: int = 32768, frames: bool = False,
         max_cycles: int | None = None, multipass: bool = False,
-        progress=None) -> PondResult:
+        progress=None, arrival: bool = False, max_order: int | None = None,
+        algorithm: str = "auto") -> PondResult:
     """Compute the Pebble_Pond messages on the emulated AIS-5000.
 
     Parameters
@@ -161,6 +195,17 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         waves field).  Without it, too many sources is a UserError.
     progress : callable, optional
         Called with a one-line string before each pass of a multi-pass run.
+    arrival : bool
+        Read the wave planes after every step like ``frames`` but keep only the step at
+        which each wave first covers each pixel (``.arrival``, 4 bytes a pixel per source
+        instead of one a step).
+    max_order : int, optional
+        Keep only the messages of pairs of order <= max_order (``waves <= max_order``: the
+        edges of GG(max_order)).  Default: every pair.
+    algorithm : str
+        ``"auto"`` or ``"planes"``: one wave plane per source (``programs/pebble_pond.asm``),
+        the only array algorithm there is.  ``"labels"`` (order-K label propagation) is
+        refused: docs/pebble_pond.md, "Scale", says why it is not built.
 
     Returns
     -------
@@ -181,26 +226,52 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     [(1, 0, 2, 0, 45), (2, 0, 1, 0, 108), (2, 1, 2, 1, 90)]
     """
     check_metric(metric)
+    if algorithm not in ("auto", "planes", "labels"):
+        raise UserError(f"unknown algorithm {algorithm!r}; choose auto, planes or labels")
+    if algorithm == "labels":
+        raise UserError("algorithm 'labels' (order-K label propagation) is not available: no "
+                        "array program for it exists (docs/pebble_pond.md, \"Scale\"); use "
+                        "'planes' (with multipass=True for many sources)")
+    if max_order is not None and max_order < 0:
+        raise UserError(f"max_order must be 0 or more, not {max_order}")
+    out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                      multipass, progress, arrival)
+    if max_order is not None:
+        out.messages = [m for m in out.messages if m.waves <= max_order]
+        out.stats["max_order"] = int(max_order)
+    out.stats["algorithm"] = "planes"
+    return out
+
+
+def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                multipass, progress, arrival) -> PondResult:
     xy, (rows, cols) = as_points(points, shape)
     n = len(xy)
     if cols > pes:
         raise UserError(f"the image is {cols} columns wide but the array has {pes} PEs "
                         f"(one PE per column)")
-    if horizon is not None and int(horizon) < 1:
-        raise UserError(f"the horizon must be at least 1 step, not {horizon}")
-    need = memory_needed(n, (rows, cols))
+    if horizon is not None and not 1 <= int(horizon) <= MAX_HORIZON:
+        raise UserError(f"the horizon must be 1..{MAX_HORIZON} steps (a {rows}x{cols} image is "
+                        f"covered by step {rows + cols}), not {horizon}")
+    need = memory_needed(n, (rows, cols), metric=metric)
     if need <= mem_bits:
         ps = _Pass(xy, (rows, cols), metric, pes, mem_bits, max_cycles)
-        events = ps.meetings(horizon=horizon, frames=frames)
+        acc = _Arrival(n, (rows, cols)) if arrival else None
+        if acc is not None:
+            ps.on_frame = acc.add
+        events = ps.meetings(horizon=horizon, frames=frames or arrival)
         messages = [_message(xy, t, i, j, w) for t, i, j, w in events]
         stats = ps.stats(passes=1, mem_bits_used=need, sources=n,
                          pairs=n * (n - 1) // 2, pes=pes)
         out = PondResult(arrival_order(messages), xy, (rows, cols), metric, stats)
-        if frames:
+        if frames and acc is None:
             out.frames = np.stack(ps.frames) if ps.frames else None
+        if acc is not None:
+            out.arrival = acc.done()
+            out.stats["frames"] = acc.steps
         return out
-    fit = max_sources((rows, cols), mem_bits)
-    if multipass and frames:
+    fit = max_sources((rows, cols), mem_bits, metric=metric)
+    if multipass and (frames or arrival):
         raise UserError(f"{n} sources on a {rows}x{cols} image need {need} bits of PE memory "
                         f"(at most {fit} fit in one pass): frames are only read from a "
                         f"single-pass run")
@@ -229,6 +300,7 @@ class _Pass:
         self.cycles = self.io_cycles = self.instructions = self.syncs = self.steps = 0
         self.wall = 0.0
         self.frames: list[np.ndarray] = []
+        self.on_frame = self.frames.append
 
     def _load(self, prog: Program, entries_xy=None):
         rows, cols = self.shape
@@ -246,6 +318,12 @@ class _Pass:
             row = np.zeros((1, cols), dtype=bool)
             row[0, x] = True
             m.write_plane(self.waves0 + k * self.stride + int(y), row)
+        if prog.params["METRIC"] == 4:  # one bit per step of the period: 1 = square
+            from host.pebble_pond.schedules import PATTERNS
+
+            _write_packed(m, prog.planes["PAT"].address,
+                          [int(e == "square") for e in PATTERNS[self.metric]], 1,
+                          prog.params["PATROWS"], cols)
         _write_packed(m, prog.planes["SRCY"].address, xy[:, 1] if n else np.zeros(1, np.int64),
                       prog.params["MYBITS"], prog.params["SROWS"], cols)
         self.machine = m
@@ -289,14 +367,14 @@ class _Pass:
         _write_packed(m, prog.planes["PMX"].address, (xy[ii, 0] + xy[jj, 0]) // 2,
                       prog.params["MXBITS"], pr, cols)
         if frames:
-            self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
+            self.on_frame(_read_waves(m, self.waves0, self.stride, n, rows, cols))
         events = []
         remaining = np.bincount(np.concatenate([ii[act > 0], jj[act > 0]]), minlength=n)
         frozen = np.zeros(prog.params["SROWS"] * cols, dtype=np.int64)
         while self._run() != "halt":
             self.syncs += 1
             if _is_step_sync(prog, m.pc):
-                self.frames.append(_read_waves(m, self.waves0, self.stride, n, rows, cols))
+                self.on_frame(_read_waves(m, self.waves0, self.stride, n, rows, cols))
                 continue
             i = (m.get_register(5) - self.waves0) // self.stride
             j = (m.get_register(6) - self.waves0) // self.stride
@@ -348,6 +426,24 @@ class _Pass:
         return d
 
 
+class _Arrival:
+    """Accumulates the arrival array from the wave planes of consecutive steps."""
+
+    NEVER = np.iinfo(np.int32).max
+
+    def __init__(self, n: int, shape) -> None:
+        self.a = np.full((n, *shape), self.NEVER, dtype=np.int32)
+        self.steps = 0
+
+    def add(self, waves: np.ndarray) -> None:
+        self.a[waves & (self.a == self.NEVER)] = self.steps
+        self.steps += 1
+
+    def done(self) -> np.ndarray:
+        self.a[self.a == self.NEVER] = self.steps
+        return self.a
+
+
 def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
                progress) -> PondResult:
     """More sources than one pass holds: groups of g sources.  A meeting pass loads two
@@ -397,7 +493,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
         exclude = [[local[s_] for s_ in pair if s_ in local] for pair in pairs]
         my = np.array([(xy[i, 1] + xy[j, 1]) // 2 for i, j in pairs], dtype=np.int64)
         mx = np.array([(xy[i, 0] + xy[j, 0]) // 2 for i, j in pairs], dtype=np.int64)
-        room = _max_entries(len(sub), shape, mem_bits)
+        room = _max_entries(len(sub), shape, mem_bits, metric)
         if room < 1:
             raise UserError(f"a count pass of {len(sub)} sources does not fit in {mem_bits} "
                             f"bits of PE memory")
@@ -413,7 +509,7 @@ def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
     messages = [_message(xy, v[0], i, j, v[1]) for (i, j), v in found.items()]
     stats = total.stats(passes=passes, groups=ng, group_size=g, sources=n,
                         pairs=n * (n - 1) // 2, pes=pes,
-                        mem_bits_used=memory_needed(min(2 * g, n), shape))
+                        mem_bits_used=memory_needed(min(2 * g, n), shape, metric=metric))
     return PondResult(arrival_order(messages), xy, shape, metric, stats)
 
 
@@ -441,11 +537,11 @@ def _spatial_groups(xy, g: int) -> list[np.ndarray]:
     return [np.sort(order[k:k + g]) for k in range(0, len(xy), g)]
 
 
-def _max_entries(n: int, shape, mem_bits: int) -> int:
+def _max_entries(n: int, shape, mem_bits: int, metric: str = "octagonal") -> int:
     lo, hi = 0, 1 << 22
     while lo < hi:
         mid = (lo + hi + 1) // 2
-        if memory_needed(n, shape, entries=mid) <= mem_bits:
+        if memory_needed(n, shape, entries=mid, metric=metric) <= mem_bits:
             lo = mid
         else:
             hi = mid - 1
@@ -469,7 +565,8 @@ def _is_step_sync(prog: Program, pc: int) -> bool:
 
 def _write_packed(machine: Machine, address: int, values, bits: int, prows: int,
                   cols: int) -> None:
-    """Write a packed table: bit b of entry p in PE p % cols of row address + b*prows + p // cols."""
+    """Write a packed table: bit b of entry p in PE p % cols of row
+    address + b*prows + p // cols."""
     values = np.asarray(values, dtype=np.int64)
     padded = np.zeros(prows * cols, dtype=np.int64)
     padded[:len(values)] = values

@@ -1,4 +1,4 @@
-"""Pebble_Pond straight from the definitions (``design/pebble_pond.md``): brute force.
+"""Pebble_Pond straight from the definitions: brute force.
 
 Everything here is host arithmetic on the source coordinates, with no wave simulation: the
 reach step ``tau`` of each digital metric, the closed forms of the meeting step, the
@@ -21,7 +21,17 @@ METRICS = {
     "octagonal-cross-first": "octagonal, cross first: cross, square, cross, square, ...",
     "chessboard": "a 3x3 square every step",
     "city-block": "a 3x3 cross every step",
+    "octagonal-2of5": "octagonal, 2 squares in 5 steps: cross, square, cross, square, cross, "
+                      "... (closer to the Euclidean disc: square share 0.4, the regular "
+                      "octagon's is 0.414)",
+    "octagonal-5of12": "octagonal, 5 squares in 12 steps: cross, square, cross, square, cross, "
+                       "square, cross, cross, square, cross, square, cross, ...",
 }
+
+
+#: The schedules with the closed forms below; the others go through
+#: ``host.pebble_pond.schedules`` (the same formulas from the elements' support values).
+_CLOSED_FORMS = ("octagonal", "octagonal-cross-first", "chessboard", "city-block")
 
 
 @dataclass(frozen=True, order=True)
@@ -37,7 +47,7 @@ class Message:
     x, y : int
         The edge midpoint pixel, ``floor((x_i + x_j) / 2)``, ``floor((y_i + y_j) / 2)``.
     waves : int
-        The seed's #-wave: how many other sources' waves covered the midpoint before step t.
+        The 1989 report's #-wave: how many other sources' waves covered the midpoint before step t.
     theta : int
         The edge's angle to the vertical axis in whole degrees, 0..179.
     """
@@ -51,7 +61,11 @@ class Message:
     theta: int
 
     def as_dict(self) -> dict:
-        """The fields as a plain dict (for JSON)."""
+        """The fields as a plain dict (for JSON).
+
+        >>> Message(2, 0, 1, 2, 0, 0, 90).as_dict()["theta"]
+        90
+        """
         return asdict(self)
 
     def __str__(self) -> str:
@@ -60,7 +74,11 @@ class Message:
 
 
 def check_metric(metric: str) -> str:
-    """Return ``metric`` if it names a schedule, else raise UserError listing them."""
+    """Return ``metric`` if it names a schedule, else raise UserError listing them.
+
+    >>> check_metric("octagonal")
+    'octagonal'
+    """
     if metric not in METRICS:
         raise UserError(f"unknown metric {metric!r}; choose one of {', '.join(METRICS)}")
     return metric
@@ -73,6 +91,10 @@ def schedule(metric: str, steps: int) -> list[str]:
     ['square', 'cross', 'square', 'cross']
     """
     check_metric(metric)
+    if metric not in _CLOSED_FORMS:
+        from host.pebble_pond.schedules import element_of_step
+
+        return [element_of_step(metric, t) for t in range(1, steps + 1)]
     out = []
     for t in range(1, steps + 1):
         if metric == "chessboard":
@@ -97,6 +119,10 @@ def tau(dx, dy, metric: str = "octagonal"):
     (3, 4)
     """
     check_metric(metric)
+    if metric not in _CLOSED_FORMS:
+        from host.pebble_pond.schedules import schedule_tau
+
+        return schedule_tau(dx, dy, metric)
     adx, ady = np.abs(dx), np.abs(dy)
     m = np.maximum(adx, ady)
     s = adx + ady
@@ -120,6 +146,10 @@ def meeting_step(dx, dy, metric: str = "octagonal"):
     (9, 2)
     """
     check_metric(metric)
+    if metric not in _CLOSED_FORMS:
+        from host.pebble_pond.schedules import schedule_meeting_step
+
+        return schedule_meeting_step(dx, dy, metric)
     adx, ady = np.abs(dx), np.abs(dy)
     hm = -(-np.maximum(adx, ady) // 2)
     hs = -(-(adx + ady) // 2)
@@ -141,7 +171,7 @@ def theta_degrees(dx: int, dy: int) -> int:
     (0, 90, 108)
     """
     a = math.degrees(math.atan2(dx, dy)) % 180.0
-    return int(math.floor(a + 0.5)) % 180
+    return math.floor(a + 0.5) % 180
 
 
 def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
@@ -165,6 +195,11 @@ def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
     ------
     UserError
         For a malformed array, a point outside the shape, or a duplicate point.
+
+    Examples
+    --------
+    >>> as_points([(3, 1), (0, 2), (1, 0)], (4, 4))[0].tolist()
+    [[1, 0], [3, 1], [0, 2]]
     """
     arr = np.asarray(points)
     if arr.dtype == bool:
@@ -183,9 +218,9 @@ def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
             arr = arr.reshape(0, 2)
         if arr.ndim != 2 or arr.shape[1] != 2:
             raise UserError(f"points must be an (n, 2) array of (x, y), not shape {arr.shape}")
-        if not np.issubdtype(arr.dtype, np.integer):
-            if not np.issubdtype(arr.dtype, np.floating) or not np.all(arr == np.round(arr)):
-                raise UserError("point coordinates must be integers (pixel column x, row y)")
+        if not np.issubdtype(arr.dtype, np.integer) and (
+                not np.issubdtype(arr.dtype, np.floating) or not np.all(arr == np.round(arr))):
+            raise UserError("point coordinates must be integers (pixel column x, row y)")
         xy = arr.astype(np.int64)
     rows, cols = (int(shape[0]), int(shape[1]))
     if rows < 1 or cols < 1:
@@ -205,7 +240,12 @@ def as_points(points, shape=None) -> tuple[np.ndarray, tuple[int, int]]:
 
 
 def arrival_order(messages) -> list[Message]:
-    """Messages in order of arrival: by t, then by (i, j)."""
+    """Messages in order of arrival: by t, then by (i, j).
+
+    >>> ms = reference_messages([(0, 0), (4, 0), (8, 0)], (1, 9))
+    >>> [(m.t, m.i, m.j) for m in arrival_order(ms[::-1])]
+    [(2, 0, 1), (2, 1, 2), (4, 0, 2)]
+    """
     return sorted(messages, key=lambda m: (m.t, m.i, m.j))
 
 
