@@ -20,6 +20,7 @@ import re
 import stat
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -429,7 +430,8 @@ class Assembler:
 
     @staticmethod
     def _find_end(parsed: list[n.Line], i: int, start: n.Node) -> int:
-        opener, closer, word = ((n.MacroStart, n.MacroEnd, ".macro") if isinstance(start, n.MacroStart)
+        is_macro = isinstance(start, n.MacroStart)
+        opener, closer, word = ((n.MacroStart, n.MacroEnd, ".macro") if is_macro
                                 else (n.Rept, n.ReptEnd, ".rept"))
         depth = 0
         for j in range(i + 1, len(parsed)):
@@ -515,7 +517,7 @@ class Assembler:
             raise error_at(st.rows, f"value out of range: plane {name} has {rows} rows "
                                     "(at least 1)")
         if bits is not None and not 1 <= bits <= MAX_PLANE_BITS:
-            raise error_at(st.bits, f"value out of range: plane {name} has {bits} bits "
+            raise error_at(st.bits or st, f"value out of range: plane {name} has {bits} bits "
                                     f"(1..{MAX_PLANE_BITS})")
         if rows is None or bits is None or self.next_address is None:
             self.next_address = None
@@ -532,7 +534,8 @@ class Assembler:
     def include(self, st: n.Include) -> None:
         shown, real = self.resolve_include(st)
         if real in self.include_stack:
-            chain = [os.path.basename(p) for p in self.include_stack[self.include_stack.index(real):]]
+            loop = self.include_stack[self.include_stack.index(real):]
+            chain = [os.path.basename(p) for p in loop]
             chain.append(os.path.basename(real))
             raise error_at(st, "include loop: " + " includes ".join(chain))
         if self.include_depth >= MAX_INCLUDE_DEPTH:
@@ -693,7 +696,7 @@ class Assembler:
         if not 0 <= count <= MAX_REPT:
             raise error_at(st.count, f"value out of range: .rept count {count} (0..{MAX_REPT})")
         counter = st.counter.name if st.counter is not None else None
-        if st.counter is not None and register_name(counter) is not None:
+        if st.counter is not None and counter is not None and register_name(counter) is not None:
             raise error_at(st.counter, f"'{counter}' is a register name and cannot name a "
                                        ".rept counter")
         if not body or count == 0:
@@ -743,7 +746,8 @@ class Assembler:
         words = np.zeros(len(self.code), dtype=np.uint64)
         locations = []
         for pc, st in enumerate(self.code):
-            words[pc] = self.encode_word(st) if isinstance(st, n.Word) else self.encode(st)
+            words[pc] = (self.encode_word(st) if isinstance(st, n.Word)
+                         else self.encode(cast(n.Instruction, st)))
             locations.append(SourceLocation(st.file, st.line, st.column, st.origin.shown))
         constants = {k: v for k, v in self.symbols.items() if v is not None}
         return Program(words=words, locations=locations, labels=dict(self.labels),
@@ -824,7 +828,8 @@ class _OperandEncoder:
             return "a memory operand"
         reg = self.register()
         if reg is not None:
-            return f"the {'PE' if reg[0] == 'pe' else 'controller'} register '{op.name}'"
+            return (f"the {'PE' if reg[0] == 'pe' else 'controller'} register "
+                    f"'{getattr(op, 'name', '')}'")
         return ""
 
     def value(self, kind: str) -> int:
@@ -930,13 +935,14 @@ class _OperandEncoder:
         index: int | None = None
         base = 0
         for sign, term in terms:
-            reg = register_name(term.name) if isinstance(term, n.Name) else None
+            term_name = term.name if isinstance(term, n.Name) else None
+            reg = register_name(term_name) if term_name is not None else None
             if reg is not None and reg[0] == "pe":
-                raise error_at(term, f"'{term.name}' is a PE register; a memory operand is "
+                raise error_at(term, f"'{term_name}' is a PE register; a memory operand is "
                                      "[address], [address + rN] or [rN]")
             if reg is not None:
                 if sign < 0:
-                    raise error_at(term, f"the index register {term.name} must be added, "
+                    raise error_at(term, f"the index register {term_name} must be added, "
                                          "not subtracted: [address + rN]")
                 if index is not None:
                     raise error_at(term, "a memory operand may add only one controller "

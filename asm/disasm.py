@@ -109,13 +109,13 @@ def disassemble(program: Program) -> str:
         try:
             again = assemble(source)
         except AsmError as exc:
-            pc = line_of_pc.get(exc.line)
-            if pc is None or pc in raw:
+            failing_pc = line_of_pc.get(exc.line)
+            if failing_pc is None or failing_pc in raw:
                 if plane_lines and not plane_lines[0].startswith(";"):
                     plane_lines = ["; " + line for line in plane_lines]
                     continue
                 raise  # pragma: no cover - an instruction line that does not even parse
-            raw.add(pc)
+            raw.add(failing_pc)
             continue
         bad = [pc for pc in range(count) if int(again.words[pc]) != int(program.words[pc])]
         if not bad:

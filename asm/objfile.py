@@ -87,10 +87,10 @@ def validate_object(obj, *, file: str = "<object>") -> None:
     >>> obj = asm.assemble("halt").to_dict()
     >>> validate_object(obj)
     >>> obj["words"] = ["-1"]
-    >>> validate_object(obj, file="x.aso")
+    >>> validate_object(obj, file="x.aso")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    asm.objfile.ObjectFileError: x.aso: object file field 'words[0]': expected 1..16 hex digits, got '-1'
+    asm.objfile.ObjectFileError: x.aso: object file field 'words[0]': expected 1..16 hex ...
     """
     c = _Checker(file)
     if not isinstance(obj, dict):

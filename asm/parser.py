@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import threading
 from importlib import resources
-from typing import ClassVar
+from typing import Any, cast
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -59,15 +59,38 @@ def _number(tok: Token) -> int:
     return value
 
 
+def _position(token: Token) -> tuple[int, int]:
+    """A token's (line, column); lark leaves them None only for tokens it made up."""
+    return token.line or 1, token.column or 1
+
+
+def _binary_rule(op: str) -> Any:
+    """The transformer rule for a binary operator ``op``."""
+    def build(self: Any, children: list) -> n.Binary:
+        left, right = children[0], children[-1]
+        return n.Binary(op=op, left=left, right=right, **self._pos(left))
+    return build
+
+
+def _unary_rule(op: str) -> Any:
+    """The transformer rule for a unary operator ``op``."""
+    def build(self: Any, children: list) -> n.Unary:
+        (operand,) = children
+        return n.Unary(op=op, operand=operand, **self._pos(operand))
+    return build
+
+
 class _Builder(Transformer):
     """Builds nodes from tokens; ``lines`` is the chunk being parsed (set per parse)."""
 
-    lines: ClassVar[list[n.SourceLine]] = []
+    def __init__(self) -> None:
+        super().__init__()
+        self.lines: list[n.SourceLine] = []
 
     def _at(self, token: Token) -> dict:
-        origin = self.lines[token.line - 1]
-        return {"origin": origin, "column": origin.original_column(token.column),
-                "index": token.line - 1}
+        line, column = _position(token)
+        origin = self.lines[line - 1]
+        return {"origin": origin, "column": origin.original_column(column), "index": line - 1}
 
     @staticmethod
     def _pos(node: n.Node) -> dict:
@@ -82,32 +105,18 @@ class _Builder(Transformer):
         (tok,) = children
         return n.Name(name=tok.value, **self._at(tok))
 
-    def _binary(op):  # a factory used in the class body
-        def build(self, children):
-            left, right = children[0], children[-1]
-            return n.Binary(op=op, left=left, right=right, **self._pos(left))
-        return build
-
-    or_ = _binary("|")
-    and_ = _binary("&")
-    shl = _binary("<<")
-    shr = _binary(">>")
-    add = _binary("+")
-    sub = _binary("-")
-    mul = _binary("*")
-    div = _binary("/")
-    mod = _binary("%")
-
-    def _unary(op):
-        def build(self, children):
-            (operand,) = children
-            return n.Unary(op=op, operand=operand, **self._pos(operand))
-        return build
-
-    neg = _unary("-")
-    pos = _unary("+")
-    inv = _unary("~")
-    del _binary, _unary
+    or_ = _binary_rule("|")
+    and_ = _binary_rule("&")
+    shl = _binary_rule("<<")
+    shr = _binary_rule(">>")
+    add = _binary_rule("+")
+    sub = _binary_rule("-")
+    mul = _binary_rule("*")
+    div = _binary_rule("/")
+    mod = _binary_rule("%")
+    neg = _unary_rule("-")
+    pos = _unary_rule("+")
+    inv = _unary_rule("~")
 
     def memory(self, children):
         bracket, expr = children
@@ -227,9 +236,10 @@ def parse_lines(lines: list[n.SourceLine]) -> list[n.Line]:
         except UnexpectedInput as exc:
             raise _syntax_error(exc, lines, text) from None
         except _LiteralError as exc:
-            origin = lines[exc.token.line - 1]
+            tok_line, tok_column = _position(exc.token)
+            origin = lines[tok_line - 1]
             raise AsmError(exc.message, file=origin.file, line=origin.line,
-                           column=origin.original_column(exc.token.column),
+                           column=origin.original_column(tok_column),
                            source_line=origin.shown, context=origin.context) from None
         except RecursionError:
             first = lines[0] if lines else n.SourceLine("", "<source>", 1)
@@ -237,7 +247,7 @@ def parse_lines(lines: list[n.SourceLine]) -> list[n.Line]:
                            column=1, source_line=first.shown, context=first.context) from None
         finally:
             _builder.lines = []
-    return result
+    return cast(list[n.Line], result)
 
 
 # --- syntax errors ----------------------------------------------------------------------
@@ -285,7 +295,7 @@ def _syntax_error(exc: UnexpectedInput, lines: list[n.SourceLine], text: str) ->
         expected = set(exc.expected)
         try:  # LALR merges lookaheads; ask the parser what it would really accept here
             expected = set(exc.interactive_parser.accepts()) or expected
-        except Exception:  # noqa: BLE001 - fall back to the table's set  # pragma: no cover
+        except Exception:
             expected = set(exc.expected)
         if tok.type == "$END" or line in (None, -1):
             line, column = len(lines), len(lines[-1].text) + 1 if lines else 1
@@ -294,7 +304,8 @@ def _syntax_error(exc: UnexpectedInput, lines: list[n.SourceLine], text: str) ->
             unexpected = f"directive {tok.value!r}"
         message = f"unexpected {unexpected}; expected {_describe_expected(expected)}"
     elif isinstance(exc, UnexpectedCharacters):
-        ch = text[exc.pos_in_stream] if 0 <= exc.pos_in_stream < len(text) else ""
+        pos = exc.pos_in_stream if exc.pos_in_stream is not None else -1
+        ch = text[pos] if 0 <= pos < len(text) else ""
         allowed = set(exc.allowed or ())
         what = f"character {ch!r}"
         message = f"unexpected {what}; expected {_describe_expected(allowed)}" if allowed \
