@@ -120,3 +120,8 @@ def stack_overflow_text(depth: int) -> str:
 
 
 STACK_UNDERFLOW_TEXT = "ret with an empty call stack"
+
+
+def transpose_rows_text(stride: int) -> str:
+    """``tp`` with a stride that names one row twice (stride 0)."""
+    return f"transpose stride {stride} names one row twice"

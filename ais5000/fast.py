@@ -20,6 +20,8 @@ from .state import (
     REG_C,
     REG_E,
     ROW_A,
+    ROW_BLEFT,
+    ROW_BRIGHT,
     ROW_LEFT,
     ROW_ONES,
     ROW_RIGHT,
@@ -43,11 +45,14 @@ assert isa.DECODED_COLUMNS[C_IMM] == "imm" and isa.DECODED_COLUMNS[C_TARGET] == 
 
 STACK_DEPTH = isa.CALL_STACK_DEPTH
 N_CTRL = isa.CONTROLLER_REGISTERS
-# The kernel tells array from controller instructions by opcode.
-assert all((i.opcode <= isa.ARRAY_LAST) == (i.format == "array") for i in isa.INSTRUCTIONS)
+# The kernel tells array (and byte) from controller instructions by opcode.
+assert all((i.opcode <= isa.ARRAY_LAST or i.opcode >= isa.BYTE_FIRST)
+           == (i.format != "controller") for i in isa.INSTRUCTIONS)
 
 _wrap = njit(inline="always")(isa.wrap)
 _branch_taken = njit(inline="always")(isa.branch_taken)
+_byte_alu = njit(inline="always")(isa.byte_alu)
+GROUP = isa.GROUP
 
 
 def cost_table() -> np.ndarray:
@@ -73,9 +78,10 @@ def cost_table() -> np.ndarray:
 # (memory operands, -1, are resolved per instruction), which neighbour rows to compute,
 # whether the instruction addresses memory, the short loop of a lut, whether the result is
 # computed in place, and whether an operand code is bad (an opcode fault).
-P_X, P_Y, P_Z, P_D, P_NBR, P_MEM, P_LUTK, P_INPLACE, P_BAD = range(
-    len(isa.DECODED_COLUMNS), len(isa.DECODED_COLUMNS) + 9)
-PLAN_COLUMNS = len(isa.DECODED_COLUMNS) + 9
+# P_COST is the instruction's cycles on the machine (isa.instruction_cycles).
+P_X, P_Y, P_Z, P_D, P_NBR, P_MEM, P_LUTK, P_INPLACE, P_BAD, P_COST = range(
+    len(isa.DECODED_COLUMNS), len(isa.DECODED_COLUMNS) + 10)
+PLAN_COLUMNS = len(isa.DECODED_COLUMNS) + 10
 #: Instructions whose result may be computed in place when its row is the first operand's
 #: (operands of the symmetric ones are reordered so that it is).
 _IN_PLACE = {"and", "or", "xor", "not", "lut"}
@@ -90,11 +96,12 @@ def _source_rows(mem_bits: int) -> dict[int, int]:
     rows = {isa.SOURCE_CODES[r]: mem_bits + ROW_A + k for k, r in enumerate(isa.PE_REGISTERS)}
     rows.update({isa.SRC_LEFT: mem_bits + ROW_LEFT, isa.SRC_RIGHT: mem_bits + ROW_RIGHT,
                  isa.SRC_ZERO: mem_bits + ROW_ZERO, isa.SRC_ONE: mem_bits + ROW_ONES,
-                 isa.SRC_MEM: -1})
+                 isa.SRC_MEM: -1, isa.SRC_BLEFT: mem_bits + ROW_BLEFT,
+                 isa.SRC_BRIGHT: mem_bits + ROW_BRIGHT})
     return rows
 
 
-def plan(decoded: np.ndarray, mem_bits: int) -> np.ndarray:
+def plan(decoded: np.ndarray, mem_bits: int, subsections: int = 1) -> np.ndarray:
     """The decoded program plus the columns the kernel needs, resolved for ``mem_bits``.
 
     Parameters
@@ -103,6 +110,8 @@ def plan(decoded: np.ndarray, mem_bits: int) -> np.ndarray:
         :attr:`ais5000.Program.decoded`.
     mem_bits : int
         PE memory size of the machine that runs it.
+    subsections : int
+        Subsections of that machine (the cycles of each instruction depend on it).
 
     Returns
     -------
@@ -121,7 +130,11 @@ def plan(decoded: np.ndarray, mem_bits: int) -> np.ndarray:
     row_of = _source_rows(mem_bits)
     for pc in range(n):
         spec = isa.BY_OPCODE[int(decoded[pc, C_OP])]
-        if spec.format == "array":
+        fields = dict(zip(isa.DECODED_COLUMNS, (int(v) for v in decoded[pc])))
+        out[pc, P_COST] = isa.instruction_cycles(spec.opcode, isa.reads_neighbour(fields)
+                                                 if isa.operand_problem(fields) is None
+                                                 else False, subsections)
+        if spec.format != "controller":
             _plan_array(out[pc], spec, row_of, mem_bits)
     return out
 
@@ -137,10 +150,12 @@ def _plan_array(row: np.ndarray, spec: isa.Instruction, row_of: dict[int, int],
     used = [kinds.get(name) == "psrc" for name in ("s1", "s2", "s3")]
     for col, code, u in zip((P_X, P_Y, P_Z), codes, used):
         row[col] = row_of[code] if u else mem_bits + ROW_ZERO
-    row[P_NBR] = (int(any(u and c == isa.SRC_LEFT for c, u in zip(codes, used)))
-                  | 2 * int(any(u and c == isa.SRC_RIGHT for c, u in zip(codes, used))))
+    row[P_NBR] = sum(bit * int(any(u and c == src for c, u in zip(codes, used)))
+                     for bit, src in ((1, isa.SRC_LEFT), (2, isa.SRC_RIGHT),
+                                      (4, isa.SRC_BLEFT), (8, isa.SRC_BRIGHT)))
     name = spec.mnemonic
-    row[P_MEM] = int(name == "st" or any(u and c == isa.SRC_MEM for c, u in zip(codes, used)))
+    row[P_MEM] = int(name in ("st", "tp")
+                     or any(u and c == isa.SRC_MEM for c, u in zip(codes, used)))
     if name == "lut":
         row[P_LUTK] = LUT_KINDS.get(int(row[C_TT]), LUT_GENERAL)
     row[P_D] = mem_bits + ROW_A + int(row[C_DST]) if "dst" in kinds else -1
@@ -216,7 +231,138 @@ def _unsafe(prog, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, tmp):
             or mem_bits < 1 or tmp.shape[0] < 2 or tmp.shape[1] < nw
             or ctrl.shape[0] < N_CTRL or stack.shape[0] < STACK_DEPTH or scal.shape[0] < 6
             or scal[3] < 0 or scal[3] > STACK_DEPTH or max_cycles < 0
-            or prog.shape[1] != PLAN_COLUMNS)
+            or prog.shape[1] != PLAN_COLUMNS or pes > nw * 64)
+
+
+@njit(cache=True)
+def _pe_links(bank, mem_bits, pes, edge, nbr):
+    """The rows ``left`` (nbr & 1) and ``right`` (nbr & 2) for a byte instruction (the
+    array instructions compute them in the kernel's body)."""
+    nw = bank.shape[1]
+    arow = bank[mem_bits + ROW_A + REG_A]
+    lrow = bank[mem_bits + ROW_LEFT]
+    rrow = bank[mem_bits + ROW_RIGHT]
+    last_w = (pes - 1) >> 6
+    last_bit = ONE << np.uint64((pes - 1) & 63)
+    if nbr & 1:
+        for w in range(nw - 1):
+            u = np.uint64(w)
+            lrow[u + ONE] = (arow[u + ONE] << ONE) | (arow[u] >> SH63)
+        v = arow[0] << ONE
+        lrow[0] = v | ONE if edge else v
+    if nbr & 2:
+        for w in range(nw - 1):
+            u = np.uint64(w)
+            rrow[u] = (arow[u] >> ONE) | (arow[u + ONE] << SH63)
+        rrow[nw - 1] = arow[nw - 1] >> ONE
+        v = rrow[last_w] & ~last_bit
+        rrow[last_w] = v | last_bit if edge else v
+
+
+@njit(cache=True)
+def _group_links(bank, mem_bits, pes, edge, nbr):
+    """The rows ``bleft`` (nbr & 4) and ``bright`` (nbr & 8): A of group g-1 / g+1, the end
+    groups reading the edge bit in all 8 bits."""
+    ng = pes // GROUP
+    b8 = bank.view(np.uint8)
+    ra_ = mem_bits + ROW_A + REG_A
+    fill = np.uint8(255) if edge else np.uint8(0)
+    if nbr & 4:
+        bl = mem_bits + ROW_BLEFT
+        for g in range(ng - 1, 0, -1):
+            b8[bl, g] = b8[ra_, g - 1]
+        b8[bl, 0] = fill
+    if nbr & 8:
+        br = mem_bits + ROW_BRIGHT
+        for g in range(ng - 1):
+            b8[br, g] = b8[ra_, g + 1]
+        b8[br, ng - 1] = fill
+
+
+@njit(cache=True)
+def _byte_step(prog, pc, bank, mem_bits, ctrl, pes, edge, tmp):
+    """One byte-mode instruction (format ``byte``): returns _GO or a stop code.  It is a
+    separate compiled function, not inlined: byte instructions loop over groups, whose cost
+    dwarfs the call."""
+    op = prog[pc, C_OP]
+    ng = pes // GROUP
+    b8 = bank.view(np.uint8)
+    t8 = tmp.view(np.uint8)
+    ra_ = mem_bits + ROW_A + REG_A
+    re_ = mem_bits + ROW_A + REG_E
+    x = prog[pc, P_X]
+    y = prog[pc, P_Y]
+    z = prog[pc, P_Z]
+    d = prog[pc, P_D]
+    if prog[pc, P_MEM] != 0:
+        addr = prog[pc, C_BASE]
+        if prog[pc, C_IXEN] != 0:
+            addr += ctrl[prog[pc, C_IX]]
+        if addr < 0 or addr >= mem_bits:
+            return STOP_ADDRESS
+        if x < 0:
+            x = addr
+        if y < 0:
+            y = addr
+        if z < 0:
+            z = addr
+    else:
+        addr = 0
+    nbr = prog[pc, P_NBR]
+    if nbr & 3:
+        _pe_links(bank, mem_bits, pes, edge, nbr)
+    if nbr & 12:
+        _group_links(bank, mem_bits, pes, edge, nbr)
+    if op == isa.OP_BLI:
+        v = np.uint8(prog[pc, C_TT])
+        for g in range(ng):
+            t8[0, g] = v
+    elif op == isa.OP_LDX or op == isa.OP_STX:
+        base = prog[pc, C_BASE]
+        if prog[pc, C_IXEN] != 0:
+            base += ctrl[prog[pc, C_IX]]
+        xr = mem_bits + ROW_A + prog[pc, C_S2]
+        for g in range(ng):
+            a = base + b8[xr, g]
+            if a < 0 or a >= mem_bits:
+                return STOP_ADDRESS
+        if op == isa.OP_LDX:
+            for g in range(ng):
+                t8[0, g] = b8[base + b8[xr, g], g]
+        else:
+            for g in range(ng):
+                a = base + b8[xr, g]
+                e = b8[re_, g]
+                b8[a, g] = (b8[a, g] & ~e) | (b8[x, g] & e)
+            return _GO
+    elif op == isa.OP_TP:
+        stride = ctrl[prog[pc, C_S2]]
+        for k in range(GROUP):
+            r = addr + k * stride
+            if r < 0 or r >= mem_bits:
+                return STOP_ADDRESS
+        if stride == 0:
+            return STOP_ADDRESS
+        for g in range(ng):
+            e = b8[re_, g]
+            for j in range(GROUP):
+                v = np.uint8(0)
+                for k in range(GROUP):
+                    v |= np.uint8(((b8[addr + k * stride, g] >> np.uint8(j)) & np.uint8(1))
+                                  << np.uint8(k))
+                t8[1, j] = v
+            for j in range(GROUP):
+                r = addr + j * stride
+                b8[r, g] = (b8[r, g] & ~e) | (t8[1, j] & e)
+        return _GO
+    else:
+        for g in range(ng):
+            t8[0, g] = np.uint8(_byte_alu(op, np.int64(b8[x, g]), np.int64(b8[y, g]),
+                                          np.int64(b8[z, g])))
+    nw = bank.shape[1]
+    for w in range(nw):
+        bank[d, w] = tmp[0, w]
+    return _GO
 
 
 @njit(cache=True)
@@ -257,11 +403,19 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
             code = STOP_PC
             break
         op = prog[pc, C_OP]
-        cost = costs[op]
+        cost = prog[pc, P_COST]
         if cycles + cost > end:
             code = STOP_BUDGET
             break
-        if op <= isa.ARRAY_LAST:
+        if op >= isa.BYTE_FIRST:
+            if prog[pc, P_BAD] != 0:
+                code = STOP_OPCODE
+                break
+            code = _byte_step(prog, pc, bank, mem_bits, ctrl, pes, edge, tmp)
+            if code != _GO:
+                break
+            pc += 1
+        elif op <= isa.ARRAY_LAST:
             if prog[pc, P_BAD] != 0:
                 code = STOP_OPCODE
                 break
@@ -299,6 +453,8 @@ def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, 
                 rrow[nw - 1] = arow[nw - 1] >> ONE
                 v = rrow[last_w] & ~last_bit
                 rrow[last_w] = v | last_bit if edge else v
+            if nbr & 12:
+                _group_links(bank, mem_bits, pes, edge, nbr)
             # The result goes to tmp first, then to its row: the loops then never read and
             # write the same row, which keeps them vectorised.
             if op == isa.OP_LD:

@@ -12,6 +12,8 @@ Instruction word (64 bits), two formats:
                 ix_en[31] ix[30:27] base[23:0] (signed)
 ``controller``  opcode[63:56] ra[55:52] rb[51:48] rc[47:44] cmp_imm[43]
                 target[39:24] imm[23:0] (signed)
+``byte``        the fields of ``array`` (model v2: byte-parallel mode, indirect addressing
+                and the 8x8 transpose; opcodes 0x21..)
 """
 
 from __future__ import annotations
@@ -23,10 +25,20 @@ from dataclasses import dataclass
 #: PE registers, in encoding order.
 PE_REGISTERS = ("a", "b", "c", "d", "e")
 #: PE source operand codes: registers, neighbour reads, constants and memory.
+#: ``bleft`` / ``bright`` (model v2) are the byte-wide links between PE groups: register A
+#: of the 8 PEs of group g-1 / g+1, so a group reads its neighbour group's byte.
 SOURCE_CODES = {"a": 0, "b": 1, "c": 2, "d": 3, "e": 4, "left": 5, "right": 6,
-                "0": 7, "1": 8, "mem": 9}
+                "0": 7, "1": 8, "mem": 9, "bleft": 10, "bright": 11}
 SOURCE_NAMES = {v: k for k, v in SOURCE_CODES.items()}
-SRC_A, SRC_B, SRC_C, SRC_D, SRC_E, SRC_LEFT, SRC_RIGHT, SRC_ZERO, SRC_ONE, SRC_MEM = range(10)
+SRC_A, SRC_B, SRC_C, SRC_D, SRC_E, SRC_LEFT, SRC_RIGHT, SRC_ZERO, SRC_ONE, SRC_MEM, \
+    SRC_BLEFT, SRC_BRIGHT = range(12)
+#: The highest valid source operand code.
+SRC_LAST = SRC_BRIGHT
+#: Source codes that read a neighbour (PE or group) through the links.
+NEIGHBOUR_SOURCES = (SRC_LEFT, SRC_RIGHT, SRC_BLEFT, SRC_BRIGHT)
+
+#: PEs sharing one byte-wide memory (a group; US 5,129,092, EP 0293700).
+GROUP = 8
 
 CONTROLLER_REGISTERS = 16
 CALL_STACK_DEPTH = 16
@@ -60,6 +72,9 @@ FORMATS: dict[str, tuple[Field, ...]] = {
     "array": (Field("dst", 55, 52), Field("s1", 51, 48), Field("s2", 47, 44),
               Field("s3", 43, 40), Field("tt", 39, 32), Field("ix_en", 31, 31),
               Field("ix", 30, 27), Field("base", 23, 0, signed=True)),
+    "byte": (Field("dst", 55, 52), Field("s1", 51, 48), Field("s2", 47, 44),
+             Field("s3", 43, 40), Field("tt", 39, 32), Field("ix_en", 31, 31),
+             Field("ix", 30, 27), Field("base", 23, 0, signed=True)),
     "controller": (Field("ra", 55, 52), Field("rb", 51, 48), Field("rc", 47, 44),
                    Field("cmp_imm", 43, 43), Field("target", 39, 24),
                    Field("imm", 23, 0, signed=True)),
@@ -81,8 +96,12 @@ DECODED_COLUMNS = ("opcode", "dst", "s1", "s2", "s3", "tt", "ix_en", "ix", "base
 #   imm    an integer expression                           -> field imm
 #   reg_or_imm  a controller register, or an expression    -> field rb, or imm with cmp_imm=1
 #   label  a code address (label or expression)            -> field target
+#   xmem   an indirect memory operand [expr + x], [expr + rN + x] with x a PE register:
+#          each group of 8 PEs adds the byte it holds in x      -> fields base, ix_en, ix,
+#                                                                  and the named field = x
 
-OPERAND_KINDS = ("preg", "psrc", "mem", "tt", "bit", "creg", "imm", "reg_or_imm", "label")
+OPERAND_KINDS = ("preg", "psrc", "mem", "tt", "bit", "creg", "imm", "reg_or_imm", "label",
+                 "xmem")
 
 
 @dataclass(frozen=True)
@@ -97,7 +116,7 @@ class Instruction:
 
     @property
     def unit(self) -> str:
-        return "array" if self.format == "array" else "controller"
+        return "controller" if self.format == "controller" else "array"
 
     @property
     def operand_kinds(self) -> tuple[str, ...]:
@@ -171,6 +190,37 @@ INSTRUCTIONS: tuple[Instruction, ...] = (
     _i("sync", 0x20, "controller", (), 1, "sync",
        "pause and hand control to the host (it reads or writes PE memory and controller "
        "registers through the port, then resumes at the next instruction)"),
+    # --- model v2: byte-parallel mode (each group of 8 PEs is one byte; PE 8g+j holds bit
+    # j of group g's byte), indirect addressing and the 8x8 transpose ---
+    _i("badd", 0x21, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- (s1 + s2) mod 256"),
+    _i("bsub", 0x22, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- (s1 - s2) mod 256"),
+    _i("badds", 0x23, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- min(s1 + s2, 255)"),
+    _i("bmin", 0x24, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- min(s1, s2)"),
+    _i("bmax", 0x25, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- max(s1, s2)"),
+    _i("bcge", 0x26, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- 255 if s1 >= s2 else 0"),
+    _i("bceq", 0x27, "byte", ("preg:dst", "psrc:s1", "psrc:s2"), 1, "byte2",
+       "bytes: x <- 255 if s1 == s2 else 0"),
+    _i("bmin3", 0x28, "byte", ("preg:dst", "psrc:s1", "psrc:s2", "psrc:s3"), 1, "byte2",
+       "bytes: x <- min(s1, s2, s3)"),
+    _i("bmax3", 0x29, "byte", ("preg:dst", "psrc:s1", "psrc:s2", "psrc:s3"), 1, "byte2",
+       "bytes: x <- max(s1, s2, s3)"),
+    _i("bany", 0x2A, "byte", ("preg:dst", "psrc:s1"), 1, "byte2",
+       "bytes: x <- 255 if s1 != 0 else 0 (a group select: ld e from it)"),
+    _i("bli", 0x2B, "byte", ("preg:dst", "tt:tt"), 1, "bli", "bytes: x <- the constant in "
+       "every group"),
+    _i("ldx", 0x2C, "byte", ("preg:dst", "xmem:s2"), 1, "ldx",
+       "bytes: x <- memory[address + byte of the index register], per group"),
+    _i("stx", 0x2D, "byte", ("xmem:s2", "psrc:s1"), 1, "stx",
+       "bytes: memory[address + byte of the index register] <- s where E = 1, per group"),
+    _i("tp", 0x2E, "byte", ("mem:", "creg:s2"), 16, "tp",
+       "transpose the 8x8 bit block of every group over rows address + k * rS, k = 0..7, "
+       "where E = 1"),
 )
 BY_MNEMONIC: dict[str, Instruction] = {i.mnemonic: i for i in INSTRUCTIONS}
 BY_OPCODE: dict[int, Instruction] = {i.opcode: i for i in INSTRUCTIONS}
@@ -212,8 +262,24 @@ OP_CALL = 0x1D
 OP_RET = 0x1E
 OP_HALT = 0x1F
 OP_SYNC = 0x20
+OP_BADD = 0x21
+OP_BSUB = 0x22
+OP_BADDS = 0x23
+OP_BMIN = 0x24
+OP_BMAX = 0x25
+OP_BCGE = 0x26
+OP_BCEQ = 0x27
+OP_BMIN3 = 0x28
+OP_BMAX3 = 0x29
+OP_BANY = 0x2A
+OP_BLI = 0x2B
+OP_LDX = 0x2C
+OP_STX = 0x2D
+OP_TP = 0x2E
 #: The highest opcode of an array instruction: the array opcodes are 0x01..ARRAY_LAST.
 ARRAY_LAST = 0x0F
+#: The first opcode of a byte-mode instruction (model v2): byte opcodes are BYTE_FIRST..
+BYTE_FIRST = 0x21
 # END GENERATED OPCODE CONSTANTS
 
 
@@ -232,8 +298,11 @@ def opcode_constants() -> str:
     """
     lines = [f"OP_{i.mnemonic.upper()} = 0x{i.opcode:02X}" for i in INSTRUCTIONS]
     last = max(i.opcode for i in INSTRUCTIONS if i.format == "array")
+    first = min(i.opcode for i in INSTRUCTIONS if i.format == "byte")
     lines += [("#: The highest opcode of an array instruction: the array opcodes are "
-              "0x01..ARRAY_LAST."), f"ARRAY_LAST = 0x{last:02X}"]
+              "0x01..ARRAY_LAST."), f"ARRAY_LAST = 0x{last:02X}",
+              ("#: The first opcode of a byte-mode instruction (model v2): byte opcodes are "
+               "BYTE_FIRST.."), f"BYTE_FIRST = 0x{first:02X}"]
     return "\n".join(lines) + "\n"
 
 
@@ -303,6 +372,113 @@ def branch_taken(opcode: int, x: int, y: int, flag: int) -> bool:
     return flag == 0
 
 
+def byte_alu(opcode: int, x: int, y: int, z: int) -> int:
+    """The result of a byte-mode ALU instruction on one group's bytes: the one definition
+    both executors use (the fast one compiled).
+
+    Parameters
+    ----------
+    opcode : int
+        ``badd``, ``bsub``, ``badds``, ``bmin``, ``bmax``, ``bcge``, ``bceq``, ``bmin3``,
+        ``bmax3`` or ``bany``.
+    x, y, z : int
+        The group's bytes of s1, s2 and s3 (0..255; unused ones are ignored).
+
+    Returns
+    -------
+    int
+        0..255.
+
+    Examples
+    --------
+    >>> byte_alu(OP_BADDS, 200, 100, 0), byte_alu(OP_BSUB, 3, 5, 0), byte_alu(OP_BMIN3, 9, 4, 7)
+    (255, 254, 4)
+    """
+    if opcode == OP_BADD:
+        return (x + y) & 255
+    if opcode == OP_BSUB:
+        return (x - y) & 255
+    if opcode == OP_BADDS:
+        return x + y if x + y < 255 else 255
+    if opcode == OP_BMIN:
+        return x if x < y else y
+    if opcode == OP_BMAX:
+        return x if x > y else y
+    if opcode == OP_BCGE:
+        return 255 if x >= y else 0
+    if opcode == OP_BCEQ:
+        return 255 if x == y else 0
+    if opcode == OP_BMIN3:
+        m = x if x < y else y
+        return m if m < z else z
+    if opcode == OP_BMAX3:
+        m = x if x > y else y
+        return m if m > z else z
+    return 255 if x != 0 else 0
+
+
+#: Subsections a machine may run (images up to this many times the PE count wide).
+MAX_SUBSECTIONS = 64
+
+
+def instruction_cycles(opcode: int, neighbour: bool, subsections: int) -> int:
+    """Cycles of one instruction on a machine that runs ``subsections`` subsections.
+
+    An array (or byte) instruction is applied to each subsection in turn, so it costs its
+    table cycles once per subsection; one that reads a neighbour (``left``, ``right``,
+    ``bleft``, ``bright``) first moves the edge columns through the co-memories, one more
+    cycle per subsection (EP 0293701; the cost is an assumption).  Controller instructions
+    cost their table cycles.  The one definition both executors use.
+
+    Parameters
+    ----------
+    opcode : int
+    neighbour : bool
+        Whether an operand reads a neighbour.
+    subsections : int
+        1 (no subsections) to :data:`MAX_SUBSECTIONS`.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> instruction_cycles(OP_AND, True, 1), instruction_cycles(OP_AND, True, 3)
+    (1, 6)
+    >>> instruction_cycles(OP_LI, False, 3)
+    1
+    """
+    spec = BY_OPCODE[opcode]
+    if spec.format == "controller":
+        return spec.cycles
+    if subsections == 1:
+        return spec.cycles
+    return subsections * (spec.cycles + (1 if neighbour else 0))
+
+
+def reads_neighbour(fields: dict[str, int]) -> bool:
+    """Whether a decoded instruction has an operand that reads a neighbour.
+
+    Parameters
+    ----------
+    fields : dict
+        The output of :func:`decode`.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> reads_neighbour(decode(encode("ld", dst=0, s1=SRC_BLEFT)))
+    True
+    """
+    spec = BY_OPCODE[fields["opcode"]]
+    return any(kind == "psrc" and fields[name] in NEIGHBOUR_SOURCES
+               for kind, name in zip(spec.operand_kinds, spec.operand_fields))
+
+
 def operand_problem(fields: dict[str, int]) -> str | None:
     """What is wrong with the operand codes of a decoded instruction, or None.
 
@@ -328,7 +504,9 @@ def operand_problem(fields: dict[str, int]) -> str | None:
     for kind, name in zip(spec.operand_kinds, spec.operand_fields):
         if kind == "preg" and fields[name] >= len(PE_REGISTERS):
             return f"bad destination register code {fields[name]}"
-        if kind == "psrc" and fields[name] > SRC_MEM:
+        if kind == "xmem" and fields[name] >= len(PE_REGISTERS):
+            return f"bad index register code {fields[name]}"
+        if kind == "psrc" and fields[name] > SRC_LAST:
             return f"bad source operand code {fields[name]}"
     return None
 
@@ -417,6 +595,10 @@ def format_instruction(fields: dict, labels: dict[int, str] | None = None) -> st
                          else SOURCE_NAMES.get(code, f"?{code}"))
         elif kind == "mem":
             parts.append(format_memory(fields))
+        elif kind == "xmem":
+            reg = fields[fname]
+            name = PE_REGISTERS[reg] if reg < len(PE_REGISTERS) else f"?{reg}"
+            parts.append(format_memory(fields)[:-1] + f" + {name}]")
         elif kind == "tt":
             parts.append(f"0x{fields[fname]:02x}")
         elif kind == "bit":
@@ -438,14 +620,19 @@ def isa_markdown() -> str:
     lines = [
         ("<!-- Generated by `python -m ais5000.isa > docs/isa.md` from ais5000/isa.py; "
         "do not edit by hand. -->"),
-        "# Instruction set reference (model v1)",
+        "# Instruction set reference (model v2)",
         "",
         "Every instruction takes the number of cycles shown; there is no overlap between",
-        "array and controller instructions in model v1. At most one memory operand per",
-        "instruction. Operand kinds: `preg` a b c d e; `psrc` a b c d e left right 0 1 or",
-        "`[memory]`; `mem` `[expr]`, `[expr + rN]`, `[rN]`; `tt` an 8-bit truth table;",
-        "`bit` 0 or 1; `creg` r0..r15; `imm` a constant expression; `reg_or_imm` a",
-        "controller register or a constant; `label` a code address.",
+        "array and controller instructions. At most one memory operand per instruction.",
+        "On a machine of k subsections an array instruction costs k times its cycles, plus",
+        "k when it reads a neighbour (docs/machine.md). Operand kinds: `preg` a b c d e;",
+        "`psrc` a b c d e left right 0 1 bleft bright or `[memory]`; `mem` `[expr]`,",
+        "`[expr + rN]`, `[rN]`; `tt` an 8-bit constant; `bit` 0 or 1; `creg` r0..r15;",
+        "`imm` a constant expression; `reg_or_imm` a controller register or a constant;",
+        "`label` a code address; `xmem` `[expr + x]` or `[expr + rN + x]` with x a PE",
+        "register whose byte each group adds to the address (indirect addressing).",
+        "Instructions of unit `array` and format `byte` (model v2) work on bytes: the 8 PEs",
+        "of group g (PEs 8g..8g+7) hold one byte, PE 8g+j its bit j.",
         "",
         "| opcode | mnemonic | operands | cycles | unit | semantics | effect |",
         "|---|---|---|---|---|---|---|",

@@ -123,15 +123,25 @@ class Machine:
     4
     """
 
-    def __init__(self, pes: int = 1024, mem_bits: int = 32768):
-        self.state = MachineState(pes, mem_bits)
+    def __init__(self, pes: int = 1024, mem_bits: int = 32768, subsections: int = 1):
+        if (isinstance(subsections, bool) or not isinstance(subsections, (int, np.integer))
+                or not 1 <= subsections <= isa.MAX_SUBSECTIONS):
+            raise MachineInputError(f"subsections must be an int from 1 to "
+                                    f"{isa.MAX_SUBSECTIONS}, not {subsections!r}")
+        if not isinstance(pes, (int, np.integer)) or isinstance(pes, bool):
+            raise MachineInputError(f"pes must be an int, not {pes!r}")
+        self.state = MachineState(int(pes) * int(subsections), mem_bits, int(subsections))
         self.program: Program | None = None
-        self._plan_key: tuple[int, int] | None = None
-        self._plan = np.zeros((0, fast.PLAN_COLUMNS), dtype=np.int64)
         self._tmp = np.zeros((2, self.state.words), dtype=np.uint64)
 
     # --- configuration -------------------------------------------------------------
+    #: Columns the program sees: the physical PEs times the subsections (model v2: the
+    #: machine runs an image that wide as subsections, invisibly to the program).
     pes = property(lambda self: self.state.pes)
+    #: Subsections (1: every column has its own PE).
+    subsections = property(lambda self: self.state.subsections)
+    #: Physical PEs of the array.
+    array_pes = property(lambda self: self.state.pes // self.state.subsections)
     mem_bits = property(lambda self: self.state.mem_bits)
     cycles = property(lambda self: self.state.cycles)
     instructions = property(lambda self: self.state.instructions)
@@ -150,7 +160,7 @@ class Machine:
 
     def reset(self) -> None:
         """Everything to its reset state: memory zeroed, registers reset, counters 0."""
-        self.state = MachineState(self.pes, self.mem_bits)
+        self.state = MachineState(self.pes, self.mem_bits, self.subsections)
 
     # --- controller registers ------------------------------------------------------
     def get_register(self, n: int) -> int:
@@ -221,6 +231,41 @@ class Machine:
         self._check_rows(address, rows)
         self.state.io_cycles += rows
         return unpack_plane(self.state.mem[address:address + rows], width)
+
+    def write_bytes(self, address: int, values: np.ndarray) -> None:
+        """Write a (rows, groups) uint8 array in byte layout: row y at ``address + y``, the
+        byte of group g (PEs 8g..8g+7, PE 8g+j its bit j) from ``values[y, g]``.
+
+        Groups past ``values.shape[1]`` get 0. One I/O cycle per row (the byte-wide port
+        writes one address in all groups per cycle).
+
+        Examples
+        --------
+        >>> m = Machine(pes=16, mem_bits=2)
+        >>> m.write_bytes(0, np.array([[5, 200]], np.uint8))
+        >>> m.read_bytes(0, 1).tolist()
+        [[5, 200]]
+        """
+        values = np.asarray(values)
+        if values.ndim != 2 or values.shape[1] > self.pes // isa.GROUP:
+            raise ValueError(f"host port: byte rows are 2-D with at most "
+                             f"{self.pes // isa.GROUP} groups, not shape {values.shape}")
+        if values.size and (values.min() < 0 or values.max() > 255):
+            raise ValueError("host port: byte values must be 0..255")
+        rows, groups = values.shape
+        self._check_rows(address, rows)
+        block = np.zeros((rows, self.state.words * 8), dtype=np.uint8)
+        block[:, :groups] = values
+        self.state.mem[address:address + rows] = block.view(np.uint64)
+        self.state.io_cycles += rows
+
+    def read_bytes(self, address: int, rows: int) -> np.ndarray:
+        """Read ``rows`` rows from ``address`` in byte layout as (rows, groups) uint8;
+        one I/O cycle a row."""
+        self._check_rows(address, rows)
+        self.state.io_cycles += rows
+        block = np.ascontiguousarray(self.state.mem[address:address + rows])
+        return block.view(np.uint8)[:, : self.pes // isa.GROUP].copy()
 
     def write_planes(self, address: int, stride: int, values: np.ndarray, bits: int) -> None:
         """Write an integer image as ``bits`` bit planes, plane j at address + j * stride."""
@@ -296,11 +341,8 @@ class Machine:
     def _run_fast(self, budget: int) -> str:
         s = self.state
         assert self.program is not None
-        key = (id(self.program), s.mem_bits)
-        if self._plan_key != key:
-            self._plan = fast.plan(self.program.decoded, s.mem_bits)
-            self._plan_key = key
-        code = fast.run_kernel(self._plan, _COSTS, s.bank, s.mem_bits, s.ctrl, s.stack,
+        plan = self.program.plan(s.mem_bits, s.subsections)
+        code = fast.run_kernel(plan, _COSTS, s.bank, s.mem_bits, s.ctrl, s.stack,
                                s.scalars, s.pes, budget, self._tmp)
         if code == fast.STOP_HALT:
             return "halt"
@@ -321,8 +363,12 @@ class Machine:
             return errors.budget_text(budget)
         f = self.program.fields(pc)
         if code == fast.STOP_ADDRESS:
-            addr = f["base"] + (int(s.ctrl[f["ix"]]) if f["ix_en"] else 0)
-            return errors.address_text(addr, s.mem_bits)
+            # the reference semantics, on a copy, says which address and how
+            try:
+                _SEMANTICS[isa.BY_OPCODE[f["opcode"]].mnemonic](Step(s.copy(), 0), f)
+            except Stop as st:
+                return st.message
+            return "address fault"  # pragma: no cover - the executors disagree
         if code == fast.STOP_STACK_OVER:
             return errors.stack_overflow_text(isa.CALL_STACK_DEPTH)
         if code == fast.STOP_STACK_UNDER:
@@ -339,6 +385,9 @@ class Machine:
             emit = trace if callable(trace) else (lambda line: trace.write(line + "\n"))
         fields_cache = [prog.fields(i) for i in range(n)]
         problems = [isa.operand_problem(f) for f in fields_cache]
+        costs = [isa.instruction_cycles(f["opcode"], p is None and isa.reads_neighbour(f),
+                                        s.subsections)
+                 for f, p in zip(fields_cache, problems)]
         labels: dict[int, str] = {}
         for name, addr in prog.labels.items():
             labels.setdefault(addr, name)
@@ -350,7 +399,7 @@ class Machine:
                 raise self._fault("pc", errors.pc_text(pc, n))
             f = fields_cache[pc]
             spec = isa.BY_OPCODE[f["opcode"]]
-            if s.cycles + spec.cycles > end:
+            if s.cycles + costs[pc] > end:
                 raise self._fault("budget", errors.budget_text(budget))
             problem = problems[pc]
             if problem is not None:
@@ -369,9 +418,9 @@ class Machine:
                 loc = prog.locations[pc]
                 emit(f"cycle={s.cycles:<9d} pc={pc:<5d} {loc.file}:{loc.line:<4d} "
                      f"{isa.format_instruction(f, labels):<28s} | {wrote}")
-            s.scalars[S_CYCLES] += spec.cycles
+            s.scalars[S_CYCLES] += costs[pc]
             if profile is not None:
-                profile[pc] += spec.cycles
+                profile[pc] += costs[pc]
             s.scalars[S_INSTRUCTIONS] += 1
             s.scalars[S_PC] = cpu.next_pc
             if stop is not None:
@@ -382,7 +431,6 @@ class Machine:
         other = Machine.__new__(Machine)
         other.state = self.state.copy()
         other.program = self.program
-        other._plan_key = None
         other._tmp = np.zeros((2, other.state.words), dtype=np.uint64)
         return other
 
@@ -392,5 +440,4 @@ class Machine:
     def load_state(self, path) -> None:
         state = MachineState.load(path)
         self.state = state
-        self._plan_key = None
         self._tmp = np.zeros((2, state.words), dtype=np.uint64)

@@ -75,21 +75,66 @@ class Program:
         if len(self.locations) != len(self.words):
             raise ValueError("one source location per instruction is required")
         self._decoded: np.ndarray | None = None
+        self._fields: list[dict[str, int]] | None = None
+        self._plans: dict[tuple[int, int], np.ndarray] = {}
 
     def __len__(self) -> int:
         return len(self.words)
 
+    def _decode_all(self) -> list[dict[str, int]]:
+        # each word decoded once (the words are fixed once the program is built)
+        if self._fields is None:
+            self._fields = [isa.decode(int(w)) for w in self.words]
+        return self._fields
+
     @property
     def decoded(self) -> np.ndarray:
-        """(n, len(isa.DECODED_COLUMNS)) int64 array of decoded fields, cached."""
+        """(n, len(isa.DECODED_COLUMNS)) int64 array of decoded fields, cached (read-only).
+
+        Examples
+        --------
+        >>> import asm
+        >>> asm.assemble("li r1, 3\nhalt").decoded[0, 0] == isa.OP_LI
+        True
+        """
         if self._decoded is None:
-            rows = [[isa.decode(int(w))[c] for c in isa.DECODED_COLUMNS] for w in self.words]
-            arr = np.array(rows, dtype=np.int64).reshape(len(self.words), len(isa.DECODED_COLUMNS))
+            cols = isa.DECODED_COLUMNS
+            arr = np.array([[f[c] for c in cols] for f in self._decode_all()],
+                           dtype=np.int64).reshape(len(self.words), len(cols))
+            arr.flags.writeable = False
             self._decoded = arr
         return self._decoded
 
     def fields(self, pc: int) -> dict[str, int]:
-        return isa.decode(int(self.words[pc]))
+        """The decoded fields of the instruction at ``pc`` (a fresh dict).
+
+        Examples
+        --------
+        >>> import asm
+        >>> asm.assemble("li r1, 3\nhalt").fields(0)["imm"]
+        3
+        """
+        return dict(self._decode_all()[pc])
+
+    def plan(self, mem_bits: int, subsections: int = 1) -> np.ndarray:
+        """The fast executor's plan of this program (:func:`ais5000.fast.plan`), cached per
+        ``(mem_bits, subsections)``.
+
+        Examples
+        --------
+        >>> import asm
+        >>> p = asm.assemble("halt")
+        >>> p.plan(16) is p.plan(16)
+        True
+        """
+        key = (int(mem_bits), int(subsections))
+        got = self._plans.get(key)
+        if got is None:
+            from . import fast
+
+            got = fast.plan(self.decoded, mem_bits, subsections)
+            self._plans[key] = got
+        return got
 
     @property
     def mem_required(self) -> int:
@@ -98,10 +143,13 @@ class Program:
 
     # --- object files ------------------------------------------------------------------
     OBJECT_FORMAT = "ais5000-object"
-    OBJECT_VERSION = 1
+    #: Version 2 (model v2) may hold the opcodes of byte mode (0x21..); version 1 files hold
+    #: only model v1 opcodes and still load.
+    OBJECT_VERSION = 2
+    OBJECT_VERSIONS = (1, 2)
 
     def to_dict(self) -> dict:
-        """A JSON-ready dict (the ``ais5000 asm -o`` object file format, version 1)."""
+        """A JSON-ready dict (the ``ais5000 asm -o`` object file format, version 2)."""
         return {
             "format": self.OBJECT_FORMAT,
             "version": self.OBJECT_VERSION,
@@ -121,12 +169,16 @@ class Program:
         """Rebuild a program from :meth:`to_dict` output; ValueError if it is not one."""
         if not isinstance(d, dict) or d.get("format") != cls.OBJECT_FORMAT:
             raise ValueError("not an ais5000 object file")
-        if d.get("version") != cls.OBJECT_VERSION:
-            raise ValueError(f"object file version {d.get('version')} is not supported "
-                             f"(this build reads version {cls.OBJECT_VERSION})")
+        version = d.get("version")
+        if version not in cls.OBJECT_VERSIONS:
+            raise ValueError(f"object file version {version} is not supported "
+                             f"(this build reads versions 1 and 2)")
         try:
             words = np.array([int(w, 16) for w in d["words"]], dtype=np.uint64)
             for w in words:
+                if version == 1 and int(w) >> 56 >= isa.BYTE_FIRST:
+                    raise ValueError(f"opcode {int(w) >> 56:#04x} is a model v2 instruction "
+                                     "in a version 1 object file")
                 isa.decode(int(w))
             locs = [SourceLocation(str(f), int(ln), int(c), str(t))
                     for f, ln, c, t in d["locations"]]

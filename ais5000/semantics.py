@@ -101,6 +101,105 @@ def neighbour_right(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
     return out
 
 
+def group_left(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
+    """What every group reads as ``bleft``: the byte of A in group g-1; group 0 reads the
+    edge value in every bit (0 or 255).
+
+    Parameters
+    ----------
+    a : np.ndarray
+        Register A, bit-packed (uint64 words).
+    edge : int
+        The edge bit.
+    pes : int
+        The number of PEs.
+
+    Returns
+    -------
+    np.ndarray
+
+    Examples
+    --------
+    >>> hex(int(group_left(np.array([0x1234], np.uint64), 1, 64)[0]))
+    '0x1234ff'
+    """
+    out = np.zeros_like(a)
+    b, o = a.view(np.uint8), out.view(np.uint8)
+    groups = pes // isa.GROUP
+    o[1:groups] = b[: groups - 1]
+    o[0] = 255 if edge else 0
+    return out
+
+
+def group_right(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
+    """What every group reads as ``bright``: the byte of A in group g+1; the last group
+    reads the edge value in every bit.
+
+    Parameters
+    ----------
+    a : np.ndarray
+        Register A, bit-packed (uint64 words).
+    edge : int
+        The edge bit.
+    pes : int
+        The number of PEs.
+
+    Returns
+    -------
+    np.ndarray
+
+    Examples
+    --------
+    >>> hex(int(group_right(np.array([0x1234], np.uint64), 0, 16)[0]))
+    '0x12'
+    """
+    out = np.zeros_like(a)
+    b, o = a.view(np.uint8), out.view(np.uint8)
+    groups = pes // isa.GROUP
+    o[: groups - 1] = b[1:groups]
+    o[groups - 1] = 255 if edge else 0
+    return out
+
+
+def group_bytes(row: np.ndarray, pes: int) -> np.ndarray:
+    """The byte of every group of a bit-packed row (a copy), group 0 first.
+
+    Examples
+    --------
+    >>> group_bytes(np.array([0x0201], np.uint64), 16).tolist()
+    [1, 2]
+    """
+    return row.view(np.uint8)[: pes // isa.GROUP].copy()
+
+
+def byte_row(values: np.ndarray, words: int) -> np.ndarray:
+    """A bit-packed row holding ``values`` as the bytes of groups 0, 1, ... (rest 0).
+
+    Examples
+    --------
+    >>> hex(int(byte_row(np.array([1, 2], np.uint8), 1)[0]))
+    '0x201'
+    """
+    out = np.zeros(words, dtype=np.uint64)
+    out.view(np.uint8)[: len(values)] = values
+    return out
+
+
+def transpose8(block: np.ndarray) -> np.ndarray:
+    """The 8x8 bit transpose of every group: ``block`` is (8, groups) uint8, row k's bit j
+    becomes row j's bit k.
+
+    Examples
+    --------
+    >>> transpose8(np.array([[1]] + [[0]] * 7, np.uint8)).ravel().tolist()
+    [1, 0, 0, 0, 0, 0, 0, 0]
+    >>> transpose8(np.array([[2]] + [[0]] * 7, np.uint8)).ravel().tolist()
+    [0, 1, 0, 0, 0, 0, 0, 0]
+    """
+    bits = np.unpackbits(block[:, :, None], axis=2, bitorder="little")  # [k, g, j]
+    return np.packbits(bits.transpose(2, 1, 0), axis=2, bitorder="little")[:, :, 0]
+
+
 def majority(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Bitwise majority of three rows (the carry of a full adder).
 
@@ -177,8 +276,21 @@ class Step:
             return np.zeros(s.words, dtype=np.uint64)
         if code == isa.SRC_ONE:
             return np.full(s.words, ONES, dtype=np.uint64)
+        if code == isa.SRC_BLEFT:
+            return group_left(s.regs[REG_A], int(s.scalars[S_EDGE]), s.pes)
+        if code == isa.SRC_BRIGHT:
+            return group_right(s.regs[REG_A], int(s.scalars[S_EDGE]), s.pes)
         # isa.operand_problem has refused any other code before the instruction runs
         return s.mem[self.address(f)].copy()
+
+    def group_addresses(self, f: dict) -> np.ndarray:
+        """The address every group forms for an ``xmem`` operand; Stop if one is outside."""
+        base = f["base"] + (int(self.s.ctrl[f["ix"]]) if f["ix_en"] else 0)
+        addrs = base + group_bytes(self.s.regs[f["s2"]], self.s.pes).astype(np.int64)
+        bad = np.flatnonzero((addrs < 0) | (addrs >= self.s.mem_bits))
+        if bad.size:
+            raise Stop("address", errors.address_text(int(addrs[bad[0]]), self.s.mem_bits))
+        return addrs
 
     def write_register(self, reg: int, value: np.ndarray) -> str:
         self.s.regs[reg] = value
@@ -297,6 +409,64 @@ def edge(cpu: Step, f: dict) -> str:
     return f"edge={f['tt'] & 1}"
 
 
+@semantics("badd", "bsub", "badds", "bmin", "bmax", "bcge", "bceq", "bmin3", "bmax3", "bany")
+def byte2(cpu: Step, f: dict) -> str:
+    spec = isa.BY_OPCODE[f["opcode"]]
+    pes = cpu.s.pes
+    zero = np.zeros(pes // isa.GROUP, dtype=np.uint8)
+    ins = [group_bytes(cpu.source(f[name], f), pes) if kind == "psrc" else zero
+           for kind, name in zip(spec.operand_kinds[1:], spec.operand_fields[1:])]
+    ins += [zero] * (3 - len(ins))
+    out = np.array([isa.byte_alu(f["opcode"], int(x), int(y), int(z))
+                    for x, y, z in zip(*ins)], dtype=np.uint8)
+    return cpu.write_register(f["dst"], byte_row(out, cpu.s.words))
+
+
+@semantics("bli")
+def bli(cpu: Step, f: dict) -> str:
+    out = np.full(cpu.s.pes // isa.GROUP, f["tt"], dtype=np.uint8)
+    return cpu.write_register(f["dst"], byte_row(out, cpu.s.words))
+
+
+@semantics("ldx")
+def ldx(cpu: Step, f: dict) -> str:
+    addrs = cpu.group_addresses(f)
+    mem8 = cpu.s.mem.view(np.uint8)
+    out = mem8[addrs, np.arange(addrs.size)]
+    return cpu.write_register(f["dst"], byte_row(out, cpu.s.words))
+
+
+@semantics("stx")
+def stx(cpu: Step, f: dict) -> str:
+    value = group_bytes(cpu.source(f["s1"], f), cpu.s.pes)
+    addrs = cpu.group_addresses(f)
+    enable = group_bytes(cpu.s.regs[REG_E], cpu.s.pes)
+    mem8 = cpu.s.mem.view(np.uint8)
+    g = np.arange(addrs.size)
+    mem8[addrs, g] = (mem8[addrs, g] & ~enable) | (value & enable)
+    return f"M[x]:{addrs.size} groups"
+
+
+@semantics("tp")
+def tp(cpu: Step, f: dict) -> str:
+    base = cpu.address(f)
+    stride = int(cpu.s.ctrl[f["s2"]])
+    rows = [base + k * stride for k in range(isa.GROUP)]
+    for r in rows:
+        if not 0 <= r < cpu.s.mem_bits:
+            raise Stop("address", errors.address_text(r, cpu.s.mem_bits))
+    pes = cpu.s.pes
+    block = np.array([group_bytes(cpu.s.mem[r], pes) for r in rows])
+    if len(set(rows)) < len(rows):
+        raise Stop("address", errors.transpose_rows_text(stride))
+    out = transpose8(block)
+    enable = cpu.s.regs[REG_E]
+    for k, r in enumerate(rows):
+        new = byte_row(out[k], cpu.s.words)
+        cpu.s.mem[r] = (cpu.s.mem[r] & ~enable) | (new & enable)
+    return f"M[{base}..]:transposed"
+
+
 def _set(cpu: Step, rd: int, value: int) -> str:
     """Write a controller register, wrapped around to its width."""
     cpu.s.ctrl[rd] = np.int64(isa.wrap(value))
@@ -393,9 +563,14 @@ __all__ = [
     "Step",
     "Stop",
     "boolean2",
+    "byte_row",
+    "group_bytes",
+    "group_left",
+    "group_right",
     "majority",
     "neighbour_left",
     "neighbour_right",
     "semantics",
+    "transpose8",
     "truth_table",
 ]

@@ -15,8 +15,11 @@ import numpy as np
 from . import isa
 from .errors import StateFileError
 
-#: Version of the ``.npz`` state format written by :meth:`MachineState.save`.
-STATE_FORMAT_VERSION = 1
+#: Version of the ``.npz`` state format written by :meth:`MachineState.save`.  Version 2
+#: (model v2) adds the field ``subsections``; version 1 files load as one subsection.
+STATE_FORMAT_VERSION = 2
+#: The state format versions :meth:`MachineState.load` reads.
+STATE_FORMAT_VERSIONS = (1, 2)
 
 REGISTER_NAMES = ("A", "B", "C", "D", "E")
 REG_A, REG_B, REG_C, REG_D, REG_E = range(5)
@@ -29,9 +32,9 @@ MIN_PES, MAX_PES = 8, 8192
 MAX_MEM_BITS = 1 << 23
 
 # Rows of the bank after PE memory, relative to mem_bits: the registers A..E, then the rows
-# the fast executor uses for neighbour reads and constants.
-ROW_A, ROW_LEFT, ROW_RIGHT, ROW_ZERO, ROW_ONES = 0, 5, 6, 7, 8
-BANK_EXTRA_ROWS = 9
+# the fast executor uses for neighbour reads (PE and group links) and constants.
+ROW_A, ROW_LEFT, ROW_RIGHT, ROW_ZERO, ROW_ONES, ROW_BLEFT, ROW_BRIGHT = 0, 5, 6, 7, 8, 9, 10
+BANK_EXTRA_ROWS = 11
 
 
 def words_for(pes: int) -> int:
@@ -87,11 +90,18 @@ class Difference:
 class MachineState:
     """All the state of the model: PE memory and registers, the controller, the counters."""
 
-    def __init__(self, pes: int = 1024, mem_bits: int = 32768):
+    def __init__(self, pes: int = 1024, mem_bits: int = 32768, subsections: int = 1):
         if not isinstance(pes, (int, np.integer)) or pes % 8 or not MIN_PES <= pes <= MAX_PES:
             raise ValueError(f"pes must be a multiple of 8 from {MIN_PES} to {MAX_PES}, not {pes}")
         if not isinstance(mem_bits, (int, np.integer)) or not 1 <= mem_bits <= MAX_MEM_BITS:
             raise ValueError(f"mem_bits must be from 1 to {MAX_MEM_BITS}, not {mem_bits}")
+        if (not isinstance(subsections, (int, np.integer))
+                or not 1 <= subsections <= isa.MAX_SUBSECTIONS
+                or pes % (8 * subsections)):
+            raise ValueError(f"subsections must be from 1 to {isa.MAX_SUBSECTIONS} and divide "
+                             f"the {pes} columns into multiples of 8 PEs, not {subsections}")
+        #: columns the program sees (PEs times subsections) and the number of subsections
+        self.subsections = int(subsections)
         self.pes = int(pes)
         self.mem_bits = int(mem_bits)
         self.words = words_for(self.pes)
@@ -135,6 +145,7 @@ class MachineState:
     def copy(self) -> MachineState:
         other = MachineState.__new__(MachineState)
         other.pes, other.mem_bits, other.words = self.pes, self.mem_bits, self.words
+        other.subsections = self.subsections
         other._set_bank(self.bank.copy())
         other.ctrl = self.ctrl.copy()
         other.stack = self.stack.copy()
@@ -147,6 +158,8 @@ class MachineState:
         """The first place where two states differ (memory by address then PE), or None."""
         if (self.pes, self.mem_bits) != (other.pes, other.mem_bits):
             return Difference("shape", left=self.pes, right=other.pes)
+        if self.subsections != other.subsections:
+            return Difference("subsections", left=self.subsections, right=other.subsections)
         mask = padding_mask(self.pes)
         for name, a, b in (("memory", self.mem, other.mem),):
             diff = (a ^ b) & mask
@@ -218,7 +231,8 @@ class MachineState:
                             pes=np.int64(self.pes), mem_bits=np.int64(self.mem_bits),
                             mem=self.mem & mask, regs=self.regs & mask, ctrl=self.ctrl,
                             stack=self.stack, scalars=self.scalars,
-                            io_cycles=np.int64(self.io_cycles), halted=np.bool_(self.halted))
+                            io_cycles=np.int64(self.io_cycles), halted=np.bool_(self.halted),
+                            subsections=np.int64(self.subsections))
         tmp = None
         try:
             fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + path.name, suffix=".tmp")
@@ -337,13 +351,15 @@ def _read_members(cls: type[MachineState], path: Path, z) -> MachineState:
     if "format_version" not in members:
         raise StateFileError(path, "field 'format_version' is missing (not a machine state)")
     version = integer("format_version", -(1 << 63), (1 << 63) - 1)
-    if version != STATE_FORMAT_VERSION:
+    if version not in STATE_FORMAT_VERSIONS:
         raise StateFileError(path, f"format version {version} is not supported (this build "
-                                   f"reads {STATE_FORMAT_VERSION})")
-    extra = sorted(set(names) - {f + ".npy" for f in _FIELDS})
+                                   f"reads versions "
+                                   f"{', '.join(map(str, STATE_FORMAT_VERSIONS))})")
+    fields = _FIELDS + (("subsections",) if version >= 2 else ())
+    extra = sorted(set(names) - {f + ".npy" for f in fields})
     if extra:
         raise StateFileError(path, f"unexpected field {extra[0]!r}")
-    for name in _FIELDS:
+    for name in fields:
         if name not in members:
             raise StateFileError(path, f"field {name!r} is missing")
     pes = integer("pes", MIN_PES, MAX_PES)
@@ -384,7 +400,11 @@ def _read_members(cls: type[MachineState], path: Path, z) -> MachineState:
     if halted.shape != () or halted.dtype != np.bool_:
         raise StateFileError(path, f"field 'halted' must be one bool, not {halted.dtype} of "
                                    f"shape {halted.shape}")
-    state = cls(pes, mem_bits)
+    subsections = integer("subsections", 1, isa.MAX_SUBSECTIONS) if version >= 2 else 1
+    if pes % (8 * subsections):
+        raise StateFileError(path, f"field 'subsections' = {subsections} does not divide the "
+                                   f"{pes} columns into groups of 8 PEs")
+    state = cls(pes, mem_bits, subsections)
     mask = padding_mask(pes)
     state.mem[:] = mem & mask
     state.regs[:] = regs & mask

@@ -49,6 +49,8 @@ KIND_PHRASES = {
     "reg_or_imm": f"a controller register r0..r{isa.CONTROLLER_REGISTERS - 1} "
                   "or an integer expression",
     "label": "a label or a code address",
+    "xmem": "an indirect memory operand [address + x] or [address + rN + x] with x a PE "
+            "register",
 }
 assert set(KIND_PHRASES) == set(isa.OPERAND_KINDS), "every operand kind needs a phrase"
 
@@ -912,8 +914,15 @@ class _OperandEncoder:
         self.put(field_name, value, self.operand,
                  what=f"{self.spec.mnemonic} target (operand {self.position})")
 
+    def kind_xmem(self, field_name: str) -> None:
+        if not isinstance(self.operand, n.Memory):
+            raise self.wrong_kind("xmem", self.describe())
+        self.memory(self.operand, pe_field=field_name)
+
     # --- memory operands ---
-    def memory(self, op: n.Memory) -> None:
+    def memory(self, op: n.Memory, pe_field: str | None = None) -> None:
+        """Encode ``[address + rN]``; with ``pe_field``, also one added PE register a..e
+        (an indirect operand), whose code goes to that field."""
         terms: list[tuple[int, n.Node]] = []
 
         def flatten(node: n.Node, sign: int) -> None:
@@ -928,9 +937,17 @@ class _OperandEncoder:
         except RecursionError:
             raise error_at(op, "expression nested too deeply") from None
         index: int | None = None
+        pe_index: int | None = None
         base = 0
         for sign, term in terms:
             reg = register_name(term.name) if isinstance(term, n.Name) else None
+            if (reg is not None and reg[0] == "pe" and pe_field is not None
+                    and reg[1] < len(isa.PE_REGISTERS)):
+                if sign < 0 or pe_index is not None:
+                    raise error_at(term, "an indirect memory operand adds exactly one PE "
+                                         "register: [address + x]")
+                pe_index = reg[1]
+                continue
             if reg is not None and reg[0] == "pe":
                 raise error_at(term, f"'{term.name}' is a PE register; a memory operand is "
                                      "[address], [address + rN] or [rN]")
@@ -947,10 +964,15 @@ class _OperandEncoder:
                 raise error_at(term, "a controller register in a memory operand can only be "
                                      "added to the address: [address + rN]")
             base += sign * self.asm.evaluate(term)
+        if pe_field is not None and pe_index is None:
+            raise error_at(op, f"{self.spec.mnemonic} operand {self.position} must be "
+                               f"{KIND_PHRASES['xmem']}")
         self.put("base", base, op, what="memory address")
         if index is not None:
             self.put("ix_en", 1, op)
             self.put("ix", index, op)
+        if pe_field is not None and pe_index is not None:
+            self.put(pe_field, pe_index, op)
 
 
 def _contains_register(node: n.Node) -> bool:

@@ -98,8 +98,8 @@ def validate_object(obj, *, file: str = "<object>") -> None:
     if obj.get("format") != Program.OBJECT_FORMAT:
         raise c.fail("format", f"expected {Program.OBJECT_FORMAT!r}, got "
                                f"{_describe(obj.get('format'))}")
-    if not _is_int(obj.get("version")) or obj["version"] != Program.OBJECT_VERSION:
-        raise c.fail("version", f"expected {Program.OBJECT_VERSION}, got "
+    if not _is_int(obj.get("version")) or obj["version"] not in Program.OBJECT_VERSIONS:
+        raise c.fail("version", f"expected 1 or {Program.OBJECT_VERSION}, got "
                                 f"{_describe(obj.get('version'))}")
     if "name" in obj:
         c.typed(obj["name"], str, "name", "a string")
@@ -113,6 +113,9 @@ def validate_object(obj, *, file: str = "<object>") -> None:
             isa.decode(int(word, 16))
         except isa.EncodingError as exc:
             raise c.fail(f"words[{i}]", f"not an instruction word ({exc})") from None
+        if obj["version"] == 1 and int(word, 16) >> 56 >= isa.BYTE_FIRST:
+            raise c.fail(f"words[{i}]", f"opcode {int(word, 16) >> 56:#04x} is a model v2 "
+                                        "instruction; a version 1 object file cannot hold it")
     locations = c.typed(obj.get("locations"), list, "locations",
                         "a list of [file, line, column, text]")
     if len(locations) != len(words):

@@ -87,16 +87,27 @@ def _operand_fields(pick: _Pick, spec, pc: int, forward_end: int, subroutines: l
         if kind == "preg":
             fields[name] = pick.integer(0, 15) if pick.rarely() else pick.integer(0, 4)
         elif kind == "psrc":
-            code = pick.integer(10, 15) if pick.rarely() else pick.integer(0, isa.SRC_MEM)
+            code = (pick.integer(isa.SRC_LAST + 1, 15) if pick.rarely()
+                    else pick.integer(0, isa.SRC_LAST))
             memory = memory or code == isa.SRC_MEM
             fields[name] = code
+        elif kind == "xmem":
+            # the PE register whose byte each group adds (rarely a bad code)
+            fields[name] = pick.integer(0, 15) if pick.rarely() else pick.integer(0, 4)
+            memory = True
         elif kind == "tt":
-            fields[name] = pick.integer(0, 255)
+            # small byte constants now and then, so that bli makes in-range indices
+            fields[name] = pick.integer(0, 7) if pick.integer(0, 1) else pick.integer(0, 255)
         elif kind == "bit":
             fields[name] = pick.integer(0, 1)
         elif kind == "creg":
             writes = name == "ra" and spec.mnemonic not in ("beq", "bne", "blt", "bge")
-            fields[name] = pick.choice(_WRITABLE) if writes else pick.integer(0, 15)
+            if writes:
+                fields[name] = pick.choice(_WRITABLE)
+            elif spec.mnemonic == "tp" and pick.integer(0, 1):
+                fields[name] = pick.choice(_INDEX_REGISTERS)  # a small stride
+            else:
+                fields[name] = pick.integer(0, 15)
         elif kind == "imm":
             f = isa.FORMATS[spec.format][-1]
             fields[name] = (pick.integer(f.min, f.max) if pick.integer(0, 3) == 0
@@ -140,7 +151,7 @@ def _instruction(pick: _Pick, pc: int, forward_end: int, subroutines: list[int],
 def build_machine_program(pick: _Pick, mem_bits: int = 32, max_body: int = 24):
     """A random program over the whole instruction table whose run always ends.
 
-    Layout: index registers r1..r3 get 0..7; a body of instructions drawn from
+    Layout: index registers r1..r3 get 0..7, register D a byte 0..7 in every group; a body of instructions drawn from
     :data:`ais5000.isa.INSTRUCTIONS` (control flow and calls included) runs 1..4 times under
     ``loop r15``; ``halt``; then up to three subroutines, each a few instructions and
     ``ret``.  Branches in the body and in subroutines go forward only (now and then to any
@@ -152,6 +163,8 @@ def build_machine_program(pick: _Pick, mem_bits: int = 32, max_body: int = 24):
 
     E = isa.encode
     words = [E("li", ra=r, imm=pick.integer(0, 7)) for r in _INDEX_REGISTERS]
+    # register D starts with a small byte in every group (an in-range index for ldx / stx)
+    words.append(E("bli", dst=isa.PE_REGISTERS.index("d"), tt=pick.integer(0, 7)))
     words.append(E("li", ra=_LOOP_REGISTER, imm=pick.integer(1, 4)))
     body_start = len(words)
     n = pick.integer(1, max_body)
@@ -295,6 +308,10 @@ def asm_operands(draw, kind: str, field: str, *, planes: dict[str, int], labels:
         return draw(_asm_cased(draw(st.sampled_from(_ASM_PE_SOURCES)))), False
     if kind == "mem":
         return draw(asm_memory_operands(planes)), True
+    if kind == "xmem":
+        text = draw(asm_memory_operands(planes))
+        reg = draw(_asm_cased(draw(st.sampled_from(_isa.PE_REGISTERS))))
+        return text[:-1] + f" + {reg}]", True
     if kind == "tt":
         return draw(asm_expressions(draw(st.integers(0, 255)))), False
     if kind == "bit":

@@ -71,10 +71,18 @@ def test_every_format_has_a_contiguous_run_of_distinct_opcodes():
         assert codes == list(range(codes[0], codes[0] + len(codes))), fmt
     array = [i.opcode for i in isa.INSTRUCTIONS if i.format == "array"]
     assert min(array) == 1 and max(array) == isa.ARRAY_LAST
+    byte = [i.opcode for i in isa.INSTRUCTIONS if i.format == "byte"]
+    controller = [i.opcode for i in isa.INSTRUCTIONS if i.format == "controller"]
+    assert min(byte) == isa.BYTE_FIRST == max(controller) + 1
 
 
 def test_the_table_keeps_the_opcodes_of_existing_object_files():
-    assert {i.mnemonic: i.opcode for i in isa.INSTRUCTIONS} == OPCODES_OF_OBJECT_FORMAT_1
+    table = {i.mnemonic: i.opcode for i in isa.INSTRUCTIONS}
+    assert {m: table[m] for m in OPCODES_OF_OBJECT_FORMAT_1} == OPCODES_OF_OBJECT_FORMAT_1
+    # model v2 only adds byte-mode instructions, after every opcode of format 1
+    new = set(table) - set(OPCODES_OF_OBJECT_FORMAT_1)
+    assert all(isa.BY_MNEMONIC[m].format == "byte" for m in new)
+    assert min(table[m] for m in new) > max(OPCODES_OF_OBJECT_FORMAT_1.values())
 
 
 def test_assembled_programs_give_the_words_of_the_old_numbering():
@@ -115,3 +123,28 @@ def test_branch_conditions_are_one_function_shared_by_both_executors():
 
     assert fast._branch_taken.py_func is isa.branch_taken
     assert fast._wrap.py_func is isa.wrap
+    assert fast._byte_alu.py_func is isa.byte_alu
+
+
+def test_an_indirect_operand_round_trips_through_the_assembler_and_disassembler():
+    import asm
+
+    for text in ("ldx b, [7 + a]", "ldx c, [r3 + d]", "stx [2 + r1 + e], bleft",
+                 "ldx a, [0 + b]"):
+        program = asm.assemble(text)
+        assert isa.format_instruction(program.fields(0)) == text
+        assert int(asm.assemble(isa.format_instruction(program.fields(0))).words[0]) == \
+            int(program.words[0])
+
+
+@pytest.mark.parametrize("text, message", [
+    ("ldx a, [7]", "indirect memory operand"),
+    ("ldx a, [7 + a + b]", "exactly one PE register"),
+    ("ldx a, [7 - a]", "exactly one PE register"),
+    ("ld a, [7 + a]", "is a PE register"),
+    ("bmin a, bleft, right, 3", "takes 3 operands")])
+def test_bad_indirect_operands_are_refused_with_one_line(text, message):
+    import asm
+
+    with pytest.raises(asm.AsmError, match=message):
+        asm.assemble(text)

@@ -210,7 +210,7 @@ def test_state_saves_and_loads_with_its_format_version(tmp_path):
     loaded = MachineState.load(path)
     assert loaded.first_difference(m.state) is None
     with np.load(path) as z:
-        assert int(z["format_version"]) == 1
+        assert int(z["format_version"]) == 2 and int(z["subsections"]) == 1
 
 
 def test_state_of_another_format_version_is_refused(tmp_path):

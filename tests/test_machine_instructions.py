@@ -241,3 +241,129 @@ def test_fadd_with_a_or_c_as_an_operand_reads_them_before_writing(executor, oper
     assert (read(m, p, "Q") == (total & 1).astype(bool)).all()
     assert (read(m, p, "Q", 1) == (total >= 2)).all()
     assert st.cycles == 7
+
+
+# --- model v2: byte mode, indirect addressing, the transpose, subsections -----------------
+
+GROUPS = PES // 8
+_RNG = np.random.default_rng(2026)
+BYTES1 = _RNG.integers(0, 256, GROUPS, dtype=np.uint8)
+BYTES2 = _RNG.integers(0, 256, GROUPS, dtype=np.uint8)
+BYTES3 = _RNG.integers(0, 256, GROUPS, dtype=np.uint8)
+BYTES2[:3] = BYTES1[:3]   # some equal pairs, for bceq and bcge
+
+
+def byte_run(source: str, executor: str, rows: dict, pes: int = PES, mem_bits: int = 600,
+             subsections: int = 1):
+    program = asm.assemble(".plane P, 4\n.plane Q, 4\n.plane T, 256\n" + source)
+    m = Machine(pes=pes, mem_bits=mem_bits, subsections=subsections)
+    m.load(program)
+    for name, values in rows.items():
+        m.write_bytes(program.planes[name].address, np.array(values, np.uint8))
+    stats = m.run(executor=executor)
+    return m, program, stats
+
+
+def read_bytes(m, program, name, row=0):
+    return m.read_bytes(program.planes[name].address + row, 1)[0]
+
+
+_B1, _B2, _B3 = (b.astype(int) for b in (BYTES1, BYTES2, BYTES3))
+BYTE_REFERENCE = {
+    "badd": (_B1 + _B2) % 256, "bsub": (_B1 - _B2) % 256, "badds": np.minimum(_B1 + _B2, 255),
+    "bmin": np.minimum(_B1, _B2), "bmax": np.maximum(_B1, _B2),
+    "bcge": np.where(_B1 >= _B2, 255, 0), "bceq": np.where(_B1 == _B2, 255, 0),
+}
+
+
+@covers(*BYTE_REFERENCE)
+@pytest.mark.parametrize("executor", EXECUTORS)
+@pytest.mark.parametrize("mnemonic", sorted(BYTE_REFERENCE))
+def test_two_input_byte_instructions_work_on_the_byte_of_every_group(executor, mnemonic):
+    m, p, st = byte_run(f"ld a, [P]\n{mnemonic} c, a, [P + 1]\nst [Q], c\nhalt", executor,
+                        {"P": [BYTES1, BYTES2]})
+    assert read_bytes(m, p, "Q").tolist() == BYTE_REFERENCE[mnemonic].tolist()
+    assert st.cycles == 4
+
+
+@covers("bmin3", "bmax3", "bany", "bli")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_three_input_min_max_any_and_byte_constants(executor):
+    rows = {"P": [BYTES1, BYTES2, BYTES3 * (np.arange(GROUPS) % 2).astype(np.uint8)]}
+    m, p, st = byte_run("ld b, [P]\nld c, [P + 1]\nbmin3 a, b, c, [P + 2]\nst [Q], a\n"
+                        "bmax3 a, b, c, [P + 2]\nst [Q + 1], a\nbany d, [P + 2]\nst [Q + 2], d\n"
+                        "bli e, 0x5a\nld a, e\nld e, 1\nst [Q + 3], a\nhalt", executor, rows)
+    three = np.array(rows["P"]).astype(int)
+    assert read_bytes(m, p, "Q").tolist() == three.min(axis=0).tolist()
+    assert read_bytes(m, p, "Q", 1).tolist() == three.max(axis=0).tolist()
+    assert read_bytes(m, p, "Q", 2).tolist() == np.where(three[2] != 0, 255, 0).tolist()
+    assert read_bytes(m, p, "Q", 3).tolist() == [0x5A] * GROUPS
+    assert st.cycles == 13
+
+
+@covers("ldx", "stx")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_ldx_and_stx_address_each_groups_memory_with_its_own_byte(executor):
+    table = np.arange(256, dtype=np.uint8)[::-1] ^ 0x33
+    rows = {"T": np.repeat(table[:, None], GROUPS, axis=1), "P": [BYTES1]}
+    m, p, st = byte_run("li r2, 0\nld a, [P]\nldx b, [T + r2 + a]\nst [Q], b\n"
+                        "bli c, 7\nstx [T + a], c\nhalt", executor, rows)
+    assert read_bytes(m, p, "Q").tolist() == table[BYTES1].tolist()
+    after = m.read_bytes(p.planes["T"].address, 256)
+    expected = np.repeat(table[:, None], GROUPS, axis=1)
+    expected[BYTES1, np.arange(GROUPS)] = 7
+    assert (after == expected).all()
+    assert st.cycles == 7
+
+
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_an_indirect_address_outside_memory_is_a_fault_naming_the_first_group(executor):
+    from ais5000 import MachineFault
+
+    index = np.zeros(GROUPS, np.uint8)
+    index[4] = 200
+    with pytest.raises(MachineFault, match=r"address 700 out of range 0..599 at pc 1"):
+        byte_run("ld a, [P]\nldx b, [500 + a]\nhalt", executor, {"P": [index]})
+
+
+@covers("tp")
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_tp_transposes_the_8x8_block_of_every_group(executor):
+    grey = _RNG.integers(0, 256, (1, PES), dtype=np.uint8)
+    program = asm.assemble(".plane G, 1, 8\nli r1, 3\ntp [G], r1\nhalt")
+    m = Machine(pes=PES, mem_bits=64)
+    m.load(program)
+    m.write_planes(program.planes["G"].address, 3, grey, 8)
+    st = m.run(executor=executor)
+    # after the transpose, row k of the block holds, in group g, the pixel of column 8g + k
+    got = np.array([m.read_bytes(program.planes["G"].plane_address(k), 1)[0]
+                    for k in range(8)])
+    assert (got.T.reshape(-1) == grey[0]).all()
+    assert st.cycles == 1 + 16 + 1
+
+
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_bleft_and_bright_read_the_neighbour_groups_byte_of_a(executor):
+    m, p, st = byte_run("edge 1\nld a, [P]\nld b, bleft\nst [Q], b\nld c, bright\n"
+                        "st [Q + 1], c\nhalt", executor, {"P": [BYTES1]})
+    assert read_bytes(m, p, "Q").tolist() == [255] + BYTES1[:-1].tolist()
+    assert read_bytes(m, p, "Q", 1).tolist() == BYTES1[1:].tolist() + [255]
+    assert st.cycles == 7
+
+
+@pytest.mark.parametrize("executor", EXECUTORS)
+def test_subsections_give_the_wide_machines_result_and_count_the_exchanges(executor):
+    wide = _RNG.random((1, 96)) < 0.5
+    src = ".plane P, 1\n.plane Q, 1\nld a, [P]\nand b, a, left\nst [Q], b\nhalt"
+    results = []
+    for pes, k in ((96, 1), (32, 3)):
+        m = Machine(pes=pes, mem_bits=8, subsections=k)
+        program = asm.assemble(src)
+        m.load(program)
+        m.write_plane(program.planes["P"].address, wide)
+        st = m.run(executor=executor)
+        results.append((m.read_plane(program.planes["Q"].address, 1, 96), st.cycles))
+    assert (results[0][0] == results[1][0]).all()
+    # ld, and, st: one cycle per subsection each, plus one per subsection for the exchange
+    # of edge columns before `and ... left`; halt is the controller's, 1 cycle
+    assert results[0][1] == 4 and results[1][1] == 3 + 6 + 3 + 1

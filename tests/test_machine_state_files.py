@@ -135,8 +135,36 @@ def test_a_format_version_that_is_not_exactly_the_int64_one_is_refused(tmp_path,
 
 
 def test_another_format_version_is_refused(tmp_path, good):
-    refused(write(tmp_path, {**good, "format_version": np.int64(2)}),
-            "format version 2 is not supported")
+    refused(write(tmp_path, {**good, "format_version": np.int64(3)}),
+            "format version 3 is not supported", "reads versions 1, 2")
+
+
+def test_a_version_1_state_file_loads_as_one_subsection(tmp_path, good):
+    v1 = {k: v for k, v in good.items() if k != "subsections"}
+    v1["format_version"] = np.int64(1)
+    state = MachineState.load(write(tmp_path, v1))
+    assert state.subsections == 1 and int(state.ctrl[3]) == 9
+
+
+def test_a_version_1_state_file_with_the_version_2_field_is_refused(tmp_path, good):
+    refused(write(tmp_path, {**good, "format_version": np.int64(1)}),
+            "unexpected field 'subsections.npy'")
+
+
+@pytest.mark.parametrize("value, phrase", [(np.int64(0), "outside 1..64"),
+                                           (np.int64(65), "outside 1..64"),
+                                           (np.int64(16), "does not divide")])
+def test_a_bad_subsection_count_is_refused(tmp_path, good, value, phrase):
+    refused(write(tmp_path, {**good, "subsections": value}), "field 'subsections'", phrase)
+
+
+def test_a_state_with_subsections_saves_and_loads(tmp_path):
+    m = Machine(pes=16, mem_bits=4, subsections=3)
+    m.write_plane(1, np.ones((1, 48), bool))
+    m.save_state(tmp_path / "w.npz")
+    back = MachineState.load(tmp_path / "w.npz")
+    assert back.subsections == 3 and back.pes == 48
+    assert back.first_difference(m.state) is None
 
 
 @pytest.mark.parametrize("halted", [np.int64(1), np.float64(0.0), np.array([True])])
@@ -149,7 +177,7 @@ def test_an_extra_field_is_refused(tmp_path, good):
 
 
 @pytest.mark.parametrize("name", ["mem", "regs", "ctrl", "stack", "scalars", "io_cycles",
-                                  "halted", "pes", "mem_bits"])
+                                  "halted", "pes", "mem_bits", "subsections"])
 def test_a_missing_field_is_refused(tmp_path, good, name):
     fields = {k: v for k, v in good.items() if k != name}
     refused(write(tmp_path, fields), f"field {name!r} is missing")
