@@ -40,6 +40,10 @@ NEIGHBOUR_SOURCES = (SRC_LEFT, SRC_RIGHT, SRC_BLEFT, SRC_BRIGHT)
 #: PEs sharing one byte-wide memory (a group; US 5,129,092, EP 0293700).
 GROUP = 8
 
+#: The model version of this table (2: byte mode, indirect addressing, the transpose and
+#: subsections).
+MODEL_VERSION = 2
+
 CONTROLLER_REGISTERS = 16
 CALL_STACK_DEPTH = 16
 

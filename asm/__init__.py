@@ -28,6 +28,7 @@ import os
 from ais5000.program import Program
 
 from . import assembler as _assembler
+from . import cache as _cache
 from .disasm import disassemble, listing
 from .errors import AsmError
 from .objfile import ObjectFileError, read_object, validate_object
@@ -82,7 +83,7 @@ def assemble(source: str, *, params: dict | None = None, path=None,
     """
     if not isinstance(source, str):
         raise TypeError(f"source must be str, not {type(source).__name__}")
-    return _assembler.assemble(source, params=params, path=path, include_path=include_path)
+    return _cache.assemble(source, params, path, include_path)
 
 
 def assemble_file(path, *, params: dict | None = None, include_path=None) -> Program:

@@ -264,6 +264,8 @@ class Assembler:
         self.include_path = include_folders(include_path, file)
         self.included_bytes = 0
         self.include_depth = 0
+        #: (resolved path, mtime_ns, size) of every file ``.include`` read
+        self.included_files: list[tuple[str, int, int]] = []
         self.tokens = 0
         self.parsed_chars = 0
         self.params = dict(params or {})
@@ -594,6 +596,7 @@ class Assembler:
             looked.append(candidate)
             if os.path.lexists(real):
                 return candidate, real
+            self.included_files.append((real, -1, -1))  # absent: the cache checks it stays so
         if escaped:
             raise error_at(st, f"include file {quoted} is outside the folders an include may "
                                "read (the including file's folder, the include_path folders "
@@ -614,6 +617,7 @@ class Assembler:
             if not stat.S_ISREG(info.st_mode):
                 what = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
                 raise error_at(st, f"cannot read include file {quoted} ({what})")
+            self.included_files.append((real, info.st_mtime_ns, info.st_size))
             budget = min(MAX_INCLUDE_BYTES, MAX_TOTAL_INCLUDE_BYTES - self.included_bytes)
             with os.fdopen(fd, "rb", closefd=False) as fh:
                 data = fh.read(budget + 1)
@@ -1044,12 +1048,18 @@ def _file_name(path) -> str:
 def assemble(source: str, *, params: dict | None = None, path=None,
              include_path=None) -> Program:
     """See :func:`asm.assemble`."""
+    return assemble_tracked(source, params=params, path=path, include_path=include_path)[0]
+
+
+def assemble_tracked(source: str, *, params: dict | None = None, path=None,
+                     include_path=None) -> tuple[Program, list[tuple[str, int, int]]]:
+    """:func:`assemble`, and the (path, mtime_ns, size) of every file it included."""
     file = _file_name(path)
     check_text(source, file)
     asm = Assembler(params=params, file=file, include_path=include_path)
     asm.run(source_lines(source, file), file if path is not None else None)
     name = os.path.basename(file) if path is not None else "<source>"
-    return asm.finish(name)
+    return asm.finish(name), list(asm.included_files)
 
 
 def declared_params(source: str, *, path=None, include_path=None) -> dict[str, int | None]:

@@ -35,10 +35,10 @@ def test_an_unknown_mnemonic_far_from_any_gets_no_suggestion():
     ("li 3, 3", "li operand 1 must be a controller register r0..r15"),
     ("st a, b", "st operand 1 must be a memory operand [address], [address + rN] or [rN], "
                 "not the PE register 'a'"),
-    ("ld a, r2", "ld operand 2 must be a PE source (a, b, c, d, e, left, right, 0, 1 or "
-                 "[memory]), not the controller register 'r2'"),
-    ("ld a, 5", "ld operand 2 must be a PE source (a, b, c, d, e, left, right, 0, 1 or "
-                "[memory]), not the value 5"),
+    ("ld a, r2", "ld operand 2 must be a PE source (a, b, c, d, e, left, right, bleft, "
+                 "bright, 0, 1 or [memory]), not the controller register 'r2'"),
+    ("ld a, 5", "ld operand 2 must be a PE source (a, b, c, d, e, left, right, bleft, "
+                "bright, 0, 1 or [memory]), not the value 5"),
     ("x: beq r1, a, x", "beq operand 2 must be a controller register r0..r15 or an integer "
                         "expression, not the PE register 'a'"),
     ("b [4]", "b operand 1 must be a label or a code address, not a memory operand"),
@@ -57,7 +57,7 @@ def test_a_wrong_operand_kind_points_at_the_operand():
 
 @pytest.mark.parametrize("source, message", [
     ("ld a", "ld takes 2 operands (a PE register a, b, c, d or e, a PE source (a, b, c, d, "
-             "e, left, right, 0, 1 or [memory])), got 1"),
+             "e, left, right, bleft, bright, 0, 1 or [memory])), got 1"),
     ("halt 1", "halt takes no operands, got 1"),
     ("edge 1, 0", "edge takes 1 operand (0 or 1), got 2"),
 ])

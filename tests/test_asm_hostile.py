@@ -270,7 +270,7 @@ def good_object() -> dict:
     (lambda o: o.update(planes={"P": [1, 4, 65]}), ("field 'planes.P[2] (bits)': value 65 out "
                                                    "of range (1..64)")),
     (lambda o: o.update(params={"N": "3"}), "field 'params.N': expected an integer, got '3'"),
-    (lambda o: o.update(version=True), "field 'version': expected 1, got true"),
+    (lambda o: o.update(version=True), "field 'version': expected 1 or 2, got true"),
     (lambda o: o.update(locations=[]), ("field 'locations': 0 locations for 1 words (one per "
                                        "word)")),
     (lambda o: o.update(inputs=["Q"]), ("field 'inputs[0]': expected the name of a plane, got "

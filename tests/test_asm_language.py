@@ -90,7 +90,8 @@ def test_assemble_returns_the_program_class_that_asm_re_exports():
 # --- every instruction of the table -----------------------------------------------------------
 
 _SAMPLE_TEXT = {"preg": "d", "psrc": "right", "mem": "[7 + r3]", "tt": "0x96", "bit": "1",
-                "creg": "r5", "imm": "-42", "reg_or_imm": "r9", "label": "here"}
+                "creg": "r5", "imm": "-42", "reg_or_imm": "r9", "label": "here",
+                "xmem": "[7 + r3 + b]"}
 _SAMPLE_FIELDS = {"preg": 3, "psrc": isa.SRC_RIGHT, "tt": 0x96, "bit": 1, "creg": 5,
                   "imm": -42, "reg_or_imm": 9, "label": 0}
 
@@ -100,8 +101,10 @@ def test_every_instruction_of_the_table_assembles_with_one_operand_of_each_of_it
     operands = ", ".join(_SAMPLE_TEXT[k] for k in spec.operand_kinds)
     fields: dict[str, int] = {}
     for kind, field in zip(spec.operand_kinds, spec.operand_fields):
-        if kind == "mem":
+        if kind in ("mem", "xmem"):
             fields.update(base=7, ix_en=1, ix=3)
+            if kind == "xmem":
+                fields[field] = 1
         else:
             fields[field] = _SAMPLE_FIELDS[kind]
     assert one(f"here: {spec.mnemonic} {operands}") == isa.encode(spec.mnemonic, **fields)
