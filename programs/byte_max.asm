@@ -1,0 +1,18 @@
+; byte_max: DST = bmax(X, Y) per pixel for 8-bit images, in byte mode (model v2)
+; (the byte-mode counterpart of max8.asm). Slice layout (docs/machine.md).
+; Cycles: 3 + SLICES * (4 + 5 * ROWS) + 1.
+.param ROWS
+.param SLICES, 1
+.plane X, ROWS, SLICES
+.plane Y, ROWS, SLICES
+.plane DST, ROWS, SLICES
+.input X
+.input Y
+.output DST
+.include "byte_pointwise.inc"
+.macro BINARY
+        ld   a, [X + r3]
+        bmax a, a, [Y + r3]
+        st   [DST + r3], a
+.endm
+        POINTWISE BINARY
