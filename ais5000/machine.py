@@ -331,6 +331,51 @@ class Machine:
                         total_instructions=self.state.instructions,
                         io_cycles=self.state.io_cycles, executor=executor)
 
+    def step(self, count: int = 1, *, trace: TextIO | Callable[[str], None] | None = None
+             ) -> RunStats:
+        """Run at most ``count`` instructions with the traced executor (a debugger's step).
+
+        Parameters
+        ----------
+        count : int
+            Instructions to run (at least 1).
+        trace : a text file or a callable for one trace line per instruction.
+
+        Returns
+        -------
+        RunStats
+            ``stop`` is "step" when ``count`` instructions ran without a halt or sync.
+
+        Raises
+        ------
+        MachineFault
+            On a fault, as :meth:`run`.
+
+        Examples
+        --------
+        >>> from asm import assemble
+        >>> m = Machine(pes=8, mem_bits=1)
+        >>> m.load(assemble("li r1, 2\nli r2, 3\nhalt"))
+        >>> m.step().stop, m.pc, m.step(5).stop, m.cycles
+        ('step', 1, 'halt', 3)
+        """
+        if self.program is None:
+            raise ValueError("no program loaded")
+        if self.state.halted:
+            raise ValueError("the machine has halted; load a program again to rerun it")
+        if count < 1:
+            raise ValueError(f"step count must be at least 1, not {count}")
+        start_cycles, start_instr = self.state.cycles, self.state.instructions
+        t0 = time.perf_counter()
+        stop = self._run_traced(DEFAULT_MAX_CYCLES, trace, None, limit=count)
+        if stop == "halt":
+            self.state.halted = True
+        return RunStats(stop=stop, cycles=self.state.cycles - start_cycles,
+                        instructions=self.state.instructions - start_instr,
+                        wall_s=time.perf_counter() - t0, total_cycles=self.state.cycles,
+                        total_instructions=self.state.instructions,
+                        io_cycles=self.state.io_cycles, executor="traced")
+
     def _fault(self, kind: str, message: str) -> MachineFault:
         pc = self.state.pc
         loc = None
@@ -375,7 +420,7 @@ class Machine:
             return errors.STACK_UNDERFLOW_TEXT
         return isa.operand_problem(f) or f"bad instruction {self.program.words[pc]:#018x}"
 
-    def _run_traced(self, budget: int, trace, profile=None) -> str:
+    def _run_traced(self, budget: int, trace, profile=None, limit: int | None = None) -> str:
         s = self.state
         prog = self.program
         assert prog is not None
@@ -383,17 +428,14 @@ class Machine:
         emit = None
         if trace is not None:
             emit = trace if callable(trace) else (lambda line: trace.write(line + "\n"))
-        fields_cache = [prog.fields(i) for i in range(n)]
-        problems = [isa.operand_problem(f) for f in fields_cache]
-        costs = [isa.instruction_cycles(f["opcode"], p is None and isa.reads_neighbour(f),
-                                        s.subsections)
-                 for f, p in zip(fields_cache, problems)]
-        labels: dict[int, str] = {}
-        for name, addr in prog.labels.items():
-            labels.setdefault(addr, name)
+        fields_cache, problems, costs, labels = prog.traced_tables(s.subsections)
         end = s.cycles + budget
         cpu = Step(s, n)
+        ran = 0
         while True:
+            if limit is not None and ran >= limit:
+                return "step"
+            ran += 1
             pc = s.pc
             if not 0 <= pc < n:
                 raise self._fault("pc", errors.pc_text(pc, n))

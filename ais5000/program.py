@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -76,7 +77,7 @@ class Program:
             raise ValueError("one source location per instruction is required")
         self._decoded: np.ndarray | None = None
         self._fields: list[dict[str, int]] | None = None
-        self._plans: dict[tuple[int, int], np.ndarray] = {}
+        self._plans: dict[tuple, Any] = {}
 
     def __len__(self) -> int:
         return len(self.words)
@@ -133,6 +134,32 @@ class Program:
             from . import fast
 
             got = fast.plan(self.decoded, mem_bits, subsections)
+            self._plans[key] = got
+        return got
+
+    def traced_tables(self, subsections: int = 1) -> tuple[list[dict[str, int]],
+                                                            list[str | None], list[int],
+                                                            dict[int, str]]:
+        """What the traced executor needs, cached per ``subsections``: the fields of every
+        instruction, its operand problem (or None), its cycles, and a label per address.
+
+        Examples
+        --------
+        >>> import asm
+        >>> asm.assemble("x: halt").traced_tables()[2:]
+        ([1], {0: 'x'})
+        """
+        key = ("traced", int(subsections))
+        got = self._plans.get(key)
+        if got is None:
+            fields = self._decode_all()
+            problems = [isa.operand_problem(f) for f in fields]
+            costs = [isa.instruction_cycles(f["opcode"], p is None and isa.reads_neighbour(f),
+                                            subsections) for f, p in zip(fields, problems)]
+            labels: dict[int, str] = {}
+            for name, addr in self.labels.items():
+                labels.setdefault(addr, name)
+            got = (fields, problems, costs, labels)
             self._plans[key] = got
         return got
 

@@ -12,9 +12,11 @@ GREY_PES = (24, 32, 64, 128)
 
 @st.composite
 def grey_cases(draw, max_rows: int = 9, max_cols: int = 70):
-    """An 8-bit image and a PE count for it."""
-    image = draw(grey_images(max_rows=max_rows, max_cols=max_cols))
-    return image, draw(st.sampled_from(GREY_PES))
+    """An 8-bit image and a PE count for it (narrow enough for 16 slices with halos)."""
+    pes = draw(st.sampled_from(GREY_PES))
+    cols = min(max_cols, 16 * (pes // 8 - 2))
+    image = draw(grey_images(max_rows=max_rows, max_cols=cols))
+    return image, pes
 
 
 @st.composite

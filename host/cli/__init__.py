@@ -24,6 +24,7 @@ SUBCOMMAND_MODULES = [
     "host.cli.match",
     "host.cli.examples",
     "host.cli.batch",
+    "host.cli.debug",
 ]
 
 
