@@ -45,17 +45,19 @@ def test_grey_erosion_and_dilation_3x3_match_scipy(name, case):
 
 
 def test_the_cycle_counts_are_those_the_programs_state():
-    rng = np.random.default_rng()
-    rows, cols = rng.integers(3, 40), rng.integers(1, 300)
+    seed = int(np.random.default_rng().integers(0, 2**32))
+    print("seed", seed)
+    rng = np.random.default_rng(seed)
+    rows, cols = int(rng.integers(3, 40)), int(rng.integers(1, 300))
     image = rng.integers(0, 256, (rows, cols), dtype=np.uint8)
-    _, st_ = grey.erode3(image, pes=64, return_stats=True)
-    slices = -(-cols // (64 // 8 - 2))
+    _, st_ = grey.erode3(image, pes=256, return_stats=True)
+    slices = -(-cols // (256 // 8 - 2))
     inner = rows       # padded rows - 2
     assert st_["cycles"] == 3 + slices * (6 + 22 * (inner // 4) + 5 * (inner % 4)) + 1
-    _, st_ = grey.lut(image, np.arange(256), pes=64, return_stats=True)
-    slices = -(-cols // 8)
+    _, st_ = grey.lut(image, np.arange(256), pes=256, return_stats=True)
+    slices = -(-cols // 32)
     assert st_["cycles"] == 3 + slices * (4 + 5 * rows) + 1
-    _, st_ = grey.histogram(image, pes=64, return_stats=True)
+    _, st_ = grey.histogram(image, pes=256, return_stats=True)
     assert st_["cycles"] == 3 + slices * (4 + 10 * rows) + 1
 
 
