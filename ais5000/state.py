@@ -7,6 +7,7 @@ no meaning: they are masked out whenever the state is read, compared or saved.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,16 +38,50 @@ ROW_A, ROW_LEFT, ROW_RIGHT, ROW_ZERO, ROW_ONES, ROW_BLEFT, ROW_BRIGHT = 0, 5, 6,
 BANK_EXTRA_ROWS = 11
 
 
+#: Banks at least this large are fresh anonymous memory maps (see :func:`zeroed`).
+MMAP_BYTES = 1 << 20
+
+
+def zeroed(rows: int, words: int) -> np.ndarray:
+    """A (rows, words) uint64 array of zeros.
+
+    Large ones are anonymous memory maps: the kernel gives zeroed pages when they are first
+    touched, so a machine with a large PE memory is created in microseconds.  (``np.zeros``
+    of a few MiB, once the C library has raised its mmap threshold after a free of that
+    size, clears every byte: about 1 ms for the default 1024-PE machine.)
+
+    Examples
+    --------
+    >>> zeroed(3, 2).sum(), zeroed(1 << 15, 16).shape
+    (np.uint64(0), (32768, 16))
+    """
+    nbytes = rows * words * 8
+    if nbytes < MMAP_BYTES:
+        return np.zeros((rows, words), dtype=np.uint64)
+    import mmap
+
+    buf = mmap.mmap(-1, nbytes)
+    return np.frombuffer(buf, dtype=np.uint64).reshape(rows, words)
+
+
 def words_for(pes: int) -> int:
     return (pes + 63) // 64
 
 
+@functools.lru_cache(maxsize=64)
 def padding_mask(pes: int) -> np.ndarray:
-    """A row with ones exactly at the bits that are real PEs."""
+    """A row with ones exactly at the bits that are real PEs (cached, read-only).
+
+    Examples
+    --------
+    >>> hex(int(padding_mask(72)[1]))
+    '0xff'
+    """
     mask = np.full(words_for(pes), np.uint64(0xFFFFFFFFFFFFFFFF), dtype=np.uint64)
     rem = pes % 64
     if rem:
         mask[-1] = np.uint64((1 << rem) - 1)
+    mask.flags.writeable = False
     return mask
 
 
@@ -105,7 +140,7 @@ class MachineState:
         self.pes = int(pes)
         self.mem_bits = int(mem_bits)
         self.words = words_for(self.pes)
-        self._set_bank(np.zeros((self.mem_bits + BANK_EXTRA_ROWS, self.words), dtype=np.uint64))
+        self._set_bank(zeroed(self.mem_bits + BANK_EXTRA_ROWS, self.words))
         self.ctrl = np.zeros(isa.CONTROLLER_REGISTERS, dtype=np.int64)
         self.stack = np.zeros(isa.CALL_STACK_DEPTH, dtype=np.int64)
         self.scalars = np.zeros(N_SCALARS, dtype=np.int64)

@@ -119,4 +119,4 @@ def declared_params(source: str, *, path=None, include_path=None) -> dict[str, i
     """
     if not isinstance(source, str):
         raise TypeError(f"source must be str, not {type(source).__name__}")
-    return _assembler.declared_params(source, path=path, include_path=include_path)
+    return _cache.declared_params(source, path, include_path)

@@ -1064,11 +1064,17 @@ def assemble_tracked(source: str, *, params: dict | None = None, path=None,
 
 def declared_params(source: str, *, path=None, include_path=None) -> dict[str, int | None]:
     """See :func:`asm.declared_params`."""
+    return declared_params_tracked(source, path=path, include_path=include_path)[0]
+
+
+def declared_params_tracked(source: str, *, path=None, include_path=None
+                            ) -> tuple[dict[str, int | None], list[tuple[str, int, int]]]:
+    """:func:`declared_params`, and the files it included (as :func:`assemble_tracked`)."""
     file = _file_name(path)
     check_text(source, file)
     asm = Assembler(params=None, file=file, declare_only=True, include_path=include_path)
     asm.run(source_lines(source, file), file if path is not None else None)
-    return dict(asm.declared)
+    return dict(asm.declared), list(asm.included_files)
 
 
 def read_source(path) -> str:

@@ -126,6 +126,35 @@ def assemble(source: str, params, path, include_path) -> Program:
         return share(program)
 
 
+_declared: OrderedDict[tuple, tuple[dict, list[tuple[str, int, int]]]] = OrderedDict()
+
+
+def declared_params(source: str, path, include_path) -> dict[str, int | None]:
+    """:func:`asm.declared_params` through a cache like that of :func:`assemble` (a copy of
+    the cached dict).
+
+    Examples
+    --------
+    >>> declared_params(".param ROWS\nhalt", None, None)
+    {'ROWS': None}
+    """
+    key = _key(source, None, path, include_path)
+    if key is None:
+        return _assembler.declared_params(source, path=path, include_path=include_path)
+    with _lock:
+        got = _declared.get(key)
+        if got is not None and _unchanged(got[1]):
+            _declared.move_to_end(key)
+            return dict(got[0])
+    found, deps = _assembler.declared_params_tracked(source, path=path,
+                                                     include_path=include_path)
+    with _lock:
+        _declared[key] = (found, deps)
+        while len(_declared) > MAX_ENTRIES:
+            _declared.popitem(last=False)
+        return dict(found)
+
+
 def clear() -> None:
     """Forget every cached program and reset :data:`stats`.
 
@@ -136,4 +165,5 @@ def clear() -> None:
     """
     with _lock:
         _entries.clear()
+        _declared.clear()
         stats.update(hits=0, misses=0)
