@@ -16,6 +16,7 @@ import numpy as np
 
 from . import errors, fast, isa
 from .errors import MachineFault, MachineInputError
+from .plan import cost_table
 from .program import Program
 from .semantics import BY_MNEMONIC as _SEMANTICS
 from .semantics import Step, Stop
@@ -100,7 +101,7 @@ def check_budget(max_cycles: object) -> int:
                                 f"{max_cycles!r}")
     return int(max_cycles)
 
-_COSTS = fast.cost_table()
+_COSTS = cost_table()
 
 
 class Machine:
@@ -284,7 +285,8 @@ class Machine:
         return out
 
     # --- running -------------------------------------------------------------------
-    def run(self, max_cycles: int | None = None, *, trace: TextIO | Callable[[str], None] | None = None,
+    def run(self, max_cycles: int | None = None, *,
+            trace: TextIO | Callable[[str], None] | None = None,
             executor: str | None = None, profile: np.ndarray | None = None) -> RunStats:
         """Run from the current pc until ``halt`` or ``sync``.
 
@@ -355,7 +357,7 @@ class Machine:
         --------
         >>> from asm import assemble
         >>> m = Machine(pes=8, mem_bits=1)
-        >>> m.load(assemble("li r1, 2\nli r2, 3\nhalt"))
+        >>> m.load(assemble("li r1, 2\\nli r2, 3\\nhalt"))
         >>> m.step().stop, m.pc, m.step(5).stop, m.cycles
         ('step', 1, 'halt', 3)
         """

@@ -95,7 +95,7 @@ class Program:
         Examples
         --------
         >>> import asm
-        >>> asm.assemble("li r1, 3\nhalt").decoded[0, 0] == isa.OP_LI
+        >>> bool(asm.assemble("li r1, 3\\nhalt").decoded[0, 0] == isa.OP_LI)
         True
         """
         if self._decoded is None:
@@ -112,7 +112,7 @@ class Program:
         Examples
         --------
         >>> import asm
-        >>> asm.assemble("li r1, 3\nhalt").fields(0)["imm"]
+        >>> asm.assemble("li r1, 3\\nhalt").fields(0)["imm"]
         3
         """
         return dict(self._decode_all()[pc])
@@ -131,9 +131,9 @@ class Program:
         key = (int(mem_bits), int(subsections))
         got = self._plans.get(key)
         if got is None:
-            from . import fast
+            from .plan import plan
 
-            got = fast.plan(self.decoded, mem_bits, subsections)
+            got = plan(self.decoded, mem_bits, subsections)
             self._plans[key] = got
         return got
 
@@ -210,7 +210,8 @@ class Program:
             locs = [SourceLocation(str(f), int(ln), int(c), str(t))
                     for f, ln, c, t in d["locations"]]
             planes = {n: Plane(n, int(a), int(r), int(b)) for n, (a, r, b) in d["planes"].items()}
-            return cls(words=words, locations=locs, labels={k: int(v) for k, v in d["labels"].items()},
+            labels = {k: int(v) for k, v in d["labels"].items()}
+            return cls(words=words, locations=locs, labels=labels,
                        planes=planes, inputs=list(d["inputs"]), outputs=list(d["outputs"]),
                        params={k: int(v) for k, v in d["params"].items()},
                        symbols={k: int(v) for k, v in d.get("symbols", {}).items()},

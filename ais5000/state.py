@@ -211,7 +211,8 @@ class MachineState:
                                   right=_bit(other.regs[k], pe))
         for k in range(isa.CONTROLLER_REGISTERS):
             if self.ctrl[k] != other.ctrl[k]:
-                return Difference(f"controller r{k}", left=int(self.ctrl[k]), right=int(other.ctrl[k]))
+                return Difference(f"controller r{k}", left=int(self.ctrl[k]),
+                                  right=int(other.ctrl[k]))
         names = ("pc", "flag F", "edge", "stack pointer", "cycles", "instructions")
         for k, n in enumerate(names):
             if self.scalars[k] != other.scalars[k]:

@@ -433,7 +433,8 @@ class Assembler:
 
     @staticmethod
     def _find_end(parsed: list[n.Line], i: int, start: n.Node) -> int:
-        opener, closer, word = ((n.MacroStart, n.MacroEnd, ".macro") if isinstance(start, n.MacroStart)
+        opener, closer, word = ((n.MacroStart, n.MacroEnd, ".macro")
+                                if isinstance(start, n.MacroStart)
                                 else (n.Rept, n.ReptEnd, ".rept"))
         depth = 0
         for j in range(i + 1, len(parsed)):
@@ -536,7 +537,8 @@ class Assembler:
     def include(self, st: n.Include) -> None:
         shown, real = self.resolve_include(st)
         if real in self.include_stack:
-            chain = [os.path.basename(p) for p in self.include_stack[self.include_stack.index(real):]]
+            chain = [os.path.basename(p)
+                     for p in self.include_stack[self.include_stack.index(real):]]
             chain.append(os.path.basename(real))
             raise error_at(st, "include loop: " + " includes ".join(chain))
         if self.include_depth >= MAX_INCLUDE_DEPTH:

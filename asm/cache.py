@@ -135,7 +135,7 @@ def declared_params(source: str, path, include_path) -> dict[str, int | None]:
 
     Examples
     --------
-    >>> declared_params(".param ROWS\nhalt", None, None)
+    >>> declared_params(".param ROWS\\nhalt", None, None)
     {'ROWS': None}
     """
     key = _key(source, None, path, include_path)

@@ -90,7 +90,7 @@ def validate_object(obj, *, file: str = "<object>") -> None:
     >>> validate_object(obj, file="x.aso")
     Traceback (most recent call last):
     ...
-    asm.objfile.ObjectFileError: x.aso: object file field 'words[0]': expected 1..16 hex digits, got '-1'
+    asm.objfile.ObjectFileError: x.aso: object file field 'words[0]': expected 1..16 hex ...
     """
     c = _Checker(file)
     if not isinstance(obj, dict):

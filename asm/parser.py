@@ -285,7 +285,7 @@ def _syntax_error(exc: UnexpectedInput, lines: list[n.SourceLine], text: str) ->
         expected = set(exc.expected)
         try:  # LALR merges lookaheads; ask the parser what it would really accept here
             expected = set(exc.interactive_parser.accepts()) or expected
-        except Exception:  # noqa: BLE001 - fall back to the table's set  # pragma: no cover
+        except Exception:  # pragma: no cover - fall back to the table's set
             expected = set(exc.expected)
         if tok.type == "$END" or line in (None, -1):
             line, column = len(lines), len(lines[-1].text) + 1 if lines else 1

@@ -287,7 +287,7 @@ class Debugger:
 
     def info(self) -> str:
         """The breakpoints and watchpoints, one a line."""
-        lines = [f"{b.number}: break at " + (f"cycle {b.cycle}" if b.cycle is not None else
+        lines = [f"{b.number}: break at " + (f"cycle {b.cycle}" if b.pc is None else
                                              f"pc {b.pc} ({self.program.locations[b.pc]})")
                  for b in self.breaks]
         lines += [f"{w.number}: watch {w.what} = {_short(w.value)}" for w in self.watches]

@@ -151,7 +151,8 @@ def _instruction(pick: _Pick, pc: int, forward_end: int, subroutines: list[int],
 def build_machine_program(pick: _Pick, mem_bits: int = 32, max_body: int = 24):
     """A random program over the whole instruction table whose run always ends.
 
-    Layout: index registers r1..r3 get 0..7, register D a byte 0..7 in every group; a body of instructions drawn from
+    Layout: index registers r1..r3 get 0..7, register D a byte 0..7 in every group; a body
+    of instructions drawn from
     :data:`ais5000.isa.INSTRUCTIONS` (control flow and calls included) runs 1..4 times under
     ``loop r15``; ``halt``; then up to three subroutines, each a few instructions and
     ``ret``.  Branches in the body and in subroutines go forward only (now and then to any

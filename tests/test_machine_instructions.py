@@ -201,7 +201,7 @@ def test_sync_pauses_for_the_host_and_resumes_at_the_next_instruction(executor):
 
 
 def test_every_instruction_of_the_table_has_a_test():
-    assert COVERED == set(isa.BY_MNEMONIC)
+    assert set(isa.BY_MNEMONIC) == COVERED
 
 
 def test_every_instruction_has_semantics_and_a_positive_cost():
@@ -218,7 +218,8 @@ def test_every_instruction_has_semantics_and_a_positive_cost():
 def test_lut_whose_destination_is_one_of_its_operands_reads_it_before_writing(executor, table,
                                                                               edge):
     # lut c, T, b, c, d and the horizontal window lut a, T, left, a, right
-    m, p, st = run(f"edge {edge}\nld b, [P]\nld c, [P + 1]\nld d, [P + 2]\nlut c, {table}, b, c, d\n"
+    m, p, st = run(f"edge {edge}\nld b, [P]\nld c, [P + 1]\nld d, [P + 2]\n"
+                   f"lut c, {table}, b, c, d\n"
                    f"ld a, [P + 1]\nlut a, {table}, left, a, right\nst [Q], c\nst [Q + 1], a\n"
                    "halt", executor, {"P": [ROW1, ROW2, ROW3]})
     inner = ((table >> (ROW1 * 4 + ROW2 * 2 + ROW3)) & 1).astype(bool)
@@ -346,8 +347,8 @@ def test_tp_transposes_the_8x8_block_of_every_group(executor):
 def test_bleft_and_bright_read_the_neighbour_groups_byte_of_a(executor):
     m, p, st = byte_run("edge 1\nld a, [P]\nld b, bleft\nst [Q], b\nld c, bright\n"
                         "st [Q + 1], c\nhalt", executor, {"P": [BYTES1]})
-    assert read_bytes(m, p, "Q").tolist() == [255] + BYTES1[:-1].tolist()
-    assert read_bytes(m, p, "Q", 1).tolist() == BYTES1[1:].tolist() + [255]
+    assert read_bytes(m, p, "Q").tolist() == [255, *BYTES1[:-1].tolist()]
+    assert read_bytes(m, p, "Q", 1).tolist() == [*BYTES1[1:].tolist(), 255]
     assert st.cycles == 7
 
 

@@ -247,7 +247,7 @@ def test_saving_onto_a_folder_or_into_a_missing_folder_is_refused_without_a_temp
     state = MachineState(pes=8, mem_bits=2)
     with pytest.raises(StateFileError, match="is a folder"):
         state.save(tmp_path)
-    with pytest.raises(StateFileError, match="folder .* does not exist"):
+    with pytest.raises(StateFileError, match=r"folder .* does not exist"):
         state.save(tmp_path / "missing" / "s.npz")
     assert list(tmp_path.iterdir()) == []
 

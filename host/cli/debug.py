@@ -47,7 +47,8 @@ class Shell(cmd.Cmd):
         if text:
             self.stdout.write(text + "\n")
 
-    def default(self, line: str) -> bool:
+    def default(self, line: str) -> bool:  # type: ignore[override]
+        # cmd.Cmd.onecmd returns what default returns; True ends cmdloop
         if line.strip() in ("quit", "q", "EOF", "exit"):
             return True
         self._say(self.debugger.command(line))
@@ -135,7 +136,7 @@ def cmd_debug(args) -> int:
         run_script(debugger, lines, sys.stdout)
         return 0
     shell = Shell(debugger)
-    shell.intro = (f"debugging {program.name}: {len(program)} instructions, "
+    shell.intro = (f"debugging {debugger.program.name}: {len(debugger.program)} instructions, "
                    f"{debugger.machine.pes} PEs; help lists the commands\n{debugger.where()}")
     try:
         shell.cmdloop()
