@@ -1,6 +1,6 @@
 ; byte_add: DST = badds(X, Y) per pixel for 8-bit images, in byte mode (model v2), saturating at 255
 ; (the byte-mode counterpart of add8_sat.asm). Slice layout (docs/machine.md).
-; Cycles: 3 + SLICES * (4 + 5 * ROWS) + 1.
+; Cycles: 2 + SLICES * (4 + 5 * ROWS) + 1.
 .param ROWS
 .param SLICES, 1
 .plane X, ROWS, SLICES

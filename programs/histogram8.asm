@@ -3,7 +3,7 @@
 ; loads and stores: the low bytes at HIST + v, the high bytes at HIST + 256 + v.  The host
 ; reads HIST and adds the groups' counts (host.grey.histogram).  Slice layout
 ; (docs/machine.md); a group may count at most 65535 pixels (ROWS * SLICES).
-; Per pixel row and slice: 8 + 2 cycles.  Cycles: 3 + SLICES * (4 + 10 * ROWS) + 1.
+; Per pixel row and slice: 8 + 2 cycles.  Cycles: 2 + SLICES * (4 + 10 * ROWS) + 1.
 .param ROWS
 .param SLICES, 1
 .plane SRC, ROWS, SLICES

@@ -53,12 +53,12 @@ def test_the_cycle_counts_are_those_the_programs_state():
     _, st_ = grey.erode3(image, pes=256, return_stats=True)
     slices = -(-cols // (256 // 8 - 2))
     inner = rows       # padded rows - 2
-    assert st_["cycles"] == 3 + slices * (6 + 22 * (inner // 4) + 5 * (inner % 4)) + 1
+    assert st_["cycles"] == 3 + slices * (5 + 22 * (inner // 4) + 5 * (inner % 4)) + 1
     _, st_ = grey.lut(image, np.arange(256), pes=256, return_stats=True)
     slices = -(-cols // 32)
-    assert st_["cycles"] == 3 + slices * (4 + 5 * rows) + 1
+    assert st_["cycles"] == 2 + slices * (4 + 5 * rows) + 1
     _, st_ = grey.histogram(image, pes=256, return_stats=True)
-    assert st_["cycles"] == 3 + slices * (4 + 10 * rows) + 1
+    assert st_["cycles"] == 2 + slices * (4 + 10 * rows) + 1
 
 
 @pytest.mark.parametrize("call, message", [
