@@ -197,7 +197,13 @@ class Debugger:
         return reason
 
     def step(self, count: int = 1) -> str:
-        """Run ``count`` instructions (fewer if one stops the machine); where it is now."""
+        """Run ``count`` instructions (fewer if one stops the machine); where it is now.
+
+        Examples
+        --------
+        >>> Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8).step(2)
+        'cycle=2 pc=2 <source>:3  loop r1, again'
+        """
         reason = None
         for _ in range(count):
             reason = self._one()
@@ -208,7 +214,13 @@ class Debugger:
         return self._report(reason)
 
     def cont(self) -> str:
-        """Run until a breakpoint, a watchpoint, halt, sync or a fault."""
+        """Run until a breakpoint, a watchpoint, halt, sync or a fault.
+
+        Examples
+        --------
+        >>> Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8).cont()
+        'halted at cycle 6'
+        """
         for _ in range(MAX_CONTINUE):
             reason = self._one()
             if reason is not None:
@@ -216,7 +228,13 @@ class Debugger:
         return f"stopped after {MAX_CONTINUE} instructions: {self.where()}"
 
     def next(self) -> str:
-        """Like :meth:`step`, but runs a ``call`` through to its return."""
+        """Like :meth:`step`, but runs a ``call`` through to its return.
+
+        Examples
+        --------
+        >>> Debugger("call f\\nhalt\\nf: li r1, 1\\nret\\n", pes=8).next()
+        'cycle=3 pc=1 <source>:2  halt'
+        """
         m = self.machine
         if m.halted or not 0 <= m.pc < len(self.program) \
                 or self.program.fields(m.pc)["opcode"] != isa.OP_CALL:
@@ -231,7 +249,15 @@ class Debugger:
         return f"stopped after {MAX_CONTINUE} instructions: {self.where()}"
 
     def reverse_step(self, count: int = 1) -> str:
-        """Go back ``count`` instructions: the latest snapshot before, then forward."""
+        """Go back ``count`` instructions: the latest snapshot before, then forward.
+
+        Examples
+        --------
+        >>> d = Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8)
+        >>> _ = d.cont()
+        >>> d.reverse_step(2)
+        'cycle=4 pc=2 <source>:3  loop r1, again'
+        """
         target = max(0, self.machine.instructions - count)
         start = max(k for k in self._snapshots if k <= target)
         program = self.machine.program
@@ -246,7 +272,14 @@ class Debugger:
 
     # --- breakpoints and watchpoints ------------------------------------------------------
     def break_at(self, spec: str) -> str:
-        """A breakpoint at a label, a FILE:LINE or a cycle (``@CYCLE``)."""
+        """A breakpoint at a label, a FILE:LINE or a cycle (``@CYCLE``).
+
+        Examples
+        --------
+        >>> d = Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8)
+        >>> d.break_at("<source>:3"), d.break_at("@4")
+        ('breakpoint 1 at pc 2 (<source>:3)', 'breakpoint 2 at cycle 4')
+        """
         self._numbers += 1
         n = self._numbers
         if spec.startswith("@"):
@@ -270,14 +303,28 @@ class Debugger:
         raise UserError(f"{spec!r} is neither a label, FILE:LINE nor @CYCLE")
 
     def watch(self, what: str) -> str:
-        """A watchpoint: stop when the value of ``what`` (as for ``print``) changes."""
+        """A watchpoint: stop when the value of ``what`` (as for ``print``) changes.
+
+        Examples
+        --------
+        >>> d = Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8)
+        >>> d.watch("r2"), d.cont()
+        ('watchpoint 1: r2 = 0', 'watchpoint 1: r2 0 -> 1: cycle=2 pc=2 <source>:3  loop r1, again')
+        """
         value = self._value(what)
         self._numbers += 1
         self.watches.append(_Watch(self._numbers, what, value))
         return f"watchpoint {self._numbers}: {what} = {_short(value)}"
 
     def delete(self, number: int) -> str:
-        """Remove breakpoint or watchpoint ``number``."""
+        """Remove breakpoint or watchpoint ``number``.
+
+        Examples
+        --------
+        >>> d = Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8)
+        >>> _ = d.watch("r2"); d.delete(1)
+        'deleted 1'
+        """
         before = len(self.breaks) + len(self.watches)
         self.breaks = [b for b in self.breaks if b.number != number]
         self.watches = [w for w in self.watches if w.number != number]
@@ -286,7 +333,14 @@ class Debugger:
         return f"deleted {number}"
 
     def info(self) -> str:
-        """The breakpoints and watchpoints, one a line."""
+        """The breakpoints and watchpoints, one a line.
+
+        Examples
+        --------
+        >>> d = Debugger("li r1, 2\\nagain: addi r2, r2, 1\\nloop r1, again\\nhalt\\n", pes=8)
+        >>> _ = d.break_at("again"); print(d.info())
+        1: break at pc 1 (<source>:2)
+        """
         lines = [f"{b.number}: break at " + (f"cycle {b.cycle}" if b.pc is None else
                                              f"pc {b.pc} ({self.program.locations[b.pc]})")
                  for b in self.breaks]
@@ -328,12 +382,26 @@ class Debugger:
         return s.mem[addr]
 
     def print_(self, what: str) -> str:
-        """``what = value``: a number, a row of bits ('0'/'1' per PE) or bytes per group."""
+        """``what = value``: a number, a row of bits ('0'/'1' per PE) or bytes per group.
+
+        Examples
+        --------
+        >>> d = Debugger("bli a, 5\\nhalt\\n", pes=16)
+        >>> _ = d.step(); d.print_("a"), d.print_("a/b")
+        ('a = 1010000010100000', 'a/b = 5 5')
+        """
         return f"{what} = {_long(self._value(what))}"
 
     def show(self, plane: str, png: str | None = None) -> str:
         """A plane as text (``#`` and ``.`` for bits; numbers for a k-bit plane), or saved
-        as a PNG."""
+        as a PNG.
+
+        Examples
+        --------
+        >>> d = Debugger(".plane P, 1\\nld a, 1\\nst [P], a\\nhalt\\n", pes=8)
+        >>> _ = d.cont(); d.show("P")
+        '########'
+        """
         if plane not in self.program.planes:
             raise UserError(f"no plane {plane!r} (planes: {', '.join(self.program.planes)})")
         p, m = self.program.planes[plane], self.machine
@@ -355,18 +423,44 @@ class Debugger:
 
     # --- states -------------------------------------------------------------------------
     def save(self, path: str) -> str:
-        """Save the machine state (``.npz``) for a later :meth:`diff`."""
+        """Save the machine state (``.npz``) for a later :meth:`diff`.
+
+        Examples
+        --------
+        >>> import tempfile, os
+        >>> d = Debugger("li r1, 1\\nhalt\\n", pes=8)
+        >>> path = os.path.join(tempfile.mkdtemp(), "s.npz")
+        >>> d.save(path) == "saved " + path
+        True
+        """
         self.machine.save_state(path)
         return f"saved {path}"
 
     def diff(self, path: str) -> str:
-        """The first difference between the machine and a saved state, or "no difference"."""
+        """The first difference between the machine and a saved state, or "no difference".
+
+        Examples
+        --------
+        >>> import tempfile, os
+        >>> d = Debugger("li r1, 1\\nhalt\\n", pes=8)
+        >>> path = os.path.join(tempfile.mkdtemp(), "s.npz")
+        >>> _ = d.save(path); _ = d.step()
+        >>> d.diff(path).endswith("controller r1: 1 != 0")
+        True
+        """
         other = MachineState.load(path)
         d = self.machine.state.first_difference(other)
         return "no difference" if d is None else f"now vs {path}: {d}"
 
     def list_(self, around: int = 3) -> str:
-        """The listing around pc: address, cycles, source line; ``=>`` marks pc."""
+        """The listing around pc: address, cycles, source line; ``=>`` marks pc.
+
+        Examples
+        --------
+        >>> print(Debugger("li r1, 1\\nhalt\\n", pes=8).list_())
+        =>    0   1  <source>:1  li r1, 1
+              1   1  <source>:2  halt
+        """
         p, pc = self.program, self.machine.pc
         costs = p.traced_tables(self.machine.subsections)[2]
         lines = []
