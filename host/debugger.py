@@ -23,8 +23,6 @@ r1 = 3
 
 from __future__ import annotations
 
-import base64
-import io
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -35,6 +33,7 @@ from ais5000 import Machine, MachineFault, MachineState, isa
 from ais5000.program import Program
 from ais5000.state import REGISTER_NAMES, unpack_plane
 
+from .debugger_view import MachineView
 from .errors import UserError
 
 __all__ = ["Debugger", "MachineView"]
@@ -579,51 +578,3 @@ _COMMANDS = {
 }
 #: The command names, for completion and help.
 COMMANDS = tuple(sorted(k for k in _COMMANDS if len(k) > 2))
-
-
-class MachineView:
-    """A Jupyter display of a machine: every plane of the program as an image.
-
-    Parameters
-    ----------
-    machine : Machine
-    program : Program
-
-    Examples
-    --------
-    >>> d = Debugger(".plane P, 2\\nhalt", pes=8)
-    >>> "<img" in MachineView(d.machine, d.program)._repr_html_()
-    True
-    """
-
-    def __init__(self, machine: Machine, program: Program):
-        self.machine = machine
-        self.program = program
-
-    def _png(self, arr: np.ndarray) -> str:
-        from PIL import Image
-
-        scale = 255 if arr.dtype == bool else 1
-        img = Image.fromarray((arr.astype(np.uint16) * scale).clip(0, 255).astype(np.uint8))
-        buf = io.BytesIO()
-        img.save(buf, format="PNG")
-        return base64.b64encode(buf.getvalue()).decode("ascii")
-
-    def _repr_html_(self) -> str:
-        m = self.machine
-        cells = []
-        io_before = m.state.io_cycles
-        for name, p in self.program.planes.items():
-            if p.bits == 1:
-                arr = m.read_plane(p.address, p.rows, m.pes)
-            else:
-                arr = m.read_planes(p.address, p.rows + 2, p.rows, m.pes, min(p.bits, 8))
-            cells.append(f"<figure style='display:inline-block;margin:4px'>"
-                         f"<img src='data:image/png;base64,{self._png(arr)}' "
-                         f"style='image-rendering:pixelated;width:{max(64, m.pes)}px'/>"
-                         f"<figcaption>{name} ({p.rows} x {m.pes}, {p.bits} bit)"
-                         f"</figcaption></figure>")
-        m.state.io_cycles = io_before
-        head = (f"<p>pc {m.pc}, cycle {m.cycles}, {m.pes} PEs"
-                f"{', halted' if m.halted else ''}</p>")
-        return head + "".join(cells)
