@@ -312,7 +312,7 @@ def asm_operands(draw, kind: str, field: str, *, planes: dict[str, int], labels:
     if kind == "xmem":
         text = draw(asm_memory_operands(planes))
         reg = draw(_asm_cased(draw(st.sampled_from(_isa.PE_REGISTERS))))
-        return text[:-1] + f" + {reg}]", True
+        return f"[({text[1:-1]}) + {reg}]", True
     if kind == "tt":
         return draw(asm_expressions(draw(st.integers(0, 255)))), False
     if kind == "bit":
