@@ -50,6 +50,8 @@ KIND_PHRASES = {
     "reg_or_imm": f"a controller register r0..r{isa.CONTROLLER_REGISTERS - 1} "
                   "or an integer expression",
     "label": "a label or a code address",
+    "xmem": "an indirect memory operand [address + x] or [address + rN + x] with x a PE "
+            "register",
 }
 assert set(KIND_PHRASES) == set(isa.OPERAND_KINDS), "every operand kind needs a phrase"
 
@@ -263,6 +265,8 @@ class Assembler:
         self.include_path = include_folders(include_path, file)
         self.included_bytes = 0
         self.include_depth = 0
+        #: (resolved path, mtime_ns, size) of every file ``.include`` read
+        self.included_files: list[tuple[str, int, int]] = []
         self.tokens = 0
         self.parsed_chars = 0
         self.params = dict(params or {})
@@ -595,6 +599,7 @@ class Assembler:
             looked.append(candidate)
             if os.path.lexists(real):
                 return candidate, real
+            self.included_files.append((real, -1, -1))  # absent: the cache checks it stays so
         if escaped:
             raise error_at(st, f"include file {quoted} is outside the folders an include may "
                                "read (the including file's folder, the include_path folders "
@@ -615,6 +620,7 @@ class Assembler:
             if not stat.S_ISREG(info.st_mode):
                 what = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
                 raise error_at(st, f"cannot read include file {quoted} ({what})")
+            self.included_files.append((real, info.st_mtime_ns, info.st_size))
             budget = min(MAX_INCLUDE_BYTES, MAX_TOTAL_INCLUDE_BYTES - self.included_bytes)
             with os.fdopen(fd, "rb", closefd=False) as fh:
                 data = fh.read(budget + 1)
@@ -917,8 +923,15 @@ class _OperandEncoder:
         self.put(field_name, value, self.operand,
                  what=f"{self.spec.mnemonic} target (operand {self.position})")
 
+    def kind_xmem(self, field_name: str) -> None:
+        if not isinstance(self.operand, n.Memory):
+            raise self.wrong_kind("xmem", self.describe())
+        self.memory(self.operand, pe_field=field_name)
+
     # --- memory operands ---
-    def memory(self, op: n.Memory) -> None:
+    def memory(self, op: n.Memory, pe_field: str | None = None) -> None:
+        """Encode ``[address + rN]``; with ``pe_field``, also one added PE register a..e
+        (an indirect operand), whose code goes to that field."""
         terms: list[tuple[int, n.Node]] = []
 
         def flatten(node: n.Node, sign: int) -> None:
@@ -933,10 +946,18 @@ class _OperandEncoder:
         except RecursionError:
             raise error_at(op, "expression nested too deeply") from None
         index: int | None = None
+        pe_index: int | None = None
         base = 0
         for sign, term in terms:
             term_name = term.name if isinstance(term, n.Name) else None
             reg = register_name(term_name) if term_name is not None else None
+            if (reg is not None and reg[0] == "pe" and pe_field is not None
+                    and reg[1] < len(isa.PE_REGISTERS)):
+                if sign < 0 or pe_index is not None:
+                    raise error_at(term, "an indirect memory operand adds exactly one PE "
+                                         "register: [address + x]")
+                pe_index = reg[1]
+                continue
             if reg is not None and reg[0] == "pe":
                 raise error_at(term, f"'{term_name}' is a PE register; a memory operand is "
                                      "[address], [address + rN] or [rN]")
@@ -953,10 +974,15 @@ class _OperandEncoder:
                 raise error_at(term, "a controller register in a memory operand can only be "
                                      "added to the address: [address + rN]")
             base += sign * self.asm.evaluate(term)
+        if pe_field is not None and pe_index is None:
+            raise error_at(op, f"{self.spec.mnemonic} operand {self.position} must be "
+                               f"{KIND_PHRASES['xmem']}")
         self.put("base", base, op, what="memory address")
         if index is not None:
             self.put("ix_en", 1, op)
             self.put("ix", index, op)
+        if pe_field is not None and pe_index is not None:
+            self.put(pe_field, pe_index, op)
 
 
 def _contains_register(node: n.Node) -> bool:
@@ -1028,21 +1054,33 @@ def _file_name(path) -> str:
 def assemble(source: str, *, params: dict | None = None, path=None,
              include_path=None) -> Program:
     """See :func:`asm.assemble`."""
+    return assemble_tracked(source, params=params, path=path, include_path=include_path)[0]
+
+
+def assemble_tracked(source: str, *, params: dict | None = None, path=None,
+                     include_path=None) -> tuple[Program, list[tuple[str, int, int]]]:
+    """:func:`assemble`, and the (path, mtime_ns, size) of every file it included."""
     file = _file_name(path)
     check_text(source, file)
     asm = Assembler(params=params, file=file, include_path=include_path)
     asm.run(source_lines(source, file), file if path is not None else None)
     name = os.path.basename(file) if path is not None else "<source>"
-    return asm.finish(name)
+    return asm.finish(name), list(asm.included_files)
 
 
 def declared_params(source: str, *, path=None, include_path=None) -> dict[str, int | None]:
     """See :func:`asm.declared_params`."""
+    return declared_params_tracked(source, path=path, include_path=include_path)[0]
+
+
+def declared_params_tracked(source: str, *, path=None, include_path=None
+                            ) -> tuple[dict[str, int | None], list[tuple[str, int, int]]]:
+    """:func:`declared_params`, and the files it included (as :func:`assemble_tracked`)."""
     file = _file_name(path)
     check_text(source, file)
     asm = Assembler(params=None, file=file, declare_only=True, include_path=include_path)
     asm.run(source_lines(source, file), file if path is not None else None)
-    return dict(asm.declared)
+    return dict(asm.declared), list(asm.included_files)
 
 
 def read_source(path) -> str:

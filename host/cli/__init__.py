@@ -37,6 +37,7 @@ SUBCOMMAND_MODULES = [
     "host.cli.batch",
     "host.cli.examples",
     "host.cli.verify",
+    "host.cli.debug",
 ]
 
 #: Largest emulated PE memory a command builds, in bytes of host memory (2 GiB).
