@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ais5000 import CLOCK_HZ, DEFAULT_MAX_CYCLES, Machine, MachineFault, Program
+from ais5000 import CLOCK_HZ, DEFAULT_MAX_CYCLES, Machine, MachineFault, Program, isa
 from host.errors import UserError
 from host.program_files import (
     MAX_PROGRAM_BYTES,
@@ -86,8 +86,9 @@ def _check_plane_input(name: str, value: Any, bits: int, rows: int, pes: int) ->
                         f"ROWS={arr.shape[0]})")
     if arr.shape[1] > pes:
         raise UserError(f"input {name}: the image is {arr.shape[1]} columns wide but the "
-                        f"machine has {pes} PEs (use a machine with more PEs, or the strip "
-                        "wrappers of host.morphology)")
+                        f"machine has {pes} PEs (use a machine with more PEs, run it as "
+                        "subsections with subsections='auto' / --subsections auto, or the "
+                        "strip wrappers of host.morphology)")
     if bits == 1:
         return _binary_input(name, arr)
     if arr.dtype == bool or not np.issubdtype(arr.dtype, np.integer):
@@ -151,11 +152,27 @@ def _check_inputs_named(prog: Program, inputs: Mapping[str, Any]) -> None:
                         f"{', '.join(prog.inputs)})")
 
 
-def _make_machine(prog: Program, pes: int, mem_bits: int | None) -> Machine:
+def _subsections(value: int | str, pes: int, shape: tuple[int, int] | None) -> int:
+    """The number of subsections: ``value``, or for ``"auto"`` as many as the inputs need."""
+    if value == "auto":
+        width = shape[1] if shape is not None else pes
+        k = max(1, -(-width // pes))
+        if k > isa.MAX_SUBSECTIONS:
+            raise UserError(f"the image is {width} columns wide: {k} subsections of {pes} PEs "
+                            f"would be needed, at most {isa.MAX_SUBSECTIONS} are modelled")
+        return k
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise UserError(f"subsections must be 'auto' or an int from 1 to "
+                        f"{isa.MAX_SUBSECTIONS}, not {value!r}")
+    return int(value)
+
+
+def _make_machine(prog: Program, pes: int, mem_bits: int | None,
+                  subsections: int = 1) -> Machine:
     if mem_bits is None:
         mem_bits = max(32768, prog.mem_required)
     try:
-        machine = Machine(pes=pes, mem_bits=mem_bits)
+        machine = Machine(pes=pes, mem_bits=mem_bits, subsections=subsections)
     except (ValueError, TypeError) as exc:
         raise UserError(str(exc)) from None
     if prog.mem_required > mem_bits:
@@ -267,7 +284,8 @@ def run_program(program: Program | str | os.PathLike,
                 width: int | None = None, trace: Any = None, executor: str | None = None,
                 on_sync: Callable[[Machine], None] | None = None,
                 profile: bool = False,
-                include_path: Sequence[str | os.PathLike] | None = None) -> Result:
+                include_path: Sequence[str | os.PathLike] | None = None,
+                subsections: int | str = 1) -> Result:
     """Assemble (if needed), load inputs, run to ``halt`` and read the outputs.
 
     Parameters
@@ -288,6 +306,11 @@ def run_program(program: Program | str | os.PathLike,
     profile : count the cycles spent at every instruction (traced executor); the counts are
         in ``Result.profile`` (one entry per instruction) and :func:`profile_by_line`.
     include_path : folders searched for ``.include`` files (passed on only if given).
+    subsections : run the image as this many subsections of ``pes`` PEs whose edge columns
+        the machine exchanges through its co-memories (model version 2), so an image up to
+        ``subsections * pes`` columns wide runs with no host strips; ``"auto"`` picks as
+        many as the inputs need.  Each array instruction then costs its cycles once per
+        subsection, plus the exchanges (docs/machine.md).
 
     Returns
     -------
@@ -314,7 +337,8 @@ def run_program(program: Program | str | os.PathLike,
     prog = load_program(program, params=params, shape=_input_shape(inputs),
                         include_path=include_path)
     _check_inputs_named(prog, inputs)
-    machine = _make_machine(prog, pes, mem_bits)
+    machine = _make_machine(prog, pes, mem_bits,
+                            _subsections(subsections, pes, _input_shape(inputs)))
     t0 = time.perf_counter()
     out_width = _write_inputs(machine, prog, inputs, width)
     counts = np.zeros(len(prog), dtype=np.int64) if profile else None
@@ -335,6 +359,7 @@ def run_program(program: Program | str | os.PathLike,
         "syncs": totals.syncs,
         "executor": totals.executor,
         "pes": pes,
+        "subsections": machine.subsections,
     }
     return Result(outputs=outputs, stats=stats, program=prog, machine=machine, profile=counts)
 

@@ -87,3 +87,21 @@ def test_a_profile_counts_every_cycle_once_on_the_line_that_spent_it():
     lines = profile_by_line(result.program, result.profile)
     assert sum(c for *_, c in lines) == result.stats["cycles"]
     assert result.stats["executor"] == "traced"
+
+
+@pytest.mark.parametrize("name", ["erode3_square", "dilate3_cross", "shift_left", "shift_right"])
+def test_an_image_wider_than_the_pes_runs_as_subsections_with_the_wide_machines_result(name):
+    img = np.random.default_rng(4).random((9, 45)) < 0.5
+    wide = run_program(name, {"SRC": img}, pes=48)
+    sub = run_program(name, {"SRC": img}, pes=16, subsections="auto")
+    assert sub.stats["subsections"] == 3
+    np.testing.assert_array_equal(sub.outputs["DST"], wide.outputs["DST"])
+    assert sub.stats["cycles"] > wide.stats["cycles"]
+
+
+def test_subsections_are_refused_past_what_the_model_holds():
+    img = np.zeros((2, 8 * 65), bool)
+    with pytest.raises(UserError, match="65 subsections of 8 PEs would be needed"):
+        run_program("copy", {"SRC": img}, pes=8, subsections="auto")
+    with pytest.raises(UserError, match="subsections must be 'auto' or an int"):
+        run_program("copy", {"SRC": img[:, :8]}, pes=8, subsections="two")

@@ -71,6 +71,23 @@ class Shell(cmd.Cmd):
         return sorted({n for n in names if n.startswith(text)})
 
 
+def _subsections(args) -> int:
+    """``--subsections`` as a number: ``auto`` counts the inputs' columns."""
+    import math
+
+    from host.cli.run import _subsections_flag
+
+    value = _subsections_flag(args.subsections)
+    if value != "auto":
+        return int(value)
+    from host.images import load_array
+
+    widths = [load_array(path).shape[1] for path in
+              (a.split("=", 1)[1] for a in (args.input or []) if "=" in a)]
+    pes = args.pes or 1024
+    return max(1, math.ceil(max(widths, default=pes) / pes))
+
+
 def register(sub) -> None:
     from host.cli.run import _add_program_args
 
@@ -78,9 +95,7 @@ def register(sub) -> None:
                                      "planes, stepping back",
                        description="Debug a program on the emulated machine (traced "
                                    "executor). Inputs load as for 'ais5000 run'.")
-    _add_program_args(p)
-    p.add_argument("--subsections", type=int, default=1,
-                   help="run images up to this many times the PE count wide (model v2)")
+    _add_program_args(p, traced=True)
     p.add_argument("--commands", metavar="FILE", default=None,
                    help="run the commands in FILE (one a line) instead of a prompt")
     p.set_defaults(func=cmd_debug)
@@ -126,7 +141,7 @@ def cmd_debug(args) -> int:
 
     arrays, program = _prepare_inputs(args)
     debugger = Debugger(program, arrays, pes=args.pes, mem_bits=args.mem_bits,
-                        subsections=args.subsections)
+                        subsections=_subsections(args))
     if args.commands is not None:
         path = Path(args.commands)
         try:

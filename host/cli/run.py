@@ -100,6 +100,9 @@ def _add_program_args(p: argparse.ArgumentParser, traced: bool) -> None:
                         f"{DEFAULT_PES})")
     p.add_argument("--mem-bits", type=int, default=None, metavar="BITS",
                    help="bits of memory per PE (default: 32768, or what the program needs)")
+    p.add_argument("--subsections", default="1", metavar="K|auto",
+                   help="run an image wider than the PEs as K subsections exchanging edge "
+                        "columns through co-memories; auto: as many as needed (default 1)")
     p.add_argument("--max-cycles", type=count_type(1, MAX_CYCLES_LIMIT), default=None, metavar="N",
                    help=f"cycle budget, 1..{MAX_CYCLES_LIMIT}; running past it is an error "
                         f"(default {default_budget:.0e}"
@@ -177,7 +180,9 @@ def register(sub: Any) -> None:
 
 
 def _check_widths(arrays: dict[str, np.ndarray], files: dict[str, str],
-                  pes: int | None) -> None:
+                  pes: int | None, subsections: str = "1") -> None:
+    if subsections != "1":
+        return  # the runner sizes the subsections and says what is too wide
     for name, arr in arrays.items():
         width = arr.shape[1]
         where = f"input {name} ({files[name]})"
@@ -190,14 +195,15 @@ def _check_widths(arrays: dict[str, np.ndarray], files: dict[str, str],
                             f"{-(-width // 8) * 8} to 8192)")
         if pes is not None and width > pes:
             raise UserError(f"{where}: the image is {width} columns wide but --pes is {pes} "
-                            f"(give --pes {-(-width // 8) * 8} or more, at most 8192)")
+                            f"(give --pes {-(-width // 8) * 8} or more, at most 8192, or "
+                            "--subsections auto)")
 
 
 def _prepare_inputs(args: argparse.Namespace) -> tuple[dict[str, np.ndarray], Any]:
     files = parse_assignments(args.input, "--input")
     params = parse_assignments(args.param, "--param", integer=True)
     arrays = {name: hio.load_array(path) for name, path in files.items()}
-    _check_widths(arrays, files, args.pes)
+    _check_widths(arrays, files, args.pes, getattr(args, "subsections", "1"))
     shape = next((a.shape for a in arrays.values() if a.ndim == 2), None)
     program = load_program(args.program, params=params, shape=shape,
                            include_path=include_path(args))
@@ -215,6 +221,16 @@ def _prepare_inputs(args: argparse.Namespace) -> tuple[dict[str, np.ndarray], An
     return arrays, program
 
 
+def _subsections_flag(text: str) -> int | str:
+    """``--subsections``: ``auto`` or a whole number."""
+    if text == "auto":
+        return "auto"
+    try:
+        return int(text)
+    except ValueError:
+        raise UserError(f"--subsections {text!r}: expected auto or a whole number") from None
+
+
 def _run(args: argparse.Namespace, program: Any, arrays: dict[str, np.ndarray],
          **kw: Any) -> Any:
     """run_program with the command line's options; a budget fault names --max-cycles."""
@@ -222,7 +238,9 @@ def _run(args: argparse.Namespace, program: Any, arrays: dict[str, np.ndarray],
     check_machine_size(pes, args.mem_bits)
     try:
         return run_program(program, arrays, pes=pes, mem_bits=args.mem_bits,
-                           max_cycles=args.max_cycles, **kw)
+                           max_cycles=args.max_cycles,
+                           subsections=_subsections_flag(getattr(args, "subsections", "1")),
+                           **kw)
     except MachineFault as exc:
         if exc.kind != "budget":
             raise
