@@ -24,7 +24,8 @@ MAX_KERNEL_LINES = 150
 #: Longest module, in lines.
 MAX_MODULE_LINES = 600
 
-BASE = {"host", "host.runner", "host.images", "host.files", "host.plots", "host.errors"}
+BASE = {"host", "host.runner", "host.program_files", "host.images", "host.files", "host.plots",
+        "host.errors"}
 
 
 def _modules() -> list[tuple[str, Path]]:
