@@ -33,6 +33,27 @@ row:    ld   a, [SRC - 2 + r1]     ; row y - 1 (row -1 is the zero guard row)
         halt
 """
 
+#: The first example of the language reference (docs/asm.md): 3x3 square erosion.
+ERODE3_ASM = """\
+; erode3.asm: DST = SRC eroded by a 3x3 square (scipy's binary_erosion, border 0)
+.param ROWS
+.plane SRC, ROWS
+.plane DST, ROWS
+.input SRC
+.output DST
+        li   r1, 0
+row:    ld   a, [SRC - 1 + r1]     ; vertical AND of rows y-1, y, y+1
+        and  a, a, [SRC + r1]
+        and  a, a, [SRC + 1 + r1]
+        ld   b, a
+        and  b, b, left            ; with the left and right neighbours
+        and  a, b, right
+        st   [DST + r1], a
+        addi r1, r1, 1
+        blt  r1, ROWS, row
+        halt
+"""
+
 #: A program with a fixed size, so that it assembles without ``--param``.
 PROG_ASM = """\
 ; prog.asm: shift an image one row down (row 0 becomes 0); sizes from the input image
@@ -135,6 +156,10 @@ def _files() -> dict[str, tuple[str, Callable[[Path], None]]]:
         "bad.asm": ("a program with a mistake: ais5000 asm bad.asm exits 2",
                     text(BAD_ASM)),
         "prog.asm": ("shift down one row, ROWS = 64 by default", text(PROG_ASM)),
+        "tri.json": ("three points of a triangle on 16x16, for docs/pebble_pond.md",
+                     text("[[8, 4], [5, 5], [9, 5]]\n")),
+        "erode3.asm": ("the language reference's first example, 3x3 square erosion",
+                       text(ERODE3_ASM)),
         "points.json": ("12 points (x, y) on a 16x24 image, for ais5000 pond",
                         text(json.dumps(points_json()) + "\n")),
         "model.png": ("the horse at half size, dark on light: a model for ais5000 match",

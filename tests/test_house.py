@@ -23,6 +23,12 @@ MAX_FUNCTION_LINES = 80
 MAX_KERNEL_LINES = 150
 #: Longest module, in lines.
 MAX_MODULE_LINES = 600
+#: Known exceptions, each with the length it may not grow past and why it is allowed.
+KNOWN_LONG = {
+    # The fast executor's one dispatch loop: split into inlined numba helpers it measured
+    # about 2x slower per instruction (a reference count per helper call taking arrays).
+    "ais5000/fast.py:run_kernel": 250,
+}
 
 BASE = {"host", "host.runner", "host.program_files", "host.images", "host.files", "host.plots",
         "host.errors"}
@@ -113,6 +119,7 @@ def test_no_function_is_too_long_to_read():
         for fn in _functions(tree):
             lines = (fn.end_lineno or fn.lineno) - fn.lineno + 1
             limit = MAX_KERNEL_LINES if _is_kernel(fn) else MAX_FUNCTION_LINES
+            limit = KNOWN_LONG.get(f"{path.relative_to(ROOT)}:{fn.name}", limit)
             if lines > limit:
                 long.append(f"{path.relative_to(ROOT)}:{fn.lineno}: {fn.name} has {lines} "
                             f"lines (limit {limit})")
