@@ -19,7 +19,7 @@ import numpy as np
 
 from host.errors import UserError
 
-TRUTH = dict(scale=0.8, rotation_deg=35.0, translation=(150.0, 20.0))
+TRUTH: dict = dict(scale=0.8, rotation_deg=35.0, translation=(150.0, 20.0))
 
 
 def build(seed: int = 0):
@@ -74,7 +74,7 @@ def run(args) -> int:
     from host.plots import match_picture as plot_match
 
     t0 = time.perf_counter()
-    model_img, scene_img, tf, box = build()
+    model_img, scene_img, tf, _box = build()
     model = skeleton_features(model_img)
     scene = skeleton_features(scene_img)
     t_features = time.perf_counter() - t0

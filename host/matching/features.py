@@ -28,9 +28,10 @@ MAX_DEGREE = 4
 #: Attribute columns: nodes/vertices use degree and entering angles (a set), branches/
 #: segments length and slope.
 ATTRIBUTES = (
-    (Attribute("degree", "plain", 4.0),)
-    + tuple(Attribute(f"enter{k}", "angle", 6.0, "entering") for k in range(MAX_DEGREE))
-    + (Attribute("length", "length", 0.3), Attribute("slope", "slope", 6.0))
+    Attribute("degree", "plain", 4.0),
+    *(Attribute(f"enter{k}", "angle", 6.0, "entering") for k in range(MAX_DEGREE)),
+    Attribute("length", "length", 0.3),
+    Attribute("slope", "slope", 6.0),
 )
 _NCOL = len(ATTRIBUTES)
 _EIGHT = np.ones((3, 3), dtype=bool)
@@ -83,7 +84,7 @@ def _default_skeletonize():
 
     def on_the_array(plane):
         fn = getattr(morphology, "skeletonize", None) or morphology.thin
-        pes = max(8, int(math.ceil(plane.shape[1] / 8)) * 8)
+        pes = max(8, math.ceil(plane.shape[1] / 8) * 8)
         return np.asarray(fn(plane, pes=pes), dtype=bool)
 
     return on_the_array
@@ -134,8 +135,8 @@ def skeleton_graph(skeleton, *, min_branch: float = 4.0) -> SkeletonGraph:
                 end = a if degree[a] == 1 else b
                 # delete the spur's pixels and its end pixel, not the junction it hangs from
                 ex, ey = graph.nodes[end]
-                for x, y in list(path[1:-1]) + [(ex, ey)]:
-                    skel[int(round(y)), int(round(x))] = False
+                for x, y in [*list(path[1:-1]), (ex, ey)]:
+                    skel[round(y), round(x)] = False
                 removed = True
         if removed:
             from skimage.morphology import thin
@@ -159,14 +160,14 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
     node_of = -np.ones(skel.shape, dtype=np.int64)
     if nj:
         cents = ndimage.center_of_mass(junction, jlab, range(1, nj + 1))
-        for k, (cy, cx) in enumerate(cents):
+        for cy, cx in cents:
             nodes.append((cx, cy))
         node_of[junction] = jlab[junction] - 1
     for y, x in zip(*np.nonzero(end)):
         node_of[y, x] = len(nodes)
         nodes.append((float(x), float(y)))
     body = skel & ~junction
-    blab, nb_ = ndimage.label(body, structure=_EIGHT)
+    blab, _ = ndimage.label(body, structure=_EIGHT)
     branches = []
     h, w = skel.shape
     objects = ndimage.find_objects(blab)
@@ -177,7 +178,7 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
         ys, xs = ys + sl[0].start, xs + sl[1].start
         pix = set(zip(xs.tolist(), ys.tolist()))
         # the branch's own ends: pixels with at most one neighbour inside the branch
-        def inside_neighbours(p):
+        def inside_neighbours(p, pix=pix):
             x, y = p
             return [(x + dx, y + dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1)
                     if (dx or dy) and (x + dx, y + dy) in pix]
@@ -245,7 +246,7 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
     path length, slope of the chord)."""
     nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
     xy, rows, kinds = [], [], []
-    enter = [[] for _ in range(len(nodes))]
+    enter: list[list[float]] = [[] for _ in range(len(nodes))]
     for a, b, path in branches:
         path = np.asarray(path, dtype=float)
         for node, p in ((a, path), (b, path[::-1])):
@@ -263,7 +264,7 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
         xy.append((x, y))
         rows.append(row)
         kinds.append(node_kind)
-    for a, b, path in branches:
+    for _, _, path in branches:
         path = np.asarray(path, dtype=float)
         seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
         total = float(seg.sum())
@@ -392,7 +393,7 @@ def edge_features(image, *, sigma: float = 2.0, line_length: int = 15, line_gap:
     ncl = int(cl.max()) + 1 if len(cl) else 0
     nodes = np.array([ends[cl == k].mean(axis=0) for k in range(ncl)]).reshape(-1, 2)
     branches = []
-    for k, s in enumerate(segs):
+    for k, _s in enumerate(segs):
         a, b = int(cl[2 * k]), int(cl[2 * k + 1])
         if a == b:
             continue
@@ -408,7 +409,7 @@ def _merge_collinear(segs: np.ndarray, tol: float) -> np.ndarray:
         return segs
     length = np.hypot(segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1])
     order = np.argsort(-length)
-    kept = []
+    kept: list[int] = []
     for k in order:
         p0, p1 = segs[k, :2], segs[k, 2:]
         dup = False

@@ -1,0 +1,381 @@
+"""Lower bounds for the exact search: candidate two-on-two transforms, the 1989 report's
+lookup arrays (section 4.4, item 1) turned into lower bounds, and the numba kernel that
+bounds the representation size of every candidate of one model pair.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numba
+import numpy as np
+
+from host.errors import UserError
+from host.matching.cost import _Problem
+
+
+class _Candidates:
+    """The two-on-two transforms, by model pair: z = (x_j - x_i)/(u_b - u_a), t = x_i - z u_a.
+
+    Model pairs are unordered (i < j), data pairs ordered (a != b), kinds must agree
+    (kind(i) = kind(a), kind(j) = kind(b)); optional bounds on scale, rotation and
+    translation restrict the set (the paper's section 4.4, item 2).
+    """
+
+    def __init__(self, p: _Problem, scale: Any = None, rotation: Any = None,
+                 translation: Any = None) -> None:
+        self.p = p
+        M, N = p.M, p.N
+        ii, jj = np.triu_indices(M, 1)
+        aa, bb = np.nonzero(~np.eye(N, dtype=bool))
+        self.ii, self.jj = ii, jj
+        self.aa, self.bb = aa, bb
+        self.du = p.dz[bb] - p.dz[aa]                     # data pair vectors (Q,)
+        # model pairs longest first: their transforms are the least sensitive to noise
+        dm = p.mz[jj] - p.mz[ii]
+        self.pair_order = np.argsort(-np.abs(dm), kind="stable")
+        self.dm = dm
+        self.scale = _check_range(scale, "scale", positive=True)
+        self.rotation = _check_range(rotation, "rotation")
+        if translation is not None:
+            try:
+                (a, b), (c, d) = translation
+            except (TypeError, ValueError):
+                raise UserError("translation bounds must be ((tu_min, tu_max), "
+                                "(tv_min, tv_max))") from None
+            self.translation: tuple[Any, Any] | None = (
+                _check_range((a, b), "translation tu"), _check_range((c, d), "translation tv"))
+        else:
+            self.translation = None
+        # data pairs by kinds
+        self.kind_pairs: dict[tuple[int, int], np.ndarray] = {}
+        for key in set(zip(p.dkind[aa].tolist(), p.dkind[bb].tolist())):
+            sel = np.flatnonzero((p.dkind[aa] == key[0]) & (p.dkind[bb] == key[1]))
+            self.kind_pairs[key] = sel
+
+    def for_model_pair(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(data pair indices, z, t) of the candidates for model pair k (restricted)."""
+        p = self.p
+        i, j = self.ii[k], self.jj[k]
+        sel = self.kind_pairs.get((int(p.mkind[i]), int(p.mkind[j])))
+        if sel is None or len(sel) == 0:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, complex), np.zeros(0, complex)
+        z = self.dm[k] / self.du[sel]
+        keep = np.ones(len(sel), dtype=bool)
+        if self.scale is not None:
+            s = np.abs(z)
+            keep &= (s >= self.scale[0]) & (s <= self.scale[1])
+        if self.rotation is not None:
+            lo, hi = self.rotation
+            th = np.angle(z)
+            keep &= np.mod(th - lo, 2 * np.pi) <= (hi - lo) + 1e-12
+        t = p.mz[i] - z * p.dz[self.aa[sel]]
+        if self.translation is not None:
+            (a, b), (c, d) = self.translation
+            keep &= (t.real >= a) & (t.real <= b) & (t.imag >= c) & (t.imag <= d)
+        return sel[keep], z[keep], t[keep]
+
+    def count(self) -> int:
+        return int(sum(len(self.for_model_pair(k)[0]) for k in range(len(self.ii))))
+
+
+def _check_range(r: Any, name: str, positive: bool = False) -> tuple[float, float] | None:
+    if r is None:
+        return None
+    try:
+        lo, hi = (float(r[0]), float(r[1]))
+    except (TypeError, ValueError, IndexError):
+        raise UserError(f"{name} bounds must be (low, high), got {r!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+        raise UserError(f"{name} bounds must be finite with low <= high, got {r!r}")
+    if positive and lo <= 0:
+        raise UserError(f"{name} bounds must be > 0 (a zero scale maps everything to a "
+                        f"point), got {r!r}")
+    return (lo, hi)
+
+
+
+# ----------------------------------------------------------------------------------------
+# The lookup of lower bounds (the paper's precomputed arrays, section 4.4 item 1)
+# ----------------------------------------------------------------------------------------
+ATTRIBUTE_BINS = 8          # data features are split into classes by a key attribute
+MAX_PLAIN_CLASSES = 8
+#: Below this many model-data pairs the class split costs more lookups than it saves
+#: (measured: polygons of bench/fig7.py, M = 20, N = 43, run 2.6 times slower with it; camera
+#: edge features, M = 43, N = 49, over 30 times faster).
+CLASS_SPLIT_MIN_PAIRS = 1500
+
+
+def _class_key(p: _Problem, kind: int) -> tuple[list[int], str, float] | None:
+    """The attribute that splits this kind's data features into classes for the bound:
+    a turning attribute (slope, an angle, or a set of entering angles: the set's first
+    angle) binned into ATTRIBUTE_BINS, else a plain attribute with few values, else none.
+    Returns (column or group columns, role, weight) or None."""
+    info, w = p.model.attribute_info, p.weights
+    dsel = p.dkind == kind
+    B = p.data.attributes[dsel]
+    for c, a in enumerate(info):
+        if a.group is None and a.role in ("slope", "angle") and w[c] > 0 \
+                and not np.isnan(B[:, c]).all():
+            return [c], a.role, float(w[c])
+    for cols, wg in p.groups:
+        if not np.isnan(B[:, cols[0]]).all():
+            return list(cols), "group", float(wg)
+    for c, a in enumerate(info):
+        if a.group is None and a.role == "plain" and w[c] > 0:
+            vals = np.unique(B[:, c][~np.isnan(B[:, c])])
+            if 0 < len(vals) <= MAX_PLAIN_CLASSES:
+                return [c], "plain", float(w[c])
+    return None
+
+
+
+def _lookup_classes(p: _Problem, split: bool) -> list[tuple]:
+    """The data features' classes: (data indices, kind, key role, value or bin, key)."""
+    classes: list[tuple] = []
+    for kind in np.unique(p.dkind):
+        idx = np.flatnonzero(p.dkind == kind)
+        key = _class_key(p, int(kind)) if p.has_attributes and split else None
+        if key is None:
+            classes.append((idx, int(kind), None, None, None))
+            continue
+        cols, role, _ = key
+        vals = p.data.attributes[idx, cols[0]]
+        unknown = idx[np.isnan(vals)]
+        if len(unknown):
+            classes.append((unknown, int(kind), None, None, None))
+        known, v = idx[~np.isnan(vals)], vals[~np.isnan(vals)]
+        if role == "plain":
+            for value in np.unique(v):
+                classes.append((known[v == value], int(kind), "plain", float(value), key))
+        else:
+            period = np.pi if role == "slope" else 2 * np.pi
+            width = period / ATTRIBUTE_BINS
+            b = np.minimum((np.mod(v, period) / width).astype(int), ATTRIBUTE_BINS - 1)
+            for k in np.unique(b):
+                classes.append((known[b == k], int(kind), role,
+                                (k * width, (k + 1) * width, period), key))
+    return classes
+
+
+def _entry(A: np.ndarray, m: int, role: Any, val: Any, key: Any) -> tuple:
+    """(fixed cost, bin low, bin high, period, weight, model angles) of model feature m
+    against one class."""
+    fixed, lo_, hi_, per, wk = 0.0, 0.0, 0.0, 0.0, 0.0
+    ang = [np.nan] * 4
+    if role == "plain":
+        a = A[m, key[0][0]]
+        if not np.isnan(a):
+            fixed = math.log2(key[2] * abs(a - val) + 1.0)
+    elif role is not None:
+        vals = A[m, key[0]]
+        vals = vals[~np.isnan(vals)][:4]
+        if len(vals):
+            lo_, hi_, per = val
+            # a set's error is half the sum both ways: at least half of the first data
+            # angle's distance to the nearest model angle
+            wk = key[2] * (0.5 if role == "group" else 1.0)
+            ang[:len(vals)] = vals.tolist()
+    return fixed, lo_, hi_, per, wk, ang
+
+
+class _NearestLookup:
+    """The paper's precomputed lookup arrays (section 4.4, item 1), as lower bounds.
+
+    The data features are split into classes: by kind, and within a kind by a key
+    attribute (:func:`_class_key`).  Per class, a grid over the data's bounding box holds a
+    lower bound on the distance from any point of a cell to the class's nearest feature:
+    max(0, d(centre) - h/sqrt(2)).  A point outside the box at distance e from it is at
+    least max(e, g - e) from every feature, where g is the value of the cell its projection
+    onto the box falls in (triangle inequality).
+
+    For every model feature, ``entries`` lists the classes it may pair with, each with a
+    lower bound on the attribute cost for any data feature of the class: exact for a plain
+    key (one value per class), and for a turning key the distance from the model's turned
+    attribute to the class's bin, computed per candidate in the kernel.
+    """
+
+    def __init__(self, p: _Problem, cells: int = 160, total_cells: int = 150_000,
+                 split: bool = True) -> None:
+        classes = _lookup_classes(p, split)
+        self.n_classes = len(classes)
+        self._build_grid(p.data.xy, classes, cells, total_cells)
+        self._build_entries(p, classes)
+
+    def _build_grid(self, xy: np.ndarray, classes: list, cells: int, total_cells: int) -> None:
+        """Per class, a lower bound on the distance from each cell to its nearest feature."""
+        from scipy.spatial import cKDTree
+
+        # finer grids for few classes, coarser for many: the lookup stays cheap to build
+        cells = int(max(48, min(cells, math.sqrt(total_cells / len(classes)))))
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        span = max(float((hi - lo).max()), 1e-9)
+        h = span / cells
+        nx = math.floor((hi[0] - lo[0]) / h) + 1
+        ny = math.floor((hi[1] - lo[1]) / h) + 1
+        self.x0, self.y0, self.x1, self.y1, self.h = lo[0], lo[1], hi[0], hi[1], h
+        self.nx, self.ny = nx, ny
+        gx = lo[0] + (np.arange(nx) + 0.5) * h
+        gy = lo[1] + (np.arange(ny) + 0.5) * h
+        centres = np.stack(np.meshgrid(gx, gy), axis=-1).reshape(-1, 2)
+        self.grid = np.full((len(classes), ny, nx), np.inf)
+        for c, (idx, *_rest) in enumerate(classes):
+            d, _ = cKDTree(xy[idx]).query(centres)
+            self.grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
+                                      - 1e-12).reshape(ny, nx)
+
+    def _build_entries(self, p: _Problem, classes: list) -> None:
+        """Per model feature, its entries: (class, fixed cost, turning bin, model angles)."""
+        ptr, rows, e_class = [0], [], []
+        for m in range(p.M):
+            for c, (_, kind, role, val, key) in enumerate(classes):
+                if kind == p.mkind[m]:
+                    e_class.append(c)
+                    rows.append(_entry(p.model.attributes, m, role, val, key))
+            ptr.append(len(e_class))
+        self.ptr = np.array(ptr, dtype=np.int64)
+        self.e_class = np.array(e_class, dtype=np.int64)
+        cols: list[Any] = list(zip(*rows)) if rows else [[]] * 6
+        self.e_fixed, self.e_lo, self.e_hi, self.e_period, self.e_w = (
+            np.array(cols[q], dtype=float) for q in range(5))
+        self.e_ang = np.array(cols[5], dtype=float).reshape(-1, 4)
+
+
+@numba.njit(cache=True, nogil=True)
+def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, maxsav,
+                     ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w, e_ang, grid,
+                     x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a, pair_constant, base,
+                     budget, out):
+    """Lower bounds on the representation size of the candidates of one model pair (i, j).
+
+    Candidate q maps data pair (a, b) onto (i, j); model feature m then sits in the data
+    frame at u_a + (u_b - u_a) r_m with r_m = (x_m - x_i) / (x_j - x_i), the scale is
+    s = |x_j - x_i| / |u_b - u_a| and the rotation theta = arg(x_j - x_i) - arg(u_b - u_a).
+    The bound is base - sum over model features of min(max saving, S_a - the least, over
+    the data classes the feature may pair with, of cost(s * lower bound on the distance to
+    the class's nearest feature) + lower bound on the attribute cost), each feature's
+    saving taken at most once (the one-to-one constraint is relaxed, so the bound never
+    exceeds the assignment's size).  Features are visited in ``order``; the loop stops
+    once the bound exceeds ``budget`` (the partial bound is still valid).  ``table[k]`` is
+    the position cost at distance k / inv_step (monotone, so flooring gives a lower bound).
+    """
+    total_max = 0.0
+    for k in range(len(order)):
+        total_max += maxsav[order[k]]
+    ntab = len(table)
+    for q in range(len(a_idx)):
+        ax, ay = dx[a_idx[q]], dy[a_idx[q]]
+        ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
+        s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
+        theta = model_angle - math.atan2(ey_, ex_)
+        sav = 0.0
+        remaining = total_max
+        lb = base - remaining
+        for k in range(len(order)):
+            m = order[k]
+            ms = maxsav[m]
+            if ms <= 0.0:
+                continue
+            remaining -= ms
+            px = ax + ex_ * rr[m] - ey_ * ri[m]
+            py = ay + ex_ * ri[m] + ey_ * rr[m]
+            ox = max(x0 - px, 0.0, px - x1)
+            oy = max(y0 - py, 0.0, py - y1)
+            e = math.sqrt(ox * ox + oy * oy)
+            ix = int((min(max(px, x0), x1) - x0) / h)
+            iy = int((min(max(py, y0), y1) - y0) / h)
+            if ix >= nx:
+                ix = nx - 1
+            if iy >= ny:
+                iy = ny - 1
+            best = s_a
+            for en in range(ptr[m], ptr[m + 1]):
+                g = grid[e_class[en], iy, ix]
+                d = max(e, g - e) * s
+                t = int(d * inv_step)
+                if t >= ntab:
+                    continue
+                cost = table[t] + e_fixed[en]
+                if cost >= best:
+                    continue
+                if e_w[en] > 0.0:
+                    per = e_period[en]
+                    lo_, hi_ = e_lo[en], e_hi[en]
+                    dmin = per
+                    for z in range(4):
+                        a = e_ang[en, z]
+                        if a != a:          # NaN: no more model angles
+                            break
+                        x = (a - theta) % per
+                        if x < 0.0:
+                            x += per
+                        if lo_ <= x <= hi_:
+                            dist = 0.0
+                        else:
+                            d1 = abs(x - lo_)
+                            d1 = min(d1, per - d1)
+                            d2 = abs(x - hi_)
+                            d2 = min(d2, per - d2)
+                            dist = min(d1, d2)
+                        if dist < dmin:
+                            dmin = dist
+                    # the set error wraps at half the period in the exact cost too
+                    if dmin > per / 2:
+                        dmin = per - dmin
+                    cost += math.log2(e_w[en] * dmin * (1.0 - 1e-12) + 1.0)
+                if cost < best:
+                    best = cost
+            sv = s_a - best - pair_constant
+            if sv > ms:
+                sv = ms
+            if sv > 0.0:
+                sav += sv
+            lb = base - sav - remaining
+            if lb > budget:
+                break
+        out[q] = lb
+
+
+
+class _Bounder:
+    """The lookup and the per-model-pair constants for :func:`_bound_kernel`."""
+
+    TABLE_SIZE = 4096
+
+    def __init__(self, p: _Problem, cands: _Candidates,
+                 class_bound: bool | None = None) -> None:
+        self.p, self.cands = p, cands
+        if class_bound is None:
+            class_bound = p.M * p.N >= CLASS_SPLIT_MIN_PAIRS
+        self.lookup = _NearestLookup(p, split=bool(class_bound))
+        present = np.isin(p.mkind, p.dkind)
+        self.maxsav = np.where(present, max(0.0, p.s_a - p.pair_constant), 0.0)
+        # model features far from the centroid first: they move most under a wrong T
+        r = np.abs(p.mz - p.mz.mean())
+        self.order = np.argsort(-r, kind="stable").astype(np.int64)
+        self.dx = np.ascontiguousarray(p.data.xy[:, 0])
+        self.dy = np.ascontiguousarray(p.data.xy[:, 1])
+        step = p.d_cap / self.TABLE_SIZE
+        self.inv_step = 1.0 / step
+        self.table = p.position_cost(np.arange(self.TABLE_SIZE) * step) * (1 - 1e-12)
+
+    def bounds(self, k: int, sel: np.ndarray, budget: float,
+               order: np.ndarray | None = None) -> np.ndarray:
+        """Bounds for the candidates ``sel`` (data pair indices) of model pair k."""
+        p, L, c = self.p, self.lookup, self.cands
+        out = np.empty(len(sel))
+        if len(sel) == 0:
+            return out
+        i, j = c.ii[k], c.jj[k]
+        base_vec = p.mz[j] - p.mz[i]
+        r = (p.mz - p.mz[i]) / base_vec
+        _bound_kernel(c.aa[sel], c.bb[sel], self.dx, self.dy,
+                      np.ascontiguousarray(r.real), np.ascontiguousarray(r.imag),
+                      float(abs(base_vec)), float(np.angle(base_vec)),
+                      self.order if order is None else order, self.maxsav,
+                      L.ptr, L.e_class, L.e_fixed, L.e_lo, L.e_hi, L.e_period, L.e_w,
+                      L.e_ang, L.grid, L.x0, L.y0, L.x1, L.y1, L.h, L.nx, L.ny,
+                      self.table, self.inv_step, p.s_a, p.pair_constant, p.no_match_bits,
+                      float(budget), out)
+        return out
