@@ -278,10 +278,9 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         Bounds on s, on theta (radians, modulo 2 pi from low) and on (tu, tv).
     length : float
         The constant L.
-    model_term : bool
-        Include N_m log2 M (as log2 M per matched pair); the 1989 report holds it constant.
-    refine : bool
-        Minimise s(p) locally over T from the best two-on-two transform.
+    model_term, refine : bool
+        Include N_m log2 M (log2 M per matched pair; the 1989 report holds it constant);
+        minimise s(p) locally over T from the best two-on-two transform.
     prescreen, prescreen_features : int
         ``approximate`` only: candidates evaluated, model features in the partial bound.
     criterion : {"mrm", "mse"}
@@ -320,15 +319,15 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     ([(0, 0), (1, 1), (2, 2), (3, 3)], 2.0, 11.0, True)
     """
     t0 = time.perf_counter()
-    deadline = _deadline(timeout, t0)
+    deadline = _deadline(timeout, t0)           # the limits are checked before allocating
     _check_limits(model, data, max_features, method)
     p = _Problem(model, data, s_a=s_a, weights=weights, length=length,
                  model_term=model_term, criterion=criterion)
     cands = _Candidates(p, scale=scale, rotation=rotation, translation=translation)
     found = _run_search(p, cands, method, prescreen, prescreen_features, class_bound,
                         deadline)
-    restricted = scale is not None or rotation is not None or translation is not None
-    result = _result(p, found, method, restricted)
+    result = _result(p, found, method, any(b is not None for b in (scale, rotation,
+                                                                      translation)))
     if refine and result.pairs and result.complete:
         result = _refined(p, result, deadline)
     result.wall_s = time.perf_counter() - t0
