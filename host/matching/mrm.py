@@ -277,12 +277,12 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     scale, rotation, translation : (low, high), (low, high), ((tu...), (tv...)), optional
         Bounds on s, on theta (radians, modulo 2 pi from low) and on (tu, tv).
     length : float
-        The constant L.
+        The constant L in s(p).
     model_term, refine : bool
         Include N_m log2 M (log2 M per matched pair; the 1989 report holds it constant);
         minimise s(p) locally over T from the best two-on-two transform.
     prescreen, prescreen_features : int
-        ``approximate`` only: candidates evaluated, model features in the partial bound.
+        ``approximate``: candidates evaluated, model features in the partial bound.
     criterion : {"mrm", "mse"}
         ``mse`` replaces log2(d + 1) by S_a (d / d_cap)^2 with the same cap distance
         d_cap = 2^S_a - 1: the least-squares criterion the 1989 report argues against, kept
@@ -306,8 +306,8 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     Raises
     ------
     UserError
-        Degenerate or oversized input, bad options, bounds that exclude every candidate,
-        a memory estimate beyond what is available.
+        Degenerate or oversized input, bad options, bounds excluding every candidate, a
+        memory estimate beyond what is available.
 
     Examples
     --------
@@ -318,8 +318,7 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     >>> sorted(m.pairs), round(m.transform.s, 6), round(m.bits, 6), m.complete
     ([(0, 0), (1, 1), (2, 2), (3, 3)], 2.0, 11.0, True)
     """
-    t0 = time.perf_counter()
-    deadline = _deadline(timeout, t0)           # the limits are checked before allocating
+    deadline = _deadline(timeout, t0 := time.perf_counter())    # limits before allocating
     _check_limits(model, data, max_features, method)
     p = _Problem(model, data, s_a=s_a, weights=weights, length=length,
                  model_term=model_term, criterion=criterion)
