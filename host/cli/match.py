@@ -4,16 +4,20 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 
 from host.errors import UserError
 from host.plots import match_picture as plot_match
 
+#: The command line's default time limit for one search, seconds (the API has none).
+DEFAULT_TIMEOUT_S = 60.0
+
 
 def register(sub) -> None:
     p = sub.add_parser(
         "match", help="find a model in a scene by minimum representation size",
-        description="Match MODEL to SCENE (each a feature JSON file written by host.mrm, or "
+        description="Match MODEL to SCENE (each a feature JSON file written by FeatureSet.save, or "
                     "an image whose features are extracted) by the minimum representation "
                     "size criterion; print the transform (scene -> model frame), the "
                     "correspondences and the representation size.")
@@ -35,6 +39,16 @@ def register(sub) -> None:
                    help="refine the transform by local minimisation")
     p.add_argument("--instances", type=int, default=1, metavar="K",
                    help="find up to K successive instances (default 1)")
+    p.add_argument("--max-features", type=int, default=None, metavar="N",
+                   help="refuse feature sets larger than N (default "
+                        "host.matching.mrm.MAX_FEATURES, 2000)")
+    p.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT_S, metavar="SECONDS",
+                   help="stop the search after SECONDS and report the best match found so "
+                        f"far, marked incomplete (default {DEFAULT_TIMEOUT_S:g}; 0: no limit)")
+    p.add_argument("--pes", type=int, default=None,
+                   help="PEs of the emulated array for skeleton features (default: the image "
+                        "width rounded up to a multiple of 8, at most 8192; wider images run "
+                        "in column strips)")
     p.add_argument("--plot", metavar="OUT.png", help="draw the model over the scene")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=cmd_match)
@@ -53,9 +67,10 @@ def _load(path: str, args, what: str):
         image = load_array(p)
         if image.ndim != 2:
             raise UserError(f"{what} {path}: expected a grey image, got shape {image.shape}")
-    opts = {}
+    opts: dict = {}
     if p.suffix.lower() != ".json" and args.features == "skeleton":
         opts["dark"] = not args.bright
+        opts["pes"] = args.pes
     fs = load_features(p, method=args.features, **opts)
     if len(fs) < 2:
         raise UserError(f"{what} {path}: only {len(fs)} feature(s) found; matching needs at "
@@ -63,23 +78,41 @@ def _load(path: str, args, what: str):
     return fs, image
 
 
-def cmd_match(args) -> int:
-    from host.matching.mrm import match, match_all
+def _check_flags(args) -> None:
+    """The flags that need more than argparse's type check."""
+    if args.instances < 1:
+        raise UserError(f"--instances must be >= 1, not {args.instances}")
+    if args.pes is not None and not (8 <= args.pes <= 8192 and args.pes % 8 == 0):
+        raise UserError(f"--pes must be a multiple of 8 from 8 to 8192, not {args.pes}")
+    if not (math.isfinite(args.timeout) and args.timeout >= 0):
+        raise UserError(f"--timeout must be a number of seconds >= 0 (0: no limit), not "
+                        f"{args.timeout}")
+    if args.max_features is not None and args.max_features < 2:
+        raise UserError(f"--max-features must be >= 2, not {args.max_features}")
 
-    model, model_img = _load(args.model, args, "MODEL")
+
+def cmd_match(args) -> int:
+    from host.matching.mrm import MAX_FEATURES, match, match_all
+
+    _check_flags(args)
+    model, _ = _load(args.model, args, "MODEL")
     scene, scene_img = _load(args.scene, args, "SCENE")
     if args.positions_only:
         model, scene = model.without_attributes(), scene.without_attributes()
-    if args.instances < 1:
-        raise UserError("--instances must be >= 1")
     opts = dict(s_a=args.s_a, method=args.method, refine=args.refine,
-                scale=tuple(args.scale) if args.scale else None)
+                scale=tuple(args.scale) if args.scale else None,
+                max_features=args.max_features or MAX_FEATURES,
+                timeout=args.timeout or None)
     if args.method == "approximate":
         opts["prescreen"] = args.prescreen
     if args.instances == 1:
         found = [match(model, scene, **opts)]
     else:
         found = match_all(model, scene, args.instances, **opts)
+    if not all(m.complete for m in found):
+        print(f"ais5000: warning: the search stopped at the --timeout of {args.timeout:g} s; "
+              "the match shown is the best found so far, not necessarily the optimum",
+              file=sys.stderr)
     if args.plot:
         plot_match(args.plot, model, scene, found, scene_image=scene_img)
     if args.json:
@@ -94,7 +127,8 @@ def cmd_match(args) -> int:
         T = m.transform
         print(f"instance {k}: {m.bits:.2f} bits (all unmodelled: {m.no_match_bits:.2f}), "
               f"{m.n_matched} pairs, method {m.method}"
-              + (f", may be up to {m.gap_bits:.2f} bits above the optimum" if m.gap_bits
+              + (", incomplete (time limit)" if not m.complete else
+                 f", may be up to {m.gap_bits:.2f} bits above the optimum" if m.gap_bits
                  else ""))
         print(f"  transform scene -> model: tu={T.tu:.3f} tv={T.tv:.3f} "
               f"theta={math.degrees(T.theta):.3f} deg s={T.s:.5f}")

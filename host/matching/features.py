@@ -79,13 +79,37 @@ def threshold(image, *, dark: bool = True, level: float | None = None) -> np.nda
     return img < level if dark else img > level
 
 
-def _default_skeletonize():
+#: The largest array (PEs) the emulator runs; wider images run in column strips.
+MAX_PES = 8192
+
+
+def default_pes(width: int) -> int:
+    """The PE count used for an image ``width`` pixels wide: the width rounded up to a
+    multiple of 8, at most :data:`MAX_PES` (a wider image runs in column strips).
+
+    Parameters
+    ----------
+    width : int
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> default_pes(300), default_pes(9000)
+    (304, 8192)
+    """
+    return int(min(MAX_PES, max(8, math.ceil(width / 8) * 8)))
+
+
+def _default_skeletonize(pes: int | None = None):
     from host import morphology
 
     def on_the_array(plane):
         fn = getattr(morphology, "skeletonize", None) or morphology.thin
-        pes = max(8, math.ceil(plane.shape[1] / 8) * 8)
-        return np.asarray(fn(plane, pes=pes), dtype=bool)
+        n = default_pes(plane.shape[1]) if pes is None else pes
+        return np.asarray(fn(plane, pes=n), dtype=bool)
 
     return on_the_array
 
@@ -264,7 +288,8 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
         xy.append((x, y))
         rows.append(row)
         kinds.append(node_kind)
-    for _, _, path in branches:
+    links = []
+    for a, b, path in branches:
         path = np.asarray(path, dtype=float)
         seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
         total = float(seg.sum())
@@ -277,31 +302,38 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
         mid = path[k - 1] + f * (path[k] - path[k - 1])
         chord = path[-1] - path[0]
         slope = math.atan2(chord[1], chord[0]) % np.pi if np.hypot(*chord) > 0 else np.nan
+        links += [(int(a), len(xy)), (int(b), len(xy))]
         xy.append(tuple(mid))
         rows.append([np.nan] * (1 + MAX_DEGREE) + [total, slope])
         kinds.append(branch_kind)
-    return _feature_set(xy, rows, kinds)
+    return _feature_set(xy, rows, kinds, links)
 
 
-def _feature_set(xy, rows, kinds) -> FeatureSet:
+def _feature_set(xy, rows, kinds, links=()) -> FeatureSet:
+    """The feature set, coincident features dropped; ``links`` (index pairs into xy, the
+    graph's node-branch incidences) are kept where both ends survive."""
     xy = np.array(xy, dtype=float).reshape(-1, 2)
     rows = np.array(rows, dtype=float).reshape(-1, _NCOL)
     # coincident features are ambiguous for matching: keep the first of each position
     _, first = np.unique(np.round(xy, 6), axis=0, return_index=True)
     keep = np.sort(first)
+    new = np.full(len(xy), -1, dtype=np.int64)
+    new[keep] = np.arange(len(keep))
     xy, rows = xy[keep], rows[keep]
     kinds = [kinds[k] for k in keep]
     if len(xy) == 0:
         return FeatureSet(np.zeros((0, 2)), attributes=np.zeros((0, _NCOL)), kinds=[],
                           attribute_info=ATTRIBUTES, _check_columns=False)
-    return FeatureSet(xy, attributes=rows, kinds=kinds, attribute_info=ATTRIBUTES,
-                      _check_columns=False)
+    fs = FeatureSet(xy, attributes=rows, kinds=kinds, attribute_info=ATTRIBUTES,
+                    _check_columns=False)
+    kept = new[np.asarray(links, dtype=np.int64).reshape(-1, 2)]
+    return fs.with_links(kept[(kept >= 0).all(axis=1)])
 
 
 def skeleton_features(image, *, skeletonize=None, dark: bool = True,
                       level: float | None = None, min_area: int = 20,
                       min_branch: float = 4.0, smooth: float = 1.0,
-                      return_graph: bool = False):
+                      return_graph: bool = False, pes: int | None = None):
     """Skeleton-based attributed graph features of a grey-level image.
 
     Parameters
@@ -323,6 +355,9 @@ def skeleton_features(image, *, skeletonize=None, dark: bool = True,
         Gaussian sigma before the threshold (0: none).
     return_graph : bool
         Also return the :class:`SkeletonGraph`.
+    pes : int, optional
+        PEs of the emulated array for the default skeletoniser (default
+        :func:`default_pes` of the width; an image wider than the array runs in strips).
 
     Returns
     -------
@@ -339,7 +374,7 @@ def skeleton_features(image, *, skeletonize=None, dark: bool = True,
         remove_small_objects(plane, min_size=min_area)
     plane = remove_small_holes(plane, max_size=min_area) if _has_max_size() else \
         remove_small_holes(plane, area_threshold=min_area)
-    skel_fn = skeletonize or _default_skeletonize()
+    skel_fn = skeletonize or _default_skeletonize(pes)
     skel = np.asarray(skel_fn(plane), dtype=bool)
     if skel.shape != plane.shape:
         raise UserError(f"the skeletoniser returned shape {skel.shape} for a "

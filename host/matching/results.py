@@ -72,7 +72,8 @@ class Match:
         return len(self.pairs)
 
     def as_dict(self) -> dict:
-        """A JSON-ready dict of every field (and ``n_matched``).
+        """A JSON-ready dict of every field (and ``n_matched``); an infinite ``gap_bits``
+        (time limit) becomes None.
 
         Returns
         -------
@@ -87,7 +88,8 @@ class Match:
                 "bits": self.bits, "pair_bits": self.pair_bits,
                 "no_match_bits": self.no_match_bits, "n_matched": self.n_matched,
                 "method": self.method, "candidates": self.candidates,
-                "assignments": self.assignments, "gap_bits": self.gap_bits,
+                "assignments": self.assignments,
+                "gap_bits": self.gap_bits if math.isfinite(self.gap_bits) else None,
                 "refined": self.refined, "two_on_two_bits": self.two_on_two_bits,
                 "wall_s": self.wall_s, "complete": self.complete}
 
