@@ -48,11 +48,17 @@ class _Candidates:
                 _check_range((a, b), "translation tu"), _check_range((c, d), "translation tv"))
         else:
             self.translation = None
-        # data pairs by kinds
+        # data pairs by kinds, also as one table sorted by kind pair (for the scan kernel)
+        self.n_kinds = int(max(p.mkind.max(), p.dkind.max())) + 1
+        key = p.dkind[aa] * self.n_kinds + p.dkind[bb]
+        by_key = np.argsort(key, kind="stable")
+        self.dp_ptr = np.searchsorted(key[by_key], np.arange(self.n_kinds ** 2 + 1))
+        self.dp_a, self.dp_b = aa[by_key], bb[by_key]
         self.kind_pairs: dict[tuple[int, int], np.ndarray] = {}
-        for key in set(zip(p.dkind[aa].tolist(), p.dkind[bb].tolist())):
-            sel = np.flatnonzero((p.dkind[aa] == key[0]) & (p.dkind[bb] == key[1]))
-            self.kind_pairs[key] = sel
+        for q in range(self.n_kinds ** 2):
+            if self.dp_ptr[q + 1] > self.dp_ptr[q]:
+                self.kind_pairs[divmod(q, self.n_kinds)] = by_key[self.dp_ptr[q]:
+                                                                  self.dp_ptr[q + 1]]
 
     def for_model_pair(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(data pair indices, z, t) of the candidates for model pair k (restricted)."""
@@ -75,6 +81,11 @@ class _Candidates:
             (a, b), (c, d) = self.translation
             keep &= (t.real >= a) & (t.real <= b) & (t.imag >= c) & (t.imag <= d)
         return sel[keep], z[keep], t[keep]
+
+    @property
+    def restricted(self) -> bool:
+        """Whether bounds on scale, rotation or translation restrict the candidates."""
+        return not (self.scale is None and self.rotation is None and self.translation is None)
 
     def count(self) -> int:
         return int(sum(len(self.for_model_pair(k)[0]) for k in range(len(self.ii))))
@@ -200,7 +211,14 @@ class _NearestLookup:
                  split: bool = True) -> None:
         classes = _lookup_classes(p, split)
         self.n_classes = len(classes)
-        self._build_grid(p.data.xy, classes, cells, total_cells)
+        # the kinds as classes of their own: the prefilter of a split lookup
+        n_kinds = int(max(p.mkind.max(), p.dkind.max())) + 1
+        kinds = [(np.flatnonzero(p.dkind == k),) for k in range(n_kinds)]
+        self.prefilter = len(classes) > len(np.unique(p.dkind))
+        self._build_grid(p.data.xy, classes + kinds if self.prefilter else classes, cells,
+                         total_cells)
+        self.kgrid = self.grid[len(classes):] if self.prefilter else self.grid[:1]
+        self.grid = self.grid[:len(classes)]
         self._build_entries(p, classes)
 
     def _build_grid(self, xy: np.ndarray, classes: list, cells: int, total_cells: int) -> None:
@@ -221,6 +239,8 @@ class _NearestLookup:
         centres = np.stack(np.meshgrid(gx, gy), axis=-1).reshape(-1, 2)
         self.grid = np.full((len(classes), ny, nx), np.inf)
         for c, (idx, *_rest) in enumerate(classes):
+            if len(idx) == 0:
+                continue            # a kind only the model has: infinitely far
             d, _ = cKDTree(xy[idx]).query(centres)
             self.grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
                                       - 1e-12).reshape(ny, nx)
@@ -243,10 +263,86 @@ class _NearestLookup:
 
 
 @numba.njit(cache=True, nogil=True)
+def _attribute_bound(en, theta, e_lo, e_hi, e_period, e_w, e_ang):
+    """A lower bound on the turning-key attribute cost of entry ``en`` at rotation theta:
+    the turned model angles' distance to the class's bin (the set error wraps at half the
+    period, as in the exact cost)."""
+    per = e_period[en]
+    lo_, hi_ = e_lo[en], e_hi[en]
+    dmin = per
+    for z in range(4):
+        a = e_ang[en, z]
+        if a != a:          # NaN: no more model angles
+            break
+        x = (a - theta) % per
+        if x < 0.0:
+            x += per
+        if lo_ <= x <= hi_:
+            dist = 0.0
+        else:
+            d1 = abs(x - lo_)
+            d1 = min(d1, per - d1)
+            d2 = abs(x - hi_)
+            d2 = min(d2, per - d2)
+            dist = min(d1, d2)
+        if dist < dmin:
+            dmin = dist
+    if dmin > per / 2:
+        dmin = per - dmin
+    return math.log2(e_w[en] * dmin * (1.0 - 1e-12) + 1.0)
+
+
+@numba.njit(cache=True, nogil=True)
+def _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav, total_max, mkind,
+                     prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w,
+                     e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a,
+                     pair_constant, base, budget):
+    """The lower bound of one candidate (see :func:`_bound_kernel`), with early exit."""
+    ntab = len(table)
+    sav = 0.0
+    remaining = total_max
+    lb = base - remaining
+    for k in range(len(order)):
+        m = order[k]
+        ms = maxsav[m]
+        if ms <= 0.0:
+            continue
+        remaining -= ms
+        px = ax + ex_ * rr[m] - ey_ * ri[m]
+        py = ay + ex_ * ri[m] + ey_ * rr[m]
+        ox = max(x0 - px, 0.0, px - x1)
+        oy = max(y0 - py, 0.0, py - y1)
+        e = math.sqrt(ox * ox + oy * oy)
+        ix = min(int((min(max(px, x0), x1) - x0) / h), nx - 1)
+        iy = min(int((min(max(py, y0), y1) - y0) / h), ny - 1)
+        best = s_a
+        # every class of the kind is at least as far as the kind's nearest feature
+        if not prefilter or int(max(e, kgrid[mkind[m], iy, ix] - e) * s * inv_step) < ntab:
+            for en in range(ptr[m], ptr[m + 1]):
+                t = int(max(e, grid[e_class[en], iy, ix] - e) * s * inv_step)
+                if t >= ntab:
+                    continue
+                cost = table[t] + e_fixed[en]
+                if cost >= best:
+                    continue
+                if e_w[en] > 0.0:
+                    cost += _attribute_bound(en, theta, e_lo, e_hi, e_period, e_w, e_ang)
+                if cost < best:
+                    best = cost
+        sv = min(s_a - best - pair_constant, ms)
+        if sv > 0.0:
+            sav += sv
+        lb = base - sav - remaining
+        if lb > budget:
+            break
+    return lb
+
+
+@numba.njit(cache=True, nogil=True)
 def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, maxsav,
-                     ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w, e_ang, grid,
-                     x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a, pair_constant, base,
-                     budget, out):
+                  mkind, prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w,
+                  e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a,
+                  pair_constant, base, budget, out):
     """Lower bounds on the representation size of the candidates of one model pair (i, j).
 
     Candidate q maps data pair (a, b) onto (i, j); model feature m then sits in the data
@@ -259,83 +355,75 @@ def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, m
     exceeds the assignment's size).  Features are visited in ``order``; the loop stops
     once the bound exceeds ``budget`` (the partial bound is still valid).  ``table[k]`` is
     the position cost at distance k / inv_step (monotone, so flooring gives a lower bound).
+    With ``prefilter`` the kind's own grid (``kgrid``, nearest feature of the kind) is read
+    first: when even it is beyond the cap, no class of the kind can save anything.
     """
     total_max = 0.0
     for k in range(len(order)):
         total_max += maxsav[order[k]]
-    ntab = len(table)
     for q in range(len(a_idx)):
         ax, ay = dx[a_idx[q]], dy[a_idx[q]]
         ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
         s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
         theta = model_angle - math.atan2(ey_, ex_)
-        sav = 0.0
-        remaining = total_max
-        lb = base - remaining
-        for k in range(len(order)):
-            m = order[k]
-            ms = maxsav[m]
-            if ms <= 0.0:
-                continue
-            remaining -= ms
-            px = ax + ex_ * rr[m] - ey_ * ri[m]
-            py = ay + ex_ * ri[m] + ey_ * rr[m]
-            ox = max(x0 - px, 0.0, px - x1)
-            oy = max(y0 - py, 0.0, py - y1)
-            e = math.sqrt(ox * ox + oy * oy)
-            ix = int((min(max(px, x0), x1) - x0) / h)
-            iy = int((min(max(py, y0), y1) - y0) / h)
-            if ix >= nx:
-                ix = nx - 1
-            if iy >= ny:
-                iy = ny - 1
-            best = s_a
-            for en in range(ptr[m], ptr[m + 1]):
-                g = grid[e_class[en], iy, ix]
-                d = max(e, g - e) * s
-                t = int(d * inv_step)
-                if t >= ntab:
-                    continue
-                cost = table[t] + e_fixed[en]
-                if cost >= best:
-                    continue
-                if e_w[en] > 0.0:
-                    per = e_period[en]
-                    lo_, hi_ = e_lo[en], e_hi[en]
-                    dmin = per
-                    for z in range(4):
-                        a = e_ang[en, z]
-                        if a != a:          # NaN: no more model angles
-                            break
-                        x = (a - theta) % per
-                        if x < 0.0:
-                            x += per
-                        if lo_ <= x <= hi_:
-                            dist = 0.0
-                        else:
-                            d1 = abs(x - lo_)
-                            d1 = min(d1, per - d1)
-                            d2 = abs(x - hi_)
-                            d2 = min(d2, per - d2)
-                            dist = min(d1, d2)
-                        if dist < dmin:
-                            dmin = dist
-                    # the set error wraps at half the period in the exact cost too
-                    if dmin > per / 2:
-                        dmin = per - dmin
-                    cost += math.log2(e_w[en] * dmin * (1.0 - 1e-12) + 1.0)
-                if cost < best:
-                    best = cost
-            sv = s_a - best - pair_constant
-            if sv > ms:
-                sv = ms
-            if sv > 0.0:
-                sav += sv
-            lb = base - sav - remaining
-            if lb > budget:
-                break
-        out[q] = lb
+        out[q] = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
+                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
+                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
+                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
 
+
+@numba.njit(cache=True, nogil=True)
+def _scan_kernel(start, stop, pair_i, pair_j, mzx, mzy, mkind, n_kinds, dp_ptr, dp_a, dp_b,
+                 dx, dy, order, pair_order, maxsav, prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi,
+                 e_period, e_w, e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step,
+                 s_a, pair_constant, base, budget, out_k, out_a, out_b, out_lb):
+    """Bound every candidate of the model pairs ``start:stop`` (in search order) and keep
+    those whose bound does not exceed ``budget``; stops early when the output is full.
+    Returns (next model pair, survivors kept, candidates met)."""
+    total_max = 0.0
+    for k in range(len(order)):
+        total_max += maxsav[order[k]]
+    M = len(mzx)
+    rr = np.empty(M)
+    ri = np.empty(M)
+    kept = 0
+    met = 0
+    cap = len(out_k)
+    for pos in range(start, stop):
+        i, j = pair_i[pos], pair_j[pos]
+        key = mkind[i] * n_kinds + mkind[j]
+        q0, q1 = dp_ptr[key], dp_ptr[key + 1]
+        if kept + (q1 - q0) > cap:
+            return pos, kept, met
+        bx, by = mzx[j] - mzx[i], mzy[j] - mzy[i]
+        bb = bx * bx + by * by
+        for m in range(M):          # r_m = (x_m - x_i) / (x_j - x_i), complex division
+            cx, cy = mzx[m] - mzx[i], mzy[m] - mzy[i]
+            rr[m] = (cx * bx + cy * by) / bb
+            ri[m] = (cy * bx - cx * by) / bb
+        model_len = math.sqrt(bb)
+        model_angle = math.atan2(by, bx)
+        if pair_order:
+            # features far from the pair (in baseline units) first: they move most
+            reach = np.empty(M)
+            for m in range(M):
+                reach[m] = -((rr[m] - 0.5) ** 2 + ri[m] ** 2)
+            order = np.argsort(reach)
+        met += q1 - q0
+        for q in range(q0, q1):
+            a, b = dp_a[q], dp_b[q]
+            ax, ay = dx[a], dy[a]
+            ex_, ey_ = dx[b] - ax, dy[b] - ay
+            s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
+            theta = model_angle - math.atan2(ey_, ex_)
+            lb = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
+                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
+                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
+                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
+            if lb <= budget:
+                out_k[kept], out_a[kept], out_b[kept], out_lb[kept] = pos, a, b, lb
+                kept += 1
+    return stop, kept, met
 
 
 class _Bounder:
@@ -359,6 +447,11 @@ class _Bounder:
         step = p.d_cap / self.TABLE_SIZE
         self.inv_step = 1.0 / step
         self.table = p.position_cost(np.arange(self.TABLE_SIZE) * step) * (1 - 1e-12)
+        self.mzx = np.ascontiguousarray(p.model.xy[:, 0])
+        self.mzy = np.ascontiguousarray(p.model.xy[:, 1])
+        self._pairs: tuple[np.ndarray, np.ndarray] | None = None
+        #: Visit features far from each model pair first (else far from the centroid).
+        self.pair_order = True
 
     def bounds(self, k: int, sel: np.ndarray, budget: float,
                order: np.ndarray | None = None) -> np.ndarray:
@@ -373,9 +466,34 @@ class _Bounder:
         _bound_kernel(c.aa[sel], c.bb[sel], self.dx, self.dy,
                       np.ascontiguousarray(r.real), np.ascontiguousarray(r.imag),
                       float(abs(base_vec)), float(np.angle(base_vec)),
-                      self.order if order is None else order, self.maxsav,
-                      L.ptr, L.e_class, L.e_fixed, L.e_lo, L.e_hi, L.e_period, L.e_w,
-                      L.e_ang, L.grid, L.x0, L.y0, L.x1, L.y1, L.h, L.nx, L.ny,
-                      self.table, self.inv_step, p.s_a, p.pair_constant, p.no_match_bits,
-                      float(budget), out)
+                      self.order if order is None else order, self.maxsav, p.mkind,
+                      L.prefilter, L.kgrid, *self._lookup_args(), float(budget), out)
         return out
+        return out
+
+    def _lookup_args(self) -> tuple:
+        p, L = self.p, self.lookup
+        return (L.ptr, L.e_class, L.e_fixed, L.e_lo, L.e_hi, L.e_period, L.e_w, L.e_ang,
+                L.grid, L.x0, L.y0, L.x1, L.y1, L.h, L.nx, L.ny, self.table, self.inv_step,
+                p.s_a, p.pair_constant, p.no_match_bits)
+
+    def scan(self, start: int, stop: int, budget: float, capacity: int = 1 << 16
+             ) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+        """Bound every candidate of model pairs ``start:stop`` of the search order (no
+        restrictions on T); returns (next pair, pair positions, data a, data b, bounds,
+        candidates met) of those whose bound does not exceed ``budget``."""
+        p, L, c = self.p, self.lookup, self.cands
+        if self._pairs is None:
+            self._pairs = (np.ascontiguousarray(c.ii[c.pair_order]),
+                           np.ascontiguousarray(c.jj[c.pair_order]))
+        out_k = np.empty(capacity, dtype=np.int64)
+        out_a = np.empty(capacity, dtype=np.int64)
+        out_b = np.empty(capacity, dtype=np.int64)
+        out_lb = np.empty(capacity)
+        nxt, kept, met = _scan_kernel(
+            start, stop, self._pairs[0], self._pairs[1], self.mzx, self.mzy, p.mkind,
+            c.n_kinds, c.dp_ptr, c.dp_a, c.dp_b, self.dx, self.dy, self.order,
+            self.pair_order, self.maxsav,
+            L.prefilter, L.kgrid, *self._lookup_args(), float(budget),
+            out_k, out_a, out_b, out_lb)
+        return (int(nxt), out_k[:kept], out_a[:kept], out_b[:kept], out_lb[:kept], int(met))

@@ -101,7 +101,7 @@ class _Incumbent:
         self.zt: tuple[complex, complex] | None = None
         self.budget = p.no_match_bits
         self.assignments = 0
-        self.done: set[tuple[int, int]] = set()
+        self.done: set[tuple[int, int, int]] = set()
 
     def offer(self, z: complex, t: complex) -> None:
         """Evaluate one candidate exactly; keep it if it beats the best so far."""
@@ -110,6 +110,14 @@ class _Incumbent:
         if bits is not None and bits < self.bits:
             self.bits, self.zt = bits, (z, t)
             self.budget = bits
+
+    def offer_pair(self, cands: _Candidates, k: int, a: int, b: int) -> None:
+        """Evaluate candidate (model pair k, data pair (a, b)) unless already done."""
+        if (k, a, b) in self.done:
+            return
+        p = self.p
+        z = complex(cands.dm[k] / (p.dz[b] - p.dz[a]))
+        self.offer(z, complex(p.mz[cands.ii[k]] - z * p.dz[a]))
 
 
 def _seed(inc: _Incumbent, bounder: _Bounder, cands: _Candidates) -> None:
@@ -125,8 +133,54 @@ def _seed(inc: _Incumbent, bounder: _Bounder, cands: _Candidates) -> None:
     for lb, k, q, zz, tt in seeds[:16]:
         if lb > inc.budget + _EPS:
             break
-        inc.done.add((k, q))
+        inc.done.add((k, int(cands.aa[q]), int(cands.bb[q])))
         inc.offer(complex(zz), complex(tt))
+
+
+def _scan_restricted(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
+                     deadline: _Deadline) -> tuple[int, bool]:
+    """Every model pair, longest first, candidates restricted by bounds on T."""
+    n_cand = 0
+    for k in cands.pair_order:
+        if deadline.expired():
+            return n_cand, False
+        sel, z, t = cands.for_model_pair(k)
+        n_cand += len(z)
+        if len(z) == 0:
+            continue
+        lb = bounder.bounds(k, sel, inc.budget + _EPS)
+        live = np.flatnonzero(lb <= inc.budget + _EPS)
+        for q in live[np.argsort(lb[live], kind="stable")]:
+            if lb[q] > inc.budget + _EPS:
+                break
+            if (int(k), int(cands.aa[sel[q]]), int(cands.bb[sel[q]])) not in inc.done:
+                inc.offer(complex(z[q]), complex(t[q]))
+    return n_cand, True
+
+
+#: Candidates bounded per call of the scan kernel (a call between two deadline checks).
+SCAN_CHUNK = 400_000
+
+
+def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
+              deadline: _Deadline) -> tuple[int, bool]:
+    """Every model pair, longest first, in the numba scan kernel; survivors (bound within
+    the budget) are evaluated exactly, best bound first, after each chunk."""
+    n_pairs = len(cands.ii)
+    per_pair = max(1, len(cands.aa) // max(1, cands.n_kinds ** 2))
+    chunk = max(1, SCAN_CHUNK // per_pair)
+    pos = n_cand = 0
+    while pos < n_pairs:
+        if deadline.expired():
+            return n_cand, False
+        pos, ks, aa, bb, lb, met = bounder.scan(pos, min(pos + chunk, n_pairs),
+                                                inc.budget + _EPS)
+        n_cand += met
+        for q in np.argsort(lb, kind="stable"):
+            if lb[q] > inc.budget + _EPS:
+                break
+            inc.offer_pair(cands, int(cands.pair_order[ks[q]]), int(aa[q]), int(bb[q]))
+    return n_cand, True
 
 
 def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = None,
@@ -139,23 +193,9 @@ def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = No
         demand = (p.no_match_bits - inc.budget) / max(float(bounder.maxsav.sum()), 1e-12)
         if demand < CLASS_SPLIT_MAX_DEMAND:
             bounder = _Bounder(p, cands, True)
-    # then every model pair, longest first; only candidates whose bound beats the budget
-    n_cand = 0
-    for k in cands.pair_order:
-        if deadline.expired():
-            return _Found(inc.bits, inc.zt, n_cand, inc.assignments, complete=False)
-        sel, z, t = cands.for_model_pair(k)
-        n_cand += len(z)
-        if len(z) == 0:
-            continue
-        lb = bounder.bounds(k, sel, inc.budget + _EPS)
-        live = np.flatnonzero(lb <= inc.budget + _EPS)
-        for q in live[np.argsort(lb[live], kind="stable")]:
-            if lb[q] > inc.budget + _EPS:
-                break
-            if (int(k), int(sel[q])) not in inc.done:
-                inc.offer(complex(z[q]), complex(t[q]))
-    return _Found(inc.bits, inc.zt, n_cand, inc.assignments)
+    scan = _scan_restricted if cands.restricted else _scan_all
+    n_cand, complete = scan(inc, bounder, cands, deadline)
+    return _Found(inc.bits, inc.zt, n_cand, inc.assignments, complete=complete)
 
 
 def _search_approximate(p: _Problem, cands: _Candidates, prescreen: int, features: int,
