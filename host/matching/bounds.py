@@ -374,8 +374,8 @@ def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, m
 
 @numba.njit(cache=True, nogil=True)
 def _scan_kernel(start, stop, pair_i, pair_j, mzx, mzy, mkind, n_kinds, dp_ptr, dp_a, dp_b,
-                 dx, dy, order, pair_order, maxsav, prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi,
-                 e_period, e_w, e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step,
+                 dx, dy, order, pair_order, maxsav, prefilter, kgrid, ptr, e_class, e_fixed,
+                 e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step,
                  s_a, pair_constant, base, budget, out_k, out_a, out_b, out_lb):
     """Bound every candidate of the model pairs ``start:stop`` (in search order) and keep
     those whose bound does not exceed ``budget``; stops early when the output is full.

@@ -12,6 +12,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+import numba
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
@@ -134,6 +135,36 @@ class _Attributes:
             lacks = np.isnan(a).all(axis=1)[:, None] | np.isnan(b).all(axis=1)[None, :]
             self.groups.append((np.where(ok, diff, 0.0), ok, np.isnan(a)[:, None, :],
                                 np.isnan(b)[None, :, :], lacks, wg))
+        self._pack()
+
+    def _pack(self) -> None:
+        """The same terms as dense arrays for :func:`_cost_kernel` (angle sets padded to
+        the largest set: padded model angles count as lacking, padded pairs as invalid)."""
+        M, N = self.fixed.shape
+        lc = self.cols["length"]
+        self.len_a = np.ascontiguousarray(self.A[:, lc])
+        self.len_b = np.ascontiguousarray(self.B[:, lc])
+        self.len_w = np.array([self.w[c] for c in lc], dtype=float)
+        nt = len(self.turning)
+        self.t_diff = np.zeros((nt, M, N))
+        self.t_ok = np.zeros((nt, M, N), dtype=np.bool_)
+        self.t_per = np.array([t[1] for t in self.turning], dtype=float)
+        self.t_w = np.array([t[2] for t in self.turning], dtype=float)
+        for q, (diff, _, _, ok) in enumerate(self.turning):
+            self.t_diff[q], self.t_ok[q] = diff, ok
+        ng = len(self.groups)
+        K = max([g[0].shape[2] for g in self.groups], default=0)
+        self.g_diff = np.zeros((ng, M, N, K, K))
+        self.g_ok = np.zeros((ng, M, N, K, K), dtype=np.bool_)
+        self.g_anan = np.ones((ng, M, K), dtype=np.bool_)
+        self.g_bnan = np.ones((ng, N, K), dtype=np.bool_)
+        self.g_lacks = np.zeros((ng, M, N), dtype=np.bool_)
+        self.g_w = np.array([g[5] for g in self.groups], dtype=float)
+        for q, (diff, ok, a_nan, b_nan, lacks, _) in enumerate(self.groups):
+            k = diff.shape[2]
+            self.g_diff[q, :, :, :k, :k], self.g_ok[q, :, :, :k, :k] = diff, ok
+            self.g_anan[q, :, :k], self.g_bnan[q, :, :k] = a_nan[:, 0], b_nan[0]
+            self.g_lacks[q] = lacks
 
     def cost(self, s: float, theta: float) -> np.ndarray:
         """The (M, N) sum over attributes of log2(w_j E_j + 1) under (s, theta)."""
@@ -221,6 +252,20 @@ class _Problem:
 
     def cost_matrix(self, z: complex, t: complex) -> np.ndarray:
         """Pair costs min(S_p, S_a) for the transform x' = z u + t (capped; kinds respected)."""
+        at = self.attrs
+        if at is None:
+            return self.cost_matrix_numpy(z, t)
+        out = np.empty((self.M, self.N))
+        _cost_kernel(self.mz.real.copy(), self.mz.imag.copy(), self.dz.real.copy(),
+                     self.dz.imag.copy(), z.real, z.imag, t.real, t.imag, self.same_kind,
+                     self.criterion == "mrm", self.s_a, self.d_cap, self.pair_constant,
+                     at.fixed, at.len_a, at.len_b, at.len_w, at.t_diff, at.t_ok, at.t_per,
+                     at.t_w, at.g_diff, at.g_ok, at.g_anan, at.g_bnan, at.g_lacks, at.g_w,
+                     out)
+        return out
+
+    def cost_matrix_numpy(self, z: complex, t: complex) -> np.ndarray:
+        """:meth:`cost_matrix` in NumPy (the reference for the numba kernel)."""
         mapped = z * self.dz + t
         dist = np.abs(mapped[None, :] - self.mz[:, None])
         c = self.position_cost(dist) + self.pair_constant
@@ -236,6 +281,68 @@ class _Problem:
         keep = costs[rows, cols] < self.s_a
         rows, cols = rows[keep], cols[keep]
         return _bits(self, costs, rows, cols), rows, cols
+
+
+@numba.njit(cache=True, nogil=True)
+def _wrap1(x: float, period: float) -> float:
+    return x - period * np.rint(x / period)
+
+
+@numba.njit(cache=True, nogil=True)
+def _group_error(g, m, n, theta, g_diff, g_ok, g_anan, g_bnan):
+    """Half the sum, both ways, of each angle's distance to the other set's nearest."""
+    K = g_diff.shape[3]
+    err = 0.0
+    for qa in range(K):
+        if g_anan[g, m, qa]:
+            continue
+        best = np.inf
+        for qb in range(K):
+            if g_ok[g, m, n, qa, qb]:
+                best = min(best, abs(_wrap1(g_diff[g, m, n, qa, qb] - theta, 2 * np.pi)))
+        err += best
+    for qb in range(K):
+        if g_bnan[g, n, qb]:
+            continue
+        best = np.inf
+        for qa in range(K):
+            if g_ok[g, m, n, qa, qb]:
+                best = min(best, abs(_wrap1(g_diff[g, m, n, qa, qb] - theta, 2 * np.pi)))
+        err += best
+    return 0.5 * err
+
+
+@numba.njit(cache=True, nogil=True)
+def _cost_kernel(mx, my, dx, dy, zr, zi, tr, ti, same_kind, mrm, s_a, d_cap, pair_constant,
+                 fixed, len_a, len_b, len_w, t_diff, t_ok, t_per, t_w, g_diff, g_ok, g_anan,
+                 g_bnan, g_lacks, g_w, out):
+    """The capped pair costs of :meth:`_Problem.cost_matrix_numpy`, term for term."""
+    M, N = len(mx), len(dx)
+    s = math.sqrt(zr * zr + zi * zi)
+    theta = math.atan2(zi, zr)
+    for n in range(N):
+        px = zr * dx[n] - zi * dy[n] + tr
+        py = zr * dy[n] + zi * dx[n] + ti
+        for m in range(M):
+            if not same_kind[m, n]:
+                out[m, n] = s_a
+                continue
+            dist = math.hypot(px - mx[m], py - my[m])
+            c = math.log2(dist + 1.0) if mrm else s_a * (dist / d_cap) ** 2
+            c += pair_constant + fixed[m, n]
+            for q in range(len(len_w)):
+                v = len_w[q] * abs(len_a[m, q] - s * len_b[n, q]) + 1.0
+                if v == v:
+                    c += math.log2(v)
+            for q in range(len(t_w)):
+                if t_ok[q, m, n]:
+                    c += math.log2(t_w[q] * abs(_wrap1(t_diff[q, m, n] - theta, t_per[q]))
+                                   + 1.0)
+            for g in range(len(g_w)):
+                if not g_lacks[g, m, n]:
+                    c += math.log2(g_w[g] * _group_error(g, m, n, theta, g_diff, g_ok,
+                                                         g_anan, g_bnan) + 1.0)
+            out[m, n] = min(c, s_a)
 
 
 def _bits(problem: _Problem, costs: np.ndarray, rows: Any, cols: Any) -> float:
