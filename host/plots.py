@@ -167,35 +167,96 @@ def fitness_picture(run: Any, path: str | os.PathLike) -> None:
     save_figure(fig, path, dpi=90)
 
 
+#: Colour-blind-safe colours (Okabe and Ito) for the instances of a match picture.
+MATCH_COLOURS = ("#D55E00", "#0072B2", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
+
+
+def _model_outline(model: Any) -> list[tuple[int, int]]:
+    """Index pairs to draw the model by: its recorded graph links, else its convex hull."""
+    links = getattr(model, "links", None)
+    if links is not None and len(links):
+        return [(int(a), int(b)) for a, b in links]
+    if len(model.xy) < 3:
+        return [(0, 1)] if len(model.xy) == 2 else []
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = ConvexHull(model.xy).vertices
+    except QhullError:                      # collinear: one segment end to end
+        order = np.lexsort((model.xy[:, 1], model.xy[:, 0]))
+        return [(int(order[0]), int(order[-1]))]
+    return [(int(hull[k]), int(hull[(k + 1) % len(hull)])) for k in range(len(hull))]
+
+
 def match_picture(path: str | os.PathLike, model: Any, scene: Any, matches: Sequence[Any], *,
                   scene_image: np.ndarray | None = None, title: str | None = None) -> None:
-    """The scene's features (and image) with the model mapped onto it by each match.
+    """The scene's features (and image) with the model placed on it by each match.
 
-    Model features are placed by the inverse of each match's transform and matched pairs
-    are joined, as in the 1989 report's figures of matches.
+    Model features are placed by the inverse of each match's transform and drawn along
+    the model's graph links (``model.links``, e.g. a skeleton graph's node-branch
+    incidences) or, without links, its convex hull; each matched pair is joined by a
+    thick line, as in the 1989 report's figures of matches.  The title gives each
+    instance's size in bits and transform.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write (atomically).
+    model, scene : host.matching.mrm.FeatureSet
+    matches : sequence of host.matching.mrm.Match
+    scene_image : numpy.ndarray, optional
+        Drawn under the features (grey).
+    title : str, optional
+        Replaces the first title line.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from host.matching.mrm import FeatureSet, match
+    >>> fs = FeatureSet([[0, 0], [10, 0], [10, 5], [0, 5]])
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "m.png"
+    >>> match_picture(out, fs, fs, [match(fs, fs)]); out.read_bytes()[:4]
+    b'\x89PNG'
     """
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=(7.5, 7.5))
     if scene_image is not None:
-        ax.imshow(scene_image, cmap="gray", alpha=0.6)
-    kinds = sorted(set(scene.kinds))
+        ax.imshow(scene_image, cmap="gray", alpha=0.5)
     markers = ["o", "s", "^", "D"]
-    for k, kind in enumerate(kinds):
+    for k, kind in enumerate(sorted(set(scene.kinds))):
         sel = np.array([x == kind for x in scene.kinds])
-        ax.scatter(scene.xy[sel, 0], scene.xy[sel, 1], s=14, c="tab:blue",
-                   marker=markers[k % 4], label=f"scene {kind}", alpha=0.7)
-    colours = ["tab:red", "tab:orange", "tab:green", "tab:purple"]
+        ax.scatter(scene.xy[sel, 0], scene.xy[sel, 1], s=16, c="#333333",
+                   marker=markers[k % 4], label=f"scene {kind}", alpha=0.8, zorder=3)
+    outline = _model_outline(model)
+    lines = []
     for n, m in enumerate(matches):
+        c = MATCH_COLOURS[n % len(MATCH_COLOURS)]
         placed = m.transform.inverse().apply(model.xy)
-        c = colours[n % len(colours)]
-        ax.scatter(placed[:, 0], placed[:, 1], s=40, facecolors="none", edgecolors=c,
-                   label=f"model, instance {n + 1} ({m.bits:.1f} bits)")
-        for a, b in m.pairs:
-            ax.plot([placed[a, 0], scene.xy[b, 0]], [placed[a, 1], scene.xy[b, 1]], c=c,
-                    lw=1)
+        for q, (a, b) in enumerate(outline):
+            ax.plot(placed[[a, b], 0], placed[[a, b], 1], "-", c=c, lw=1.5, alpha=0.9,
+                    zorder=2, label=f"model outline, instance {n + 1}" if q == 0 else None)
+        ax.scatter(placed[:, 0], placed[:, 1], s=46, facecolors="none", edgecolors=c,
+                   linewidths=1.5, zorder=4, label=f"model features, instance {n + 1}")
+        for q, (a, b) in enumerate(m.pairs):
+            ax.plot([placed[a, 0], scene.xy[b, 0]], [placed[a, 1], scene.xy[b, 1]], "-",
+                    c="#F0E442", lw=3.5, solid_capstyle="round", zorder=5,
+                    path_effects=_outlined(), label="matched pair" if n == q == 0 else None)
+        T = m.transform
+        lines.append(f"instance {n + 1}: {m.bits:.1f} bits, {m.n_matched} pairs; T: s={T.s:.3f} "
+                     f"theta={np.degrees(T.theta):.1f} deg t=({T.tu:.1f}, {T.tv:.1f})"
+                     + ("" if getattr(m, "complete", True) else " (time limit: best so far)"))
     if scene_image is None:
         ax.invert_yaxis()
     ax.set_aspect("equal")
-    ax.legend(loc="upper right", fontsize=7)
-    ax.set_title(title or "minimum representation match")
+    ax.set_xlabel("x (scene pixels)")
+    ax.set_ylabel("y (scene pixels)")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
+    ax.set_title("\n".join([title or "minimum representation match", *lines]), fontsize=9)
     save_figure(fig, path, dpi=110, tight=True)
+
+
+def _outlined() -> list:
+    """A thin dark outline around a line, so that it stands out on any background."""
+    from matplotlib import patheffects
+
+    return [patheffects.Stroke(linewidth=5.5, foreground="#000000"), patheffects.Normal()]
