@@ -2,7 +2,7 @@
 
     PYTHONPATH=. python bench/fig7.py [--trials 200] [--sweep-trials 50] [--json OUT]
 
-Trials follow design/mrm.md (bench/mrm_trials.py): a random polygon model, a scene by a
+Trials follow the protocol of bench/mrm_trials.py: a random polygon model, a scene by a
 random similarity (any rotation, scale in [0.5, 2], any translation) with position noise
 (sigma = 1 scene unit), 10-35 % of the model's features missing, an overlapping polygon and
 synthetic clutter until at most 42 % of the scene's features are real.  Trial k uses seed k

@@ -1,4 +1,4 @@
-"""Synthetic matching trials after the paper's Fig. 7 protocol (design/mrm.md).
+"""Synthetic matching trials after the Fig. 7 protocol of the 1989 report.
 
 A trial: a random polygon model (vertices: position, number of segments, entering angles;
 segments: midpoint, length, slope); a scene made by a random similarity (any rotation,
