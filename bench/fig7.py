@@ -67,7 +67,7 @@ def run_ransac(model, scene, seed, prior: bool):
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        tf, inliers = ransac((src, dst), SimilarityTransform, min_samples=2,
+        tf, _inliers = ransac((src, dst), SimilarityTransform, min_samples=2,
                              residual_threshold=RESIDUAL, max_trials=RANSAC_TRIALS,
                              is_model_valid=valid if prior else None, rng=seed)
     if tf is None:
@@ -157,7 +157,7 @@ def run_icp(model, scene, seed, starts: int = 12, keep: float = 0.4, iterations:
     cu, ru = _normalise(scene.xy)
     uc = scene.xy[:, 0] + 1j * scene.xy[:, 1]
     best = (math.inf, None)
-    n_keep = max(2, int(round(keep * len(scene))))
+    n_keep = max(2, round(keep * len(scene)))
     for k in range(starts):
         th = 2 * math.pi * k / starts
         z = rm / ru * complex(math.cos(th), math.sin(th))

@@ -131,11 +131,11 @@ def make_trial(seed: int, *, real_fraction: float = 0.42, missing: tuple = (0.1,
     sxy, sattr, skinds = polygon_features(noisy)
     m_total = len(mxy)
     miss = rng.uniform(*missing)
-    keep = np.sort(rng.permutation(m_total)[:max(2, int(round(m_total * (1 - miss))))])
+    keep = np.sort(rng.permutation(m_total)[:max(2, round(m_total * (1 - miss)))])
     real_xy, real_attr = sxy[keep], sattr[keep]
     real_kinds = [skinds[k] for k in keep]
     n_real = len(keep)
-    n_total = int(math.ceil(n_real / real_fraction))
+    n_total = math.ceil(n_real / real_fraction)
     while n_real / n_total > real_fraction + 1e-12:
         n_total += 1
     n_clutter = n_total - n_real
@@ -158,7 +158,7 @@ def make_trial(seed: int, *, real_fraction: float = 0.42, missing: tuple = (0.1,
         if rng.random() < 0.5:
             deg = 2 if rng.random() < 0.7 else 3
             ang = list(rng.uniform(0, 2 * np.pi, deg)) + [np.nan] * (3 - deg)
-            c_attr.append([deg] + ang + [np.nan, np.nan])
+            c_attr.append([deg, *ang, np.nan, np.nan])
             c_kinds.append("vertex")
         else:
             length = float(rng.choice(seg_lengths) * rng.uniform(0.7, 1.3))
