@@ -97,7 +97,7 @@ def test_a_wrong_scale_prior_keeps_the_true_instance_out():
 
 
 def test_bounds_that_exclude_every_transform_are_a_user_error():
-    model, data, T = polygon_scene(5, m=4, clutter=2)
+    model, data, _ = polygon_scene(5, m=4, clutter=2)
     with pytest.raises(UserError, match="no two-on-two transform"):
         match(model, data, translation=((1e6, 1e6 + 1), (1e6, 1e6 + 1)))
 
@@ -126,7 +126,8 @@ def test_refinement_never_increases_the_size(instance):
 
 def test_match_all_finds_successive_instances_at_increasing_size():
     model, data, _ = polygon_scene(7, m=6, clutter=0, sigma=0.0)
-    second = data.xy + [500.0, 0.0] + np.random.default_rng(0).normal(0, 1.0, data.xy.shape)
+    shift = np.array([500.0, 0.0])
+    second = data.xy + shift + np.random.default_rng(0).normal(0, 1.0, data.xy.shape)
     scene = FeatureSet(np.vstack([data.xy, second, [[900.0, 900.0]]]))
     found = match_all(model, scene, 3)
     assert len(found) == 2
