@@ -158,8 +158,9 @@ def _scan_restricted(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
     return n_cand, True
 
 
-#: Candidates bounded per call of the scan kernel (a call between two deadline checks).
-SCAN_CHUNK = 400_000
+#: Wall time aimed at per call of the scan kernel (between two deadline checks), seconds;
+#: the number of model pairs per call adapts to it.
+SCAN_CALL_S = 0.05
 
 
 def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
@@ -167,18 +168,24 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
     """Every model pair, longest first, in the numba scan kernel; survivors (bound within
     the budget) are evaluated exactly, best bound first, after each chunk."""
     n_pairs = len(cands.ii)
-    per_pair = max(1, len(cands.aa) // max(1, cands.n_kinds ** 2))
-    chunk = max(1, SCAN_CHUNK // per_pair)
+    chunk = 1
     pos = n_cand = 0
     while pos < n_pairs:
         if deadline.expired():
             return n_cand, False
+        t0 = time.perf_counter()
+        start = pos
         pos, ks, aa, bb, lb, met = bounder.scan(pos, min(pos + chunk, n_pairs),
                                                 inc.budget + _EPS)
         n_cand += met
-        for q in np.argsort(lb, kind="stable"):
+        took = time.perf_counter() - t0
+        done = max(1, pos - start)
+        chunk = int(min(max(1, done * SCAN_CALL_S / max(took, 1e-6)), 4 * done))
+        for n, q in enumerate(np.argsort(lb, kind="stable")):
             if lb[q] > inc.budget + _EPS:
                 break
+            if n % 64 == 63 and deadline.expired():
+                return n_cand, False
             inc.offer_pair(cands, int(cands.pair_order[ks[q]]), int(aa[q]), int(bb[q]))
     return n_cand, True
 
