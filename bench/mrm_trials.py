@@ -42,15 +42,19 @@ STRATEGIES = {
 
 
 def random_polygon(rng, n_vertices: int, radius: float = 100.0) -> np.ndarray:
-    """A star-shaped simple polygon: sorted angles with a minimum gap, radii in [0.45, 1]."""
-    while True:
+    """A star-shaped simple polygon: sorted angles with a minimum gap, radii in [0.45, 1],
+    every edge longer than 0.15 radius; past 20,000 draws (many vertices: the condition
+    cannot hold beyond about 40) the least edge asked for shrinks to 1.5 radius / n."""
+    for attempt in range(10**9):
         gaps = rng.uniform(0.5, 1.5, n_vertices)
         angles = np.cumsum(gaps) / gaps.sum() * 2 * np.pi + rng.uniform(0, 2 * np.pi)
         r = radius * rng.uniform(0.45, 1.0, n_vertices)
         pts = np.column_stack([r * np.cos(angles), r * np.sin(angles)])
         edges = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
-        if edges.min() > 0.15 * radius:
+        least = 0.15 if attempt < 20_000 else min(0.15, 1.5 / n_vertices)
+        if edges.min() > least * radius:
             return pts
+    raise AssertionError("unreachable")
 
 
 def polygon_features(pts: np.ndarray):
