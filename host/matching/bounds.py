@@ -215,14 +215,16 @@ class _NearestLookup:
         n_kinds = int(max(p.mkind.max(), p.dkind.max())) + 1
         kinds = [(np.flatnonzero(p.dkind == k),) for k in range(n_kinds)]
         self.prefilter = len(classes) > len(np.unique(p.dkind))
-        self._build_grid(p.data.xy, classes + kinds if self.prefilter else classes, cells,
-                         total_cells)
-        self.kgrid = self.grid[len(classes):] if self.prefilter else self.grid[:1]
-        self.grid = self.grid[:len(classes)]
+        grid = self._build_grid(p.data.xy, classes + kinds if self.prefilter else classes,
+                                cells, total_cells)
+        self.kgrid = grid[len(classes):] if self.prefilter else grid[:1]
+        self.grid = grid[:len(classes)]
         self._build_entries(p, classes)
 
-    def _build_grid(self, xy: np.ndarray, classes: list, cells: int, total_cells: int) -> None:
-        """Per class, a lower bound on the distance from each cell to its nearest feature."""
+    def _build_grid(self, xy: np.ndarray, classes: list, cells: int,
+                    total_cells: int) -> np.ndarray:
+        """Per class, a lower bound on the distance from each cell to its nearest feature;
+        sets the cell geometry."""
         from scipy.spatial import cKDTree
 
         # finer grids for few classes, coarser for many: the lookup stays cheap to build
@@ -237,13 +239,14 @@ class _NearestLookup:
         gx = lo[0] + (np.arange(nx) + 0.5) * h
         gy = lo[1] + (np.arange(ny) + 0.5) * h
         centres = np.stack(np.meshgrid(gx, gy), axis=-1).reshape(-1, 2)
-        self.grid = np.full((len(classes), ny, nx), np.inf)
+        grid = np.full((len(classes), ny, nx), np.inf)
         for c, (idx, *_rest) in enumerate(classes):
             if len(idx) == 0:
                 continue            # a kind only the model has: infinitely far
             d, _ = cKDTree(xy[idx]).query(centres)
-            self.grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
+            grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
                                       - 1e-12).reshape(ny, nx)
+        return grid
 
     def _build_entries(self, p: _Problem, classes: list) -> None:
         """Per model feature, its entries: (class, fixed cost, turning bin, model angles)."""
@@ -463,7 +466,8 @@ class _Bounder:
         i, j = c.ii[k], c.jj[k]
         base_vec = p.mz[j] - p.mz[i]
         r = (p.mz - p.mz[i]) / base_vec
-        _bound_kernel(c.aa[sel], c.bb[sel], self.dx, self.dy,
+        kernel: Any = _bound_kernel          # numba's Dispatcher stub takes no arguments
+        kernel(c.aa[sel], c.bb[sel], self.dx, self.dy,
                       np.ascontiguousarray(r.real), np.ascontiguousarray(r.imag),
                       float(abs(base_vec)), float(np.angle(base_vec)),
                       self.order if order is None else order, self.maxsav, p.mkind,
@@ -490,7 +494,8 @@ class _Bounder:
         out_a = np.empty(capacity, dtype=np.int64)
         out_b = np.empty(capacity, dtype=np.int64)
         out_lb = np.empty(capacity)
-        nxt, kept, met = _scan_kernel(
+        kernel: Any = _scan_kernel
+        nxt, kept, met = kernel(
             start, stop, self._pairs[0], self._pairs[1], self.mzx, self.mzy, p.mkind,
             c.n_kinds, c.dp_ptr, c.dp_a, c.dp_b, self.dx, self.dy, self.order,
             self.pair_order, self.maxsav,
