@@ -1,4 +1,4 @@
-"""Synthetic matching trials after the paper's Fig. 7 protocol (design/mrm.md).
+"""Synthetic matching trials after the Fig. 7 protocol of the 1989 report.
 
 A trial: a random polygon model (vertices: position, number of segments, entering angles;
 segments: midpoint, length, slope); a scene made by a random similarity (any rotation,
@@ -42,15 +42,19 @@ STRATEGIES = {
 
 
 def random_polygon(rng, n_vertices: int, radius: float = 100.0) -> np.ndarray:
-    """A star-shaped simple polygon: sorted angles with a minimum gap, radii in [0.45, 1]."""
-    while True:
+    """A star-shaped simple polygon: sorted angles with a minimum gap, radii in [0.45, 1],
+    every edge longer than 0.15 radius; past 20,000 draws (many vertices: the condition
+    cannot hold beyond about 40) the least edge asked for shrinks to 1.5 radius / n."""
+    for attempt in range(10**9):
         gaps = rng.uniform(0.5, 1.5, n_vertices)
         angles = np.cumsum(gaps) / gaps.sum() * 2 * np.pi + rng.uniform(0, 2 * np.pi)
         r = radius * rng.uniform(0.45, 1.0, n_vertices)
         pts = np.column_stack([r * np.cos(angles), r * np.sin(angles)])
         edges = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
-        if edges.min() > 0.15 * radius:
+        least = 0.15 if attempt < 20_000 else min(0.15, 1.5 / n_vertices)
+        if edges.min() > least * radius:
             return pts
+    raise AssertionError("unreachable")
 
 
 def polygon_features(pts: np.ndarray):
@@ -131,11 +135,11 @@ def make_trial(seed: int, *, real_fraction: float = 0.42, missing: tuple = (0.1,
     sxy, sattr, skinds = polygon_features(noisy)
     m_total = len(mxy)
     miss = rng.uniform(*missing)
-    keep = np.sort(rng.permutation(m_total)[:max(2, int(round(m_total * (1 - miss))))])
+    keep = np.sort(rng.permutation(m_total)[:max(2, round(m_total * (1 - miss)))])
     real_xy, real_attr = sxy[keep], sattr[keep]
     real_kinds = [skinds[k] for k in keep]
     n_real = len(keep)
-    n_total = int(math.ceil(n_real / real_fraction))
+    n_total = math.ceil(n_real / real_fraction)
     while n_real / n_total > real_fraction + 1e-12:
         n_total += 1
     n_clutter = n_total - n_real
@@ -158,7 +162,7 @@ def make_trial(seed: int, *, real_fraction: float = 0.42, missing: tuple = (0.1,
         if rng.random() < 0.5:
             deg = 2 if rng.random() < 0.7 else 3
             ang = list(rng.uniform(0, 2 * np.pi, deg)) + [np.nan] * (3 - deg)
-            c_attr.append([deg] + ang + [np.nan, np.nan])
+            c_attr.append([deg, *ang, np.nan, np.nan])
             c_kinds.append("vertex")
         else:
             length = float(rng.choice(seg_lengths) * rng.uniform(0.7, 1.3))

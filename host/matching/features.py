@@ -28,9 +28,10 @@ MAX_DEGREE = 4
 #: Attribute columns: nodes/vertices use degree and entering angles (a set), branches/
 #: segments length and slope.
 ATTRIBUTES = (
-    (Attribute("degree", "plain", 4.0),)
-    + tuple(Attribute(f"enter{k}", "angle", 6.0, "entering") for k in range(MAX_DEGREE))
-    + (Attribute("length", "length", 0.3), Attribute("slope", "slope", 6.0))
+    Attribute("degree", "plain", 4.0),
+    *(Attribute(f"enter{k}", "angle", 6.0, "entering") for k in range(MAX_DEGREE)),
+    Attribute("length", "length", 0.3),
+    Attribute("slope", "slope", 6.0),
 )
 _NCOL = len(ATTRIBUTES)
 _EIGHT = np.ones((3, 3), dtype=bool)
@@ -78,13 +79,37 @@ def threshold(image, *, dark: bool = True, level: float | None = None) -> np.nda
     return img < level if dark else img > level
 
 
-def _default_skeletonize():
+#: The largest array (PEs) the emulator runs; wider images run in column strips.
+MAX_PES = 8192
+
+
+def default_pes(width: int) -> int:
+    """The PE count used for an image ``width`` pixels wide: the width rounded up to a
+    multiple of 8, at most :data:`MAX_PES` (a wider image runs in column strips).
+
+    Parameters
+    ----------
+    width : int
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> default_pes(300), default_pes(9000)
+    (304, 8192)
+    """
+    return int(min(MAX_PES, max(8, math.ceil(width / 8) * 8)))
+
+
+def _default_skeletonize(pes: int | None = None):
     from host import morphology
 
     def on_the_array(plane):
         fn = getattr(morphology, "skeletonize", None) or morphology.thin
-        pes = max(8, int(math.ceil(plane.shape[1] / 8)) * 8)
-        return np.asarray(fn(plane, pes=pes), dtype=bool)
+        n = default_pes(plane.shape[1]) if pes is None else pes
+        return np.asarray(fn(plane, pes=n), dtype=bool)
 
     return on_the_array
 
@@ -134,8 +159,8 @@ def skeleton_graph(skeleton, *, min_branch: float = 4.0) -> SkeletonGraph:
                 end = a if degree[a] == 1 else b
                 # delete the spur's pixels and its end pixel, not the junction it hangs from
                 ex, ey = graph.nodes[end]
-                for x, y in list(path[1:-1]) + [(ex, ey)]:
-                    skel[int(round(y)), int(round(x))] = False
+                for x, y in [*list(path[1:-1]), (ex, ey)]:
+                    skel[round(y), round(x)] = False
                 removed = True
         if removed:
             from skimage.morphology import thin
@@ -159,14 +184,14 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
     node_of = -np.ones(skel.shape, dtype=np.int64)
     if nj:
         cents = ndimage.center_of_mass(junction, jlab, range(1, nj + 1))
-        for k, (cy, cx) in enumerate(cents):
+        for cy, cx in cents:
             nodes.append((cx, cy))
         node_of[junction] = jlab[junction] - 1
     for y, x in zip(*np.nonzero(end)):
         node_of[y, x] = len(nodes)
         nodes.append((float(x), float(y)))
     body = skel & ~junction
-    blab, nb_ = ndimage.label(body, structure=_EIGHT)
+    blab, _ = ndimage.label(body, structure=_EIGHT)
     branches = []
     h, w = skel.shape
     objects = ndimage.find_objects(blab)
@@ -177,7 +202,7 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
         ys, xs = ys + sl[0].start, xs + sl[1].start
         pix = set(zip(xs.tolist(), ys.tolist()))
         # the branch's own ends: pixels with at most one neighbour inside the branch
-        def inside_neighbours(p):
+        def inside_neighbours(p, pix=pix):
             x, y = p
             return [(x + dx, y + dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1)
                     if (dx or dy) and (x + dx, y + dy) in pix]
@@ -245,7 +270,7 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
     path length, slope of the chord)."""
     nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
     xy, rows, kinds = [], [], []
-    enter = [[] for _ in range(len(nodes))]
+    enter: list[list[float]] = [[] for _ in range(len(nodes))]
     for a, b, path in branches:
         path = np.asarray(path, dtype=float)
         for node, p in ((a, path), (b, path[::-1])):
@@ -263,6 +288,7 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
         xy.append((x, y))
         rows.append(row)
         kinds.append(node_kind)
+    links = []
     for a, b, path in branches:
         path = np.asarray(path, dtype=float)
         seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
@@ -276,31 +302,38 @@ def graph_features(nodes, branches, *, node_kind: str = "node",
         mid = path[k - 1] + f * (path[k] - path[k - 1])
         chord = path[-1] - path[0]
         slope = math.atan2(chord[1], chord[0]) % np.pi if np.hypot(*chord) > 0 else np.nan
+        links += [(int(a), len(xy)), (int(b), len(xy))]
         xy.append(tuple(mid))
         rows.append([np.nan] * (1 + MAX_DEGREE) + [total, slope])
         kinds.append(branch_kind)
-    return _feature_set(xy, rows, kinds)
+    return _feature_set(xy, rows, kinds, links)
 
 
-def _feature_set(xy, rows, kinds) -> FeatureSet:
+def _feature_set(xy, rows, kinds, links=()) -> FeatureSet:
+    """The feature set, coincident features dropped; ``links`` (index pairs into xy, the
+    graph's node-branch incidences) are kept where both ends survive."""
     xy = np.array(xy, dtype=float).reshape(-1, 2)
     rows = np.array(rows, dtype=float).reshape(-1, _NCOL)
     # coincident features are ambiguous for matching: keep the first of each position
     _, first = np.unique(np.round(xy, 6), axis=0, return_index=True)
     keep = np.sort(first)
+    new = np.full(len(xy), -1, dtype=np.int64)
+    new[keep] = np.arange(len(keep))
     xy, rows = xy[keep], rows[keep]
     kinds = [kinds[k] for k in keep]
     if len(xy) == 0:
         return FeatureSet(np.zeros((0, 2)), attributes=np.zeros((0, _NCOL)), kinds=[],
                           attribute_info=ATTRIBUTES, _check_columns=False)
-    return FeatureSet(xy, attributes=rows, kinds=kinds, attribute_info=ATTRIBUTES,
-                      _check_columns=False)
+    fs = FeatureSet(xy, attributes=rows, kinds=kinds, attribute_info=ATTRIBUTES,
+                    _check_columns=False)
+    kept = new[np.asarray(links, dtype=np.int64).reshape(-1, 2)]
+    return fs.with_links(kept[(kept >= 0).all(axis=1)])
 
 
 def skeleton_features(image, *, skeletonize=None, dark: bool = True,
                       level: float | None = None, min_area: int = 20,
                       min_branch: float = 4.0, smooth: float = 1.0,
-                      return_graph: bool = False):
+                      return_graph: bool = False, pes: int | None = None):
     """Skeleton-based attributed graph features of a grey-level image.
 
     Parameters
@@ -322,6 +355,9 @@ def skeleton_features(image, *, skeletonize=None, dark: bool = True,
         Gaussian sigma before the threshold (0: none).
     return_graph : bool
         Also return the :class:`SkeletonGraph`.
+    pes : int, optional
+        PEs of the emulated array for the default skeletoniser (default
+        :func:`default_pes` of the width; an image wider than the array runs in strips).
 
     Returns
     -------
@@ -338,7 +374,7 @@ def skeleton_features(image, *, skeletonize=None, dark: bool = True,
         remove_small_objects(plane, min_size=min_area)
     plane = remove_small_holes(plane, max_size=min_area) if _has_max_size() else \
         remove_small_holes(plane, area_threshold=min_area)
-    skel_fn = skeletonize or _default_skeletonize()
+    skel_fn = skeletonize or _default_skeletonize(pes)
     skel = np.asarray(skel_fn(plane), dtype=bool)
     if skel.shape != plane.shape:
         raise UserError(f"the skeletoniser returned shape {skel.shape} for a "
@@ -392,7 +428,7 @@ def edge_features(image, *, sigma: float = 2.0, line_length: int = 15, line_gap:
     ncl = int(cl.max()) + 1 if len(cl) else 0
     nodes = np.array([ends[cl == k].mean(axis=0) for k in range(ncl)]).reshape(-1, 2)
     branches = []
-    for k, s in enumerate(segs):
+    for k, _s in enumerate(segs):
         a, b = int(cl[2 * k]), int(cl[2 * k + 1])
         if a == b:
             continue
@@ -408,7 +444,7 @@ def _merge_collinear(segs: np.ndarray, tol: float) -> np.ndarray:
         return segs
     length = np.hypot(segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1])
     order = np.argsort(-length)
-    kept = []
+    kept: list[int] = []
     for k in order:
         p0, p1 = segs[k, :2], segs[k, 2:]
         dup = False
