@@ -162,7 +162,7 @@ def test_covering_puts_members_on_the_uncovered_messages_of_the_target_class():
     (dict(population=20, offspring=6, crowding=True, crowding_factor=4), "too small"),
     (dict(offspring=3), "even"),
     (dict(mutation_rate=1.5), "outside 0..1"),
-    (dict(generations=-1), "negative"),
+    (dict(generations=-1), "generations -1 is outside"),
     (dict(shift="sideways"), "shift"),
     (dict(target_class=2), "target_class"),
     (dict(population=20, offspring=2, covering=3), "covering"),

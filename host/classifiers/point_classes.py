@@ -221,7 +221,7 @@ def a_or_b(n_per_class: int, *, shape=(64, 64), seed: int = 0, share_a: float = 
     if min(rows, cols) < 24:
         raise UserError(f"a_or_b: shape {rows}x{cols} is too small (24x24 at least)")
     rng = np.random.default_rng(seed)
-    n_a = min(n - 1, max(1, int(round(n * share_a)))) if n > 1 else 1
+    n_a = min(n - 1, max(1, round(n * share_a))) if n > 1 else 1
     n_b = max(1, n - n_a)
     conf, rest = _confusable_offsets()
     pts, labels, crit = [], [], []
@@ -232,13 +232,19 @@ def a_or_b(n_per_class: int, *, shape=(64, 64), seed: int = 0, share_a: float = 
         return [(x0, y0), (x0 + dx, y0 + dy)]
 
     for _ in range(n_a):
-        pts.append(place(0, int(rng.integers(2, 16)))); labels.append(1); crit.append("A")
+        pts.append(place(0, int(rng.integers(2, 16))))
+        labels.append(1)
+        crit.append("A")
     for _ in range(n_b):
-        pts.append(place(int(rng.integers(2, 16)), 0)); labels.append(1); crit.append("B")
+        pts.append(place(int(rng.integers(2, 16)), 0))
+        labels.append(1)
+        crit.append("B")
     for _ in range(n):
         pool = conf if rng.random() < confusable else rest
         dx, dy = pool[int(rng.integers(len(pool)))]
-        pts.append(place(dx, dy)); labels.append(0); crit.append("none")
+        pts.append(place(dx, dy))
+        labels.append(0)
+        crit.append("none")
     return _shuffle(rng, pts, labels, crit, "a_or_b", (rows, cols))
 
 
@@ -383,7 +389,8 @@ def messages_for_images(classes: ImageClasses, *, source: str = "auto",
     return out
 
 
-def messages_of_order(image_messages_list: list[list[str]], order: int) -> tuple[list[str], list[int]]:
+def messages_of_order(image_messages_list: list[list[str]],
+                      order: int) -> tuple[list[str], list[int]]:
     """The ``order``-th message (1-based) of every image that has one, and those images'
     indices."""
     if order < 1:
