@@ -129,6 +129,7 @@ def fitness(classifier: str, messages) -> float:
     message and 40 of a class-0 one (j's last bit and the class bit differ):
     3 * 42 + (3 * 42 + 3 * 40) / 6 = 167.
 
+    >>> from host.classifiers.messages import SEED_ORDER1_MESSAGES
     >>> fitness("#" * 14 + "1" + "#" * 26 + "1", SEED_ORDER1_MESSAGES)
     167.0
     """
