@@ -1,6 +1,6 @@
-"""A full classifier system over the Pebble_Pond message stream (beyond the seed).
+"""A full classifier system over the Pebble_Pond message stream (beyond the 1989 report).
 
-The seed's first system keeps one population per message order and so cannot learn a class
+The 1989 report's first system keeps one population per message order and so cannot learn a class
 that needs two orders at once.  Its proposed next step is Holland's classifier system: a
 message list, classifiers that post messages, bids, and bucket-brigade credit assignment
 across message order.  This module is that system, kept small:
@@ -32,7 +32,7 @@ across message order.  This module is that system, kept small:
   made by strength-proportional (roulette) parents, one-point crossover over the
   conditions, and mutation over ``{0, 1, #}`` (actions mutate too); each replaces the
   most similar member of a pool of ``crowding_factor`` members drawn by ``1 / strength``
-  (crowding, as in :mod:`host.classifier`), drawn among the members of the offspring's
+  (crowding, as in :mod:`host.classifiers.ga`), drawn among the members of the offspring's
   kind, so that posters and deciders keep their shares of the population (without that,
   posters, paid only when a decider uses their tag, die out before any chain forms).  An
   offspring starts with ``offspring_strength`` times its parents' mean strength, so that
@@ -117,7 +117,7 @@ class ClassifierSystem:
 
     Examples
     --------
-    >>> from host.point_classes import conjunction_of_orders, messages_for_images
+    >>> from host.classifiers.point_classes import conjunction_of_orders, messages_for_images
     >>> cs = ClassifierSystem(LCSConfig(population=40, ga_offspring=4), seed=0)
     >>> imgs = messages_for_images(conjunction_of_orders(2, seed=0))
     >>> cs.classify(imgs).shape
@@ -277,7 +277,7 @@ class ClassifierSystem:
     def genetic_step(self) -> None:
         """Make ``ga_offspring`` offspring and put them in by crowding."""
         c, rng = self.config, self.rng
-        P, T, k = c.population, c.tag_bits, c.ga_offspring
+        P, k = c.population, c.ga_offspring
         w = self.strength
         cdf = np.cumsum(w)
         parents = np.minimum(np.searchsorted(cdf, rng.random(2 * k) * cdf[-1], side="right"),
@@ -353,7 +353,7 @@ class ClassifierSystem:
 
     def chains(self, image_messages: Sequence[Sequence[str]], top: int = 5) -> list[dict]:
         """The most frequent (poster, decider) pairs linked through a tag on these images."""
-        words, labels = _prepare(image_messages, need_labels=False)
+        words, _ = _prepare(image_messages, need_labels=False)
         counts: dict[tuple[int, int], int] = {}
         for ws in words:
             ep = self.episode(ws, None, learn=False)
@@ -375,7 +375,6 @@ class ClassifierSystem:
         sym = "01#"
         env = "".join(sym[v] for v in self.env[k])
         tag = "".join(sym[v] for v in self.tag[k])
-        T = self.config.tag_bits
         genes = ",".join("0" if g == -1 else "1" if g == -2 else f"bit{int(g)}"
                          for g in self.out[k])
         if self.kind[k] == POSTER:

@@ -248,9 +248,14 @@ def a_or_b(n_per_class: int, *, shape=(64, 64), seed: int = 0, share_a: float = 
     return _shuffle(rng, pts, labels, crit, "a_or_b", (rows, cols))
 
 
-def conjunction_of_orders(n_per_class: int, *, kind: str = "equal", shape=(96, 96),
-                          seed: int = 0) -> ImageClasses:
-    """Two pairs far apart: the class needs the first and the second message together.
+def conjunction_of_orders(n_per_class: int, *, kind: str = "equal", shape=None,
+                          seed: int = 0, orders: int = 2) -> ImageClasses:
+    """Pairs far apart: the class needs the first and the second message together.
+
+    ``orders=2`` (the default) is described here; ``orders=3`` or ``4`` gives a chain of
+    three or four messages (:func:`_conjunction_of_more_orders`): class 1 iff an even number
+    of the pairs are horizontal, which for two pairs is ``kind="equal"``.  ``shape``
+    defaults to 96x96 for two orders and 128x128 for more.
 
     The short pair (2 or 3 apart, t = 1 or 2) gives the first message, the long pair (8 to
     10 apart, t = 4 or 5) the second; each pair is vertical (theta 0) or horizontal
@@ -272,6 +277,11 @@ def conjunction_of_orders(n_per_class: int, *, kind: str = "equal", shape=(96, 9
     n = _check_count(n_per_class)
     if kind not in ("equal", "and"):
         raise UserError(f"conjunction_of_orders: kind {kind!r} is not 'equal' or 'and'")
+    if isinstance(orders, bool) or not isinstance(orders, int) or not 2 <= orders <= 4:
+        raise UserError(f"conjunction_of_orders: orders {orders!r} must be 2, 3 or 4")
+    if orders > 2:
+        return _conjunction_of_more_orders(n, kind, shape or (128, 128), seed, orders)
+    shape = shape or (96, 96)
     rows, cols = int(shape[0]), int(shape[1])
     if min(rows, cols) < 64:
         raise UserError(f"conjunction_of_orders: shape {rows}x{cols} is too small (64x64)")
@@ -299,6 +309,52 @@ def conjunction_of_orders(n_per_class: int, *, kind: str = "equal", shape=(96, 9
             crit.append(("V" if v1 else "H") + ("V" if v2 else "H"))
     return _shuffle(rng, pts, labels, crit, f"conjunction_of_orders[{kind}]", (rows, cols),
                     horizon=6)
+
+
+#: Pair lengths of the k-th message (inclusive ranges): pair k meets at t = 2k - 1 or 2k.
+_ORDER_LENGTHS = ((2, 3), (6, 7), (10, 11), (14, 15))
+
+
+def _conjunction_of_more_orders(n: int, kind: str, shape, seed: int,
+                                orders: int) -> ImageClasses:
+    """Three or four pairs, one per quadrant of the image, pair k of length
+    ``_ORDER_LENGTHS[k]`` (so its message arrives k-th, at t = 2k - 1 or 2k), each at least
+    10 pixels inside its quadrant (cross messages meet after ``horizon = 2 * orders``).
+    ``kind="equal"``: class 1 iff an even number of pairs are horizontal (parity: no
+    fewer than all the messages tell anything about the class); ``kind="and"``: class 1
+    iff all are vertical."""
+    rows, cols = int(shape[0]), int(shape[1])
+    if not 128 >= min(rows, cols) >= 96 or max(rows, cols) > 128:
+        raise UserError(f"conjunction_of_orders: shape {rows}x{cols} for {orders} orders "
+                        "must be 96..128 on each side (x and y are 7-bit fields)")
+    rng = np.random.default_rng(seed)
+    combos = [tuple(bool(c >> k & 1) for k in range(orders)) for c in range(1 << orders)]
+    # True = vertical; horizontals = number of False
+    if kind == "equal":
+        by_class = {1: [c for c in combos if (orders - sum(c)) % 2 == 0],
+                    0: [c for c in combos if (orders - sum(c)) % 2 == 1]}
+    else:
+        by_class = {1: [c for c in combos if all(c)], 0: [c for c in combos if not all(c)]}
+    qr, qc = rows // 2, cols // 2
+    pts, labels, crit = [], [], []
+    for cls in (1, 0):
+        options = by_class[cls]
+        for k in range(n):
+            orient = options[k % len(options)]
+            quads = rng.permutation(4)[:orders]
+            p: list[tuple[int, int]] = []
+            for o in range(orders):
+                lo, hi = _ORDER_LENGTHS[o]
+                length = int(rng.integers(lo, hi + 1))
+                r0, c0 = (int(quads[o]) // 2) * qr, (int(quads[o]) % 2) * qc
+                x = int(rng.integers(c0 + 10, c0 + qc - 10 - (0 if orient[o] else length)))
+                y = int(rng.integers(r0 + 10, r0 + qr - 10 - (length if orient[o] else 0)))
+                p += [(x, y), (x, y + length)] if orient[o] else [(x, y), (x + length, y)]
+            pts.append(p)
+            labels.append(cls)
+            crit.append("".join("V" if v else "H" for v in orient))
+    return _shuffle(rng, pts, labels, crit, f"conjunction_of_orders[{kind},{orders}]",
+                    (rows, cols), horizon=2 * orders)
 
 
 # --- Pebble_Pond messages -----------------------------------------------------------------
