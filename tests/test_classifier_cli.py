@@ -58,8 +58,8 @@ def test_the_progress_bar_goes_to_stderr(tmp_path, capsys):
     assert main(["classify", "train", "--messages", str(f), "--generations", "20",
                  "--population", "20"]) == 0
     captured = capsys.readouterr()
-    assert "classify train [" in captured.err and "20/20" in captured.err
-    assert "classify train [" not in captured.out
+    assert "classify train" in captured.err and "20/20" in captured.err
+    assert "classify train" not in captured.out
 
 
 @pytest.mark.parametrize("content, text", [

@@ -53,8 +53,9 @@ def integer(name: str, value: Any, lo: int, hi: int | None = None, *, where: str
         raise UserError(f"{_at(where)}{name} {value!r} is not an integer")
     v = int(value)
     if v < lo or (hi is not None and v > hi):
-        bound = f"{lo}..{hi}" if hi is not None else f"at least {lo}"
-        raise UserError(f"{_at(where)}{name} {v} is outside {bound}")
+        if hi is None:
+            raise UserError(f"{_at(where)}{name} {v} must be at least {lo}")
+        raise UserError(f"{_at(where)}{name} {v} is outside {lo}..{hi}")
     return v
 
 
@@ -143,4 +144,4 @@ MAX_POPULATION = 100_000
 #: Largest number of generations or episodes accepted.
 MAX_GENERATIONS = 10_000_000
 #: Largest number of images per class the built-in generators are asked for.
-MAX_IMAGES_PER_CLASS = 100_000
+MAX_IMAGES_PER_CLASS = 20_000

@@ -50,6 +50,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from host.classifiers import checks
 from host.classifiers.ga import CLASS_POSITION, DONT_CARE, _pack, message_matrix
 from host.errors import UserError
 
@@ -79,23 +80,41 @@ class LCSConfig:
     offspring_strength: float = 0.25
     covering: bool = True
     pass_through: float = 0.25
+    varying_sources: bool = True
 
     def check(self) -> None:
-        if self.population < 4:
+        """Raise a UserError naming the first bad field.
+
+        Raises
+        ------
+        UserError
+
+        Examples
+        --------
+        >>> LCSConfig(population=2.5).check()
+        Traceback (most recent call last):
+        host.errors.UserError: population 2.5 is not an integer
+        """
+        pop = checks.integer("population", self.population, 0, checks.MAX_POPULATION)
+        if pop < 4:
             raise UserError(f"population {self.population} is too small (at least 4)")
+        checks.integer("tag_bits", self.tag_bits, 0)
         if not 1 <= self.tag_bits <= 16:
             raise UserError(f"tag_bits {self.tag_bits} must be 1..16")
+        for name in ("list_size", "ga_period", "ga_offspring", "crowding_factor"):
+            checks.integer(name, getattr(self, name), 1)
         if self.ga_offspring * self.crowding_factor > self.population:
             raise UserError(f"population {self.population} is too small for the selection: "
                             f"{self.ga_offspring} offspring x crowding pool "
                             f"{self.crowding_factor}")
-        if self.list_size < 1:
-            raise UserError(f"list_size {self.list_size} must be at least 1")
         for name in ("crossover_rate", "mutation_rate", "dont_care_rate", "poster_fraction",
-                     "bid", "tax"):
-            v = getattr(self, name)
-            if not 0.0 <= v <= 1.0:
-                raise UserError(f"{name} {v} is outside 0..1")
+                     "bid", "tax", "bid_noise", "offspring_strength", "pass_through"):
+            checks.real(name, getattr(self, name), 0.0, 1.0)
+        for name in ("reward", "penalty", "initial_strength"):
+            checks.real(name, getattr(self, name), 0.0, 1e9)
+        for name in ("covering", "varying_sources"):
+            if not isinstance(getattr(self, name), bool):
+                raise UserError(f"{name} {getattr(self, name)!r} is not true or false")
 
 
 @dataclass
@@ -136,6 +155,8 @@ class ClassifierSystem:
                             rng.integers(0, 2, (P, T))).astype(np.int8)
         self.kind = np.where(rng.random(P) < c.poster_fraction, POSTER, DECIDER).astype(np.int8)
         self.action = rng.integers(0, 2, P).astype(np.int64)   # a decider's class
+        # pass-through sources: every position until the training messages show which vary
+        self._sources = np.arange(CLASS_POSITION)
         self.out = self._random_genes((P, T))                   # a poster's tag genes
         self.strength = np.full(P, float(c.initial_strength))
         self.episodes = 0
@@ -146,7 +167,8 @@ class ClassifierSystem:
         message through (Holland's pass-through), with probability ``pass_through``.'''
         rng = self.rng
         lit = np.where(rng.random(shape) < 0.5, -1, -2)
-        src = rng.integers(0, CLASS_POSITION, shape)
+        sources = self._sources
+        src = sources[rng.integers(0, sources.size, shape)]
         return np.where(rng.random(shape) < self.config.pass_through, src, lit).astype(np.int16)
 
     def _tag_of(self, k: int, word: int) -> int:
@@ -324,16 +346,38 @@ class ClassifierSystem:
               progress: Callable[[int, int], None] | None = None) -> ClassifierSystem:
         """Present ``episodes`` images drawn at random (with their labels), running the
         genetic algorithm every ``ga_period`` episodes."""
+        total = checks.integer("episodes", episodes, 0, checks.MAX_GENERATIONS)
         words, labels = _prepare(image_messages)
-        for e in range(int(episodes)):
+        if self.config.varying_sources:
+            self._note_varying(words)
+        for e in range(total):
             n = int(self.rng.integers(len(words)))
             self.episode(words[n], labels[n], learn=True)
             self.episodes += 1
             if self.episodes % self.config.ga_period == 0:
                 self.genetic_step()
             if progress is not None:
-                progress(e + 1, int(episodes))
+                progress(e + 1, total)
         return self
+
+    def _note_varying(self, words: list[list[int]]) -> None:
+        """Pass through only positions that vary in the training messages (a constant bit
+        passed through is a literal); the posters' genes are redrawn from them once, the
+        first time."""
+        flat = [w for ws in words for w in ws]
+        ones = zeros = 0
+        for w in flat:
+            ones |= w
+            zeros |= ~w
+        both = ones & zeros
+        vary = np.array([(both >> (CLASS_POSITION - 1 - p)) & 1 for p in range(CLASS_POSITION)],
+                        bool)
+        if vary.any() and (self._sources.size != int(vary.sum())
+                           or not vary[self._sources].all()):
+            first = self._sources.size == CLASS_POSITION
+            self._sources = np.flatnonzero(vary)
+            if first and self.episodes == 0:
+                self.out = self._random_genes(self.out.shape)
 
     def classify(self, image_messages: Sequence[Sequence[str]]) -> np.ndarray:
         """The class every image gets (no learning, no noise; class 0 when no decider

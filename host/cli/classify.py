@@ -1,13 +1,8 @@
 """Subcommand ``classify``: train and test the genetic-algorithm classifier system.
 
-``ais5000 classify train`` evolves one population per message order (the seed's first
-system) on training images, from a built-in image class or a messages file, and writes a
-JSON record of the run (``--out``) and a PNG of fitness over generations per species
-(``--plot``).  ``ais5000 classify test RUN.json`` classifies other images with it.
-
-A messages file holds one 42-character message of ``0``/``1`` per line, the class bit
-last, in arrival order; a blank line ends an image; ``#`` starts a comment line.  A file
-without blank lines is one message per image.
+``train`` evolves one population per message order (the 1989 report's first system),
+``test`` classifies other images with a run record, ``lcs`` trains the full classifier
+system; :data:`DESCRIPTION` is the help text.
 """
 
 from __future__ import annotations
@@ -16,13 +11,18 @@ import argparse
 import json
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
 from host import files as hio
+from host.classifiers import checks
 from host.classifiers import ga as clf
 from host.classifiers import point_classes as pc
+from host.classifiers.records import load_record
 from host.errors import UserError
 from host.plots import fitness_picture
 
@@ -34,34 +34,25 @@ CLASSES = {
 }
 
 
-class ProgressBar:
-    """A one-line progress bar on stderr, redrawn every 1 % (every 10 % when not a terminal)."""
+def progress_bar(label: str, enabled: bool = True) -> Callable[[int, int], None]:
+    """A tqdm progress bar on stderr as a ``progress(done, total)`` callback."""
+    state: dict[str, Any] = {}
 
-    def __init__(self, label: str, stream=None, enabled: bool = True):
-        self.label = label
-        self.stream = stream or sys.stderr
-        self.enabled = enabled
-        self.last = -1
-        self.t0 = time.perf_counter()
-        self.shown_at = 0.0
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled or total <= 0:
+    def update(done: int, total: int) -> None:
+        if not enabled or total <= 0:
             return
-        pct = int(100 * done / total)
-        if not getattr(self.stream, "isatty", lambda: False)():
-            pct -= pct % 10   # a log, not a terminal: every 10 %
-        now = time.perf_counter()
-        if pct == self.last and done != total:
-            return
-        self.last, self.shown_at = pct, now
-        width = 30
-        fill = int(width * done / total)
-        bar = "#" * fill + "." * (width - fill)
-        self.stream.write(f"\r{self.label} [{bar}] {done}/{total} {now - self.t0:5.1f} s")
+        bar = state.get("bar")
+        if bar is None or bar.total != total:
+            if bar is not None:
+                bar.close()
+            bar = state["bar"] = tqdm(total=total, desc=label, file=sys.stderr,
+                                      mininterval=0.5, leave=True)
+        bar.update(done - bar.n)
         if done >= total:
-            self.stream.write("\n")
-        self.stream.flush()
+            bar.close()
+            state.pop("bar")
+
+    return update
 
 
 def read_messages_file(path: str) -> list[list[str]]:
@@ -110,9 +101,11 @@ def _images_from_args(args, *, seed_offset: int = 0):
     gen = CLASSES.get(args.classes)
     if gen is None:
         raise UserError(f"--classes {args.classes!r}: use one of seed, {', '.join(CLASSES)}")
-    data = gen(args.images, seed=args.image_seed + seed_offset)
+    images_per_class = checks.integer("--images", args.images, 1, checks.MAX_IMAGES_PER_CLASS)
+    image_seed = checks.integer("--image-seed", args.image_seed + seed_offset, 0)
+    data = gen(images_per_class, seed=image_seed)
     source = pc.resolve_source(args.source)
-    bar = ProgressBar("pebble_pond", enabled=not args.quiet)
+    bar = progress_bar("pebble_pond", enabled=not args.quiet)
     images = pc.messages_for_images(data, source=source, progress=bar)
     return images, data.labels.tolist(), data.criteria, {
         "classes": args.classes, "images_per_class": args.images,
@@ -144,25 +137,37 @@ def _species_for_order(images, criteria, order: int, target_class):
 
 
 def _train(args) -> int:
+    checks.integer("--seed", args.seed, 0)
     images, labels, criteria, data = _images_from_args(args)
     n_orders = max(len(m) for m in images)
-    orders = list(range(1, n_orders + 1)) if args.order == "all" else [int(args.order)]
+    if args.order == "all":
+        orders = list(range(1, n_orders + 1))
+    else:
+        try:
+            orders = [int(args.order)]
+        except ValueError:
+            raise UserError(f"--order {args.order!r}: use a message order (1, 2, ...) or "
+                            "all") from None
+        if orders[0] < 1:
+            raise UserError(f"--order {args.order}: message orders start at 1")
     if max(orders) > n_orders:
         raise UserError(f"--order {args.order}: the images have at most {n_orders} messages")
     tc = None if args.target_class == "none" else int(args.target_class)
     if args.shift not in ("floor", "min", "none"):
         try:
-            float(args.shift)
+            shift = float(args.shift)
         except ValueError:
             raise UserError(f"--shift {args.shift!r}: use floor, min, none or a number") from None
+        checks.real("--shift", shift)
     ga = dict(population=args.population, generations=args.generations,
               crowding=args.crowding, crowding_factor=args.crowding_factor,
               dont_care_rate=args.dont_care_rate, mutation_rate=args.mutation_rate,
               crossover_rate=args.crossover_rate, target_class=tc, covering=args.covering,
+              crowding_pool=args.crowding_pool,
               shift=None if args.shift == "none" else
               (args.shift if args.shift in ("floor", "min") else float(args.shift)),
               record_every=args.record_every)
-    bar = ProgressBar("classify train", enabled=not args.quiet)
+    bar = progress_bar("classify train", enabled=not args.quiet)
     total = len(orders) * args.generations
     runs = []
     t0 = time.perf_counter()
@@ -207,23 +212,16 @@ def _train(args) -> int:
 
 
 def _test(args) -> int:
-    p = Path(args.run)
-    if not p.exists():
-        raise UserError(f"{args.run}: no such file")
-    try:
-        record = json.loads(p.read_text())
-    except json.JSONDecodeError as exc:
-        raise UserError(f"{args.run}: not JSON ({exc.msg} at line {exc.lineno})") from None
-    if not isinstance(record, dict) or "model" not in record or "orders" not in record:
-        raise UserError(f"{args.run}: not a record written by 'ais5000 classify train --out'")
-    model = clf.OrderedEvolution.from_dict(record["model"])
-    orders = [int(o) for o in record["orders"]]
+    model, orders, record_data = load_record(args.run)
+    record = {"data": record_data}
     if not args.messages and not args.classes:
         data = record.get("data", {})
         if "classes" not in data:
             raise UserError("give --messages FILE or --classes NAME to test on")
         args.classes = data["classes"]
         args.images = args.images or data.get("images_per_class", 50)
+    if args.images is not None:
+        checks.integer("--images", args.images, 1, checks.MAX_IMAGES_PER_CLASS)
     args.images = args.images or 50
     if args.image_seed is None:
         # held-out images: the next seed after the training images'
@@ -244,6 +242,9 @@ def _test(args) -> int:
 def _lcs(args) -> int:
     from host.classifiers.lcs import LCSConfig, train_with_restarts
 
+    checks.integer("--episodes", args.episodes, 1, checks.MAX_GENERATIONS)
+    checks.integer("--restart-every", args.restart_every, 1, args.episodes)
+    checks.integer("--seed", args.seed, 0)
     images, labels, _, data = _images_from_args(args)
     held_args = argparse.Namespace(**vars(args))
     held_args.image_seed = args.image_seed + 1
@@ -253,7 +254,7 @@ def _lcs(args) -> int:
     else:
         held, held_labels, _, held_data = _images_from_args(held_args)
     cfg = LCSConfig(population=args.population)
-    bar = ProgressBar("classify lcs", enabled=not args.quiet)
+    bar = progress_bar("classify lcs", enabled=not args.quiet)
     t0 = time.perf_counter()
     res = train_with_restarts(images, episodes=args.episodes,
                               restart_every=args.restart_every, config=cfg, seed=args.seed,
@@ -278,15 +279,36 @@ def _lcs(args) -> int:
     return 0
 
 
+DESCRIPTION = """\
+Train and test the 1989 report's genetic-algorithm classifier system.
+
+'ais5000 classify train' evolves one population of classifiers per message order on
+training images (a built-in image class or a messages file) and writes a JSON record of
+the run (--out) and a PNG of fitness over generations per species (--plot).
+'ais5000 classify test RUN.json' classifies other images with a record.
+'ais5000 classify lcs' trains the full classifier system (message list, bucket brigade).
+
+A messages file holds one 42-character message of 0 and 1 per line, the class bit last,
+in arrival order; a blank line ends an image; '#' starts a comment line.  A file without
+blank lines is one message per image.
+"""
+
+
 def _add_data_args(p, *, default_classes):
     g = p.add_argument_group("data")
-    g.add_argument("--messages", metavar="FILE", help="a messages file (see 'classify --help')")
+    g.add_argument("--messages", metavar="FILE",
+                   help="a messages file (see 'ais5000 classify --help')")
     g.add_argument("--classes", default=default_classes,
                    help="built-in images: seed, " + ", ".join(CLASSES) +
-                        (f" (default {default_classes})" if default_classes else ""))
+                        (f" (default {default_classes})" if default_classes
+                         else " (default: the record's)"))
     g.add_argument("--images", type=int, default=None if default_classes is None else 50,
-                   help="images per class (default 50)")
-    g.add_argument("--image-seed", type=int, default=0, help="seed of the image generator")
+                   help="images per class, 1.." + str(checks.MAX_IMAGES_PER_CLASS) +
+                        (" (default %(default)s)" if default_classes else
+                         " (default: the record's, else 50)"))
+    g.add_argument("--image-seed", type=int, default=0,
+                   help="seed of the image generator (default %(default)s; for test: the "
+                        "record's plus 1, held-out images)")
     g.add_argument("--source", default="auto", choices=pc.SOURCES,
                    help="Pebble_Pond messages from the emulated array (array), the NumPy "
                         "reference (reference; the same messages, about 100 times faster) "
@@ -295,44 +317,69 @@ def _add_data_args(p, *, default_classes):
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
 
 
+def _add_ga_args(t) -> None:
+    g = t.add_argument_group("genetic algorithm")
+    g.add_argument("--order", default="all",
+                   help="message order to learn (1, 2, ...) or all (default %(default)s)")
+    g.add_argument("--population", type=int, default=200,
+                   help="classifiers per order (default %(default)s)")
+    g.add_argument("--generations", type=int, default=500,
+                   help="steady-state generations (default %(default)s)")
+    g.add_argument("--crowding", action="store_true",
+                   help="crowding replacement (keeps species; hurts a single species: see "
+                        "docs/classifier.md; default off)")
+    g.add_argument("--crowding-factor", type=int, default=4,
+                   help="crowding pool size (default %(default)s)")
+    g.add_argument("--crowding-pool", default="all", choices=clf.CROWDING_POOLS,
+                   help="crowd among all members (the 1989 report's) or, for an accurate "
+                        "offspring, among accurate members only (default %(default)s)")
+    g.add_argument("--dont-care-rate", type=float, default=0.6,
+                   help="probability of # in the random initial population "
+                        "(default %(default)s)")
+    g.add_argument("--mutation-rate", type=float, default=0.01,
+                   help="per-position mutation probability (default %(default)s)")
+    g.add_argument("--crossover-rate", type=float, default=0.8,
+                   help="probability that a pair of parents is crossed (default %(default)s)")
+    g.add_argument("--target-class", default="none", choices=("none", "0", "1"),
+                   help="learn only this class's classifiers (default %(default)s)")
+    g.add_argument("--covering", type=int, default=0,
+                   help="offspring per generation made by covering (beyond the 1989 "
+                        "report; default %(default)s)")
+    g.add_argument("--shift", default="floor",
+                   help="fitness shift for roulette: floor, min, none or a number "
+                        "(default %(default)s)")
+    g.add_argument("--seed", type=int, default=0, help="GA seed (default %(default)s)")
+    g.add_argument("--record-every", type=int, default=1,
+                   help="record the history every this many generations (default "
+                        "%(default)s)")
+
+
 def register(sub) -> None:
     p = sub.add_parser("classify", help="train and test the GA classifier system",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+                       description=DESCRIPTION,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     sp = p.add_subparsers(dest="classify_command", metavar="train|test|lcs")
     sp.required = True
     t = sp.add_parser("train", help="evolve classifiers on training images",
                       description="Evolve one population of classifiers per message order.")
     _add_data_args(t, default_classes="triangles")
-    g = t.add_argument_group("genetic algorithm")
-    g.add_argument("--order", default="all", help="message order to learn, or all (default)")
-    g.add_argument("--population", type=int, default=200)
-    g.add_argument("--generations", type=int, default=500)
-    g.add_argument("--crowding", action="store_true", help="crowding replacement (speciation)")
-    g.add_argument("--crowding-factor", type=int, default=4)
-    g.add_argument("--dont-care-rate", type=float, default=0.6,
-                   help="probability of # in the random initial population (default 0.6)")
-    g.add_argument("--mutation-rate", type=float, default=0.01)
-    g.add_argument("--crossover-rate", type=float, default=0.8)
-    g.add_argument("--target-class", default="none", choices=("none", "0", "1"),
-                   help="learn only this class's classifiers (default none)")
-    g.add_argument("--covering", type=int, default=0,
-                   help="offspring per generation made by covering (beyond the seed)")
-    g.add_argument("--shift", default="floor",
-                   help="fitness shift for roulette: floor (default), min, none or a number")
-    g.add_argument("--seed", type=int, default=0)
-    g.add_argument("--record-every", type=int, default=1)
+    _add_ga_args(t)
     t.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record of the run")
     t.add_argument("--plot", metavar="PNG", help="write fitness over generations per species")
     t.set_defaults(func=_train)
     lc = sp.add_parser("lcs", help="the full classifier system (message list, bucket "
                        "brigade) on images of several messages",
-                       description="Train host.lcs's classifier system (with restarts) and "
+                       description="Train the full classifier system (with restarts) and "
                                    "report held-out accuracy and the learned chains.")
     _add_data_args(lc, default_classes="conjunction")
-    lc.add_argument("--episodes", type=int, default=40000)
-    lc.add_argument("--restart-every", type=int, default=5000)
-    lc.add_argument("--population", type=int, default=400)
-    lc.add_argument("--seed", type=int, default=0)
+    lc.add_argument("--episodes", type=int, default=40000,
+                    help="training episodes in all (default %(default)s)")
+    lc.add_argument("--restart-every", type=int, default=5000,
+                    help="check the training accuracy (and restart an unpromising system) "
+                         "every this many episodes (default %(default)s)")
+    lc.add_argument("--population", type=int, default=400,
+                    help="classifiers (default %(default)s)")
+    lc.add_argument("--seed", type=int, default=0, help="seed (default %(default)s)")
     lc.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record")
     lc.set_defaults(func=_lcs, images=100)
     s = sp.add_parser("test", help="classify images with a trained run",
