@@ -117,7 +117,7 @@ def test_the_api_refuses_non_integral_counts_and_non_finite_numbers(kwargs, text
 def test_the_classifier_system_refuses_bad_numbers(field, value, text):
     if field == "episodes":
         cs = ClassifierSystem(LCSConfig(population=20, ga_offspring=2))
-        with pytest.raises(UserError, match="episodes 1.5 is not an integer"):
+        with pytest.raises(UserError, match=r"episodes 1\.5 is not an integer"):
             cs.train([[SEED[0]]], episodes=1.5)
         return
     with pytest.raises(UserError, match=text):
