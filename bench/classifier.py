@@ -1,11 +1,11 @@
-"""Benchmarks of the classifier system (host.classifier), measured side by side in one run.
+"""Benchmarks of the classifier system (host.classifiers), measured side by side in one run.
 
 Sections (all by default; pick with --only):
 
 - ``speed``: generations per second, population 200, over 6, 60 and 600 messages.
-- ``seed1``: the seed's six order-1 messages over 20 seeds: how many reach a classifier
+- ``seed1``: the 1989 report's six order-1 messages over 20 seeds: how many reach a classifier
   that classifies all six, and which fields the best ones discriminate on.
-- ``aorb``: the "A or B" image classes (host.point_classes.a_or_b), 20 seeds, with and
+- ``aorb``: the "A or B" image classes (host.classifiers.point_classes.a_or_b), 20 seeds, with and
   without crowding: in how many seeds both species survive to the end, or one dominates.
 - ``disjunctive``: the 42-bit task "class 1 iff any of three 3-bit conjuncts holds" (4000
   training, 2000 test messages): our GA against scikit-ExSTraCS, xcsf and a decision tree
@@ -13,8 +13,12 @@ Sections (all by default; pick with --only):
   time.  Baselines that are not installed are reported as such (``pip install .[bench]``).
 - ``source``: whether host.pebble_pond.run (the array) gives exactly the reference's
   messages on every image set the experiments use (they run on the reference for speed).
-- ``lcs``: the conjunction-of-two-orders images: the full classifier system (host.lcs)
+- ``lcs``: the conjunction-of-two-orders images: the full classifier system (host.classifiers.lcs)
   against one GA population per message order, held-out accuracy over seeds.
+- ``chains``: the default ``ClassifierSystem()`` on conjunctions of 2, 3 and 4 orders over
+  seeds drawn at random at run time (printed), every run reported.
+- ``crowding``: crowding off / on (the report's pool) / on among accurate members, on the
+  six-message task and on "A or B", over seeds drawn at random at run time.
 
 Run: ``PYTHONPATH=. python bench/classifier.py [--only speed,seed1,...] [--seeds N]``.
 Numbers go to docs/classifier.md and docs/benchmarks.md by hand.
@@ -32,8 +36,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from host import classifier as clf
-from host import point_classes as pc
+from host.classifiers import ga as clf
+from host.classifiers import point_classes as pc
 
 #: The disjunctive task: three conjuncts of three (position, bit) each, on disjoint positions.
 CONJUNCTS = {"A": ((3, 1), (17, 0), (29, 1)), "B": ((8, 1), (22, 1), (35, 0)),
@@ -81,7 +85,7 @@ def bench_speed(repeats: int = 3) -> dict:
 
 
 def bench_seed1(seeds: int) -> dict:
-    say("## seed1: the seed's six order-1 messages, population 200, 1200 generations, "
+    say("## seed1: the 1989 report's six order-1 messages, population 200, 1200 generations, "
         "uniform random start")
     m = clf.SEED_ORDER1_MESSAGES
     solved, fields, firsts, examples = 0, Counter(), [], []
@@ -258,6 +262,73 @@ def bench_lcs(seeds: int, episodes: int) -> dict:
     return out
 
 
+def _random_seeds(n: int) -> list[int]:
+    """Seeds drawn at random now (never a range developed on), printed by the caller."""
+    return [int(v) for v in np.random.default_rng().integers(0, 2**31 - 1, n)]
+
+
+def bench_chains(seeds: int, episodes: int, orders: list[int]) -> dict:
+    """The default ClassifierSystem() on conjunctions of 2, 3 and 4 orders (200 training
+    images, 200 held out), over seeds drawn at random now; every run is printed."""
+    from host.classifiers.lcs import ClassifierSystem
+
+    out: dict = {}
+    for n_orders in orders:
+        drawn = _random_seeds(seeds)
+        say(f"## chains: conjunction of {n_orders} orders (parity), default ClassifierSystem(), "
+            f"{episodes} episodes on 200 images; seeds drawn now: {drawn}")
+        runs = []
+        for seed in drawn:
+            tr = pc.messages_for_images(pc.conjunction_of_orders(
+                100, seed=seed % 100003, orders=n_orders), source=SOURCE)
+            te_c = pc.conjunction_of_orders(100, seed=seed % 100003 + 1, orders=n_orders)
+            te = pc.messages_for_images(te_c, source=SOURCE)
+            t = time.perf_counter()
+            cs = ClassifierSystem(seed=seed).train(tr, episodes=episodes)
+            acc = cs.accuracy(te, te_c.labels)
+            dt = time.perf_counter() - t
+            runs.append({"seed": seed, "held_out_accuracy": acc, "wall_s": dt})
+            say(f"  seed {seed:>10}: held-out {acc:.3f} ({dt:.1f} s)")
+        ok = sum(r["held_out_accuracy"] >= 0.95 for r in runs)
+        say(f"  >= 95 % held-out in {ok}/{len(runs)}")
+        out[n_orders] = {"runs": runs, "solved": ok}
+    return out
+
+
+def bench_crowding(seeds: int) -> dict:
+    """Crowding off, on with the report's pool, and on among accurate members only, on the
+    single-species six-message task and the two-species 'A or B' (the report's GA, no
+    covering), over seeds drawn at random now."""
+    drawn = _random_seeds(seeds)
+    say(f"## crowding: seeds drawn now: {drawn}")
+    settings = {"off": dict(crowding=False),
+                "on, pool of all (the report's)": dict(crowding=True, crowding_pool="all"),
+                "on, accurate among accurate": dict(crowding=True, crowding_pool="accurate")}
+    m = clf.SEED_ORDER1_MESSAGES
+    c = pc.a_or_b(100, seed=drawn[0] % 100003)
+    ab = [x[0] for x in pc.messages_for_images(c, source=SOURCE)]
+    species = {"A": [k for k, x in enumerate(c.criteria) if x == "A"],
+               "B": [k for k, x in enumerate(c.criteria) if x == "B"]}
+    out: dict = {}
+    for name, kw in settings.items():
+        t = time.perf_counter()
+        six = [clf.classifies_all(clf.evolve(m, population=200, generations=1200, seed=sd,
+                                             dont_care_rate=1 / 3, record_every=100,
+                                             stop_at=3 * 42 + 1, **kw).best, m)
+               for sd in drawn]
+        both = []
+        for sd in drawn:
+            run = clf.evolve(ab, population=200, generations=1000, seed=sd, species=species,
+                             dont_care_rate=0.85, target_class=1, record_every=100, **kw)
+            both.append(bool(run.history.species["A"][-1] and run.history.species["B"][-1]))
+        dt = time.perf_counter() - t
+        out[name] = {"six_solved": int(sum(six)), "aorb_both": int(sum(both)), "seeds": seeds}
+        say(f"  crowding {name:32s}: six messages solved {sum(six)}/{seeds} "
+            f"{''.join('x' if v else '.' for v in six)}; A or B both species "
+            f"{sum(both)}/{seeds} {''.join('x' if v else '.' for v in both)} ({dt:.0f} s)")
+    return out
+
+
 def bench_source() -> dict:
     say("## source: are the array's messages (host.pebble_pond.run) the reference's, for the "
         "image sets the experiments use?")
@@ -281,7 +352,15 @@ def bench_source() -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive,lcs,source")
+    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive,lcs,source,chains,crowding",
+                    help="sections (default all)")
+    ap.add_argument("--chain-seeds", type=int, default=20,
+                    help="random seeds per chain length (default 20)")
+    ap.add_argument("--chain-episodes", type=int, default=10000,
+                    help="episodes of each chains run (default 10000)")
+    ap.add_argument("--chain-orders", default="2,3,4", help="chain lengths (default 2,3,4)")
+    ap.add_argument("--crowding-seeds", type=int, default=10,
+                    help="random seeds of the crowding section (default 10)")
     ap.add_argument("--lcs-seeds", type=int, default=8)
     ap.add_argument("--lcs-episodes", type=int, default=40000)
     ap.add_argument("--seeds", type=int, default=20, help="seeds for seed1 and aorb")
@@ -308,6 +387,11 @@ def main(argv=None) -> int:
         res["lcs"] = bench_lcs(args.lcs_seeds, args.lcs_episodes)
     if "source" in which:
         res["source"] = bench_source()
+    if "chains" in which:
+        res["chains"] = bench_chains(args.chain_seeds, args.chain_episodes,
+                                     [int(o) for o in args.chain_orders.split(",")])
+    if "crowding" in which:
+        res["crowding"] = bench_crowding(args.crowding_seeds)
     if args.json:
         from host.files import atomic_write_json
 
