@@ -90,7 +90,58 @@ CROWDING_POOLS = ("all", "accurate")
 
 @dataclass(frozen=True)
 class EvolveConfig:
-    """The parameters of :func:`evolve` (see there), checked by :meth:`checked`.
+    """The parameters of :func:`evolve`, checked by :meth:`checked`.
+
+    Attributes
+    ----------
+    population : int
+        Number of classifiers (kept constant).
+    generations : int
+        Number of steady-state generations; each makes ``offspring`` new classifiers.
+    crowding : bool
+        Replace, for each offspring, the most similar member of a pool of
+        ``crowding_factor`` members drawn by ``1 / fitness``; else replace members drawn by
+        ``1 / fitness`` directly.
+    seed : int
+        Seed of the one random generator: equal seeds give equal runs.
+    offspring : int, optional
+        New classifiers per generation (even); default about a tenth of the population, rounded
+        down to even (at least 2).
+    crowding_factor : int
+        Size of a crowding pool; ``offspring * crowding_factor`` must not exceed
+        ``population`` (the pools are drawn disjoint).
+    crossover_rate : float
+        Probability that a pair of parents is crossed (one point) rather than copied.
+    mutation_rate : float
+        Per position probability of mutation (a condition position becomes one of the two
+        other symbols of ``0 1 #``; the class position flips).
+    dont_care_rate : float
+        Probability of ``#`` at each condition position of the random initial population
+        (the rest is ``0`` or ``1`` equally); 1/3 is the uniform ternary string.
+    shift : "floor", "min", float or None
+        How fitness becomes a positive roulette weight (module docstring).
+    record_every : int
+        Record the history every this many generations (and at the last).
+    target_class : {None, 0, 1}
+        Learn the one class the 1989 report's classifiers "attempt to predict": every member's
+        class position is this class and is never mutated.  With it the trivial member
+        (all ``#``) scores ``L * (N_target - N_other)``, which is negative when the target
+        is the minority class, instead of winning by predicting the majority.  None (the
+        default) lets the class position evolve with the rest.
+    covering : int
+        Beyond the 1989 report (as XCS and ExSTraCS do): up to this many of each generation's
+        offspring are instead made from a training message that no accurate member (one
+        that misclassifies nothing and scores above ``L``) matches: the message's bits, each
+        turned into ``#`` with probability ``dont_care_rate``, predicting its class.  Only
+        messages of ``target_class`` (or of either class without one) are covered.
+        0 (the default) is the 1989 report's algorithm.
+    stop_at : float, optional
+        Stop after the first generation whose best fitness reaches this (the history then
+        ends there; ``params["generations_run"]`` says how many ran).
+    crowding_pool : {"all", "accurate"}
+        With crowding, where an offspring looks for the member it replaces: ``"all"`` (the
+        1989 report's pool, the default) or ``"accurate"`` (an accurate offspring crowds
+        among accurate members only; see docs/classifier.md for when each helps).
 
     Examples
     --------
@@ -319,6 +370,7 @@ class _Recorder:
 
     def species_now(self, st: _State) -> np.ndarray:
         assert st.cover is not None and self.sp_sizes is not None
+        assert self.sp_classes is not None
         return _species_of(st.cover, self.sp_sizes, st.incorrect,
                            st.codes[:, CLASS_POSITION], self.sp_classes)
 
@@ -433,62 +485,21 @@ def evolve(messages: Any, *, population: int = 200, generations: int = 300, crow
     ----------
     messages : sequence of str
         42-bit training messages, class bit last; both classes must be present.
-    population : int
-        Number of classifiers (kept constant).
-    generations : int
-        Number of steady-state generations; each makes ``offspring`` new classifiers.
-    crowding : bool
-        Replace, for each offspring, the most similar member of a pool of
-        ``crowding_factor`` members drawn by ``1 / fitness``; else replace members drawn by
-        ``1 / fitness`` directly.
-    seed : int
-        Seed of the one random generator: equal seeds give equal runs.
-    offspring : int, optional
-        New classifiers per generation (even); default about a tenth of the population, rounded
-        down to even (at least 2).
-    crowding_factor : int
-        Size of a crowding pool; ``offspring * crowding_factor`` must not exceed
-        ``population`` (the pools are drawn disjoint).
-    crossover_rate : float
-        Probability that a pair of parents is crossed (one point) rather than copied.
-    mutation_rate : float
-        Per position probability of mutation (a condition position becomes one of the two
-        other symbols of ``0 1 #``; the class position flips).
-    dont_care_rate : float
-        Probability of ``#`` at each condition position of the random initial population
-        (the rest is ``0`` or ``1`` equally); 1/3 is the uniform ternary string.
-    shift : "floor", "min", float or None
-        How fitness becomes a positive roulette weight (module docstring).
+    population, generations, crowding, seed, offspring, crowding_factor
+        See :class:`EvolveConfig` (as are all the other keyword parameters but
+        ``species``, ``progress`` and ``initial``).
+    crossover_rate, mutation_rate, dont_care_rate, shift, record_every
+        See :class:`EvolveConfig`.
+    target_class, covering, stop_at, crowding_pool
+        See :class:`EvolveConfig`.
     species : mapping name -> message indices or boolean mask, optional
         The messages each species should cover (all of one class).  A member belongs to the
         species of its class whose messages it covers most, when it covers at least half
         of them and misclassifies no message; :attr:`History.species` counts them.
-    record_every : int
-        Record the history every this many generations (and at the last).
-    target_class : {None, 0, 1}
-        Learn the one class the 1989 report's classifiers "attempt to predict": every member's
-        class position is this class and is never mutated.  With it the trivial member
-        (all ``#``) scores ``L * (N_target - N_other)``, which is negative when the target
-        is the minority class, instead of winning by predicting the majority.  None (the
-        default) lets the class position evolve with the rest.
-    covering : int
-        Beyond the 1989 report (as XCS and ExSTraCS do): up to this many of each generation's
-        offspring are instead made from a training message that no accurate member (one
-        that misclassifies nothing and scores above ``L``) matches: the message's bits, each
-        turned into ``#`` with probability ``dont_care_rate``, predicting its class.  Only
-        messages of ``target_class`` (or of either class without one) are covered.
-        0 (the default) is the 1989 report's algorithm.
-    stop_at : float, optional
-        Stop after the first generation whose best fitness reaches this (the history then
-        ends there; ``params["generations_run"]`` says how many ran).
     progress : callable(generation, generations), optional
         Called after every generation (the CLI draws a progress bar with it).
     initial : sequence of str, optional
         Start from these classifiers instead of a random population.
-    crowding_pool : {"all", "accurate"}
-        With crowding, where an offspring looks for the member it replaces: ``"all"`` (the
-        1989 report's pool, the default) or ``"accurate"`` (an accurate offspring crowds
-        among accurate members only; see docs/classifier.md for when each helps).
 
     Returns
     -------

@@ -470,7 +470,9 @@ def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: in
     if restart_every < 1 or episodes < restart_every:
         raise UserError(f"restart_every {restart_every} must be 1..episodes ({episodes})")
     labels = [int(m[0][-1]) for m in image_messages]
-    seeds, accs, systems = [], [], []
+    seeds: list[int] = []
+    accs: list[float] = []
+    systems: list[ClassifierSystem] = []
     used = 0
     cs = None
     while used + restart_every <= episodes:

@@ -182,7 +182,8 @@ def _confusable_offsets() -> tuple[list[tuple[int, int]], list[tuple[int, int]]]
     from host.pebble_pond import theta_degrees
 
     both = "0#0##0#0"
-    conf, rest = [], []
+    conf: list[tuple[int, int]] = []
+    rest: list[tuple[int, int]] = []
     for dx in range(-15, 16):
         for dy in range(1, 16):
             if dx == 0:

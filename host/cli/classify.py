@@ -26,7 +26,7 @@ from host.classifiers.records import load_record
 from host.errors import UserError
 from host.plots import fitness_picture
 
-CLASSES = {
+CLASSES: dict[str, Callable[..., Any]] = {
     "triangles": pc.triangles,
     "vertical-horizontal": pc.vertical_horizontal,
     "a-or-b": pc.a_or_b,
@@ -117,9 +117,9 @@ def _species_for_order(images, criteria, order: int, target_class):
     if criteria is None:
         return None
     idx = [k for k, m in enumerate(images) if len(m) >= order]
-    by = {}
-    for pos, k in enumerate(idx):
-        by.setdefault(criteria[k], []).append(pos)
+    by: dict[str, list[int]] = {}
+    for place, k in enumerate(idx):
+        by.setdefault(criteria[k], []).append(place)
     out = {}
     for name, pos in by.items():
         classes = {int(images[idx[p]][order - 1][-1]) for p in pos}
@@ -174,8 +174,11 @@ def _train(args) -> int:
     for n, order in enumerate(orders):
         msgs, _ = pc.messages_of_order(images, order)
         species = _species_for_order(images, criteria, order, tc)
+        def step(g: int, gens: int, n: int = n) -> None:
+            bar(n * gens + g, total)
+
         runs.append(clf.evolve(msgs, seed=args.seed * 1000 + order - 1, species=species,
-                               progress=lambda g, G, n=n: bar(n * G + g, total), **ga))
+                               progress=step, **ga))
     wall = time.perf_counter() - t0
     weights = []
     for order, evo in zip(orders, runs):
