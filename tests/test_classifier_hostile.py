@@ -5,7 +5,8 @@ import json
 import pytest
 
 from host.classifiers import ga as clf
-from host.classifiers.lcs import ClassifierSystem, LCSConfig
+from host.classifiers.lcs import BucketBrigadeConfig as LCSConfig
+from host.classifiers.lcs import BucketBrigadeSystem as ClassifierSystem
 from host.cli import main
 from host.errors import UserError
 

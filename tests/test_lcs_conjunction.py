@@ -1,5 +1,6 @@
-"""The full classifier system (host.lcs): message list, posting, bids, the bucket brigade,
-and the conjunction-of-two-orders task the one-population-per-order GA cannot learn."""
+"""The full classifier systems (host.classifiers.lcs): Holland's bucket brigade (message
+list, posting, bids) and the default chain system, on the conjunction-of-orders task the
+one-population-per-order GA cannot learn."""
 
 import numpy as np
 import pytest
@@ -7,7 +8,14 @@ import pytest
 from host.classifiers import ga as clf
 from host.classifiers import point_classes as pc
 from host.classifiers.ga import _pack, message_matrix
-from host.classifiers.lcs import DECIDER, POSTER, ClassifierSystem, LCSConfig, train_with_restarts
+from host.classifiers.lcs import (
+    DECIDER,
+    POSTER,
+    BucketBrigadeConfig,
+    BucketBrigadeSystem,
+    ClassifierSystem,
+    train_with_restarts,
+)
 from host.errors import UserError
 
 
@@ -18,9 +26,9 @@ def words_of(messages):
 def tiny_chain(**config):
     """Four classifiers: poster 0 passes message bit 40 into a 1-bit tag; decider 1 reads
     tag 1 and says class 1; decider 2 reads tag 0 and says class 0; poster 3 never matches."""
-    cfg = LCSConfig(population=4, tag_bits=1, ga_offspring=1, crowding_factor=1,
+    cfg = BucketBrigadeConfig(population=4, tag_bits=1, ga_offspring=1, crowding_factor=1,
                     bid_noise=0.0, covering=False, **config)
-    cs = ClassifierSystem(cfg, seed=0)
+    cs = BucketBrigadeSystem(cfg, seed=0)
     cs.env[:] = 2
     cs.env[3, 0] = 1                       # bit 0 is 0 in the messages below
     cs.tag[:] = 2
@@ -77,7 +85,7 @@ def test_the_tax_takes_a_fraction_of_every_strength_each_step():
 
 
 def test_the_genetic_step_keeps_the_shares_of_posters_and_deciders():
-    cs = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=3)
+    cs = BucketBrigadeSystem(BucketBrigadeConfig(population=60, ga_offspring=6), seed=3)
     posters = int((cs.kind == POSTER).sum())
     for _ in range(20):
         cs.strength[:] = np.random.default_rng(_).random(60) * 10 + 0.1
@@ -88,9 +96,13 @@ def test_the_genetic_step_keeps_the_shares_of_posters_and_deciders():
 
 def test_runs_are_deterministic_for_a_seed():
     imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0), source="reference")
-    a = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=5).train(imgs, episodes=300)
-    b = ClassifierSystem(LCSConfig(population=60, ga_offspring=6), seed=5).train(imgs, episodes=300)
+    cfg = BucketBrigadeConfig(population=60, ga_offspring=6)
+    a = BucketBrigadeSystem(cfg, seed=5).train(imgs, episodes=300)
+    b = BucketBrigadeSystem(cfg, seed=5).train(imgs, episodes=300)
     assert (a.strength == b.strength).all() and (a.env == b.env).all()
+    c = ClassifierSystem(seed=5).train(imgs, episodes=300)
+    d = ClassifierSystem(seed=5).train(imgs, episodes=300)
+    assert (c.pop.p == d.pop.p).all() and c.chain() == d.chain()
 
 
 def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cannot():
@@ -103,12 +115,23 @@ def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cann
     assert per_order.accuracy(test, test_classes.labels) <= 0.65
     cs = ClassifierSystem(seed=2).train(train, episodes=10000)
     assert cs.accuracy(test, test_classes.labels) >= 0.95
-    # a chain that carries the first message's orientation: a poster passing one of its
-    # theta bits (positions 33..40) into the tag that a decider reads
-    theta_bits = [f"bit{p}" for p in range(33, 41)]
-    chains = cs.chains(test, top=10)
-    assert any(any(b in ch["poster"] for b in theta_bits) and ch["images"] >= 20
-               for ch in chains)
+    # the chain carries the first message's orientation: its poster passes one of the
+    # theta bits that differ between 0 and 90 degrees (34, 36, 37, 39)
+    assert any(cs.chain()[0].endswith(f"passes bit {b}") for b in (34, 36, 37, 39))
+
+
+@pytest.mark.slow
+def test_the_default_system_forms_the_chain_on_three_seeds_drawn_now():
+    # measured: >= 95 % held-out in every one of the random seeds of docs/classifier.md
+    seeds = [int(s) for s in np.random.default_rng().integers(0, 2**31 - 1, 3)]
+    print("seeds", seeds)
+    for seed in seeds:
+        train = pc.messages_for_images(pc.conjunction_of_orders(100, seed=seed % 100003),
+                                       source="reference")
+        test_classes = pc.conjunction_of_orders(100, seed=seed % 100003 + 1)
+        test = pc.messages_for_images(test_classes, source="reference")
+        cs = ClassifierSystem(seed=seed).train(train, episodes=10000)
+        assert cs.accuracy(test, test_classes.labels) >= 0.95, seed
 
 
 @pytest.mark.parametrize("kwargs, text", [
@@ -119,18 +142,18 @@ def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cann
 ])
 def test_bad_configurations_are_user_errors(kwargs, text):
     with pytest.raises(UserError, match=text):
-        ClassifierSystem(LCSConfig(**kwargs))
+        BucketBrigadeSystem(BucketBrigadeConfig(**kwargs))
 
 
 def test_images_with_mixed_class_bits_are_a_user_error():
     with pytest.raises(UserError, match="disagree"):
-        ClassifierSystem(LCSConfig(population=20, ga_offspring=2)).train(
+        BucketBrigadeSystem(BucketBrigadeConfig(population=20, ga_offspring=2)).train(
             [[message(0, 0), message(0, 1)]], episodes=1)
 
 
 def test_restarts_drop_unpromising_systems_and_keep_the_best():
     imgs = pc.messages_for_images(pc.conjunction_of_orders(10, seed=0), source="reference")
-    cfg = LCSConfig(population=40, ga_offspring=4)
+    cfg = BucketBrigadeConfig(population=40, ga_offspring=4)
     # nothing is promising: every chunk is a fresh system, the best by training accuracy
     r = train_with_restarts(imgs, episodes=600, restart_every=200, promising=1.1, target=1.1,
                             config=cfg, seed=1)

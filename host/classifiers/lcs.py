@@ -1,4 +1,10 @@
-"""A full classifier system over the Pebble_Pond message stream (beyond the 1989 report).
+"""The full classifier system over the Pebble_Pond message stream (beyond the 1989 report).
+
+:class:`ClassifierSystem` (the default, :class:`host.classifiers.chains.ChainSystem`) forms
+the chain across message order in every seed measured (docs/classifier.md);
+:class:`BucketBrigadeSystem`, described below, is Holland's strength-and-bucket-brigade
+system as first built, kept for comparison and for :func:`train_with_restarts` (it forms
+the chain in a minority of seeds).
 
 The 1989 report's first system keeps one population per message order and so cannot learn a class
 that needs two orders at once.  Its proposed next step is Holland's classifier system: a
@@ -51,15 +57,17 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from host.classifiers import checks
-from host.classifiers.ga import CLASS_POSITION, DONT_CARE, _pack, message_matrix
+from host.classifiers.chains import ChainConfig, ChainSystem
+from host.classifiers.ga import CLASS_POSITION, DONT_CARE, _pack
+from host.classifiers.stream import prepare_images as _prepare
 from host.errors import UserError
 
 POSTER, DECIDER = 0, 1
 
 
 @dataclass
-class LCSConfig:
-    """Parameters of :class:`ClassifierSystem` (see the module docstring)."""
+class BucketBrigadeConfig:
+    """Parameters of :class:`BucketBrigadeSystem` (see the module docstring)."""
 
     population: int = 400
     tag_bits: int = 4
@@ -91,7 +99,7 @@ class LCSConfig:
 
         Examples
         --------
-        >>> LCSConfig(population=2.5).check()
+        >>> BucketBrigadeConfig(population=2.5).check()
         Traceback (most recent call last):
         host.errors.UserError: population 2.5 is not an integer
         """
@@ -126,25 +134,25 @@ class Episode:
     posted: list[dict[int, list[int]]] = field(default_factory=list)
 
 
-class ClassifierSystem:
+class BucketBrigadeSystem:
     """Holland's classifier system with a message list and the bucket brigade.
 
     Parameters
     ----------
-    config : LCSConfig, optional
+    config : BucketBrigadeConfig, optional
     seed : int
 
     Examples
     --------
     >>> from host.classifiers.point_classes import conjunction_of_orders, messages_for_images
-    >>> cs = ClassifierSystem(LCSConfig(population=40, ga_offspring=4), seed=0)
+    >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
     >>> imgs = messages_for_images(conjunction_of_orders(2, seed=0))
     >>> cs.classify(imgs).shape
     (4,)
     """
 
-    def __init__(self, config: LCSConfig | None = None, *, seed: int = 0):
-        self.config = config or LCSConfig()
+    def __init__(self, config: BucketBrigadeConfig | None = None, *, seed: int = 0):
+        self.config = config or BucketBrigadeConfig()
         self.config.check()
         self.rng = np.random.default_rng(seed)
         c, rng = self.config, self.rng
@@ -343,7 +351,7 @@ class ClassifierSystem:
 
     # --- training and use ----------------------------------------------------------------
     def train(self, image_messages: Sequence[Sequence[str]], *, episodes: int,
-              progress: Callable[[int, int], None] | None = None) -> ClassifierSystem:
+              progress: Callable[[int, int], None] | None = None) -> BucketBrigadeSystem:
         """Present ``episodes`` images drawn at random (with their labels), running the
         genetic algorithm every ``ga_period`` episodes."""
         total = checks.integer("episodes", episodes, 0, checks.MAX_GENERATIONS)
@@ -437,7 +445,7 @@ class Restarts:
 
     Attributes
     ----------
-    system : ClassifierSystem
+    system : BucketBrigadeSystem
         The system with the best training accuracy (the first to reach ``target``).
     seeds : list of int
         The seeds of the systems tried, in order.
@@ -447,7 +455,7 @@ class Restarts:
         Episodes presented in all.
     """
 
-    system: ClassifierSystem
+    system: BucketBrigadeSystem
     seeds: list[int]
     training_accuracy: list[float]
     episodes: int
@@ -455,7 +463,7 @@ class Restarts:
 
 def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: int = 40000,
                         restart_every: int = 5000, target: float = 0.95,
-                        promising: float = 0.75, config: LCSConfig | None = None,
+                        promising: float = 0.75, config: BucketBrigadeConfig | None = None,
                         seed: int = 0,
                         progress: Callable[[int, int], None] | None = None) -> Restarts:
     """Train a system, checking its training accuracy every ``restart_every`` episodes:
@@ -472,12 +480,12 @@ def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: in
     labels = [int(m[0][-1]) for m in image_messages]
     seeds: list[int] = []
     accs: list[float] = []
-    systems: list[ClassifierSystem] = []
+    systems: list[BucketBrigadeSystem] = []
     used = 0
     cs = None
     while used + restart_every <= episodes:
         if cs is None:
-            cs = ClassifierSystem(LCSConfig(**asdict(config)) if config else None,
+            cs = BucketBrigadeSystem(BucketBrigadeConfig(**asdict(config)) if config else None,
                                   seed=seed * 1000 + len(seeds))
             seeds.append(seed * 1000 + len(seeds))
             accs.append(0.0)
@@ -500,20 +508,10 @@ def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: in
     return Restarts(systems[best], seeds, accs, used)
 
 
-def _prepare(image_messages, need_labels: bool = True):
-    if len(image_messages) == 0:
-        raise UserError("no images")
-    words, labels = [], []
-    for k, msgs in enumerate(image_messages):
-        if not msgs:
-            raise UserError(f"image {k} has no message")
-        bits = message_matrix(list(msgs))
-        words.append([int(w) for w in _pack(bits[:, :CLASS_POSITION])])
-        cls = bits[:, CLASS_POSITION]
-        if need_labels and (cls != cls[0]).any():
-            raise UserError(f"image {k}: its messages disagree on the class bit")
-        labels.append(int(cls[0]))
-    return words, labels
 
+#: The default classifier system and its configuration.
+ClassifierSystem = ChainSystem
+LCSConfig = ChainConfig
 
-__all__ = ["ClassifierSystem", "Episode", "LCSConfig", "Restarts", "train_with_restarts"]
+__all__ = ["BucketBrigadeConfig", "BucketBrigadeSystem", "ClassifierSystem", "Episode",
+           "LCSConfig", "Restarts", "train_with_restarts"]

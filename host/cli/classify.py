@@ -243,11 +243,17 @@ def _test(args) -> int:
 
 
 def _lcs(args) -> int:
-    from host.classifiers.lcs import LCSConfig, train_with_restarts
+    from host.classifiers.lcs import (
+        BucketBrigadeConfig,
+        ClassifierSystem,
+        LCSConfig,
+        train_with_restarts,
+    )
 
     checks.integer("--episodes", args.episodes, 1, checks.MAX_GENERATIONS)
     checks.integer("--restart-every", args.restart_every, 1, args.episodes)
     checks.integer("--seed", args.seed, 0)
+    checks.integer("--population", args.population, 4, checks.MAX_POPULATION)
     images, labels, _, data = _images_from_args(args)
     held_args = argparse.Namespace(**vars(args))
     held_args.image_seed = args.image_seed + 1
@@ -256,28 +262,35 @@ def _lcs(args) -> int:
         held_data = data
     else:
         held, held_labels, _, held_data = _images_from_args(held_args)
-    cfg = LCSConfig(population=args.population)
     bar = progress_bar("classify lcs", enabled=not args.quiet)
     t0 = time.perf_counter()
-    res = train_with_restarts(images, episodes=args.episodes,
-                              restart_every=args.restart_every, config=cfg, seed=args.seed,
-                              progress=bar)
+    extra: dict[str, Any] = {}
+    if args.system == "bucket-brigade":
+        res = train_with_restarts(images, episodes=args.episodes,
+                                  restart_every=args.restart_every,
+                                  config=BucketBrigadeConfig(population=args.population),
+                                  seed=args.seed, progress=bar)
+        cs: Any = res.system
+        extra = {"systems_tried": res.seeds, "chains": cs.chains(held, top=5)}
+    else:
+        cs = ClassifierSystem(LCSConfig(population=args.population), seed=args.seed)
+        cs.train(images, episodes=args.episodes, progress=bar)
+        extra = {"chain": cs.chain()}
     wall = time.perf_counter() - t0
-    cs = res.system
-    out = {"command": "classify lcs", "data": data, "held_out": held_data,
-           "config": cs.params(), "seed": args.seed, "wall_s": wall,
-           "episodes": res.episodes, "systems_tried": res.seeds,
-           "training_accuracy": cs.accuracy(images, labels),
-           "held_out_accuracy": cs.accuracy(held, held_labels),
-           "chains": cs.chains(held, top=5)}
+    out = {"command": "classify lcs", "system": args.system, "data": data,
+           "held_out": held_data, "config": cs.params(), "seed": args.seed, "wall_s": wall,
+           "episodes": args.episodes, "training_accuracy": cs.accuracy(images, labels),
+           "held_out_accuracy": cs.accuracy(held, held_labels), **extra}
     if args.out:
         hio.atomic_write_json(args.out, out)
     if args.json:
         print(json.dumps(out, indent=2))
     else:
         print(f"training accuracy {out['training_accuracy']:.4f}, held-out "
-              f"{out['held_out_accuracy']:.4f} ({len(res.seeds)} system(s), {wall:.1f} s)")
-        for ch in out["chains"][:3]:
+              f"{out['held_out_accuracy']:.4f} ({wall:.1f} s)")
+        for line in out.get("chain", []):
+            print(f"  {line}")
+        for ch in out.get("chains", [])[:3]:
             print(f"  {ch['poster']}  =>  {ch['decider']}  ({ch['images']} images)")
     return 0
 
@@ -289,7 +302,7 @@ Train and test the 1989 report's genetic-algorithm classifier system.
 training images (a built-in image class or a messages file) and writes a JSON record of
 the run (--out) and a PNG of fitness over generations per species (--plot).
 'ais5000 classify test RUN.json' classifies other images with a record.
-'ais5000 classify lcs' trains the full classifier system (message list, bucket brigade).
+'ais5000 classify lcs' trains the full classifier system (chains across message order).
 
 A messages file holds one 42-character message of 0 and 1 per line, the class bit last,
 in arrival order; a blank line ends an image; '#' starts a comment line.  A file without
@@ -370,17 +383,21 @@ def register(sub) -> None:
     t.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record of the run")
     t.add_argument("--plot", metavar="PNG", help="write fitness over generations per species")
     t.set_defaults(func=_train)
-    lc = sp.add_parser("lcs", help="the full classifier system (message list, bucket "
-                       "brigade) on images of several messages",
-                       description="Train the full classifier system (with restarts) and "
-                                   "report held-out accuracy and the learned chains.")
+    lc = sp.add_parser("lcs", help="the full classifier system (message list, chains "
+                       "across message order) on images of several messages",
+                       description="Train the full classifier system and report held-out "
+                                   "accuracy and the learned chain.")
     _add_data_args(lc, default_classes="conjunction")
-    lc.add_argument("--episodes", type=int, default=40000,
+    lc.add_argument("--system", default="chain", choices=("chain", "bucket-brigade"),
+                    help="the default classifier system (chain: posters tried with "
+                         "patience, XCS deciders) or Holland's bucket brigade with restarts "
+                         "(default %(default)s)")
+    lc.add_argument("--episodes", type=int, default=10000,
                     help="training episodes in all (default %(default)s)")
     lc.add_argument("--restart-every", type=int, default=5000,
-                    help="check the training accuracy (and restart an unpromising system) "
-                         "every this many episodes (default %(default)s)")
-    lc.add_argument("--population", type=int, default=400,
+                    help="bucket-brigade: check the training accuracy (and restart an "
+                         "unpromising system) every this many episodes (default %(default)s)")
+    lc.add_argument("--population", type=int, default=800,
                     help="classifiers (default %(default)s)")
     lc.add_argument("--seed", type=int, default=0, help="seed (default %(default)s)")
     lc.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record")

@@ -1,0 +1,307 @@
+"""A two-level classifier system that forms chains across message order by trying posters.
+
+The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mixes it up:
+
+- **Posters** (one set per posting step): each has a fixed address and passes one bit of
+  its step's message through into the tag it posts (Holland's pass-through), the bit drawn
+  from the positions that vary in the training messages.  One poster per step posts; the
+  tag on the message list is the posters' (address, bit) pairs.
+- **Deciders** are an XCS (:mod:`host.classifiers.xcs_population`) over the last message
+  and the tag: accuracy-based, so a decider that reads an informative tag and the right
+  bit of the last message becomes accurate, and one that reads nothing stays at half
+  the reward with a large error.
+- **Which posters post** is learned by trial with patience: the current posters post for
+  ``patience`` episodes; when the deciders' exploit decisions over the last half of them
+  are right less often than ``keep``, the next untried poster of a step replaces the
+  current one (steps in turn), else the posters are kept for good.  A poster passing an
+  uninformative bit cannot be made good by the deciders, so no credit is wasted on it.
+
+Deterministic for a seed.  ``docs/classifier.md`` measures it against the bucket brigade.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from host.classifiers import checks
+from host.classifiers.messages import CLASS_POSITION, DONT_CARE
+from host.classifiers.stream import prepare_images as _prepare
+from host.classifiers.xcs_population import DECIDER, LIT0, Params, Population, word_bits
+from host.errors import UserError
+
+
+@dataclass
+class ChainConfig:
+    """Parameters of :class:`ChainSystem` (module docstring; XCS's names for the deciders).
+
+    Examples
+    --------
+    >>> ChainConfig().patience
+    400
+    """
+
+    population: int = 800
+    posters: int = 32
+    patience: int = 400
+    keep: float = 0.9
+    reward: float = 1000.0
+    beta: float = 0.2
+    alpha: float = 0.1
+    epsilon0: float = 10.0
+    nu: float = 5.0
+    ga_threshold: float = 25.0
+    crossover_rate: float = 0.8
+    mutation_rate: float = 0.04
+    dont_care_rate: float = 0.9
+    explore: float = 0.5
+
+    def check(self) -> None:
+        """Raise a UserError naming the first bad field.
+
+        Examples
+        --------
+        >>> ChainConfig(posters=0).check()
+        Traceback (most recent call last):
+        host.errors.UserError: posters 0 is outside 1..64
+        """
+        checks.integer("population", self.population, 4, checks.MAX_POPULATION)
+        checks.integer("posters", self.posters, 1, 64)
+        checks.integer("patience", self.patience, 2, checks.MAX_GENERATIONS)
+        for name in ("reward", "epsilon0", "nu", "ga_threshold"):
+            checks.real(name, getattr(self, name), 0.0, 1e12)
+        for name in ("keep", "beta", "alpha", "crossover_rate", "mutation_rate",
+                     "dont_care_rate", "explore"):
+            checks.real(name, getattr(self, name), 0.0, 1.0)
+
+
+class ChainSystem:
+    """Posters tried with patience, deciders learned by XCS (module docstring).
+
+    Parameters
+    ----------
+    config : ChainConfig, optional
+    seed : int
+
+    Examples
+    --------
+    >>> from host.classifiers.point_classes import conjunction_of_orders, messages_for_images
+    >>> imgs = messages_for_images(conjunction_of_orders(2, seed=0), source="reference")
+    >>> ChainSystem(seed=0).train(imgs, episodes=20).classify(imgs).shape
+    (4,)
+    """
+
+    ADDRESS_BITS = 6
+
+    def __init__(self, config: ChainConfig | None = None, *, seed: int = 0):
+        self.config = config or ChainConfig()
+        self.config.check()
+        self.seed = checks.integer("seed", seed, 0)
+        self.rng = np.random.default_rng(seed)
+        self.steps: int | None = None
+        self.sources: np.ndarray | None = None   # (steps, posters) pass-through positions
+        self.current: list[int] = []             # the poster posting at each step
+        self.tried: list[set[int]] = []
+        self.locked = False
+        self.episodes = 0
+        self._window: list[bool] = []
+        self.pop: Population | None = None
+
+    # --- set-up ----------------------------------------------------------------------------
+    def _setup(self, words: list[list[int]]) -> None:
+        c, rng = self.config, self.rng
+        n = len(words[0])
+        if any(len(ws) != n for ws in words):
+            raise UserError("the images have different numbers of messages: the chain "
+                            "system needs the same number in every image")
+        self.steps = n - 1
+        T = max(1, self.steps * (self.ADDRESS_BITS + 1))
+        if T > 62:
+            raise UserError(f"{n} messages an image: at most 9 for the chain system")
+        self.pop = Population(Params(
+            capacity=c.population, tag_bits=T, beta=c.beta, alpha=c.alpha,
+            epsilon0=c.epsilon0, nu=c.nu, crossover_rate=c.crossover_rate,
+            mutation_rate=c.mutation_rate, delete_threshold=20, fitness_fraction=0.1,
+            subsumption_threshold=20, subsumption=True, pass_through=0.0,
+            poster_fraction=0.0, data_bits=0), rng)
+        self.sources = np.zeros((self.steps, c.posters), np.int64)
+        for k in range(self.steps):
+            col = np.array([ws[k] for ws in words], dtype=np.uint64)
+            both = int(np.bitwise_or.reduce(col)) & int(np.bitwise_or.reduce(~col))
+            vary = np.flatnonzero(word_bits(both))
+            pool = vary if vary.size else np.arange(CLASS_POSITION)
+            self.sources[k] = pool[rng.integers(0, pool.size, c.posters)]
+        self.current = [0] * self.steps
+        self.tried = [{0} for _ in range(self.steps)]
+
+    def _tag(self, words: Sequence[int]) -> int:
+        assert self.sources is not None
+        tag = 0
+        for k, a in enumerate(self.current):
+            bit = int(word_bits(int(words[k]))[self.sources[k, a]])
+            tag = (tag << (self.ADDRESS_BITS + 1)) | (a << 1) | bit
+        return tag
+
+    # --- one image -------------------------------------------------------------------------
+    def _decide(self, words: Sequence[int], label: int | None, learn: bool) -> int | None:
+        c, pop = self.config, self.pop
+        assert pop is not None
+        tag, word = self._tag(words), int(words[-1])
+        M = pop.match(word, [tag], DECIDER)
+        if learn:
+            present = set(pop.act[M].tolist())
+            for a in (0, 1):
+                if a not in present:
+                    env = np.where(self.rng.random(CLASS_POSITION) < c.dont_care_rate,
+                                   DONT_CARE, word_bits(word)).astype(np.int8)
+                    T = pop.prm.tag_bits
+                    tbits = ((tag >> np.arange(T - 1, -1, -1)) & 1).astype(np.int8)
+                    pop.insert(env, tbits, DECIDER, a, np.full(T, LIT0, np.int16),
+                               c.reward / 2, 0.0, 0.01, float(self.episodes), 1.0)
+                    pop.trim(DECIDER)
+            M = pop.match(word, [tag], DECIDER)
+        if M.size == 0:
+            return None
+        acts = pop.act[M]
+        pa = {}
+        for a in np.unique(acts).tolist():
+            sel = M[acts == a]
+            f = pop.F[sel].sum()
+            pa[int(a)] = float((pop.p[sel] * pop.F[sel]).sum() / f) if f > 0 else 0.0
+        explore = learn and bool(self.rng.random() < c.explore)
+        keys = sorted(pa)
+        choice = (keys[int(self.rng.integers(len(keys)))] if explore
+                  else max(keys, key=lambda a: (pa[a], -a)))
+        if learn:
+            A = M[acts == choice]
+            pop.update(A, c.reward if choice == label else 0.0)
+            if not explore:
+                self._window.append(choice == label)
+            w = pop.num[A].astype(float)
+            if explore and self.episodes - float((pop.ts[A] * w).sum() / w.sum()) > \
+                    c.ga_threshold:
+                T = pop.prm.tag_bits
+                tbits = ((tag >> np.arange(T - 1, -1, -1)) & 1).astype(np.int8)
+                pop.genetic_step(A, word_bits(word), tbits, float(self.episodes))
+        return int(choice)
+
+    def _maybe_switch(self) -> None:
+        """After ``patience`` episodes with the current posters: keep them for good if the
+        exploit decisions of the last half were right at ``keep``, else try a new poster
+        (the step whose poster has been tried least)."""
+        c = self.config
+        if self.locked or self.episodes % c.patience:
+            return
+        recent = self._window[len(self._window) // 2:]
+        self._window = []
+        if recent and float(np.mean(recent)) >= c.keep:
+            self.locked = True
+            return
+        k = int(np.argmin([len(t) for t in self.tried]))
+        untried = [a for a in range(c.posters) if a not in self.tried[k]]
+        if not untried:
+            self.tried[k] = set()
+            untried = list(range(c.posters))
+        a = untried[int(self.rng.integers(len(untried)))]
+        self.tried[k].add(a)
+        self.current[k] = a
+
+    # --- training and use ------------------------------------------------------------------
+    def train(self, image_messages: Sequence[Sequence[str]], *, episodes: int,
+              progress: Callable[[int, int], None] | None = None) -> ChainSystem:
+        """Present ``episodes`` images drawn at random, with their labels.
+
+        Parameters
+        ----------
+        image_messages : sequence of sequences of str
+            Every image's messages in arrival order (the same number in every image).
+        episodes : int
+        progress : callable(done, total), optional
+
+        Returns
+        -------
+        ChainSystem
+
+        Raises
+        ------
+        UserError
+            No images, images of different lengths, disagreeing class bits, bad counts.
+
+        Examples
+        --------
+        >>> ChainSystem().train([["0" * 42, "1" * 41 + "0"]], episodes=2).episodes
+        2
+        """
+        total = checks.integer("episodes", episodes, 0, checks.MAX_GENERATIONS)
+        words, labels = _prepare(image_messages)
+        if self.pop is None:
+            self._setup(words)
+        elif any(len(ws) != (self.steps or 0) + 1 for ws in words):
+            raise UserError("these images have another number of messages than the "
+                            "training images")
+        for e in range(total):
+            n = int(self.rng.integers(len(words)))
+            self.episodes += 1
+            self._decide(words[n], labels[n], True)
+            self._maybe_switch()
+            if progress is not None:
+                progress(e + 1, total)
+        return self
+
+    def classify(self, image_messages: Sequence[Sequence[str]]) -> np.ndarray:
+        """The class every image gets (class 0 where no decider matches).
+
+        Examples
+        --------
+        >>> ChainSystem().train([["0" * 42, "1" * 41 + "0"]], episodes=2).classify(
+        ...     [["0" * 42, "1" * 41 + "0"]]).tolist()
+        [0]
+        """
+        if self.pop is None:
+            raise UserError("the chain system is not trained")
+        words, _ = _prepare(image_messages, need_labels=False)
+        if any(len(ws) != (self.steps or 0) + 1 for ws in words):
+            raise UserError("these images have another number of messages than the "
+                            "training images")
+        return np.array([self._decide(ws, None, False) or 0 for ws in words], np.int8)
+
+    def accuracy(self, image_messages: Sequence[Sequence[str]], labels: Any = None) -> float:
+        """Fraction of images classified as their class bit (or ``labels``) says.
+
+        Examples
+        --------
+        >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=2).accuracy(
+        ...     [["0" * 42, "0" * 42]])
+        1.0
+        """
+        if labels is None:
+            labels = [int(m[0][-1]) for m in image_messages]
+        return float((self.classify(image_messages) == np.asarray(labels)).mean())
+
+    def chain(self) -> list[str]:
+        """The posters in use, as ``step k: post bit p at address a``.
+
+        Examples
+        --------
+        >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=1).chain()[0][:17]
+        'step 1: address 0'
+        """
+        assert self.sources is not None
+        return [f"step {k + 1}: address {a} passes bit {int(self.sources[k, a])}"
+                for k, a in enumerate(self.current)]
+
+    def params(self) -> dict:
+        """The configuration as a dict.
+
+        Examples
+        --------
+        >>> ChainSystem().params()["posters"]
+        32
+        """
+        return asdict(self.config)
+
+
+__all__ = ["ChainConfig", "ChainSystem"]
