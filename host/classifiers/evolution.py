@@ -36,6 +36,13 @@ class History:
     species_best : dict name -> (G,) float array of the best fitness in each species
         (NaN while it has no member).
     distinct : (G,) int array of distinct classifier strings in the population.
+
+    Examples
+    --------
+    >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M, evolve
+    >>> run = evolve(M, population=40, generations=20, seed=0)
+    >>> run.history.generation[:2].tolist()
+    [0, 1]
     """
 
     generation: np.ndarray
@@ -80,6 +87,13 @@ class Evolution:
         The majority class of the training messages, predicted where no member matches.
     species_members : dict name -> list of int
         The population indices in each species at the end (empty without ``species``).
+
+    Examples
+    --------
+    >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M, evolve
+    >>> run = evolve(M, population=40, generations=20, seed=0)
+    >>> len(run.population), run.accuracy(M) <= 1.0
+    (40, True)
     """
 
     best: str
@@ -100,7 +114,15 @@ class Evolution:
         return np.array([f for _, f in self.population])
 
     def votes(self, messages) -> np.ndarray:
-        """(M, 2) votes for class 0 and 1: summed positive fitness of the matching members."""
+        """(M, 2) votes for class 0 and 1: summed positive fitness of the matching members.
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M, evolve
+        >>> run = evolve(M, population=40, generations=20, seed=0)
+        >>> run.votes(M).shape
+        (6, 2)
+        """
         return population_votes(self.codes, self.fitnesses, messages)
 
     def classify(self, messages) -> np.ndarray:
@@ -112,6 +134,13 @@ class Evolution:
         member matches takes the class the accurate members predict less (they are
         detectors of the other one).  Without accurate members every member votes, and
         :attr:`default_class` decides where none matches or the votes tie.
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M, evolve
+        >>> run = evolve(M, population=40, generations=20, seed=0)
+        >>> run.classify(M).shape
+        (6,)
         """
         codes, fit = self.codes, self.fitnesses
         inc = np.asarray(self.incorrect) if self.incorrect else None
@@ -134,7 +163,15 @@ class Evolution:
         return pred.astype(np.int8)
 
     def accuracy(self, messages) -> float:
-        """Fraction of messages whose class bit :meth:`classify` reproduces."""
+        """Fraction of messages whose class bit :meth:`classify` reproduces.
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M, evolve
+        >>> run = evolve(M, population=40, generations=20, seed=0)
+        >>> 0.0 <= run.accuracy(M) <= 1.0
+        True
+        """
         bits = message_matrix(messages)
         return float((self.classify(bits) == bits[:, CLASS_POSITION]).mean())
 
@@ -147,7 +184,15 @@ class Evolution:
 
     @classmethod
     def from_dict(cls, d: dict) -> Evolution:
-        """Rebuild an Evolution from :meth:`to_dict` (e.g. a saved JSON record)."""
+        """Rebuild an Evolution from :meth:`to_dict` (e.g. a saved JSON record).
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M, evolve
+        >>> run = evolve(M, population=40, generations=20, seed=0)
+        >>> Evolution.from_dict(run.to_dict()).population == run.population
+        True
+        """
         try:
             pop = [(str(c), float(f)) for c, f in d["population"]]
             classifier_matrix([c for c, _ in pop])

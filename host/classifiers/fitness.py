@@ -160,14 +160,28 @@ def discriminating_bits(classifier: str, messages) -> list[int]:
 
 
 def discriminating_fields(classifier: str, messages) -> list[str]:
-    """The fields (in message order) holding :func:`discriminating_bits`."""
+    """The fields (in message order) holding :func:`discriminating_bits`.
+
+    Examples
+    --------
+    >>> from host.classifiers.messages import SEED_ORDER1_MESSAGES
+    >>> discriminating_fields("#" * 14 + "1" + "#" * 26 + "1", SEED_ORDER1_MESSAGES)
+    ['j']
+    """
     found = {field_of(p) for p in discriminating_bits(classifier, messages)}
     return [name for name, _ in FIELDS if name in found]
 
 
 def classifies_all(classifier: str, messages) -> bool:
     """Whether the classifier classifies every message of its class correctly and no
-    message of the other class (the 1989 report's "maximum fitness" condition)."""
+    message of the other class (the 1989 report's "maximum fitness" condition).
+
+    Examples
+    --------
+    >>> from host.classifiers.messages import SEED_ORDER1_MESSAGES
+    >>> classifies_all("#" * 14 + "1" + "#" * 26 + "1", SEED_ORDER1_MESSAGES)
+    True
+    """
     codes = classifier_matrix([classifier])
     ms = _MessageSet(messages)
     _, matched, _, incorrect = ms.score(codes)
@@ -178,7 +192,15 @@ def classifies_all(classifier: str, messages) -> bool:
 
 def population_votes(codes: np.ndarray, fit: np.ndarray, messages) -> np.ndarray:
     """(M, 2) summed ``max(fitness, 0)`` of the members whose condition matches each message,
-    split by the class they predict."""
+    split by the class they predict.
+
+    Examples
+    --------
+    >>> from host.classifiers.messages import SEED_ORDER1_MESSAGES, classifier_matrix
+    >>> codes = classifier_matrix(["#" * 14 + "1" + "#" * 26 + "1"])
+    >>> population_votes(codes, np.array([10.0]), SEED_ORDER1_MESSAGES)[:, 1].tolist()
+    [0.0, 0.0, 0.0, 10.0, 10.0, 10.0]
+    """
     bits = message_matrix(messages)
     matched = _matches(codes, _pack(bits[:, :CLASS_POSITION]))  # (P, M)
     w = np.maximum(fit, 0.0)

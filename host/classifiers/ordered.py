@@ -27,6 +27,14 @@ class OrderedEvolution:
         ``orders[k - 1]`` evolved on the k-th message of every training image.
     default_class : int
         The majority class of the training images.
+
+    Examples
+    --------
+    >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M
+    >>> imgs = [[m, m] for m in M]
+    >>> oe = evolve_orders(imgs, population=40, generations=10)
+    >>> len(oe.orders), oe.default_class
+    (2, 0)
     """
 
     orders: list[Evolution]
@@ -38,7 +46,16 @@ class OrderedEvolution:
         message (:meth:`Evolution.classify`) and votes ``+w`` for class 1, ``-w`` for class
         0, with ``w = max(0, 2 * a - 1)`` from its training accuracy ``a`` (an order that
         does no better than chance has no say); the sign of the sum decides, and a tie
-        gives :attr:`default_class`."""
+        gives :attr:`default_class`.
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M
+        >>> imgs = [[m, m] for m in M]
+        >>> oe = evolve_orders(imgs, population=40, generations=10)
+        >>> oe.classify_images(imgs).shape
+        (6,)
+        """
         total = np.zeros(len(image_messages))
         for k, evo in enumerate(self.orders):
             idx = [n for n, m in enumerate(image_messages) if len(m) > k]
@@ -51,7 +68,16 @@ class OrderedEvolution:
         return pred.astype(np.int8)
 
     def accuracy(self, image_messages: Sequence[Sequence[str]], labels) -> float:
-        """Fraction of images whose label :meth:`classify_images` reproduces."""
+        """Fraction of images whose label :meth:`classify_images` reproduces.
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M
+        >>> imgs = [[m, m] for m in M]
+        >>> oe = evolve_orders(imgs, population=40, generations=10)
+        >>> 0.0 <= oe.accuracy(imgs, [int(m[-1]) for m in M]) <= 1.0
+        True
+        """
         labels = np.asarray(labels)
         return float((self.classify_images(image_messages) == labels).mean())
 
@@ -61,7 +87,16 @@ class OrderedEvolution:
 
     @classmethod
     def from_dict(cls, d: dict) -> OrderedEvolution:
-        """Rebuild from :meth:`to_dict`."""
+        """Rebuild from :meth:`to_dict`.
+
+        Examples
+        --------
+        >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M
+        >>> imgs = [[m, m] for m in M]
+        >>> oe = evolve_orders(imgs, population=40, generations=10)
+        >>> len(OrderedEvolution.from_dict(oe.to_dict()).orders)
+        2
+        """
         try:
             return cls([Evolution.from_dict(e) for e in d["orders"]],
                        int(d["default_class"]), [float(w) for w in d.get("weights", [])])
@@ -91,6 +126,14 @@ def evolve_orders(image_messages: Sequence[Sequence[str]], *, orders: int | None
     Returns
     -------
     OrderedEvolution
+
+    Examples
+    --------
+    >>> from host.classifiers.ga import SEED_ORDER1_MESSAGES as M
+    >>> imgs = [[m, m] for m in M]
+    >>> oe = evolve_orders(imgs, population=40, generations=10)
+    >>> [len(e.population) for e in oe.orders]
+    [40, 40]
     """
     from host.classifiers.ga import evolve as _evolve
 

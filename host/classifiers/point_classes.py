@@ -46,6 +46,12 @@ class ImageClasses:
     name : str
     horizon : int or None
         Keep only the messages with t <= horizon (None: all).
+
+    Examples
+    --------
+    >>> tri = triangles(2, seed=0)
+    >>> len(tri.subset([0, 1])), tri.shape
+    (2, (64, 64))
     """
 
     points: list[np.ndarray]
@@ -364,7 +370,13 @@ SOURCES = ("auto", "array", "reference")
 
 def resolve_source(source: str) -> str:
     """The message source that ``source`` means here: ``"array"`` when
-    ``host.pebble_pond.run`` exists and ``source`` is ``"auto"`` or ``"array"``."""
+    ``host.pebble_pond.run`` exists and ``source`` is ``"auto"`` or ``"array"``.
+
+    Examples
+    --------
+    >>> resolve_source("reference")
+    'reference'
+    """
     if source not in SOURCES:
         raise UserError(f"message source {source!r}: use one of {', '.join(SOURCES)}")
     from host import pebble_pond
@@ -434,6 +446,12 @@ def messages_for_images(classes: ImageClasses, *, source: str = "auto",
     Returns
     -------
     list of list of str
+
+    Examples
+    --------
+    >>> msgs = messages_for_images(vertical_horizontal(1, seed=0), source="reference")
+    >>> [len(m[0]) for m in msgs]
+    [42, 42]
     """
     if len(classes) == 0:
         raise UserError("no images")
@@ -449,7 +467,13 @@ def messages_for_images(classes: ImageClasses, *, source: str = "auto",
 def messages_of_order(image_messages_list: list[list[str]],
                       order: int) -> tuple[list[str], list[int]]:
     """The ``order``-th message (1-based) of every image that has one, and those images'
-    indices."""
+    indices.
+
+    Examples
+    --------
+    >>> messages_of_order([["a", "b"], ["c"]], 2)
+    (['b'], [0])
+    """
     if order < 1:
         raise UserError(f"message order {order} must be at least 1")
     msgs, idx = [], []
@@ -465,6 +489,12 @@ def separating_fields(image_messages_list: list[list[str]], order: int) -> list[
 
     A field truly separates the classes when the sets of its values in class-1 and class-0
     messages of that order are disjoint (measure it on a large sample).
+
+    Examples
+    --------
+    >>> imgs = messages_for_images(vertical_horizontal(20, seed=0), source="reference")
+    >>> "theta" in separating_fields(imgs, 1)
+    True
     """
     from host.classifiers.ga import FIELDS, field_slices
 

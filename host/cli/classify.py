@@ -35,7 +35,14 @@ CLASSES: dict[str, Callable[..., Any]] = {
 
 
 def progress_bar(label: str, enabled: bool = True) -> Callable[[int, int], None]:
-    """A tqdm progress bar on stderr as a ``progress(done, total)`` callback."""
+    """A tqdm progress bar on stderr as a ``progress(done, total)`` callback.
+
+    Examples
+    --------
+    >>> bar = progress_bar("demo", enabled=False)
+    >>> bar(1, 2) is None
+    True
+    """
     state: dict[str, Any] = {}
 
     def update(done: int, total: int) -> None:
@@ -56,7 +63,14 @@ def progress_bar(label: str, enabled: bool = True) -> Callable[[int, int], None]
 
 
 def read_messages_file(path: str) -> list[list[str]]:
-    """Images of messages from a messages file (module docstring)."""
+    """Images of messages from a messages file (module docstring).
+
+    Examples
+    --------
+    >>> read_messages_file("no-such-file.txt")
+    Traceback (most recent call last):
+    host.errors.UserError: no-such-file.txt: no such file
+    """
     p = Path(path)
     if not p.exists():
         raise UserError(f"{path}: no such file")
