@@ -28,13 +28,28 @@ def _pack_env(bits: np.ndarray) -> np.ndarray:
 
 
 def word_bits(word: int) -> np.ndarray:
-    """The 41 condition bits of a packed message word, most significant first."""
+    """The 41 condition bits of a packed message word, most significant first.
+
+    Examples
+    --------
+    >>> word_bits(1 << 40)[:2].tolist()
+    [1, 0]
+    """
     return ((int(word) >> np.arange(CLASS_POSITION - 1, -1, -1)) & 1).astype(np.int8)
 
 
 @dataclass
 class Params:
-    """The numbers the population needs (filled from :class:`~host.classifiers.xcs.XCSConfig`)."""
+    """The numbers the population needs (filled from :class:`~host.classifiers.xcs.XCSConfig`).
+
+    Examples
+    --------
+    >>> from host.classifiers.xcs import XCS, XCSConfig
+    >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+    ...                                          instances=20).pop
+    >>> pop.prm.capacity
+    20
+    """
 
     capacity: int
     tag_bits: int
@@ -54,7 +69,16 @@ class Params:
 
 
 class Population:
-    """Macro-classifiers in arrays of ``capacity`` slots (``alive`` marks the used ones)."""
+    """Macro-classifiers in arrays of ``capacity`` slots (``alive`` marks the used ones).
+
+    Examples
+    --------
+    >>> from host.classifiers.xcs import XCS, XCSConfig
+    >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+    ...                                          instances=20).pop
+    >>> 0 < pop.total() <= 20
+    True
+    """
 
     def __init__(self, prm: Params, rng: np.random.Generator):
         self.prm, self.rng = prm, rng
@@ -82,7 +106,15 @@ class Population:
 
     # --- matching and actions -------------------------------------------------------------
     def repack(self, k: np.ndarray | int) -> None:
-        """Refresh the packed words of slots ``k`` after their conditions changed."""
+        """Refresh the packed words of slots ``k`` after their conditions changed.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> pop.repack(0)
+        """
         ks = np.atleast_1d(k)
         self.value[ks] = _pack_env(self.env[ks] == 1)
         self.care[ks] = _pack_env(self.env[ks] != DONT_CARE)
@@ -91,7 +123,16 @@ class Population:
 
     def match(self, word: int, tags: list[int], kind: int) -> np.ndarray:
         """Indices of the living members of ``kind`` matching the message and one of the
-        tags on the message list."""
+        tags on the message list.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> pop.match(0, [0], 1).size > 0
+        True
+        """
         ok = self.alive & (self.kind == kind)
         ok &= ((np.uint64(word) ^ self.value) & self.care) == 0
         hit = np.zeros_like(ok)
@@ -101,7 +142,17 @@ class Population:
 
     def outputs(self, idx: np.ndarray, bits: np.ndarray) -> np.ndarray:
         """The action of each member of ``idx`` on a message: a decider's class, a poster's
-        tag (its genes applied to the message bits)."""
+        tag (its genes applied to the message bits).
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> M = pop.match(0, [0], 1)
+        >>> set(pop.outputs(M, word_bits(0)).tolist()) <= {0, 1}
+        True
+        """
         out = self.act[idx].copy()
         post = self.kind[idx] == POSTER
         if post.any():
@@ -113,7 +164,18 @@ class Population:
     # --- credit ---------------------------------------------------------------------------
     def update(self, A: np.ndarray, target: float) -> None:
         """Widrow-Hoff (with the moyenne adaptative modifiee) updates of the action set
-        ``A`` towards ``target``, then its fitness by relative accuracy."""
+        ``A`` towards ``target``, then its fitness by relative accuracy.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> M = pop.match(0, [0], 1)
+        >>> pop.update(M, 1000.0)
+        >>> bool((pop.exp[M] > 0).all())
+        True
+        """
         prm = self.prm
         self.exp[A] += 1
         rate = np.maximum(prm.beta, 1.0 / self.exp[A])
@@ -131,7 +193,18 @@ class Population:
     def insert(self, env: np.ndarray, tag: np.ndarray, kind: int, act: int,
                genes: np.ndarray, p: float, eps: float, F: float, t: float,
                as_size: float) -> int:
-        """Insert a classifier (or add one to the numerosity of an identical one)."""
+        """Insert a classifier (or add one to the numerosity of an identical one).
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> k = pop.insert(np.full(41, 2, np.int8), np.full(1, 2, np.int8), 1, 0,
+        ...                np.full(1, -1, np.int16), 500.0, 0.0, 0.01, 0.0, 1.0)
+        >>> bool(pop.alive[k])
+        True
+        """
         same = np.flatnonzero(self.alive & (self.kind == kind) & (self.act == act)
                               & (self.env == env).all(1) & (self.tag == tag).all(1)
                               & (self.genes == genes).all(1))
@@ -148,18 +221,46 @@ class Population:
         return k
 
     def total(self, kind: int | None = None) -> int:
-        """The population size (summed numerosity), of one kind or of both."""
+        """The population size (summed numerosity), of one kind or of both.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> pop.total() == pop.total(1)
+        True
+        """
         sel = self.alive if kind is None else self.alive & (self.kind == kind)
         return int(self.num[sel].sum())
 
     def share(self, kind: int) -> int:
-        """How many of the ``capacity`` micro-classifiers ``kind`` may hold."""
+        """How many of the ``capacity`` micro-classifiers ``kind`` may hold.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> pop.share(0), pop.share(1)
+        (0, 20)
+        """
         posters = round(self.prm.capacity * self.prm.poster_fraction)
         return posters if kind == POSTER else self.prm.capacity - posters
 
     def trim(self, kind: int | None = None) -> None:
         """Delete members of ``kind`` (both kinds when None) until it holds at most its
-        share of the capacity, so that posters and deciders keep their shares."""
+        share of the capacity, so that posters and deciders keep their shares.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> pop.trim()
+        >>> pop.total() <= 20
+        True
+        """
         for k in ((POSTER, DECIDER) if kind is None else (kind,)):
             while self.total(k) > self.share(k):
                 self._delete_one(kind=k)
@@ -196,7 +297,16 @@ class Population:
         of one of ``free_positions`` that has varied in the messages seen, else a literal.
 
         A bit the condition fixes, or one that never varies, is a literal when passed
-        through, so only open, varying positions are worth passing."""
+        through, so only open, varying positions are worth passing.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> pop.random_genes(np.arange(3)).shape
+        (1,)
+        """
         rng, prm = self.rng, self.prm
         T = prm.tag_bits
         genes = np.where(rng.random(T) < 0.5, LIT0, LIT1).astype(np.int16)
@@ -212,7 +322,18 @@ class Population:
         """Two offspring from the action set ``A`` (roulette on fitness), two-point
         crossover of the conditions, niche mutation (a position becomes ``#`` or the bit of
         the current message or tag), action mutation; each offspring is subsumed by an
-        experienced accurate more general parent or inserted."""
+        experienced accurate more general parent or inserted.
+
+        Examples
+        --------
+        >>> from host.classifiers.xcs import XCS, XCSConfig
+        >>> pop = XCS(XCSConfig(population=20)).fit(np.zeros((4, 2), int), [0, 1, 0, 1],
+        ...                                          instances=20).pop
+        >>> M = pop.match(0, [0], 1)
+        >>> pop.genetic_step(M, word_bits(0), np.zeros(1, np.int8), 100.0)
+        >>> pop.total() <= 20
+        True
+        """
         prm, rng = self.prm, self.rng
         self.ts[A] = t
         w = self.F[A]
