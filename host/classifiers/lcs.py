@@ -67,7 +67,13 @@ POSTER, DECIDER = 0, 1
 
 @dataclass
 class BucketBrigadeConfig:
-    """Parameters of :class:`BucketBrigadeSystem` (see the module docstring)."""
+    """Parameters of :class:`BucketBrigadeSystem` (see the module docstring).
+
+    Examples
+    --------
+    >>> BucketBrigadeConfig().population
+    400
+    """
 
     population: int = 400
     tag_bits: int = 4
@@ -127,7 +133,15 @@ class BucketBrigadeConfig:
 
 @dataclass
 class Episode:
-    """What one presentation of an image did."""
+    """What one presentation of an image did.
+
+    Examples
+    --------
+    >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+    >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+    >>> len(cs.episode([0, 1], learn=False).posted)
+    2
+    """
 
     decision: int | None
     winner: int | None
@@ -230,6 +244,13 @@ class BucketBrigadeSystem:
 
         With ``learn`` (and a ``label``) bids are paid along the bucket brigade, the
         decider is rewarded when right and every strength pays the tax.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.episode([0, 1], label=1).decision in (None, 0, 1)
+        True
         """
         c = self.config
         posted: dict[int, list[int]] = {}
@@ -305,7 +326,16 @@ class BucketBrigadeSystem:
 
     # --- the genetic algorithm -----------------------------------------------------------
     def genetic_step(self) -> None:
-        """Make ``ga_offspring`` offspring and put them in by crowding."""
+        """Make ``ga_offspring`` offspring and put them in by crowding.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.genetic_step()
+        >>> int(cs.strength.size)
+        40
+        """
         c, rng = self.config, self.rng
         P, k = c.population, c.ga_offspring
         w = self.strength
@@ -353,7 +383,15 @@ class BucketBrigadeSystem:
     def train(self, image_messages: Sequence[Sequence[str]], *, episodes: int,
               progress: Callable[[int, int], None] | None = None) -> BucketBrigadeSystem:
         """Present ``episodes`` images drawn at random (with their labels), running the
-        genetic algorithm every ``ga_period`` episodes."""
+        genetic algorithm every ``ga_period`` episodes.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.train(imgs, episodes=10).episodes
+        10
+        """
         total = checks.integer("episodes", episodes, 0, checks.MAX_GENERATIONS)
         words, labels = _prepare(image_messages)
         if self.config.varying_sources:
@@ -389,7 +427,15 @@ class BucketBrigadeSystem:
 
     def classify(self, image_messages: Sequence[Sequence[str]]) -> np.ndarray:
         """The class every image gets (no learning, no noise; class 0 when no decider
-        matches)."""
+        matches).
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.classify(imgs).shape
+        (2,)
+        """
         words, _ = _prepare(image_messages, need_labels=False)
         out = np.zeros(len(words), np.int8)
         for n, ws in enumerate(words):
@@ -398,13 +444,29 @@ class BucketBrigadeSystem:
         return out
 
     def accuracy(self, image_messages: Sequence[Sequence[str]], labels=None) -> float:
-        """Fraction of images classified as their class bit (or ``labels``) says."""
+        """Fraction of images classified as their class bit (or ``labels``) says.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> 0.0 <= cs.accuracy(imgs) <= 1.0
+        True
+        """
         if labels is None:
             labels = [int(m[0][-1]) for m in image_messages]
         return float((self.classify(image_messages) == np.asarray(labels)).mean())
 
     def chains(self, image_messages: Sequence[Sequence[str]], top: int = 5) -> list[dict]:
-        """The most frequent (poster, decider) pairs linked through a tag on these images."""
+        """The most frequent (poster, decider) pairs linked through a tag on these images.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> isinstance(cs.chains(imgs), list)
+        True
+        """
         words, _ = _prepare(image_messages, need_labels=False)
         counts: dict[tuple[int, int], int] = {}
         for ws in words:
@@ -423,7 +485,15 @@ class BucketBrigadeSystem:
         return [{"poster": p, "decider": d, "images": n} for (p, d), n in best]
 
     def describe(self, k: int) -> str:
-        """One classifier as ``env-condition / tag-condition -> action``."""
+        """One classifier as ``env-condition / tag-condition -> action``.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> " -> " in cs.describe(0)
+        True
+        """
         sym = "01#"
         env = "".join(sym[v] for v in self.env[k])
         tag = "".join(sym[v] for v in self.tag[k])
@@ -436,6 +506,14 @@ class BucketBrigadeSystem:
         return f"{env} / {tag} -> {act}"
 
     def params(self) -> dict:
+        """The configuration as a dict (for JSON records).
+
+        Examples
+        --------
+        >>> BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4)).params()[
+        ...     "tag_bits"]
+        4
+        """
         return asdict(self.config)
 
 
@@ -453,6 +531,14 @@ class Restarts:
         Each one's training accuracy when it stopped.
     episodes : int
         Episodes presented in all.
+
+    Examples
+    --------
+    >>> imgs = [["0" * 42, "0" * 42], ["1" * 42, "1" * 42]]
+    >>> cfg = BucketBrigadeConfig(population=40, ga_offspring=4)
+    >>> r = train_with_restarts(imgs, episodes=20, restart_every=10, config=cfg)
+    >>> r.episodes
+    20
     """
 
     system: BucketBrigadeSystem
@@ -474,6 +560,13 @@ def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: in
     third of the 5000-episode runs measured in docs/classifier.md); restarts turn that
     into a dependable outcome within a fixed budget.  System ``r`` uses seed
     ``seed * 1000 + r``.  Returns the best system by training accuracy.
+
+    Examples
+    --------
+    >>> imgs = [["0" * 42, "0" * 42], ["1" * 42, "1" * 42]]
+    >>> cfg = BucketBrigadeConfig(population=40, ga_offspring=4)
+    >>> len(train_with_restarts(imgs, episodes=20, restart_every=10, config=cfg).seeds) >= 1
+    True
     """
     if restart_every < 1 or episodes < restart_every:
         raise UserError(f"restart_every {restart_every} must be 1..episodes ({episodes})")
