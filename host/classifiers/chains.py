@@ -11,9 +11,12 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
   bit of the last message becomes accurate, and one that reads nothing stays at half
   the reward with a large error.
 - **Which posters post** is learned by trial with patience: the current posters post for
-  ``patience`` episodes; when the deciders' exploit decisions over the last half of them
-  are right less often than ``keep``, the next untried poster of a step replaces the
-  current one (steps in turn), else the posters are kept for good.  A poster passing an
+  ``patience`` episodes; when the system classifies a validation share (``validation``)
+  of the training images, set aside and never learned from while posters are being
+  tried, right less often than ``keep``, the next untried poster of a step replaces the
+  current one (steps in turn), else the posters are kept for good and every training
+  image is used from then on.  (Judged on the images it learns from, a poster that
+  carries nothing was sometimes kept: the deciders had memorised the images.)  A poster passing an
   uninformative bit cannot be made good by the deciders, so no credit is wasted on it.
 
 Deterministic for a seed.  ``docs/classifier.md`` measures it against the bucket brigade.
@@ -48,6 +51,7 @@ class ChainConfig:
     posters: int = 32
     patience: int = 400
     keep: float = 0.9
+    validation: float = 0.2
     reward: float = 1000.0
     beta: float = 0.2
     alpha: float = 0.1
@@ -73,7 +77,7 @@ class ChainConfig:
         checks.integer("patience", self.patience, 2, checks.MAX_GENERATIONS)
         for name in ("reward", "epsilon0", "nu", "ga_threshold"):
             checks.real(name, getattr(self, name), 0.0, 1e12)
-        for name in ("keep", "beta", "alpha", "crossover_rate", "mutation_rate",
+        for name in ("keep", "validation", "beta", "alpha", "crossover_rate", "mutation_rate",
                      "dont_care_rate", "explore"):
             checks.real(name, getattr(self, name), 0.0, 1.0)
 
@@ -107,8 +111,8 @@ class ChainSystem:
         self.tried: list[set[int]] = []
         self.locked = False
         self.episodes = 0
-        self._window: list[bool] = []
         self.pop: Population | None = None
+        self._held: list[int] = []
 
     # --- set-up ----------------------------------------------------------------------------
     def _setup(self, words: list[list[int]]) -> None:
@@ -178,8 +182,6 @@ class ChainSystem:
         if learn:
             A = M[acts == choice]
             pop.update(A, c.reward if choice == label else 0.0)
-            if not explore:
-                self._window.append(choice == label)
             w = pop.num[A].astype(float)
             if explore and self.episodes - float((pop.ts[A] * w).sum() / w.sum()) > \
                     c.ga_threshold:
@@ -188,16 +190,16 @@ class ChainSystem:
                 pop.genetic_step(A, word_bits(word), tbits, float(self.episodes))
         return int(choice)
 
-    def _maybe_switch(self) -> None:
+    def _maybe_switch(self, words: list[list[int]], labels: list[int]) -> None:
         """After ``patience`` episodes with the current posters: keep them for good if the
-        exploit decisions of the last half were right at ``keep``, else try a new poster
-        (the step whose poster has been tried least)."""
+        validation images are classified right at ``keep``, else try a new poster (of the
+        step whose poster has been tried least)."""
         c = self.config
         if self.locked or self.episodes % c.patience:
             return
-        recent = self._window[len(self._window) // 2:]
-        self._window = []
-        if recent and float(np.mean(recent)) >= c.keep:
+        held = self._held or list(range(len(words)))
+        right = [self._decide(words[n], None, False) == labels[n] for n in held]
+        if float(np.mean(right)) >= c.keep:
             self.locked = True
             return
         k = int(np.argmin([len(t) for t in self.tried]))
@@ -239,14 +241,21 @@ class ChainSystem:
         words, labels = _prepare(image_messages)
         if self.pop is None:
             self._setup(words)
+            n_held = round(self.config.validation * len(words))
+            if 0 < n_held < len(words):
+                self._held = sorted(self.rng.choice(len(words), n_held, replace=False).tolist())
         elif any(len(ws) != (self.steps or 0) + 1 for ws in words):
             raise UserError("these images have another number of messages than the "
                             "training images")
+        held = set(self._held)
+        learn_from = [n for n in range(len(words)) if n not in held] or list(range(len(words)))
         for e in range(total):
-            n = int(self.rng.integers(len(words)))
+            pool = learn_from if not self.locked else None
+            n = (pool[int(self.rng.integers(len(pool)))] if pool is not None
+                 else int(self.rng.integers(len(words))))
             self.episodes += 1
             self._decide(words[n], labels[n], True)
-            self._maybe_switch()
+            self._maybe_switch(words, labels)
             if progress is not None:
                 progress(e + 1, total)
         return self
