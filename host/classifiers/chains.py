@@ -15,8 +15,10 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
   of the training images, set aside and never learned from while posters are being
   tried, right less often than ``keep``, the next untried poster of a step replaces the
   current one (steps in turn), else the posters are kept for good and every training
-  image is used from then on.  (Judged on the images it learns from, a poster that
-  carries nothing was sometimes kept: the deciders had memorised the images.)  A poster passing an
+  image is used from then on.  A poster at ``promising`` or better gets up to
+  ``extensions`` more periods first (its deciders may still be learning).  (Judged on
+  the images it learns from, a poster that carries nothing was sometimes kept: the
+  deciders had memorised the images.)  A poster passing an
   uninformative bit cannot be made good by the deciders, so no credit is wasted on it.
 
 Deterministic for a seed.  ``docs/classifier.md`` measures it against the bucket brigade.
@@ -51,6 +53,8 @@ class ChainConfig:
     posters: int = 32
     patience: int = 400
     keep: float = 0.9
+    promising: float = 0.65
+    extensions: int = 4
     validation: float = 0.2
     reward: float = 1000.0
     beta: float = 0.2
@@ -77,8 +81,9 @@ class ChainConfig:
         checks.integer("patience", self.patience, 2, checks.MAX_GENERATIONS)
         for name in ("reward", "epsilon0", "nu", "ga_threshold"):
             checks.real(name, getattr(self, name), 0.0, 1e12)
-        for name in ("keep", "validation", "beta", "alpha", "crossover_rate", "mutation_rate",
-                     "dont_care_rate", "explore"):
+        checks.integer("extensions", self.extensions, 0, 1000)
+        for name in ("keep", "promising", "validation", "beta", "alpha", "crossover_rate",
+                     "mutation_rate", "dont_care_rate", "explore"):
             checks.real(name, getattr(self, name), 0.0, 1.0)
 
 
@@ -113,6 +118,7 @@ class ChainSystem:
         self.episodes = 0
         self.pop: Population | None = None
         self._held: list[int] = []
+        self._extended = 0
 
     # --- set-up ----------------------------------------------------------------------------
     def _setup(self, words: list[list[int]]) -> None:
@@ -198,10 +204,15 @@ class ChainSystem:
         if self.locked or self.episodes % c.patience:
             return
         held = self._held or list(range(len(words)))
-        right = [self._decide(words[n], None, False) == labels[n] for n in held]
-        if float(np.mean(right)) >= c.keep:
+        right = float(np.mean([self._decide(words[n], None, False) == labels[n]
+                               for n in held]))
+        if right >= c.keep:
             self.locked = True
             return
+        if right >= c.promising and self._extended < c.extensions:
+            self._extended += 1      # the deciders are still learning: more time
+            return
+        self._extended = 0
         k = int(np.argmin([len(t) for t in self.tried]))
         untried = [a for a in range(c.posters) if a not in self.tried[k]]
         if not untried:
