@@ -1,7 +1,12 @@
-"""The classifier system of the 1989 report and its genetic algorithm.
+"""The classifier systems of the 1989 report and beyond.
 
-:mod:`host.classifiers.ga` holds the report's classifier fitness and genetic algorithm,
-:mod:`host.classifiers.lcs` the learning classifier system built on it (message list,
-bids, the bucket brigade), :mod:`host.classifiers.point_classes` the image classes whose
-Pebble_Pond messages they learn from.
+:mod:`host.classifiers.ga` is the report's classifier fitness and genetic algorithm (built
+from :mod:`~host.classifiers.messages`, :mod:`~host.classifiers.fitness`,
+:mod:`~host.classifiers.evolution` and :mod:`~host.classifiers.ordered`, all re-exported
+there); :mod:`host.classifiers.lcs` the full classifier system over message streams (the
+default :class:`~host.classifiers.lcs.ClassifierSystem` from
+:mod:`~host.classifiers.chains`, and Holland's bucket brigade); :mod:`host.classifiers.xcs`
+Wilson's XCS for the field's benchmarks; :mod:`host.classifiers.point_classes` the image
+classes whose Pebble_Pond messages they learn from; :mod:`host.classifiers.records` and
+:mod:`host.classifiers.checks` the checking of run records and parameters.
 """
