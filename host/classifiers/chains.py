@@ -143,7 +143,8 @@ class ChainSystem:
             both = int(np.bitwise_or.reduce(col)) & int(np.bitwise_or.reduce(~col))
             vary = np.flatnonzero(word_bits(both))
             pool = vary if vary.size else np.arange(CLASS_POSITION)
-            self.sources[k] = pool[rng.integers(0, pool.size, c.posters)]
+            # every varying position gets a poster before any gets two
+            self.sources[k] = rng.permutation(np.resize(rng.permutation(pool), c.posters))
         self.current = [0] * self.steps
         self.tried = [{0} for _ in range(self.steps)]
 
