@@ -3,8 +3,9 @@
 The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mixes it up:
 
 - **Posters** (one set per posting step): each has a fixed address and passes one bit of
-  its step's message through into the tag it posts (Holland's pass-through), the bit drawn
-  from the positions that vary in the training messages.  One poster per step posts; the
+  its step's message through into the tag it posts (Holland's pass-through), the bits
+  spread over the positions that vary in the training messages (every one before any
+  gets two).  One poster per step posts; the
   tag on the message list is the posters' (address, bit) pairs.
 - **Deciders** are an XCS (:mod:`host.classifiers.xcs_population`) over the last message
   and the tag: accuracy-based, so a decider that reads an informative tag and the right
