@@ -122,11 +122,11 @@ def test_the_lcs_learns_the_conjunction_of_two_orders_that_the_per_order_ga_cann
 
 @pytest.mark.slow
 def test_the_default_system_forms_the_chain_on_three_seeds_drawn_now():
-    # A run fails when none of the 25 posters it can try in 10000 episodes passes an
-    # informative bit: 0.82 ** 25 = 0.7 % (docs/classifier.md, where every run on seeds
-    # drawn at random succeeded).  At p = 0.7 % two failures of three have probability
-    # 3 p^2 = 0.015 %, so asserting at least 2 of 3 passes with > 99.9 % probability; all
-    # 3 would fail 2 % of the time.
+    # A run fails when no poster with an informative bit gets its deciders to 90 % on the
+    # validation images: measured 40 of 40 runs on seeds drawn at random
+    # (docs/classifier.md); computed p <= 0.7 % (0.82 ** 25, the bound before the sources
+    # were spread; about 0.1 % now).  At p = 0.7 % two failures of three have probability
+    # 3 p^2 = 0.015 %, so asserting at least 2 of 3 holds with > 99.9 % probability.
     seeds = [int(s) for s in np.random.default_rng().integers(0, 2**31 - 1, 3)]
     print("seeds", seeds)
     ok = []
