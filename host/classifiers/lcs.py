@@ -1,6 +1,12 @@
-"""A full classifier system over the Pebble_Pond message stream (beyond the seed).
+"""The full classifier system over the Pebble_Pond message stream (beyond the 1989 report).
 
-The seed's first system keeps one population per message order and so cannot learn a class
+:class:`ClassifierSystem` (the default, :class:`host.classifiers.chains.ChainSystem`) forms
+the chain across message order in every seed measured (docs/classifier.md);
+:class:`BucketBrigadeSystem`, described below, is Holland's strength-and-bucket-brigade
+system as first built, kept for comparison and for :func:`train_with_restarts` (it forms
+the chain in a minority of seeds).
+
+The 1989 report's first system keeps one population per message order and so cannot learn a class
 that needs two orders at once.  Its proposed next step is Holland's classifier system: a
 message list, classifiers that post messages, bids, and bucket-brigade credit assignment
 across message order.  This module is that system, kept small:
@@ -32,7 +38,7 @@ across message order.  This module is that system, kept small:
   made by strength-proportional (roulette) parents, one-point crossover over the
   conditions, and mutation over ``{0, 1, #}`` (actions mutate too); each replaces the
   most similar member of a pool of ``crowding_factor`` members drawn by ``1 / strength``
-  (crowding, as in :mod:`host.classifier`), drawn among the members of the offspring's
+  (crowding, as in :mod:`host.classifiers.ga`), drawn among the members of the offspring's
   kind, so that posters and deciders keep their shares of the population (without that,
   posters, paid only when a decider uses their tag, die out before any chain forms).  An
   offspring starts with ``offspring_strength`` times its parents' mean strength, so that
@@ -50,15 +56,24 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from host.classifiers.ga import CLASS_POSITION, DONT_CARE, _pack, message_matrix
+from host.classifiers import checks
+from host.classifiers.chains import ChainConfig, ChainSystem
+from host.classifiers.ga import CLASS_POSITION, DONT_CARE, _pack
+from host.classifiers.stream import prepare_images as _prepare
 from host.errors import UserError
 
 POSTER, DECIDER = 0, 1
 
 
 @dataclass
-class LCSConfig:
-    """Parameters of :class:`ClassifierSystem` (see the module docstring)."""
+class BucketBrigadeConfig:
+    """Parameters of :class:`BucketBrigadeSystem` (see the module docstring).
+
+    Examples
+    --------
+    >>> BucketBrigadeConfig().population
+    400
+    """
 
     population: int = 400
     tag_bits: int = 4
@@ -79,53 +94,79 @@ class LCSConfig:
     offspring_strength: float = 0.25
     covering: bool = True
     pass_through: float = 0.25
+    varying_sources: bool = True
 
     def check(self) -> None:
-        if self.population < 4:
+        """Raise a UserError naming the first bad field.
+
+        Raises
+        ------
+        UserError
+
+        Examples
+        --------
+        >>> BucketBrigadeConfig(population=2.5).check()
+        Traceback (most recent call last):
+        host.errors.UserError: population 2.5 is not an integer
+        """
+        pop = checks.integer("population", self.population, 0, checks.MAX_POPULATION)
+        if pop < 4:
             raise UserError(f"population {self.population} is too small (at least 4)")
+        checks.integer("tag_bits", self.tag_bits, 0)
         if not 1 <= self.tag_bits <= 16:
             raise UserError(f"tag_bits {self.tag_bits} must be 1..16")
+        for name in ("list_size", "ga_period", "ga_offspring", "crowding_factor"):
+            checks.integer(name, getattr(self, name), 1)
         if self.ga_offspring * self.crowding_factor > self.population:
             raise UserError(f"population {self.population} is too small for the selection: "
                             f"{self.ga_offspring} offspring x crowding pool "
                             f"{self.crowding_factor}")
-        if self.list_size < 1:
-            raise UserError(f"list_size {self.list_size} must be at least 1")
         for name in ("crossover_rate", "mutation_rate", "dont_care_rate", "poster_fraction",
-                     "bid", "tax"):
-            v = getattr(self, name)
-            if not 0.0 <= v <= 1.0:
-                raise UserError(f"{name} {v} is outside 0..1")
+                     "bid", "tax", "bid_noise", "offspring_strength", "pass_through"):
+            checks.real(name, getattr(self, name), 0.0, 1.0)
+        for name in ("reward", "penalty", "initial_strength"):
+            checks.real(name, getattr(self, name), 0.0, 1e9)
+        for name in ("covering", "varying_sources"):
+            if not isinstance(getattr(self, name), bool):
+                raise UserError(f"{name} {getattr(self, name)!r} is not true or false")
 
 
 @dataclass
 class Episode:
-    """What one presentation of an image did."""
+    """What one presentation of an image did.
+
+    Examples
+    --------
+    >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+    >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+    >>> len(cs.episode([0, 1], learn=False).posted)
+    2
+    """
 
     decision: int | None
     winner: int | None
     posted: list[dict[int, list[int]]] = field(default_factory=list)
 
 
-class ClassifierSystem:
+class BucketBrigadeSystem:
     """Holland's classifier system with a message list and the bucket brigade.
 
     Parameters
     ----------
-    config : LCSConfig, optional
+    config : BucketBrigadeConfig, optional
     seed : int
 
     Examples
     --------
-    >>> from host.point_classes import conjunction_of_orders, messages_for_images
-    >>> cs = ClassifierSystem(LCSConfig(population=40, ga_offspring=4), seed=0)
+    >>> from host.classifiers.point_classes import conjunction_of_orders, messages_for_images
+    >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
     >>> imgs = messages_for_images(conjunction_of_orders(2, seed=0))
     >>> cs.classify(imgs).shape
     (4,)
     """
 
-    def __init__(self, config: LCSConfig | None = None, *, seed: int = 0):
-        self.config = config or LCSConfig()
+    def __init__(self, config: BucketBrigadeConfig | None = None, *, seed: int = 0):
+        self.config = config or BucketBrigadeConfig()
         self.config.check()
         self.rng = np.random.default_rng(seed)
         c, rng = self.config, self.rng
@@ -136,6 +177,8 @@ class ClassifierSystem:
                             rng.integers(0, 2, (P, T))).astype(np.int8)
         self.kind = np.where(rng.random(P) < c.poster_fraction, POSTER, DECIDER).astype(np.int8)
         self.action = rng.integers(0, 2, P).astype(np.int64)   # a decider's class
+        # pass-through sources: every position until the training messages show which vary
+        self._sources = np.arange(CLASS_POSITION)
         self.out = self._random_genes((P, T))                   # a poster's tag genes
         self.strength = np.full(P, float(c.initial_strength))
         self.episodes = 0
@@ -146,7 +189,8 @@ class ClassifierSystem:
         message through (Holland's pass-through), with probability ``pass_through``.'''
         rng = self.rng
         lit = np.where(rng.random(shape) < 0.5, -1, -2)
-        src = rng.integers(0, CLASS_POSITION, shape)
+        sources = self._sources
+        src = sources[rng.integers(0, sources.size, shape)]
         return np.where(rng.random(shape) < self.config.pass_through, src, lit).astype(np.int16)
 
     def _tag_of(self, k: int, word: int) -> int:
@@ -200,6 +244,13 @@ class ClassifierSystem:
 
         With ``learn`` (and a ``label``) bids are paid along the bucket brigade, the
         decider is rewarded when right and every strength pays the tax.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.episode([0, 1], label=1).decision in (None, 0, 1)
+        True
         """
         c = self.config
         posted: dict[int, list[int]] = {}
@@ -275,9 +326,18 @@ class ClassifierSystem:
 
     # --- the genetic algorithm -----------------------------------------------------------
     def genetic_step(self) -> None:
-        """Make ``ga_offspring`` offspring and put them in by crowding."""
+        """Make ``ga_offspring`` offspring and put them in by crowding.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.genetic_step()
+        >>> int(cs.strength.size)
+        40
+        """
         c, rng = self.config, self.rng
-        P, T, k = c.population, c.tag_bits, c.ga_offspring
+        P, k = c.population, c.ga_offspring
         w = self.strength
         cdf = np.cumsum(w)
         parents = np.minimum(np.searchsorted(cdf, rng.random(2 * k) * cdf[-1], side="right"),
@@ -321,23 +381,61 @@ class ClassifierSystem:
 
     # --- training and use ----------------------------------------------------------------
     def train(self, image_messages: Sequence[Sequence[str]], *, episodes: int,
-              progress: Callable[[int, int], None] | None = None) -> ClassifierSystem:
+              progress: Callable[[int, int], None] | None = None) -> BucketBrigadeSystem:
         """Present ``episodes`` images drawn at random (with their labels), running the
-        genetic algorithm every ``ga_period`` episodes."""
+        genetic algorithm every ``ga_period`` episodes.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.train(imgs, episodes=10).episodes
+        10
+        """
+        total = checks.integer("episodes", episodes, 0, checks.MAX_GENERATIONS)
         words, labels = _prepare(image_messages)
-        for e in range(int(episodes)):
+        if self.config.varying_sources:
+            self._note_varying(words)
+        for e in range(total):
             n = int(self.rng.integers(len(words)))
             self.episode(words[n], labels[n], learn=True)
             self.episodes += 1
             if self.episodes % self.config.ga_period == 0:
                 self.genetic_step()
             if progress is not None:
-                progress(e + 1, int(episodes))
+                progress(e + 1, total)
         return self
+
+    def _note_varying(self, words: list[list[int]]) -> None:
+        """Pass through only positions that vary in the training messages (a constant bit
+        passed through is a literal); the posters' genes are redrawn from them once, the
+        first time."""
+        flat = [w for ws in words for w in ws]
+        ones = zeros = 0
+        for w in flat:
+            ones |= w
+            zeros |= ~w
+        both = ones & zeros
+        vary = np.array([(both >> (CLASS_POSITION - 1 - p)) & 1 for p in range(CLASS_POSITION)],
+                        bool)
+        if vary.any() and (self._sources.size != int(vary.sum())
+                           or not vary[self._sources].all()):
+            first = self._sources.size == CLASS_POSITION
+            self._sources = np.flatnonzero(vary)
+            if first and self.episodes == 0:
+                self.out = self._random_genes(self.out.shape)
 
     def classify(self, image_messages: Sequence[Sequence[str]]) -> np.ndarray:
         """The class every image gets (no learning, no noise; class 0 when no decider
-        matches)."""
+        matches).
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> cs.classify(imgs).shape
+        (2,)
+        """
         words, _ = _prepare(image_messages, need_labels=False)
         out = np.zeros(len(words), np.int8)
         for n, ws in enumerate(words):
@@ -346,14 +444,30 @@ class ClassifierSystem:
         return out
 
     def accuracy(self, image_messages: Sequence[Sequence[str]], labels=None) -> float:
-        """Fraction of images classified as their class bit (or ``labels``) says."""
+        """Fraction of images classified as their class bit (or ``labels``) says.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> 0.0 <= cs.accuracy(imgs) <= 1.0
+        True
+        """
         if labels is None:
             labels = [int(m[0][-1]) for m in image_messages]
         return float((self.classify(image_messages) == np.asarray(labels)).mean())
 
     def chains(self, image_messages: Sequence[Sequence[str]], top: int = 5) -> list[dict]:
-        """The most frequent (poster, decider) pairs linked through a tag on these images."""
-        words, labels = _prepare(image_messages, need_labels=False)
+        """The most frequent (poster, decider) pairs linked through a tag on these images.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> isinstance(cs.chains(imgs), list)
+        True
+        """
+        words, _ = _prepare(image_messages, need_labels=False)
         counts: dict[tuple[int, int], int] = {}
         for ws in words:
             ep = self.episode(ws, None, learn=False)
@@ -371,11 +485,18 @@ class ClassifierSystem:
         return [{"poster": p, "decider": d, "images": n} for (p, d), n in best]
 
     def describe(self, k: int) -> str:
-        """One classifier as ``env-condition / tag-condition -> action``."""
+        """One classifier as ``env-condition / tag-condition -> action``.
+
+        Examples
+        --------
+        >>> cs = BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4), seed=0)
+        >>> imgs = [["0" * 42, "0" * 42], ["1" * 41 + "1", "1" * 42]]
+        >>> " -> " in cs.describe(0)
+        True
+        """
         sym = "01#"
         env = "".join(sym[v] for v in self.env[k])
         tag = "".join(sym[v] for v in self.tag[k])
-        T = self.config.tag_bits
         genes = ",".join("0" if g == -1 else "1" if g == -2 else f"bit{int(g)}"
                          for g in self.out[k])
         if self.kind[k] == POSTER:
@@ -385,6 +506,14 @@ class ClassifierSystem:
         return f"{env} / {tag} -> {act}"
 
     def params(self) -> dict:
+        """The configuration as a dict (for JSON records).
+
+        Examples
+        --------
+        >>> BucketBrigadeSystem(BucketBrigadeConfig(population=40, ga_offspring=4)).params()[
+        ...     "tag_bits"]
+        4
+        """
         return asdict(self.config)
 
 
@@ -394,7 +523,7 @@ class Restarts:
 
     Attributes
     ----------
-    system : ClassifierSystem
+    system : BucketBrigadeSystem
         The system with the best training accuracy (the first to reach ``target``).
     seeds : list of int
         The seeds of the systems tried, in order.
@@ -402,9 +531,17 @@ class Restarts:
         Each one's training accuracy when it stopped.
     episodes : int
         Episodes presented in all.
+
+    Examples
+    --------
+    >>> imgs = [["0" * 42, "0" * 42], ["1" * 42, "1" * 42]]
+    >>> cfg = BucketBrigadeConfig(population=40, ga_offspring=4)
+    >>> r = train_with_restarts(imgs, episodes=20, restart_every=10, config=cfg)
+    >>> r.episodes
+    20
     """
 
-    system: ClassifierSystem
+    system: BucketBrigadeSystem
     seeds: list[int]
     training_accuracy: list[float]
     episodes: int
@@ -412,7 +549,7 @@ class Restarts:
 
 def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: int = 40000,
                         restart_every: int = 5000, target: float = 0.95,
-                        promising: float = 0.75, config: LCSConfig | None = None,
+                        promising: float = 0.75, config: BucketBrigadeConfig | None = None,
                         seed: int = 0,
                         progress: Callable[[int, int], None] | None = None) -> Restarts:
     """Train a system, checking its training accuracy every ``restart_every`` episodes:
@@ -423,16 +560,25 @@ def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: in
     third of the 5000-episode runs measured in docs/classifier.md); restarts turn that
     into a dependable outcome within a fixed budget.  System ``r`` uses seed
     ``seed * 1000 + r``.  Returns the best system by training accuracy.
+
+    Examples
+    --------
+    >>> imgs = [["0" * 42, "0" * 42], ["1" * 42, "1" * 42]]
+    >>> cfg = BucketBrigadeConfig(population=40, ga_offspring=4)
+    >>> len(train_with_restarts(imgs, episodes=20, restart_every=10, config=cfg).seeds) >= 1
+    True
     """
     if restart_every < 1 or episodes < restart_every:
         raise UserError(f"restart_every {restart_every} must be 1..episodes ({episodes})")
     labels = [int(m[0][-1]) for m in image_messages]
-    seeds, accs, systems = [], [], []
+    seeds: list[int] = []
+    accs: list[float] = []
+    systems: list[BucketBrigadeSystem] = []
     used = 0
     cs = None
     while used + restart_every <= episodes:
         if cs is None:
-            cs = ClassifierSystem(LCSConfig(**asdict(config)) if config else None,
+            cs = BucketBrigadeSystem(BucketBrigadeConfig(**asdict(config)) if config else None,
                                   seed=seed * 1000 + len(seeds))
             seeds.append(seed * 1000 + len(seeds))
             accs.append(0.0)
@@ -455,20 +601,10 @@ def train_with_restarts(image_messages: Sequence[Sequence[str]], *, episodes: in
     return Restarts(systems[best], seeds, accs, used)
 
 
-def _prepare(image_messages, need_labels: bool = True):
-    if len(image_messages) == 0:
-        raise UserError("no images")
-    words, labels = [], []
-    for k, msgs in enumerate(image_messages):
-        if not msgs:
-            raise UserError(f"image {k} has no message")
-        bits = message_matrix(list(msgs))
-        words.append([int(w) for w in _pack(bits[:, :CLASS_POSITION])])
-        cls = bits[:, CLASS_POSITION]
-        if need_labels and (cls != cls[0]).any():
-            raise UserError(f"image {k}: its messages disagree on the class bit")
-        labels.append(int(cls[0]))
-    return words, labels
 
+#: The default classifier system and its configuration.
+ClassifierSystem = ChainSystem
+LCSConfig = ChainConfig
 
-__all__ = ["ClassifierSystem", "Episode", "LCSConfig", "Restarts", "train_with_restarts"]
+__all__ = ["BucketBrigadeConfig", "BucketBrigadeSystem", "ClassifierSystem", "Episode",
+           "LCSConfig", "Restarts", "train_with_restarts"]
