@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from ais5000 import CLOCK_HZ, DEFAULT_MAX_CYCLES, Machine, MachineFault, Program, isa
+from ais5000.errors import pc_text
 from host.errors import UserError
 from host.program_files import (
     MAX_PROGRAM_BYTES,
@@ -265,6 +266,61 @@ def _run_to_halt(machine: Machine, prog: Program, budget: int,
     return totals
 
 
+def jumps_to(prog: Program, pc: int) -> list[int]:
+    """The instructions that can send control to ``pc``: branches, loops and calls whose
+    target it is, and the last instruction when ``pc`` is just past the end (falling off).
+
+    Parameters
+    ----------
+    prog : ais5000.Program
+        The program.
+    pc : int
+        A program address.
+
+    Returns
+    -------
+    list of int
+        Their addresses.
+
+    Examples
+    --------
+    >>> import asm
+    >>> jumps_to(asm.assemble("li r1, 3\\nb 7\\nhalt"), 7)
+    [1]
+    """
+    found = []
+    for i, word in enumerate(prog.words):
+        try:
+            fields = isa.decode(int(word))
+        except isa.EncodingError:
+            continue
+        spec = isa.BY_OPCODE[fields["opcode"]]
+        if "target" in spec.operand_fields and fields["target"] == pc:
+            found.append(i)
+    if not found and pc == len(prog) and len(prog):
+        found.append(len(prog) - 1)
+    return found
+
+
+def _explained(fault: MachineFault, prog: Program) -> MachineFault:
+    """A fault of a pc outside the program, naming the instruction that went there."""
+    if fault.kind != "pc" or fault.pc is None:
+        return fault
+    origins = jumps_to(prog, fault.pc)
+    if not origins:
+        return fault
+    k = origins[0]
+    loc = prog.locations[k] if k < len(prog.locations) else None
+    where = f"{loc.file}:{loc.line}: {loc.text.strip()}" if loc is not None else ""
+    how = "fell off the end after" if fault.pc == len(prog) and k == len(prog) - 1 and \
+        "target" not in isa.BY_OPCODE[isa.decode(int(prog.words[k]))["opcode"]].operand_fields \
+        else "jumped there from"
+    more = f" (and {len(origins) - 1} more)" if len(origins) > 1 else ""
+    return MachineFault(fault.kind, f"{pc_text(fault.pc, len(prog))}; {how} pc {k}"
+                        f"{' (' + where + ')' if where else ''}{more}", fault.pc, None,
+                        fault.cycle)
+
+
 def _read_outputs(machine: Machine, prog: Program, width: int) -> dict[str, np.ndarray]:
     outputs = {}
     for name in prog.outputs:
@@ -345,8 +401,11 @@ def run_program(program: Program | str | os.PathLike,
     if max_cycles is None:
         traced = trace is not None or profile or executor == "traced"
         max_cycles = TRACED_DEFAULT_MAX_CYCLES if traced else DEFAULT_MAX_CYCLES
-    totals = _run_to_halt(machine, prog, int(max_cycles), on_sync, trace=trace,
-                          executor=executor, profile=counts)
+    try:
+        totals = _run_to_halt(machine, prog, int(max_cycles), on_sync, trace=trace,
+                              executor=executor, profile=counts)
+    except MachineFault as fault:
+        raise _explained(fault, prog) from None
     outputs = _read_outputs(machine, prog, out_width)
     stats = {
         "cycles": totals.cycles,

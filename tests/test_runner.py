@@ -105,3 +105,15 @@ def test_subsections_are_refused_past_what_the_model_holds():
         run_program("copy", {"SRC": img}, pes=8, subsections="auto")
     with pytest.raises(UserError, match="subsections must be 'auto' or an int"):
         run_program("copy", {"SRC": img[:, :8]}, pes=8, subsections="two")
+
+
+@pytest.mark.parametrize("source, origin", [
+    ("li r1, 3\nb 1000\nhalt\n", "jumped there from pc 1 (<source>:2: b 1000)"),
+    ("li r1, 3\n", "fell off the end after pc 0 (<source>:1: li r1, 3)"),
+])
+def test_a_pc_outside_the_program_names_the_instruction_that_sent_it_there(source, origin):
+    from ais5000 import MachineFault
+
+    with pytest.raises(MachineFault) as info:
+        run_program(source, {}, pes=8)
+    assert "outside the program" in str(info.value) and origin in str(info.value)
