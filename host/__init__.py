@@ -18,7 +18,10 @@ import types
 from typing import Any
 
 from host.errors import UserError
-from host.runner import Result, load_program, run_program
+
+#: Names of :mod:`host.runner` offered here, imported on first use so that ``import host``
+#: (and the command line's start, and its ``--help``) does not load the emulator.
+_LAZY = {"Result": "host.runner", "load_program": "host.runner", "run_program": "host.runner"}
 
 __all__ = ["Result", "UserError", "load_program", "run_program"]
 
@@ -54,8 +57,11 @@ if not any(isinstance(f, _MovedModuleFinder) for f in sys.meta_path):
     sys.meta_path.append(_MovedModuleFinder())
 
 
-def __getattr__(name: str) -> types.ModuleType:
-    """``host.mrm`` and the other old names as attributes of :mod:`host`."""
+def __getattr__(name: str) -> Any:
+    """``host.run_program`` and friends on first use; ``host.mrm`` and the other old
+    module names as attributes of :mod:`host`."""
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
     if f"host.{name}" in MOVED:
         return importlib.import_module(f"host.{name}")
     raise AttributeError(f"module 'host' has no attribute {name!r}")
