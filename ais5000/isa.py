@@ -1,10 +1,10 @@
 """The one instruction table of the AIS-5000 model.
 
-Every instruction is one :class:`Instruction` record: mnemonic, opcode, the kinds of its
-operands and the encoding field each fills, its cost in cycles, the name of its semantics
-and a one-line description.  The executors dispatch from it, the assembler encodes from it,
-the disassembler decodes from it and ``docs/isa.md`` is generated from it
-(``python -m ais5000.isa > docs/isa.md``).
+Every instruction is one :class:`~ais5000.isa_records.Instruction` record (re-exported
+here): mnemonic, opcode, the kinds of its operands and the encoding field each fills, its
+cost in cycles, the name of its semantics and a one-line description.  The executors
+dispatch from it, the assembler encodes from it, the disassembler decodes from it and
+``docs/isa.md`` is generated from it (``python -m ais5000.isa > docs/isa.md``).
 
 Instruction word (64 bits), two formats:
 
@@ -18,7 +18,7 @@ Instruction word (64 bits), two formats:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from .isa_records import Field, Instruction
 
 # --- operand codes ------------------------------------------------------------------
 
@@ -48,27 +48,6 @@ CONTROLLER_REGISTERS = 16
 CALL_STACK_DEPTH = 16
 
 # --- encoding formats ---------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Field:
-    name: str
-    hi: int
-    lo: int
-    signed: bool = False
-
-    @property
-    def width(self) -> int:
-        return self.hi - self.lo + 1
-
-    @property
-    def min(self) -> int:
-        return -(1 << (self.width - 1)) if self.signed else 0
-
-    @property
-    def max(self) -> int:
-        return (1 << (self.width - 1)) - 1 if self.signed else (1 << self.width) - 1
-
 
 OPCODE = Field("opcode", 63, 56)
 
@@ -106,29 +85,6 @@ DECODED_COLUMNS = ("opcode", "dst", "s1", "s2", "s3", "tt", "ix_en", "ix", "base
 
 OPERAND_KINDS = ("preg", "psrc", "mem", "tt", "bit", "creg", "imm", "reg_or_imm", "label",
                  "xmem")
-
-
-@dataclass(frozen=True)
-class Instruction:
-    mnemonic: str
-    opcode: int
-    format: str
-    operands: tuple[str, ...]
-    cycles: int
-    semantics: str
-    summary: str
-
-    @property
-    def unit(self) -> str:
-        return "controller" if self.format == "controller" else "array"
-
-    @property
-    def operand_kinds(self) -> tuple[str, ...]:
-        return tuple(op.split(":")[0] for op in self.operands)
-
-    @property
-    def operand_fields(self) -> tuple[str, ...]:
-        return tuple(op.split(":")[1] if ":" in op else "" for op in self.operands)
 
 
 # Two-input Boolean functions of the array: name -> (truth of (s1, s2) in order 00 01 10 11).

@@ -19,6 +19,19 @@ from collections.abc import Callable
 import numpy as np
 
 from . import errors, isa
+from .primitives import (
+    ONES,
+    boolean2,
+    byte_row,
+    group_bytes,
+    group_left,
+    group_right,
+    majority,
+    neighbour_left,
+    neighbour_right,
+    transpose8,
+    truth_table,
+)
 from .state import (
     REG_A,
     REG_C,
@@ -32,9 +45,6 @@ from .state import (
     padding_mask,
 )
 
-ONES = np.uint64(0xFFFFFFFFFFFFFFFF)
-U1, U63 = np.uint64(1), np.uint64(63)
-
 
 class Stop(Exception):
     """The machine stops: ``reason`` is "halt", "sync" or a fault kind with a message."""
@@ -43,209 +53,6 @@ class Stop(Exception):
         super().__init__(message or reason)
         self.reason = reason
         self.message = message
-
-
-# --- PE-array primitives --------------------------------------------------------------
-
-def neighbour_left(a: np.ndarray, edge: int) -> np.ndarray:
-    """What every PE reads as ``left``: A of PE c-1; PE 0 reads the edge value.
-
-    Parameters
-    ----------
-    a : np.ndarray
-        Register A, bit-packed (uint64 words).
-    edge : int
-        The value PE 0 reads.
-
-    Returns
-    -------
-    np.ndarray
-
-    Examples
-    --------
-    >>> int(neighbour_left(np.array([0b101], np.uint64), 1)[0])
-    11
-    """
-    out = a << U1
-    out[1:] |= a[:-1] >> U63
-    out[0] = (out[0] & ~U1) | np.uint64(edge)
-    return out
-
-
-def neighbour_right(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
-    """What every PE reads as ``right``: A of PE c+1; PE pes-1 reads the edge value.
-
-    Parameters
-    ----------
-    a : np.ndarray
-        Register A, bit-packed (uint64 words).
-    edge : int
-        The value PE ``pes - 1`` reads.
-    pes : int
-        The number of PEs.
-
-    Returns
-    -------
-    np.ndarray
-
-    Examples
-    --------
-    >>> int(neighbour_right(np.array([0b101], np.uint64), 1, 8)[0])
-    130
-    """
-    out = a >> U1
-    out[:-1] |= a[1:] << U63
-    last, bit = divmod(pes - 1, 64)
-    b = np.uint64(1 << bit)
-    out[last] = (out[last] & ~b) | (b if edge else np.uint64(0))
-    return out
-
-
-def group_left(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
-    """What every group reads as ``bleft``: the byte of A in group g-1; group 0 reads the
-    edge value in every bit (0 or 255).
-
-    Parameters
-    ----------
-    a : np.ndarray
-        Register A, bit-packed (uint64 words).
-    edge : int
-        The edge bit.
-    pes : int
-        The number of PEs.
-
-    Returns
-    -------
-    np.ndarray
-
-    Examples
-    --------
-    >>> hex(int(group_left(np.array([0x1234], np.uint64), 1, 64)[0]))
-    '0x1234ff'
-    """
-    out = np.zeros_like(a)
-    b, o = a.view(np.uint8), out.view(np.uint8)
-    groups = pes // isa.GROUP
-    o[1:groups] = b[: groups - 1]
-    o[0] = 255 if edge else 0
-    return out
-
-
-def group_right(a: np.ndarray, edge: int, pes: int) -> np.ndarray:
-    """What every group reads as ``bright``: the byte of A in group g+1; the last group
-    reads the edge value in every bit.
-
-    Parameters
-    ----------
-    a : np.ndarray
-        Register A, bit-packed (uint64 words).
-    edge : int
-        The edge bit.
-    pes : int
-        The number of PEs.
-
-    Returns
-    -------
-    np.ndarray
-
-    Examples
-    --------
-    >>> hex(int(group_right(np.array([0x1234], np.uint64), 0, 16)[0]))
-    '0x12'
-    """
-    out = np.zeros_like(a)
-    b, o = a.view(np.uint8), out.view(np.uint8)
-    groups = pes // isa.GROUP
-    o[: groups - 1] = b[1:groups]
-    o[groups - 1] = 255 if edge else 0
-    return out
-
-
-def group_bytes(row: np.ndarray, pes: int) -> np.ndarray:
-    """The byte of every group of a bit-packed row (a copy), group 0 first.
-
-    Examples
-    --------
-    >>> group_bytes(np.array([0x0201], np.uint64), 16).tolist()
-    [1, 2]
-    """
-    return row.view(np.uint8)[: pes // isa.GROUP].copy()
-
-
-def byte_row(values: np.ndarray, words: int) -> np.ndarray:
-    """A bit-packed row holding ``values`` as the bytes of groups 0, 1, ... (rest 0).
-
-    Examples
-    --------
-    >>> hex(int(byte_row(np.array([1, 2], np.uint8), 1)[0]))
-    '0x201'
-    """
-    out = np.zeros(words, dtype=np.uint64)
-    out.view(np.uint8)[: len(values)] = values
-    return out
-
-
-def transpose8(block: np.ndarray) -> np.ndarray:
-    """The 8x8 bit transpose of every group: ``block`` is (8, groups) uint8, row k's bit j
-    becomes row j's bit k.
-
-    Examples
-    --------
-    >>> transpose8(np.array([[1]] + [[0]] * 7, np.uint8)).ravel().tolist()
-    [1, 0, 0, 0, 0, 0, 0, 0]
-    >>> transpose8(np.array([[2]] + [[0]] * 7, np.uint8)).ravel().tolist()
-    [0, 1, 0, 0, 0, 0, 0, 0]
-    """
-    bits = np.unpackbits(block[:, :, None], axis=2, bitorder="little")  # [k, g, j]
-    return np.packbits(bits.transpose(2, 1, 0), axis=2, bitorder="little")[:, :, 0]
-
-
-def majority(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """Bitwise majority of three rows (the carry of a full adder).
-
-    Examples
-    --------
-    >>> r = lambda v: np.array([v], np.uint64)
-    >>> int(majority(r(0b110), r(0b011), r(0b101))[0])
-    7
-    """
-    return (x & y) | (x & z) | (y & z)
-
-
-def truth_table(tt: int, s1: np.ndarray, s2: np.ndarray, s3: np.ndarray) -> np.ndarray:
-    """Bit (s1*4 + s2*2 + s3) of the 8-bit truth table, in every PE.
-
-    Examples
-    --------
-    >>> r = lambda v: np.array([v], np.uint64)
-    >>> int(truth_table(0x80, r(0b11), r(0b01), r(0b11))[0])
-    1
-    """
-    out = np.zeros_like(s1)
-    for k in range(8):
-        if (tt >> k) & 1:
-            t1 = s1 if k & 4 else ~s1
-            t2 = s2 if k & 2 else ~s2
-            t3 = s3 if k & 1 else ~s3
-            out |= t1 & t2 & t3
-    return out
-
-
-def boolean2(name: str, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
-    """The two-input Boolean function ``name`` of :data:`ais5000.isa.BOOLEAN2`, bitwise.
-
-    Examples
-    --------
-    >>> r = lambda v: np.array([v], np.uint64)
-    >>> int(boolean2("andn", r(0b1100), r(0b1010))[0])
-    4
-    """
-    t = isa.BOOLEAN2[name]  # outputs for (s1, s2) = 00 01 10 11
-    out = np.zeros_like(s1)
-    for k, (a, b) in enumerate(((0, 0), (0, 1), (1, 0), (1, 1))):
-        if t[k]:
-            out |= (s1 if a else ~s1) & (s2 if b else ~s2)
-    return out
 
 
 # --- the step context -------------------------------------------------------------------
@@ -355,11 +162,13 @@ def semantics(*mnemonics: str) -> Callable[[Callable[[Step, dict], str]],
 
 @semantics("ld")
 def load(cpu: Step, f: dict) -> str:
+    """``ld x, s``: x <- s on every PE (a register, a neighbour, a constant or memory)."""
     return cpu.write_register(f["dst"], cpu.source(f["s1"], f))
 
 
 @semantics("st")
 def store(cpu: Step, f: dict) -> str:
+    """``st [addr], s``: memory row addr <- s on every PE where E = 1."""
     value = cpu.source(f["s1"], f)
     addr = cpu.address(f)
     enable = cpu.s.regs[REG_E]
@@ -369,11 +178,13 @@ def store(cpu: Step, f: dict) -> str:
 
 @semantics("not")
 def not_(cpu: Step, f: dict) -> str:
+    """``not x, s``: x <- not s on every PE."""
     return cpu.write_register(f["dst"], ~cpu.source(f["s1"], f))
 
 
 @semantics(*isa.BOOLEAN2)
 def bool2(cpu: Step, f: dict) -> str:
+    """``and`` ... ``xnor`` ``x, s1, s2``: x <- s1 op s2 on every PE."""
     name = isa.BY_OPCODE[f["opcode"]].mnemonic
     value = boolean2(name, cpu.source(f["s1"], f), cpu.source(f["s2"], f))
     return cpu.write_register(f["dst"], value)
@@ -381,6 +192,7 @@ def bool2(cpu: Step, f: dict) -> str:
 
 @semantics("lut")
 def lut(cpu: Step, f: dict) -> str:
+    """``lut x, tt, s1, s2, s3``: x <- bit (s1*4 + s2*2 + s3) of tt on every PE."""
     value = truth_table(f["tt"], cpu.source(f["s1"], f), cpu.source(f["s2"], f),
                         cpu.source(f["s3"], f))
     return cpu.write_register(f["dst"], value)
@@ -388,6 +200,7 @@ def lut(cpu: Step, f: dict) -> str:
 
 @semantics("fadd")
 def fadd(cpu: Step, f: dict) -> str:
+    """``fadd s1, s2``: full adder on every PE, A <- s1 xor s2 xor C, C <- majority."""
     x, y = cpu.source(f["s1"], f), cpu.source(f["s2"], f)
     c = cpu.s.regs[REG_C].copy()
     cpu.s.regs[REG_C] = majority(x, y, c)
@@ -398,6 +211,7 @@ def fadd(cpu: Step, f: dict) -> str:
 
 @semantics("gor")
 def gor(cpu: Step, f: dict) -> str:
+    """``gor``: the controller's flag F <- OR of register A over all PEs."""
     flag = int(bool((cpu.s.regs[REG_A] & padding_mask(cpu.s.pes)).any()))
     cpu.s.scalars[S_FLAG] = flag
     return f"F={flag}"
@@ -405,12 +219,14 @@ def gor(cpu: Step, f: dict) -> str:
 
 @semantics("edge")
 def edge(cpu: Step, f: dict) -> str:
+    """``edge b``: PE 0 reads b as ``left`` and the last PE reads b as ``right``."""
     cpu.s.scalars[S_EDGE] = f["tt"] & 1
     return f"edge={f['tt'] & 1}"
 
 
 @semantics("badd", "bsub", "badds", "bmin", "bmax", "bcge", "bceq", "bmin3", "bmax3", "bany")
 def byte2(cpu: Step, f: dict) -> str:
+    """``badd`` ... ``bany`` ``x, s1, s2``: x <- op(s1, s2) on every group's byte."""
     spec = isa.BY_OPCODE[f["opcode"]]
     pes = cpu.s.pes
     zero = np.zeros(pes // isa.GROUP, dtype=np.uint8)
@@ -424,12 +240,14 @@ def byte2(cpu: Step, f: dict) -> str:
 
 @semantics("bli")
 def bli(cpu: Step, f: dict) -> str:
+    """``bli x, k``: x <- the byte k in every group of 8 PEs."""
     out = np.full(cpu.s.pes // isa.GROUP, f["tt"], dtype=np.uint8)
     return cpu.write_register(f["dst"], byte_row(out, cpu.s.words))
 
 
 @semantics("ldx")
 def ldx(cpu: Step, f: dict) -> str:
+    """``ldx x, [addr + i]``: every group's byte of x <- memory[addr + its byte of i]."""
     addrs = cpu.group_addresses(f)
     mem8 = cpu.s.mem.view(np.uint8)
     out = mem8[addrs, np.arange(addrs.size)]
@@ -438,6 +256,7 @@ def ldx(cpu: Step, f: dict) -> str:
 
 @semantics("stx")
 def stx(cpu: Step, f: dict) -> str:
+    """``stx [addr + i], s``: memory[addr + group's byte of i] <- s, where E = 1."""
     value = group_bytes(cpu.source(f["s1"], f), cpu.s.pes)
     addrs = cpu.group_addresses(f)
     enable = group_bytes(cpu.s.regs[REG_E], cpu.s.pes)
@@ -449,6 +268,7 @@ def stx(cpu: Step, f: dict) -> str:
 
 @semantics("tp")
 def tp(cpu: Step, f: dict) -> str:
+    """``tp [addr], rS``: transpose every group's 8x8 block of rows addr + k*rS, where E = 1."""
     base = cpu.address(f)
     stride = int(cpu.s.ctrl[f["s2"]])
     rows = [base + k * stride for k in range(isa.GROUP)]
@@ -475,36 +295,43 @@ def _set(cpu: Step, rd: int, value: int) -> str:
 
 @semantics("li")
 def li(cpu: Step, f: dict) -> str:
+    """``li rd, k``: controller register rd <- k (wrapped to 32 bits)."""
     return _set(cpu, f["ra"], f["imm"])
 
 
 @semantics("mov")
 def mov(cpu: Step, f: dict) -> str:
+    """``mov rd, rs``: controller register rd <- rs."""
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]))
 
 
 @semantics("addi")
 def addi(cpu: Step, f: dict) -> str:
+    """``addi rd, rs, k``: controller register rd <- rs + k (wrapped to 32 bits)."""
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]) + f["imm"])
 
 
 @semantics("add")
 def add(cpu: Step, f: dict) -> str:
+    """``add rd, rs, rt``: controller register rd <- rs + rt (wrapped to 32 bits)."""
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]) + int(cpu.s.ctrl[f["rc"]]))
 
 
 @semantics("sub")
 def sub(cpu: Step, f: dict) -> str:
+    """``sub rd, rs, rt``: controller register rd <- rs - rt (wrapped to 32 bits)."""
     return _set(cpu, f["ra"], int(cpu.s.ctrl[f["rb"]]) - int(cpu.s.ctrl[f["rc"]]))
 
 
 @semantics("b")
 def jump(cpu: Step, f: dict) -> str:
+    """``b target``: the controller jumps to target; the PE rows are untouched."""
     return cpu.jump(f["target"])
 
 
 @semantics("beq", "bne", "blt", "bge")
 def branch(cpu: Step, f: dict) -> str:
+    """``beq``/``bne``/``blt``/``bge`` ``rs, rt|k, target``: jump if the test holds."""
     x = int(cpu.s.ctrl[f["ra"]])
     y = f["imm"] if f["cmp_imm"] else int(cpu.s.ctrl[f["rb"]])
     taken = isa.branch_taken(f["opcode"], x, y, int(cpu.s.scalars[S_FLAG]))
@@ -513,12 +340,14 @@ def branch(cpu: Step, f: dict) -> str:
 
 @semantics("bf", "bnf")
 def branch_flag(cpu: Step, f: dict) -> str:
+    """``bf``/``bnf`` ``target``: jump if the flag F (set by ``gor``) is 1 / 0."""
     taken = isa.branch_taken(f["opcode"], 0, 0, int(cpu.s.scalars[S_FLAG]))
     return cpu.jump(f["target"]) if taken else "not taken"
 
 
 @semantics("loop")
 def loop(cpu: Step, f: dict) -> str:
+    """``loop rd, target``: rd <- rd - 1, then jump to target if rd != 0."""
     text = _set(cpu, f["ra"], int(cpu.s.ctrl[f["ra"]]) - 1)
     if cpu.s.ctrl[f["ra"]] != 0:
         text += " " + cpu.jump(f["target"])
@@ -527,6 +356,7 @@ def loop(cpu: Step, f: dict) -> str:
 
 @semantics("call")
 def call(cpu: Step, f: dict) -> str:
+    """``call target``: push the next instruction's address and jump there."""
     sp = int(cpu.s.scalars[S_SP])
     if sp >= isa.CALL_STACK_DEPTH:
         raise Stop("stack", errors.stack_overflow_text(isa.CALL_STACK_DEPTH))
@@ -537,6 +367,7 @@ def call(cpu: Step, f: dict) -> str:
 
 @semantics("ret")
 def ret(cpu: Step, f: dict) -> str:
+    """``ret``: pop the return address and jump there."""
     sp = int(cpu.s.scalars[S_SP])
     if sp == 0:
         raise Stop("stack", errors.STACK_UNDERFLOW_TEXT)
@@ -546,11 +377,13 @@ def ret(cpu: Step, f: dict) -> str:
 
 @semantics("halt")
 def halt(cpu: Step, f: dict) -> str:
+    """``halt``: the machine stops (:class:`Stop` with reason ``halt``)."""
     raise Stop("halt")
 
 
 @semantics("sync")
 def sync(cpu: Step, f: dict) -> str:
+    """``sync``: pause and hand control to the host (:class:`Stop`, ``sync``)."""
     raise Stop("sync")
 
 

@@ -65,6 +65,23 @@ def zeroed(rows: int, words: int) -> np.ndarray:
 
 
 def words_for(pes: int) -> int:
+    """The number of uint64 words of a bit-packed PE row of ``pes`` PEs.
+
+    Parameters
+    ----------
+    pes : int
+        The number of PEs (image columns).
+
+    Returns
+    -------
+    int
+        ``ceil(pes / 64)``.
+
+    Examples
+    --------
+    >>> words_for(64), words_for(72)
+    (1, 2)
+    """
     return (pes + 63) // 64
 
 
@@ -358,85 +375,106 @@ def _load_state(cls: type[MachineState], path: Path) -> MachineState:
         raise StateFileError(path, f"unreadable ({exc})") from None
 
 
-def _read_members(cls: type[MachineState], path: Path, z) -> MachineState:
-    names = z.namelist()
-    members = {n[:-4]: n for n in names if n.endswith(".npy")}
+class _Members:
+    """The ``.npy`` members of a state archive, each read with a size limit and checked."""
 
-    def read(name: str, limit: int) -> np.ndarray:
-        info = z.getinfo(members[name])
+    def __init__(self, path: Path, z):
+        self.path, self.z = path, z
+        self.names = z.namelist()
+        self.members = {n[:-4]: n for n in self.names if n.endswith(".npy")}
+
+    def read(self, name: str, limit: int) -> np.ndarray:
+        path = self.path
+        info = self.z.getinfo(self.members[name])
         if info.file_size > limit + 4096:
             raise StateFileError(path, f"field {name!r} is {info.file_size} bytes, more than "
                                        "its shape allows")
-        with z.open(info) as f:
+        with self.z.open(info) as f:
             try:
                 return np.lib.format.read_array(f, allow_pickle=False)
             except (ValueError, OSError, EOFError) as exc:
                 raise StateFileError(path, f"field {name!r} is not a NumPy array ({exc})") \
                     from None
 
-    def integer(name: str, lo: int, hi: int) -> int:
-        a = read(name, 8)
+    def integer(self, name: str, lo: int, hi: int) -> int:
+        a = self.read(name, 8)
         if a.shape != () or a.dtype != np.int64:
-            raise StateFileError(path, f"field {name!r} must be one int64, not "
-                                       f"{a.dtype} of shape {a.shape}")
+            raise StateFileError(self.path, f"field {name!r} must be one int64, not "
+                                            f"{a.dtype} of shape {a.shape}")
         v = int(a)
         if not lo <= v <= hi:
-            raise StateFileError(path, f"field {name!r} = {v} is outside {lo}..{hi}")
+            raise StateFileError(self.path, f"field {name!r} = {v} is outside {lo}..{hi}")
         return v
 
-    if "format_version" not in members:
+    def array(self, name: str, dtype: type, shape: tuple[int, ...]) -> np.ndarray:
+        a = self.read(name, int(np.prod(shape)) * 8)
+        if a.dtype != np.dtype(dtype) or a.shape != shape:
+            raise StateFileError(self.path, f"field {name!r} must be {np.dtype(dtype)} of "
+                                            f"shape {shape}, not {a.dtype} of shape {a.shape}")
+        return a
+
+
+def _read_version(m: _Members) -> int:
+    """The archive's format version, after checking it holds exactly that version's fields."""
+    path = m.path
+    if "format_version" not in m.members:
         raise StateFileError(path, "field 'format_version' is missing (not a machine state)")
-    version = integer("format_version", -(1 << 63), (1 << 63) - 1)
+    version = m.integer("format_version", -(1 << 63), (1 << 63) - 1)
     if version not in STATE_FORMAT_VERSIONS:
         raise StateFileError(path, f"format version {version} is not supported (this build "
                                    f"reads versions "
                                    f"{', '.join(map(str, STATE_FORMAT_VERSIONS))})")
     fields = _FIELDS + (("subsections",) if version >= 2 else ())
-    extra = sorted(set(names) - {f + ".npy" for f in fields})
+    extra = sorted(set(m.names) - {f + ".npy" for f in fields})
     if extra:
         raise StateFileError(path, f"unexpected field {extra[0]!r}")
     for name in fields:
-        if name not in members:
+        if name not in m.members:
             raise StateFileError(path, f"field {name!r} is missing")
-    pes = integer("pes", MIN_PES, MAX_PES)
-    if pes % 8:
-        raise StateFileError(path, f"field 'pes' = {pes} is not a multiple of 8")
-    mem_bits = integer("mem_bits", 1, MAX_MEM_BITS)
-    words = words_for(pes)
+    return version
 
-    def array(name: str, dtype: type, shape: tuple[int, ...]) -> np.ndarray:
-        a = read(name, int(np.prod(shape)) * 8)
-        if a.dtype != np.dtype(dtype) or a.shape != shape:
-            raise StateFileError(path, f"field {name!r} must be {np.dtype(dtype)} of shape "
-                                       f"{shape}, not {a.dtype} of shape {a.shape}")
-        return a
 
-    mem = array("mem", np.uint64, (mem_bits, words))
-    regs = array("regs", np.uint64, (len(REGISTER_NAMES), words))
-    ctrl = array("ctrl", np.int64, (isa.CONTROLLER_REGISTERS,))
+def _read_controller(m: _Members) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The controller registers, the call stack and the scalars, each range-checked."""
+    path = m.path
+    ctrl = m.array("ctrl", np.int64, (isa.CONTROLLER_REGISTERS,))
     bad = np.flatnonzero((ctrl < isa.CTRL_MIN) | (ctrl > isa.CTRL_MAX))
     if bad.size:
         k = int(bad[0])
         raise StateFileError(path, f"field 'ctrl': r{k} = {int(ctrl[k])} does not fit the "
                                    f"{isa.CTRL_BITS}-bit controller register "
                                    f"({isa.CTRL_MIN}..{isa.CTRL_MAX})")
-    stack = array("stack", np.int64, (isa.CALL_STACK_DEPTH,))
+    stack = m.array("stack", np.int64, (isa.CALL_STACK_DEPTH,))
     bad = np.flatnonzero((stack < 0) | (stack > MAX_PC))
     if bad.size:
         k = int(bad[0])
         raise StateFileError(path, f"field 'stack': entry {k} = {int(stack[k])} is outside "
                                    f"0..{MAX_PC}")
-    scalars = array("scalars", np.int64, (N_SCALARS,))
+    scalars = m.array("scalars", np.int64, (N_SCALARS,))
     for k, (what, lo, hi) in enumerate(_SCALAR_RANGES):
         if not lo <= int(scalars[k]) <= hi:
             raise StateFileError(path, f"field 'scalars': {what} = {int(scalars[k])} is "
                                        f"outside {lo}..{hi}")
-    io_cycles = integer("io_cycles", 0, MAX_COUNT)
-    halted = read("halted", 1)
+    return ctrl, stack, scalars
+
+
+def _read_members(cls: type[MachineState], path: Path, z) -> MachineState:
+    m = _Members(path, z)
+    version = _read_version(m)
+    pes = m.integer("pes", MIN_PES, MAX_PES)
+    if pes % 8:
+        raise StateFileError(path, f"field 'pes' = {pes} is not a multiple of 8")
+    mem_bits = m.integer("mem_bits", 1, MAX_MEM_BITS)
+    words = words_for(pes)
+    mem = m.array("mem", np.uint64, (mem_bits, words))
+    regs = m.array("regs", np.uint64, (len(REGISTER_NAMES), words))
+    ctrl, stack, scalars = _read_controller(m)
+    io_cycles = m.integer("io_cycles", 0, MAX_COUNT)
+    halted = m.read("halted", 1)
     if halted.shape != () or halted.dtype != np.bool_:
         raise StateFileError(path, f"field 'halted' must be one bool, not {halted.dtype} of "
                                    f"shape {halted.shape}")
-    subsections = integer("subsections", 1, isa.MAX_SUBSECTIONS) if version >= 2 else 1
+    subsections = m.integer("subsections", 1, isa.MAX_SUBSECTIONS) if version >= 2 else 1
     if pes % (8 * subsections):
         raise StateFileError(path, f"field 'subsections' = {subsections} does not divide the "
                                    f"{pes} columns into groups of 8 PEs")

@@ -61,10 +61,12 @@ class Node:
 
     @property
     def file(self) -> str:
+        """The file of the source line."""
         return self.origin.file
 
     @property
     def line(self) -> int:
+        """The 1-based line number in that file."""
         return self.origin.line
 
 
@@ -73,22 +75,30 @@ class Node:
 
 @dataclass(kw_only=True, eq=False)
 class Number(Node):
+    """An integer literal in an expression: ``42``, ``0x2A``, ``0b101010``."""
+
     value: int
 
 
 @dataclass(kw_only=True, eq=False)
 class Name(Node):
+    """A name in an expression or operand: a constant, label, parameter or register."""
+
     name: str
 
 
 @dataclass(kw_only=True, eq=False)
 class Unary(Node):
+    """A unary expression: ``-x``, ``+x`` or ``~x``."""
+
     op: str  # "-", "+", "~"
     operand: Node
 
 
 @dataclass(kw_only=True, eq=False)
 class Binary(Node):
+    """A binary expression ``left op right`` (``+ - * / % << >> & |``)."""
+
     op: str  # "+ - * / % << >> & |"
     left: Node
     right: Node
@@ -109,6 +119,8 @@ class Memory(Node):
 
 @dataclass(kw_only=True, eq=False)
 class Label(Node):
+    """A label definition at the start of a line: ``name:``."""
+
     name: str
 
 
@@ -124,18 +136,24 @@ class Instruction(Node):
 
 @dataclass(kw_only=True, eq=False)
 class Equ(Node):
+    """A constant definition: ``.equ NAME, expr``."""
+
     name: Name
     value: Node
 
 
 @dataclass(kw_only=True, eq=False)
 class Param(Node):
+    """A program parameter: ``.param NAME`` or ``.param NAME, default``."""
+
     name: Name
     default: Node | None
 
 
 @dataclass(kw_only=True, eq=False)
 class PlaneDecl(Node):
+    """A plane declaration: ``.plane NAME, rows`` or ``.plane NAME, rows, bits``."""
+
     name: Name
     rows: Node
     bits: Node | None
@@ -151,33 +169,41 @@ class Mark(Node):
 
 @dataclass(kw_only=True, eq=False)
 class Include(Node):
+    """An include directive: ``.include "file"``."""
+
     path: str
 
 
 @dataclass(kw_only=True, eq=False)
 class MacroStart(Node):
+    """The start of a macro definition: ``.macro NAME param, param ...``."""
+
     name: Name
     params: list[Name]
 
 
 @dataclass(kw_only=True, eq=False)
 class MacroEnd(Node):
-    pass
+    """The end of a macro definition: ``.endm``."""
 
 
 @dataclass(kw_only=True, eq=False)
 class Rept(Node):
+    """The start of a repeated block: ``.rept count`` or ``.rept count, counter``."""
+
     count: Node
     counter: Name | None
 
 
 @dataclass(kw_only=True, eq=False)
 class ReptEnd(Node):
-    pass
+    """The end of a repeated block: ``.endr``."""
 
 
 @dataclass(kw_only=True, eq=False)
 class Word(Node):
+    """A raw instruction word: ``.word expr``."""
+
     value: Node
 
 
