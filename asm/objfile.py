@@ -93,6 +93,25 @@ def validate_object(obj, *, file: str = "<object>") -> None:
     asm.objfile.ObjectFileError: x.aso: object file field 'words[0]': expected 1..16 hex ...
     """
     c = _Checker(file)
+    _check_header(c, obj)
+    words = _check_words(c, obj)
+    _check_locations(c, obj, len(words))
+    labels = c.typed(obj.get("labels"), dict, "labels", "a map of label to address")
+    for name, value in labels.items():
+        c.integer(value, f"labels.{name}", 0, len(words))
+    planes = _check_planes(c, obj)
+    for key in ("inputs", "outputs"):
+        marked = c.typed(obj.get(key), list, key, "a list of plane names")
+        for i, name in enumerate(marked):
+            if not isinstance(name, str) or name not in planes:
+                raise c.fail(f"{key}[{i}]", f"expected the name of a plane, got {_describe(name)}")
+    c.typed(obj.get("params"), dict, "params", "a map of name to integer")
+    c.name_map(obj, "params")
+    c.name_map(obj, "symbols")
+
+
+def _check_header(c: _Checker, obj) -> None:
+    """The top level is a map with the object format, a known version and maybe a name."""
     if not isinstance(obj, dict):
         raise c.fail("(top level)", f"expected a map (a JSON object), got {_describe(obj)}")
     if obj.get("format") != Program.OBJECT_FORMAT:
@@ -103,6 +122,10 @@ def validate_object(obj, *, file: str = "<object>") -> None:
                                 f"{_describe(obj.get('version'))}")
     if "name" in obj:
         c.typed(obj["name"], str, "name", "a string")
+
+
+def _check_words(c: _Checker, obj: dict) -> list:
+    """The ``words``: at most MAX_WORDS hex strings, each an instruction of the version."""
     words = c.typed(obj.get("words"), list, "words", "a list of 16-hex-digit strings")
     if len(words) > MAX_WORDS:
         raise c.fail("words", f"{len(words)} words; at most {MAX_WORDS}")
@@ -116,10 +139,15 @@ def validate_object(obj, *, file: str = "<object>") -> None:
         if obj["version"] == 1 and int(word, 16) >> 56 >= isa.BYTE_FIRST:
             raise c.fail(f"words[{i}]", f"opcode {int(word, 16) >> 56:#04x} is a model v2 "
                                         "instruction; a version 1 object file cannot hold it")
+    return words
+
+
+def _check_locations(c: _Checker, obj: dict, n_words: int) -> None:
+    """The ``locations``: one [file, line, column, text] per word."""
     locations = c.typed(obj.get("locations"), list, "locations",
                         "a list of [file, line, column, text]")
-    if len(locations) != len(words):
-        raise c.fail("locations", f"{len(locations)} locations for {len(words)} words "
+    if len(locations) != n_words:
+        raise c.fail("locations", f"{len(locations)} locations for {n_words} words "
                                   "(one per word)")
     for i, loc in enumerate(locations):
         where = f"locations[{i}]"
@@ -129,9 +157,10 @@ def validate_object(obj, *, file: str = "<object>") -> None:
         c.integer(loc[1], where + "[1]", 0)
         c.integer(loc[2], where + "[2]", 0)
         c.typed(loc[3], str, where + "[3]", "the source text")
-    labels = c.typed(obj.get("labels"), dict, "labels", "a map of label to address")
-    for name, value in labels.items():
-        c.integer(value, f"labels.{name}", 0, len(words))
+
+
+def _check_planes(c: _Checker, obj: dict) -> dict:
+    """The ``planes``: each [address, rows, bits] inside the 64-bit address range."""
     planes = c.typed(obj.get("planes"), dict, "planes", "a map of plane to [address, rows, bits]")
     for name, value in planes.items():
         where = f"planes.{name}"
@@ -142,14 +171,7 @@ def validate_object(obj, *, file: str = "<object>") -> None:
         bits = c.integer(value[2], where + "[2] (bits)", 1, 64)
         if address - 1 + bits * (rows + 2) > INT_MAX:
             raise c.fail(where, "the plane ends past the 64-bit address range")
-    for key in ("inputs", "outputs"):
-        marked = c.typed(obj.get(key), list, key, "a list of plane names")
-        for i, name in enumerate(marked):
-            if not isinstance(name, str) or name not in planes:
-                raise c.fail(f"{key}[{i}]", f"expected the name of a plane, got {_describe(name)}")
-    c.typed(obj.get("params"), dict, "params", "a map of name to integer")
-    c.name_map(obj, "params")
-    c.name_map(obj, "symbols")
+    return planes
 
 
 def read_object(path) -> Program:

@@ -348,11 +348,17 @@ def run_program(program: Program | str | os.PathLike,
     totals = _run_to_halt(machine, prog, int(max_cycles), on_sync, trace=trace,
                           executor=executor, profile=counts)
     outputs = _read_outputs(machine, prog, out_width)
-    stats = {
+    stats = _run_stats(machine, totals, time.perf_counter() - t0, pes)
+    return Result(outputs=outputs, stats=stats, program=prog, machine=machine, profile=counts)
+
+
+def _run_stats(machine: Machine, totals: _Totals, wall: float, pes: int) -> dict[str, Any]:
+    """The ``Result.stats`` of a run: cycles, wall and hardware times, syncs, sizes."""
+    return {
         "cycles": totals.cycles,
         "instructions": totals.instructions,
         "io_cycles": machine.io_cycles,
-        "wall_s": time.perf_counter() - t0,
+        "wall_s": wall,
         "run_wall_s": totals.wall,
         "hw_s": totals.cycles / CLOCK_HZ,
         "io_hw_s": machine.io_cycles / CLOCK_HZ,
@@ -361,7 +367,6 @@ def run_program(program: Program | str | os.PathLike,
         "pes": pes,
         "subsections": machine.subsections,
     }
-    return Result(outputs=outputs, stats=stats, program=prog, machine=machine, profile=counts)
 
 
 def profile_by_line(program: Program, counts: np.ndarray) -> list[tuple[str, int, str, int]]:

@@ -89,6 +89,13 @@ def _subsections(args) -> int:
 
 
 def register(sub) -> None:
+    """Add the ``debug`` subcommand (step through a program on the traced executor).
+
+    Parameters
+    ----------
+    sub : argparse subparsers action
+        From ``parser.add_subparsers()``.
+    """
     from host.cli.run import _add_program_args
 
     p = sub.add_parser("debug", help="step through a program: breakpoints, watchpoints, "
@@ -137,6 +144,18 @@ def run_script(debugger: Debugger, lines: list[str], out: IO[str]) -> None:
 
 
 def cmd_debug(args) -> int:
+    """``ais5000 debug``: load the program and inputs, then run the prompt or ``--commands``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status (0).
+    """
     from host.cli.run import _prepare_inputs
 
     arrays, program = _prepare_inputs(args)

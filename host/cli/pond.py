@@ -16,6 +16,13 @@ __all__ = ["cmd_pond", "load_points", "parse_shape", "register"]
 
 
 def register(sub) -> None:
+    """Add the ``pond`` subcommand (Pebble_Pond messages of a point set) to the command line.
+
+    Parameters
+    ----------
+    sub : argparse subparsers action
+        From ``parser.add_subparsers()``.
+    """
     from host.pebble_pond import METRICS
     from host.pebble_pond.catalogue import PRODUCTS
 
@@ -139,6 +146,18 @@ def _check(args, n: int, shape, products) -> None:
 
 
 def cmd_pond(args) -> int:
+    """``ais5000 pond``: spread the waves on the array, print the messages, write products.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status (0).
+    """
     from host.pebble_pond import encode, run
     from host.pebble_pond.catalogue import compute, needs_waves, parse_products, picture
     from host.pebble_pond.products import meeting_histogram, nearest_neighbours

@@ -334,12 +334,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     True
     """
     t0 = time.perf_counter()
-    check_kind(features)
-    if not (0 < scale[0] < scale[1]):
-        raise UserError(f"scale range {scale!r} must satisfy 0 < low < high")
-    if method not in ("exact", "approximate"):
-        raise UserError(f"method must be 'exact' or 'approximate', got {method!r} "
-                        "(the report's global optimisation is not implemented)")
+    _check_options(features, scale, method)
     lib = prepare_library(library, features) if not isinstance(library, _Library) else library
     t1 = time.perf_counter()
     seg = segment(image, level=level, min_area=min_area)
@@ -347,27 +342,49 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     region_sets = [_cap(region_features(seg, k, features, seed=seed), max_features)
                    for k in range(1, len(seg.regions) + 1)]
     scene = concat(region_sets, None)
-    starts = np.cumsum([0] + [len(f) for f in region_sets])
     t3 = time.perf_counter()
-    opts = dict(scale=scale, max_instances=max_instances, transform_bits=transform_bits,
-                s_a=s_a, method=method, prescreen=prescreen)
-    found = Detections()
-    for k, fs in enumerate(region_sets, start=1):
-        area = float((seg.labels[seg.regions[k - 1]] == k).sum())
-        if len(fs) < 3:
-            continue
-        for key, m, left, bits, nobits in _explain_region(lib, fs, area, opts):
-            name, g = key
-            pairs = [(i, int(left[d])) for i, d in m.pairs]
-            mxy = lib.features[key].xy[[i for i, _ in pairs]]
-            sxy = fs.xy[[d for _, d in pairs]]
-            pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g)
-            found.append(Detection(name, pose, float(bits),
-                                   [(i, int(starts[k - 1] + d)) for i, d in pairs],
-                                   float(nobits), k))
+    found = _match_regions(lib, seg, region_sets, dict(
+        scale=scale, max_instances=max_instances, transform_bits=transform_bits, s_a=s_a,
+        method=method, prescreen=prescreen))
     t4 = time.perf_counter()
     found.scene_features = scene
     found.stats = dict(seg.stats, regions=len(seg.regions), features=len(scene),
                        level=seg.level, library_s=t1 - t0, segment_s=t2 - t1,
                        features_s=t3 - t2, match_s=t4 - t3, total_s=t4 - t0)
     return found
+
+
+def _check_options(features: str, scale, method: str) -> None:
+    """UserError for a bad feature kind, scale range or matching method of :func:`detect`."""
+    check_kind(features)
+    if not (0 < scale[0] < scale[1]):
+        raise UserError(f"scale range {scale!r} must satisfy 0 < low < high")
+    if method not in ("exact", "approximate"):
+        raise UserError(f"method must be 'exact' or 'approximate', got {method!r} "
+                        "(the report's global optimisation is not implemented)")
+
+
+def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
+    """Match the library against every region with at least 3 features, in region order."""
+    starts = np.cumsum([0] + [len(f) for f in region_sets])
+    found = Detections()
+    for k, fs in enumerate(region_sets, start=1):
+        area = float((seg.labels[seg.regions[k - 1]] == k).sum())
+        if len(fs) >= 3:
+            found.extend(_region_detections(lib, fs, area, opts, k, int(starts[k - 1])))
+    return found
+
+
+def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
+                       ) -> list[Detection]:
+    """The objects found in region ``k`` (features ``fs``, the scene's from ``start``)."""
+    out = []
+    for key, m, left, bits, nobits in _explain_region(lib, fs, area, opts):
+        name, g = key
+        pairs = [(i, int(left[d])) for i, d in m.pairs]
+        mxy = lib.features[key].xy[[i for i, _ in pairs]]
+        sxy = fs.xy[[d for _, d in pairs]]
+        pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g)
+        out.append(Detection(name, pose, float(bits), [(i, int(start + d)) for i, d in pairs],
+                             float(nobits), k))
+    return out

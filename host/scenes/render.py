@@ -298,6 +298,26 @@ def generate(seed: int, *, size=(512, 512), objects: int | None = None,
     >>> img.shape, img.dtype.name, len(truth.objects)
     ((128, 128), 'uint8', 1)
     """
+    shape = _scene_shape(size, difficulty, scale, objects)
+    lib = load_library(library)
+    rng = np.random.default_rng(seed)
+    if difficulty is None:
+        difficulty = DIFFICULTIES[int(rng.choice(len(DIFFICULTIES),
+                                                 p=[0.2, 0.2, 0.15, 0.15, 0.15, 0.15]))]
+    img, _ = _ground(rng, shape)
+    _paved(rng, img, 0.0)
+    plan, n_clutter = _plan(rng, lib, difficulty, objects, clutter)
+    placed, occupied = _place(rng, plan, shape, scale)
+    for cov, level in _clutter(rng, shape, n_clutter):
+        keep = cov * ~ndimage.binary_dilation(occupied, iterations=4)
+        img[:] = img * (1 - keep) + level * keep
+    tops = _draw_objects(rng, img, placed, shape)
+    image = _camera(rng, img, difficulty == "noise", noise, blur)
+    return image, _truth(seed, shape, difficulty, placed, tops, library)
+
+
+def _scene_shape(size, difficulty, scale, objects) -> tuple[int, int]:
+    """The scene's (rows, columns) after checking the arguments; UserError if one is bad."""
     try:
         shape = (int(size[0]), int(size[1]))
     except (TypeError, ValueError, IndexError):
@@ -310,14 +330,12 @@ def generate(seed: int, *, size=(512, 512), objects: int | None = None,
         raise UserError(f"scale range {scale!r} must satisfy 0 < low <= high")
     if objects is not None and objects < 0:
         raise UserError(f"objects must be >= 0, got {objects}")
-    lib = load_library(library)
-    rng = np.random.default_rng(seed)
-    if difficulty is None:
-        difficulty = DIFFICULTIES[int(rng.choice(len(DIFFICULTIES),
-                                                 p=[0.2, 0.2, 0.15, 0.15, 0.15, 0.15]))]
-    img, _ = _ground(rng, shape)
-    _paved(rng, img, 0.0)
-    plan, n_clutter = _plan(rng, lib, difficulty, objects, clutter)
+    return shape
+
+
+def _place(rng, plan, shape, scale) -> tuple[list, np.ndarray]:
+    """Pose every planned object that fits: the placed (model, pose, distractor) records
+    and the pixels they occupy."""
     placed, occupied = [], np.zeros(shape, bool)
     for model, mode, dis in plan:
         got = _pose_for(rng, model, shape, scale, ndimage.binary_dilation(occupied,
@@ -329,20 +347,19 @@ def generate(seed: int, *, size=(512, 512), objects: int | None = None,
             continue
         placed.append((model, got[0], dis))
         occupied |= got[1]
-    for cov, level in _clutter(rng, shape, n_clutter):
-        keep = cov * ~ndimage.binary_dilation(occupied, iterations=4)
-        img[:] = img * (1 - keep) + level * keep
-    tops = _draw_objects(rng, img, placed, shape)
+    return placed, occupied
+
+
+def _camera(rng, img, hard: bool, noise, blur) -> np.ndarray:
+    """The sensor: contrast and brightness, blur and noise, rounded to uint8."""
     gain, offset = rng.uniform(0.7, 1.15), rng.uniform(-20, 15)
     img = (img - 128) * gain + 128 + offset
-    hard = difficulty == "noise"
     b = blur if blur is not None else rng.uniform(1.0, 1.8) if hard else rng.uniform(0.4, 1.0)
     n = noise if noise is not None else rng.uniform(9, 15) if hard else rng.uniform(2, 5)
     if b > 0:
         img = ndimage.gaussian_filter(img, b)
-    img = img + rng.normal(0, n, shape)
-    image = np.clip(np.round(img), 0, 255).astype(np.uint8)
-    return image, _truth(seed, shape, difficulty, placed, tops, library)
+    img = img + rng.normal(0, n, img.shape)
+    return np.clip(np.round(img), 0, 255).astype(np.uint8)
 
 
 def _truth(seed, shape, difficulty, placed, tops, library) -> Truth:
