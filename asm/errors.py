@@ -67,6 +67,10 @@ def clean_message(message: str) -> str:
 class AsmError(Exception):
     """An error in an assembly source, with its place.
 
+    ``str()`` is ``file:line:column: message``, then the source line, then a caret line.
+    The file name and the message have control characters escaped; the source line is shown
+    escaped too, and cut to a window around the column when it is long.
+
     Attributes
     ----------
     file : str
@@ -80,10 +84,6 @@ class AsmError(Exception):
         The text of the line, shown under the message with a caret at ``column``.
     context : str
         Where a macro, ``.rept`` or ``.include`` expansion came from ("" at top level).
-
-    ``str()`` is ``file:line:column: message``, then the source line, then a caret line.
-    The file name and the message have control characters escaped; the source line is shown
-    escaped too, and cut to a window around the column when it is long.
 
     Examples
     --------

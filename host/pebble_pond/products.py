@@ -181,7 +181,7 @@ def euclidean_inside_counts(points, shape) -> dict[tuple[int, int], int]:
 
 
 def graph_agreement(digital: set, euclidean: set) -> dict[str, float]:
-    """Jaccard index |D & E| / |D | E| and recall |D & E| / |E| of two edge sets.
+    """Jaccard index ``|D & E| / |D | E|`` and recall ``|D & E| / |E|`` of two edge sets.
 
     >>> graph_agreement({(0, 1)}, {(0, 1), (1, 2)})["jaccard"]
     0.5

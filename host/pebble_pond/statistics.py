@@ -144,17 +144,19 @@ def _merge_triples(triples) -> list[tuple[int, ...]]:
 class Trigger:
     """An a priori triggering condition read off the meeting histogram.
 
+    The string form (:meth:`__str__`) is one line a classifier system reads:
+    ``trigger meetings t=T count=C threshold=H`` or
+    ``trigger lattice period=P steps=S1,S2,... threshold=H``.
+
     Attributes
     ----------
     kind : str
         ``"meetings"``: ``count`` pairs meet at step ``t``, at or above ``threshold``;
         ``"lattice"``: the spikes repeat at the multiples ``steps`` of ``period``.
     t, count, threshold, period : int
+        The step, the number of pairs, the threshold and the lattice period.
     steps : tuple of int
-
-    The string form (:meth:`__str__`) is one line a classifier system reads:
-    ``trigger meetings t=T count=C threshold=H`` or
-    ``trigger lattice period=P steps=S1,S2,... threshold=H``.
+        The multiples of ``period`` at which the spikes repeat (``lattice``).
     """
 
     kind: str
