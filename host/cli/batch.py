@@ -71,12 +71,12 @@ def _open_mosaic(path: str) -> Any:
     if suffix == ".zarr" or p.is_dir():
         try:
             return da.from_zarr(str(p))
-        except Exception as exc:  # noqa: BLE001 - any reader failure is bad input
+        except Exception as exc:  # any reader failure is bad input
             raise UserError(f"{path}: cannot read it as a Zarr array ({exc})") from None
     if suffix == ".npy":
         try:
             arr = np.load(p, mmap_mode="r", allow_pickle=False)
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             raise UserError(f"{path}: cannot read it as a .npy array ({exc})") from None
         return da.from_array(arr, chunks=(1024, 1024))
     if suffix in (".tif", ".tiff"):
@@ -159,8 +159,7 @@ def _pond_item(job: tuple[str, list, tuple[int, int], int]) -> dict:
     name, points, shape, pes = job
     res = pebble_pond.run(points, shape, pes=pes)
     return {"file": name, "cycles": res.stats["cycles"],
-            "messages": [m.__dict__ if hasattr(m, "__dict__") else m._asdict()
-                         for m in res.messages]}
+            "messages": [m.as_dict() for m in res.messages]}
 
 
 def _pond(args: argparse.Namespace) -> int:

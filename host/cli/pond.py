@@ -158,8 +158,8 @@ def cmd_pond(args) -> int:
     int
         The exit status (0).
     """
-    from host.pebble_pond import encode, run
-    from host.pebble_pond.catalogue import compute, needs_waves, parse_products, picture
+    from host.pebble_pond import run
+    from host.pebble_pond.catalogue import compute, needs_waves, parse_products
     from host.pebble_pond.products import meeting_histogram, nearest_neighbours
 
     shape = parse_shape(args.shape) if args.shape else None
@@ -181,26 +181,9 @@ def cmd_pond(args) -> int:
     else:
         frames_result = result
     msgs = result.messages
-    bits = None
-    if args.class_bit is not None:
-        try:
-            bits = [encode(m, args.class_bit, saturate=args.saturate, fmt=fmt) for m in msgs]
-        except UserError as exc:
-            head = str(exc).split(";")[0]
-            raise UserError(f"{head} of --format {args.format}; use --format auto for wider "
-                            f"fields, or --saturate to clamp") from None
+    bits = _encoded(args, msgs, fmt) if args.class_bit is not None else None
     values = {name: compute(name, result, k=args.k) for name in ["gabriel", *products]}
-    if args.png:
-        picture("gabriel", result, values["gabriel"][0], args.png)
-        stem = Path(args.png)
-        for name in products:
-            if name != "gabriel":
-                picture(name, result, values[name][0],
-                        stem.with_name(f"{stem.stem}-{name}{stem.suffix}"))
-    if args.frames:
-        from host.plots import wave_frames_picture
-
-        wave_frames_picture(args.frames, frames_result)
+    _pictures(args, result, frames_result, values, products)
     stats = dict(result.stats)
     if args.json:
         doc = {"shape": list(result.shape), "metric": args.metric, "horizon": args.horizon,
@@ -235,3 +218,32 @@ def cmd_pond(args) -> int:
           f"{stats['io_cycles']} I/O cycles, {stats['steps']} steps, "
           f"emulated in {stats['wall_s']:.3f} s")
     return 0
+
+
+def _encoded(args, msgs: list, fmt) -> list:
+    """The messages encoded with ``--class-bit`` in ``fmt``; UserError if a field overflows."""
+    from host.pebble_pond import encode
+
+    try:
+        return [encode(m, args.class_bit, saturate=args.saturate, fmt=fmt) for m in msgs]
+    except UserError as exc:
+        head = str(exc).split(";")[0]
+        raise UserError(f"{head} of --format {args.format}; use --format auto for wider "
+                        f"fields, or --saturate to clamp") from None
+
+
+def _pictures(args, result, frames_result, values: dict, products: list) -> None:
+    """Write ``--png`` (the Gabriel graph, then one file per product) and ``--frames``."""
+    from host.pebble_pond.catalogue import picture
+
+    if args.png:
+        picture("gabriel", result, values["gabriel"][0], args.png)
+        stem = Path(args.png)
+        for name in products:
+            if name != "gabriel":
+                picture(name, result, values[name][0],
+                        stem.with_name(f"{stem.stem}-{name}{stem.suffix}"))
+    if args.frames:
+        from host.plots import wave_frames_picture
+
+        wave_frames_picture(args.frames, frames_result)

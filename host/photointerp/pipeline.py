@@ -339,8 +339,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     t1 = time.perf_counter()
     seg = segment(image, level=level, min_area=min_area)
     t2 = time.perf_counter()
-    region_sets = [_cap(region_features(seg, k, features, seed=seed), max_features)
-                   for k in range(1, len(seg.regions) + 1)]
+    region_sets = _region_sets(seg, features, seed, max_features)
     scene = concat(region_sets, None)
     t3 = time.perf_counter()
     found = _match_regions(lib, seg, region_sets, dict(
@@ -362,6 +361,12 @@ def _check_options(features: str, scale, method: str) -> None:
     if method not in ("exact", "approximate"):
         raise UserError(f"method must be 'exact' or 'approximate', got {method!r} "
                         "(the report's global optimisation is not implemented)")
+
+
+def _region_sets(seg, features: str, seed: int, max_features: int) -> list:
+    """The features of every region of the segmentation, at most ``max_features`` each."""
+    return [_cap(region_features(seg, k, features, seed=seed), max_features)
+            for k in range(1, len(seg.regions) + 1)]
 
 
 def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
