@@ -44,7 +44,8 @@ TOKEN = re.compile(r"\s+|[A-Za-z0-9_.]+|.", re.DOTALL)
 
 def seeds() -> list[tuple[str, str]]:
     """(text, path) of each bundled program."""
-    return [(p.read_text(encoding="utf-8"), str(p)) for p in sorted((ROOT / "programs").glob("*.asm"))]
+    paths = sorted((ROOT / "programs").glob("*.asm"))
+    return [(p.read_text(encoding="utf-8"), str(p)) for p in paths]
 
 
 def generated(rng: random.Random) -> str:
@@ -75,8 +76,8 @@ def mutate(rng: random.Random, text: str) -> str:
 
 def cli_module() -> list[str] | None:
     for module in ("host.cli",):
-        probe = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, check=False,
-                               cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
+        probe = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True,
+                               check=False, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
         if probe.returncode == 0:
             return [sys.executable, "-m", module]
     print("note: 'python -m host.cli' does not run here (is host moving?); CLI cases skipped")
@@ -113,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
             counts["assembled"] += 1
         except asm.AsmError:
             counts["AsmError"] += 1
-        except Exception:  # noqa: BLE001 - this is what the fuzz looks for
+        except Exception:
             counts["other"] += 1
             if len(others) < 5:
                 others.append((case, source, traceback.format_exc(limit=3)))
@@ -123,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         if cli is not None and case % args.cli_every == 0:
             f = work / f"case{case}.asm"
             f.write_text(source, encoding="utf-8", errors="surrogateescape")
-            r = subprocess.run(cli + ["asm", str(f)], capture_output=True, check=False, cwd=ROOT,
+            r = subprocess.run([*cli, "asm", str(f)], capture_output=True, check=False, cwd=ROOT,
                                env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=60)
             exits[r.returncode] = exits.get(r.returncode, 0) + 1
             if r.returncode not in (0, 2):

@@ -21,7 +21,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from host import distributed as D  # noqa: E402
+from host import distributed as D
 
 
 def _mosaic(side: int, seed: int) -> np.ndarray:

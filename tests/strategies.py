@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import numpy as np
 from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 
 # --- size limits ----------------------------------------------------------------------
 MIN_PES = 8
@@ -574,9 +573,7 @@ def mrm_instances(draw, max_model: int = MRM_MAX_MODEL, max_data: int = MRM_MAX_
                   attributes: bool = False, kinds: bool = False):
     """(model, data): a model, and data holding a noisy similar copy of part of it plus
     clutter; positions on a coarse grid now and then so that ties and near-ties occur."""
-    from host.matching.mrm import Attribute
-    from host.matching.mrm import FeatureSet
-    from host.matching.mrm import Transform
+    from host.matching.mrm import Attribute, FeatureSet, Transform
 
     m = draw(st.integers(2, max_model))
     n = draw(st.integers(2, max_data))

@@ -36,7 +36,7 @@ def test_the_plane_allocation_example_gives_the_addresses_the_reference_states()
 
 def test_the_error_example_of_the_reference_is_what_the_assembler_prints():
     (block,) = [b for b in BLOCKS if "lut operand 2 is 300" in b]
-    head, line, caret = block.rstrip("\n").split("\n")
+    _head, line, _caret = block.rstrip("\n").split("\n")
     try:
         asm.assemble("\n" * 8 + line, path="erode.asm")
     except asm.AsmError as exc:

@@ -250,7 +250,8 @@ def test_a_syntax_error_points_at_the_offending_token():
 
 def test_a_param_without_a_value_says_how_to_pass_one():
     exc = error(".param ROWS\n halt")
-    assert exc.message == "parameter ROWS needs a value (--param ROWS=N on the command line, params={'ROWS': N} from Python)"
+    assert exc.message == ("parameter ROWS needs a value (--param ROWS=N on the command line, "
+                           "params={'ROWS': N} from Python)")
     assert (exc.line, exc.column) == (1, 8)
 
 

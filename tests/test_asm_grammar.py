@@ -34,7 +34,7 @@ def test_an_instruction_added_to_the_table_assembles_without_touching_the_assemb
     assert int(program.words[0]) == isa.encode("blend", dst=2, s1=isa.SRC_MEM, base=4,
                                                ix_en=1, ix=2, tt=0x0F)
     assert "blend c, [4 + r2], 0x0f" in asm.disassemble(program)
-    with pytest.raises(asm.AsmError, match="blend operand 3 must be a truth table 0..255"):
+    with pytest.raises(asm.AsmError, match=r"blend operand 3 must be a truth table 0\.\.255"):
         asm.assemble("blend a, b, c")
 
 

@@ -284,7 +284,7 @@ def test_rept_repeats_a_block_with_a_counter():
     for i in range(3):
         expected += [isa.encode("ld", dst=0, s1=MEM, base=10 + i),
                      isa.encode("st", s1=0, base=20 + i)]
-    assert words(src) == expected + [isa.encode("halt")]
+    assert words(src) == [*expected, isa.encode("halt")]
 
 
 def test_rept_labels_are_unique_per_copy_and_rept_nests():
@@ -383,7 +383,8 @@ def test_every_bundled_program_assembles_and_round_trips():
 
     for name in programs.names():
         path = str(programs.path(name))
-        declared = asm.declared_params(open(path).read(), path=path)
+        with open(path, encoding="utf-8") as f:
+            declared = asm.declared_params(f.read(), path=path)
         program = asm.assemble_file(path, params={k: 6 for k, v in declared.items()
                                                   if v is None})
         again = asm.assemble(asm.disassemble(program))

@@ -5,10 +5,10 @@ per image), their class labels (1 = in the class), the image shape and, per imag
 criterion made it what it is (``"A"``, ``"B"``, ...), so that experiments can name the
 species they expect.  Every generator is deterministic for its ``seed``.
 
-- :func:`triangles`: the seed's triangle classes: a horizontal base and an apex above it,
-  nearer the base's right end (class 1, as the seed's class1_1 {(5,5) (9,5) (8,4)}) or its
+- :func:`triangles`: the 1989 report's triangle classes: a horizontal base and an apex above it,
+  nearer the base's right end (class 1, as the 1989 report's class1_1 {(5,5) (9,5) (8,4)}) or its
   mirror image (class 0), translated and resized at random.
-- :func:`vertical_horizontal`: the seed's vertically (class 1) against horizontally
+- :func:`vertical_horizontal`: the 1989 report's vertically (class 1) against horizontally
   (class 0) oriented three-point sets.
 - :func:`a_or_b`: two-point images where class 1 is "A or B": A = the pair is vertical,
   B = it is horizontal; class 0 are slanted pairs, mostly at angles that the one theta
@@ -88,12 +88,12 @@ def _shuffle(rng, pts, labels, crit, name, shape, horizon=None, meta=None) -> Im
 
 def triangles(n_per_class: int, *, shape=(64, 64), seed: int = 0, base=(4, 10),
               height=(1, 3)) -> ImageClasses:
-    """The seed's triangle classes, translated and resized at random.
+    """The 1989 report's triangle classes, translated and resized at random.
 
     A triangle has a horizontal base of length ``b`` (in ``base``, inclusive) from
     ``(x, y)`` to ``(x + b, y)`` and an apex ``h`` rows above it (``h`` in ``height``).  In
     class 1 the apex is above the right half of the base, ``(x + b - d, y - h)`` with
-    ``1 <= d < b / 2``; in class 0 it is the mirror image, ``(x + d, y - h)``.  The seed's
+    ``1 <= d < b / 2``; in class 0 it is the mirror image, ``(x + d, y - h)``.  The 1989 report's
     class1_1 {(5,5) (9,5) (8,4)} is b = 4, h = 1, d = 1.  Only the (b, h, d) whose three
     edges meet at three distinct octagonal steps are drawn, so that "the k-th message" is
     the same edge in every image (short apex edge, long apex edge, base).
@@ -146,7 +146,7 @@ def triangles(n_per_class: int, *, shape=(64, 64), seed: int = 0, base=(4, 10),
 
 def vertical_horizontal(n_per_class: int, *, shape=(64, 64), seed: int = 0,
                         gap=(3, 12)) -> ImageClasses:
-    """Three collinear points, vertical (class 1) or horizontal (class 0), as the seed's.
+    """Three collinear points, vertical (class 1) or horizontal (class 0), as the 1989 report's.
 
     The gaps between consecutive points are drawn from ``gap`` (inclusive) and the set is
     translated at random.

@@ -111,7 +111,7 @@ def _images_from_args(args, *, seed_offset: int = 0):
     if args.classes == "seed":
         images = [[m] for m in clf.SEED_ORDER1_MESSAGES]
         return images, [int(m[-1]) for m in clf.SEED_ORDER1_MESSAGES], None, {
-            "classes": "seed", "note": "the seed's six printed order-1 messages"}
+            "classes": "seed", "note": "the 1989 report's six printed order-1 messages"}
     gen = CLASSES.get(args.classes)
     if gen is None:
         raise UserError(f"--classes {args.classes!r}: use one of seed, {', '.join(CLASSES)}")

@@ -1,6 +1,6 @@
 """Attributed feature sets from grey-level images, for minimum representation matching.
 
-Two extractors, as in the seed paper's section 5:
+Two extractors, as in the 1989 report's section 5:
 
 * :func:`skeleton_features` (the paper's preferred method for the aerial images): contrast
   enhancement, a threshold, a skeleton computed on the emulated array (by default
