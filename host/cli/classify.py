@@ -385,6 +385,7 @@ def _add_ga_args(t) -> None:
 
 
 def register(sub) -> None:
+    """Add the ``classify`` subcommand and its ``train``, ``test`` and ``lcs`` forms."""
     p = sub.add_parser("classify", help="train and test the GA classifier system",
                        description=DESCRIPTION,
                        formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -15,6 +15,7 @@ DEFAULT_TIMEOUT_S = 60.0
 
 
 def register(sub) -> None:
+    """Add the ``match`` subcommand."""
     p = sub.add_parser(
         "match", help="find a model in a scene by minimum representation size",
         description="Match MODEL to SCENE (each a feature JSON file written by FeatureSet.save, or "
@@ -92,6 +93,7 @@ def _check_flags(args) -> None:
 
 
 def cmd_match(args) -> int:
+    """``ais5000 match``: find the model in the scene, print the match, draw it."""
     from host.matching.mrm import MAX_FEATURES, match, match_all
 
     _check_flags(args)

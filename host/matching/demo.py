@@ -67,6 +67,7 @@ def build(seed: int = 0):
 
 
 def run(args) -> int:
+    """``ais5000 demo match``: find the horse in the built scene and report the error."""
     from skimage import transform as sktf
 
     from host.matching.features import skeleton_features
