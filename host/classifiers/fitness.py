@@ -233,19 +233,21 @@ def _weights(fit: np.ndarray, shift) -> np.ndarray:
     if shift is None:
         if lo <= 0:
             raise UserError(f"fitness {lo:g} is not positive and shift=None: roulette "
-                            "selection needs positive fitness (use shift='floor', 'min' or "
-                            "a number)")
+                            "selection needs positive fitness (--shift floor|min|NUMBER, "
+                            "shift='floor', 'min' or a number from Python)")
         return fit
     if shift == "floor":
         return np.maximum(fit, 1.0)
     if shift == "min":
         return fit if lo > 0 else fit + (MESSAGE_LENGTH - lo)
     if isinstance(shift, str):
-        raise UserError(f"shift={shift!r}: use 'floor', 'min', a number or None")
+        raise UserError(f"shift={shift!r}: use 'floor', 'min', a number or None "
+                        "(--shift floor|min|NUMBER)")
     try:
         s = float(shift)
     except (TypeError, ValueError):
-        raise UserError(f"shift={shift!r}: use 'floor', 'min', a number or None") from None
+        raise UserError(f"shift={shift!r}: use 'floor', 'min', a number or None "
+                        "(--shift floor|min|NUMBER)") from None
     w = fit + s
     if float(w.min()) <= 0:
         raise UserError(f"fitness {lo:g} + shift {s:g} is not positive: roulette selection "

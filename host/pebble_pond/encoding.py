@@ -66,8 +66,8 @@ def encode(message: Message, class_bit: int, *, saturate: bool = False,
         if not 0 <= v <= hi:
             if not saturate:
                 raise UserError(f"message field {name} = {v} does not fit its {width}-bit "
-                                f"field (0..{hi}); pass saturate=True to clamp it (or a "
-                                f"wider format)")
+                                f"field (0..{hi}); --saturate (saturate=True) clamps it, or "
+                                f"use a wider format")
             v = min(max(v, 0), hi)
         out.append(format(v, f"0{width}b"))
     return "".join(out)
