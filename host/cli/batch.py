@@ -27,6 +27,7 @@ def _cluster_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pes", type=int, default=1024, help="PEs of each emulated array "
                    "(default %(default)s)")
     p.add_argument("--quiet", action="store_true", help="no dashboard link, no progress bar")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -124,6 +125,11 @@ def _morph(args: argparse.Namespace) -> int:
     with D.Session(workers=args.workers, scheduler=args.scheduler, quiet=args.quiet) as s:
         _store(D.compute(result, s.client, progress=not args.quiet), out)
     wall = time.perf_counter() - t0
+    if args.json:
+        print(json.dumps({"op": args.op, "footprint": args.footprint,
+                          "shape": list(mosaic.shape), "blocks": result.npartitions,
+                          "wall_s": wall, "output": str(out)}))
+        return 0
     print(f"{args.op} {args.footprint}: {mosaic.shape[0]}x{mosaic.shape[1]} in "
           f"{result.npartitions} blocks, {wall:.2f} s; wrote {out}")
     return 0
@@ -180,6 +186,10 @@ def _pond(args: argparse.Namespace) -> int:
     with D.Session(workers=args.workers, scheduler=args.scheduler, quiet=args.quiet) as s:
         results = D.map_items(_pond_item, jobs, dask_client=s.client, progress=not args.quiet)
     atomic_write_json(args.out, {"shape": [rows, cols], "results": results})
+    if args.json:
+        print(json.dumps({"items": len(results), "cycles": [r["cycles"] for r in results],
+                          "output": args.out}))
+        return 0
     print(f"{len(results)} point sets, {sum(r['cycles'] for r in results)} cycles; "
           f"wrote {args.out}")
     return 0

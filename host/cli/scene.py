@@ -22,7 +22,9 @@ def register(sub) -> None:
     p.add_argument("--difficulty", default=None,
                    help="easy, occlusion, look-alikes, clutter, noise or empty (default: "
                         "drawn from the seed)")
-    p.add_argument("--library", default="default", help="library name or folder")
+    p.add_argument("--library", default="default", help="library name or folder (default "
+                   "%(default)s)")
+    p.add_argument("--json", action="store_true", help="print the ground truth as JSON")
     p.set_defaults(func=cmd_scene)
 
 
@@ -39,6 +41,12 @@ def cmd_scene(args) -> int:
     save_array(args.output, image)
     if args.truth:
         truth.save(args.truth)
+    if args.json:
+        import json
+
+        print(json.dumps({"seed": args.seed, "output": args.output, "truth": args.truth,
+                          "scene": truth.to_json()}, indent=2))
+        return 0
     names = ", ".join(o.model for o in truth.objects) or "no objects"
     print(f"scene seed {args.seed} ({truth.difficulty}): {names}; "
           f"{len(truth.distractors)} distractor(s); wrote {args.output}"
