@@ -1,6 +1,7 @@
 """Subcommand ``verify``: differential check of host.morphology against SciPy / scikit-image.
 
 ``ais5000 verify [--cases N] [--seed S] [--ops OP ...] [--pes P] [--json]``
+``ais5000 verify --upstream [--pes P] [--json]``
 """
 
 from __future__ import annotations
@@ -26,6 +27,10 @@ def register(sub) -> None:
                    help="operations (default all: " + ", ".join(hv.OPS) + ")")
     p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--upstream", action="store_true",
+                   help="run SciPy's own scipy/ndimage/tests/test_morphology.py with every "
+                        "2-D call the project can express also run on the array, and "
+                        "compare (routed, equal, different, refused, not 2-D)")
     p.add_argument("--executors", action="store_true",
                    help="not available: needs a program strategy usable without pytest")
     p.set_defaults(func=handler)
@@ -37,6 +42,18 @@ def handler(args) -> int:
     if args.executors:
         raise UserError("verify --executors: tests/strategies.py has no program strategy "
                         "usable without pytest yet")
+    if args.upstream:
+        from host.morphology import upstream
+
+        up = upstream.run_upstream(pes=args.pes, quiet=True)
+        if args.json:
+            json.dump(up, sys.stdout, indent=1)
+            print()
+        else:
+            print(upstream.summary(up))
+            for r in up["reproducers"]:
+                print("\n# mismatch:\n" + r)
+        return 1 if up["different"] else 0
     report = hv.verify(cases=args.cases, seed=args.seed, ops=args.ops, pes=args.pes,
                        progress=not args.json)
     if args.json:

@@ -122,6 +122,9 @@ def _put(result: np.ndarray, output):
 def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, pes):
     """Iterate one masked step of ``op`` on the array; returns (result, stats, iterations)."""
     pes = _pes(pes)
+    if isinstance(iterations, bool) or not isinstance(iterations, (int, np.integer)):
+        raise UserError(f"iterations: an integer is needed, not {iterations!r} "
+                        f"({type(iterations).__name__})")
     img = _input2d(image) != 0
     struct = _structure(struct)
     org = _origin(origin, struct.shape)

@@ -30,17 +30,37 @@ from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 from host.morphology.operations import distance as _distance
 
 
-def _grey_input(input) -> np.ndarray:
+def _ranks(input, cval=None) -> tuple[np.ndarray, np.ndarray]:
+    """The image as ranks 0..k-1 (uint8) of its sorted distinct values, and those values.
+
+    Minimum and maximum commute with any increasing map, so the array computes on the
+    ranks and the host maps the result back: exact for every real dtype with at most 256
+    distinct values (``cval``, cast to the image's type as SciPy does, counted among them).
+    """
     arr = _input2d(input)
-    if arr.dtype == bool:
-        return arr.astype(np.uint8)
-    if arr.dtype != np.uint8:
-        if np.issubdtype(arr.dtype, np.integer) and (arr.min() >= 0 and arr.max() <= 255):
-            return arr.astype(np.uint8)
-        raise UserError(f"input: grey morphology on the array takes 8-bit images (uint8, or "
-                        f"integers 0..255), not {arr.dtype} with values "
-                        f"{arr.min()}..{arr.max()}")
-    return arr
+    if not (np.issubdtype(arr.dtype, np.number) or arr.dtype == bool):
+        raise UserError(f"input: grey morphology needs a real-valued image, not {arr.dtype}")
+    flat = arr.ravel()
+    if cval is not None:
+        flat = np.concatenate([flat, np.asarray([cval], dtype=arr.dtype)])
+    if arr.dtype.kind == "f" and np.isnan(flat).any():
+        raise UserError("input: NaN in a grey image (its order is undefined)")
+    values, inverse = np.unique(flat, return_inverse=True)
+    if values.size > 256:
+        raise UserError(f"input: {values.size} distinct grey values; the array's 8-bit "
+                        "planes hold at most 256")
+    return inverse[:arr.size].reshape(arr.shape).astype(np.uint8), values
+
+
+def _cast_cval(cval, dtype: np.dtype):
+    """SciPy's constant border value, cast to the image's type as its C filter does."""
+    if not np.isfinite(cval):
+        raise UserError(f"cval: {cval!r} is not a finite number")
+    if np.issubdtype(dtype, np.integer):
+        info = np.iinfo(dtype)
+        if not info.min <= cval <= info.max:
+            raise UserError(f"cval: {cval!r} does not fit the image's type {dtype}")
+    return np.asarray(cval).astype(dtype)[()]
 
 
 def _flat_footprint(size, footprint, structure) -> np.ndarray:
@@ -86,7 +106,6 @@ def _centred(offs: tuple) -> tuple[Footprint, int, int]:
 def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes):
     t0 = time.perf_counter()
     pes = _pes(pes)
-    img = _grey_input(input)
     fp = _flat_footprint(size, footprint, structure)
     org = _origin(origin, fp.shape)
     if mode not in PAD_MODES:
@@ -94,17 +113,18 @@ def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes
     offs = offsets(fp, org, "and" if op == "min" else "or")
     # the min program reads the footprint's offsets, the max program their reflection
     cfp, ry, rx = _centred(offs if op == "min" else tuple((-a, -b) for a, b in offs))
+    raw = _input2d(input)
+    cv = _cast_cval(cval, raw.dtype) if PAD_MODES[mode] == "constant" else None
+    img, values = _ranks(raw, cv)
     h, w = img.shape
-    if PAD_MODES[mode] == "constant":
-        if not (float(cval).is_integer() and 0 <= cval <= 255):
-            raise UserError(f"cval: {cval!r} is not a uint8 value (0..255)")
-        padded = np.pad(img, ((ry, ry), (rx, rx)), mode="constant",
-                        constant_values=int(cval))
+    if cv is not None:
+        fill = int(np.searchsorted(values, cv))
+        padded = np.pad(img, ((ry, ry), (rx, rx)), mode="constant", constant_values=fill)
     else:
         padded = np.pad(img, ((ry, ry), (rx, rx)), mode=PAD_MODES[mode])
     src = morphgen.grey_program(cfp, op)
     (out,), stats = _run_strips(src.text(), {"SRC": padded}, ["DST"], pes, rx)
-    result = np.ascontiguousarray(out[ry:ry + h, rx:rx + w])
+    result = values[out[ry:ry + h, rx:rx + w]]
     return _put(result, output), _stats(_merge(None, stats), t0, 1)
 
 
@@ -215,23 +235,32 @@ def grey_closing(input, size=None, footprint=None, structure=None, output=None,
 
 def _difference(kind, input, size, footprint, structure, output, mode, cval, origin, pes,
                 return_stats):
-    img = _grey_input(input)
+    """Gradient and top-hats: the array's grey passes, the difference on the host, in
+    SciPy's order and types (``np.subtract`` in the input's or ``output``'s dtype)."""
+    img = _input2d(input)
+    args = (size, footprint, structure)
+    rest = dict(mode=mode, cval=cval, origin=origin, pes=pes, return_stats=True)
     if kind == "gradient":
-        hi, s1 = grey_dilation(img, size, footprint, structure, None, mode, cval, origin,
-                               pes=pes, return_stats=True)
-        lo, s2 = grey_erosion(img, size, footprint, structure, None, mode, cval, origin,
-                              pes=pes, return_stats=True)
+        hi, s1 = grey_dilation(img, *args, None, **rest)
+        if isinstance(output, np.ndarray):
+            _, s2 = grey_erosion(img, *args, output, **rest)
+            out = np.subtract(hi, output, output)
+        else:
+            lo, s2 = grey_erosion(img, *args, None, **rest)
+            out = hi - lo
         stats = _merge(_merge(None, s1), s2)
-    elif kind == "white":
-        lo, stats = grey_opening(img, size, footprint, structure, None, mode, cval, origin,
-                                 pes=pes, return_stats=True)
-        hi = img
+        return (out, stats) if return_stats else out
+    if kind == "white":
+        tmp, stats = grey_opening(img, *args, output, **rest)
     else:
-        hi, stats = grey_closing(img, size, footprint, structure, None, mode, cval, origin,
-                                 pes=pes, return_stats=True)
-        lo = img
-    out = _put(hi - lo, output)
-    return (out, stats) if return_stats else out
+        tmp, stats = grey_closing(img, *args, output, **rest)
+    if img.dtype == bool and tmp.dtype == bool:
+        np.bitwise_xor(img, tmp, out=tmp)
+    elif kind == "white":
+        np.subtract(img, tmp, out=tmp)
+    else:
+        np.subtract(tmp, img, out=tmp)
+    return (tmp, stats) if return_stats else tmp
 
 
 def morphological_gradient(input, size=None, footprint=None, structure=None, output=None,
@@ -337,14 +366,22 @@ def distance_transform_cdt(input, metric="chessboard", return_distances=True,
                             "manhattan")
         name = _METRICS[metric]
     else:
-        m = np.asarray(metric) != 0
+        m = np.asarray(metric)
+        if m.dtype.itemsize != 1 and m.size:
+            # SciPy's C code reads the metric's bytes as booleans (a float 1.0 is 8 bytes,
+            # seven of them zero); those bytes are the structure it uses
+            m = np.frombuffer(np.ascontiguousarray(m).tobytes()[:m.size], np.uint8
+                              ).reshape(m.shape)
+        m = m != 0
         if m.shape == (3, 3) and m.all():
             name = "chessboard"
         elif m.shape == (3, 3) and (m == np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]],
                                                    bool)).all():
             name = "taxicab"
         else:
-            raise UserError("metric: only the 3x3 square and cross structures are supported")
+            raise UserError("metric: only the 3x3 square and cross structures are supported"
+                            f" (this {np.asarray(metric).dtype} metric is read by SciPy as "
+                            f"{m.astype(int).tolist()})")
     img = _input2d(input) != 0
     out, stats = _distance(img, name, pes=pes, return_stats=True)
     if isinstance(distances, np.ndarray):
