@@ -2,10 +2,23 @@
 on random cases, with a minimised reproducer for every mismatch.
 
 Cases are small (images up to 8 x 24, footprints up to 7 x 7) and drawn with NumPy from
-one seed. The one-stage border-0 binary operations (erode, dilate, hit_or_miss) run
-several cases in one machine run: the images sit side by side, separated by zero
-columns and followed by zero rows at least as wide as the operation's reach, which is
-exactly the border 0 every one of them has.
+one seed. Most operations run several cases (one footprint, one set of keywords) in one
+machine run, where that is exact by construction:
+
+- erode, dilate, hit_or_miss, opening: the images sit side by side, separated by zero
+  columns and followed by zero rows at least as wide as the footprint's reach, which is
+  exactly their border 0 (an opening's first stage, an erosion by a footprint holding
+  its centre, leaves the gaps 0; openings by footprints without their centre run one
+  case per run).
+  Closing is not batched: its dilation spills into the gaps, where SciPy's erosion sees
+  the border 0.
+- binary_erosion, binary_dilation with a mask: the gaps hold ``border_value`` and are
+  outside the mask, so no iteration changes them; without a mask, one iteration only.
+- grey_erosion, grey_dilation: each image is extended by its ``mode`` on the host first,
+  then the extended images sit side by side; the array reads no pixel outside a case's
+  extension (the first case of each group also runs alone, through the function's own
+  extension).
+- thin, skeletonize, distance_transform_cdt: see :func:`_whole_group`.
 
 Examples
 --------
@@ -24,11 +37,13 @@ import numpy as np
 from host import morphology as hm
 from host.errors import UserError
 
-#: one-stage operations: zero gaps between cases are exactly their border 0 (a two-stage
-#: opening or closing would carry its first stage's spill across the gap)
-BATCHED = ("erode", "dilate", "hit_or_miss")
-OPS = (*BATCHED, "opening", "closing", "binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation",
-       "thin", "skeletonize", "distance_transform_cdt")
+#: zero gaps between cases are exactly their border 0 (closing's dilation would spill)
+BATCHED = ("erode", "dilate", "hit_or_miss", "opening")
+#: batched with shared keywords (see the module docstring)
+GROUPED = ("binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation")
+#: batched with gaps of the right value (see :func:`_whole_group`)
+WHOLE = ("thin", "skeletonize", "distance_transform_cdt")
+OPS = (*BATCHED, "closing", *GROUPED, *WHOLE)
 
 
 def _footprint(rng: np.random.Generator, odd: bool = True, size: int = 7) -> np.ndarray:
@@ -62,8 +77,13 @@ def _reference(op: str) -> Callable:
 def _batched(op: str, cases: list, pes: int) -> list[bool]:
     """Run cases with one footprint in one machine run; True where a case matches."""
     fp, miss = cases[0][1], cases[0][2]
+    if op == "opening" and not fp[fp.shape[0] // 2, fp.shape[1] // 2]:
+        # without its centre the erosion sets gap pixels next to the following case,
+        # which its dilation would read where SciPy reads the border 0: one run each
+        return [bool((hm.opening(im, fp, pes=pes) == _reference(op)(im, fp)).all())
+                for im, _, _ in cases]
     reach = max(fp.shape[0], fp.shape[1], *(miss.shape if miss is not None else (0,)))
-    gap = 2 * reach if op in ("opening", "closing") else reach
+    gap = reach
     rows = max(im.shape[0] for im, _, _ in cases) + gap
     big = np.zeros((rows, sum(im.shape[1] + gap for im, _, _ in cases)), bool)
     x = 0
@@ -101,7 +121,15 @@ def _single(op: str, case: dict, pes: int) -> bool:
     if op.startswith("grey"):
         return bool((getattr(hm, op)(case["grey"], pes=pes, **kw)
                      == getattr(ndi, op)(case["grey"], **kw)).all())
-    return bool((getattr(hm, op)(im, pes=pes, **kw) == getattr(ndi, op)(im, **kw)).all())
+    return bool((getattr(hm, op)(im, pes=pes, **kw) == getattr(ndi, op)(im, **kw,
+                **_scipy_safe(kw))).all())
+
+
+def _scipy_safe(kw: dict) -> dict:
+    """SciPy 1.17's iterated binary_dilation without brute force can corrupt the heap
+    (even structure, origin, iterations 2: ``double free or corruption`` at exit); the
+    brute-force path gives the same result and does not."""
+    return {"brute_force": True} if kw.get("iterations", 1) != 1 else {}
 
 
 def _draw_single(op: str, rng: np.random.Generator) -> dict:
@@ -122,6 +150,114 @@ def _draw_single(op: str, rng: np.random.Generator) -> dict:
     return {"image": im, "structure": fp, "origin": origin,
             "border_value": int(rng.integers(0, 2)), "iterations": int(rng.integers(-1, 3)) or 1,
             "mask": (rng.random(im.shape) < 0.7) if rng.random() < 0.4 else None}
+
+
+def _draw_group(op: str, rng: np.random.Generator, n: int) -> list[dict]:
+    """n cases of ``op`` sharing the first one's footprint and keywords."""
+    base = _draw_single(op, rng)
+    cases = [base]
+    for _ in range(n - 1):
+        im = _image(rng)
+        case = dict(base, image=im)
+        if op.startswith("grey"):
+            case["grey"] = rng.integers(0, 256, im.shape).astype(np.uint8)
+        elif base.get("mask") is not None:
+            case["mask"] = rng.random(im.shape) < 0.7
+        cases.append(case)
+    return cases
+
+
+def _side_by_side(blocks: list[np.ndarray], gap: int, fill, dtype) -> tuple[np.ndarray, list]:
+    """The blocks in one image, ``gap`` columns apart and ``gap`` rows above the bottom."""
+    rows = max(b.shape[0] for b in blocks) + gap
+    big = np.full((rows, sum(b.shape[1] + gap for b in blocks)), fill, dtype)
+    x, where = 0, []
+    for b in blocks:
+        big[:b.shape[0], x:x + b.shape[1]] = b
+        where.append(x)
+        x += b.shape[1] + gap
+    return big, where
+
+
+def _binary_group(op: str, cases: list[dict], pes: int) -> list[bool]:
+    """binary_erosion / binary_dilation cases in one run: gaps of ``border_value``,
+    frozen by the mask (or one iteration only)."""
+    from scipy import ndimage as ndi
+
+    kw = {k: cases[0][k] for k in ("structure", "origin", "border_value", "iterations")}
+    masked = cases[0]["mask"] is not None
+    if not masked and kw["iterations"] != 1:
+        return [_single(op, c, pes) for c in cases]
+    offs = hm.ndimage.offsets(kw["structure"], kw["origin"], "and" if "erosion" in op
+                              else "or")
+    gap = max(max(abs(a), abs(b)) for a, b in offs) + 1
+    big, where = _side_by_side([c["image"] for c in cases], gap, bool(kw["border_value"]),
+                               bool)
+    mask = None
+    if masked:
+        mask, _ = _side_by_side([c["mask"] for c in cases], gap, False, bool)
+    try:
+        out = getattr(hm, op)(big, mask=mask, pes=pes, **kw)
+    except UserError:                     # e.g. an oscillating mask-free structure
+        return [_single(op, c, pes) for c in cases]
+    return [bool((out[:h, x:x + w] == getattr(ndi, op)(c["image"], mask=c["mask"], **kw,
+                                                               **_scipy_safe(kw))
+                  ).all()) for c, x, (h, w) in zip(cases, where,
+                                                   (c["image"].shape for c in cases))]
+
+
+def _grey_group(op: str, cases: list[dict], pes: int) -> list[bool]:
+    """grey cases in one run: each extended by its mode on the host, then side by side;
+    the first case also runs alone through the public function (its own extension)."""
+    from scipy import ndimage as ndi
+
+    kw = {k: cases[0][k] for k in ("footprint", "origin", "mode", "cval")}
+    offs = hm.ndimage.offsets(kw["footprint"] != 0, kw["origin"],
+                              "and" if "erosion" in op else "or")
+    ry = max(abs(a) for a, _ in offs)
+    rx = max(abs(b) for _, b in offs)
+    pad = hm.ndimage.PAD_MODES[kw["mode"]]
+    extra = {"constant_values": kw["cval"]} if pad == "constant" else {}
+    blocks = [np.pad(c["grey"], ((ry, ry), (rx, rx)), mode=pad, **extra) for c in cases]
+    big, where = _side_by_side(blocks, 0, 0, np.uint8)
+    out = getattr(hm, op)(big, footprint=kw["footprint"], origin=kw["origin"],
+                          mode="constant", cval=0, pes=pes)
+    ok = [bool((out[ry:ry + h, x + rx:x + rx + w] == getattr(ndi, op)(c["grey"], **kw)).all())
+          for c, x, (h, w) in zip(cases, where, (c["grey"].shape for c in cases))]
+    ok[0] = ok[0] and _single(op, cases[0], pes)
+    return ok
+
+
+def _whole_group(op: str, cases: list[dict], pes: int) -> list[bool]:
+    """thin / skeletonize / distance_transform_cdt cases in one run.
+
+    Thinning only removes pixels and reads the 3 x 3 neighbourhood: a zero column between
+    cases stays zero, exactly their border 0. The chamfer distance's border is not
+    background: the gaps are ones, wider than any distance inside a case, and cases
+    without a zero pixel run alone.
+    """
+    from scipy import ndimage as ndi
+
+    if op in ("thin", "skeletonize"):
+        big, where = _side_by_side([c["image"] for c in cases], 1, False, bool)
+        out = getattr(hm, op)(big, pes=pes)
+        ref = [_reference(op)(c["image"]) for c in cases]
+    else:
+        alone = [c for c in cases if c["image"].all()]
+        rest = [c for c in cases if not c["image"].all()]
+        if not rest:
+            return [_single(op, c, pes) for c in alone]
+        ref = [ndi.distance_transform_cdt(c["image"], cases[0]["metric"]) for c in rest]
+        # another case's 0 pixels are farther than the gap, every own distance is nearer
+        gap = max(int(r.max()) for r in ref) + 1
+        big, where = _side_by_side([c["image"] for c in rest], gap, True, bool)
+        try:
+            out = hm.distance_transform_cdt(big, cases[0]["metric"], pes=pes)
+        except UserError:                 # distances beyond a strip's halo: one by one
+            return [_single(op, c, pes) for c in cases]
+        return [_single(op, c, pes) for c in alone] + [
+            bool((out[:r.shape[0], x:x + r.shape[1]] == r).all()) for r, x in zip(ref, where)]
+    return [bool((out[:r.shape[0], x:x + r.shape[1]] == r).all()) for r, x in zip(ref, where)]
 
 
 def shrink(op: str, image: np.ndarray, fp: np.ndarray, miss, pes: int):
@@ -216,6 +352,12 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
                         bad += 1
                         if len(repros) < 10:
                             repros.append(reproducer(op, *shrink(op, im, f, m, pes)))
+            elif op in GROUPED or op in WHOLE:
+                n = min(batch, cases - done)
+                group = _draw_group(op, rng, n)
+                runner = (_whole_group if op in WHOLE else _grey_group
+                          if op.startswith("grey") else _binary_group)
+                bad += sum(not ok for ok in runner(op, group, pes))
             else:
                 n = 1
                 case = _draw_single(op, rng)

@@ -67,3 +67,13 @@ def test_a_float_metric_is_read_as_scipy_reads_it_and_refused():
 def test_non_integer_iterations_are_refused(iterations):
     with pytest.raises(UserError, match="iterations"):
         morphology.binary_erosion(np.ones((3, 3), bool), iterations=iterations, pes=8)
+
+
+def test_a_strip_without_background_is_refused_not_run_for_ever():
+    # found by batching verify's distance cases: a 64-PE strip of ones never emptied
+    img = np.ones((3, 200), bool)
+    img[1, 0] = False
+    with pytest.raises(UserError, match="too wide for exact strips"):
+        morphology.distance_transform_cdt(img, "chessboard", pes=64)
+    np.testing.assert_array_equal(morphology.distance_transform_cdt(img, pes=256),
+                                  ndi.distance_transform_cdt(img))

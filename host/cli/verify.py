@@ -26,6 +26,8 @@ def register(sub) -> None:
     p.add_argument("--ops", nargs="+", default=None, metavar="OP",
                    help="operations (default all: " + ", ".join(hv.OPS) + ")")
     p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
+    p.add_argument("--batch", type=int, default=16,
+                   help="cases per machine run for the batched operations (default 16)")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument("--upstream", action="store_true",
                    help="run SciPy's own scipy/ndimage/tests/test_morphology.py with every "
@@ -55,7 +57,7 @@ def handler(args) -> int:
                 print("\n# mismatch:\n" + r)
         return 1 if up["different"] else 0
     report = hv.verify(cases=args.cases, seed=args.seed, ops=args.ops, pes=args.pes,
-                       progress=not args.json)
+                       progress=not args.json, batch=args.batch)
     if args.json:
         json.dump(report, sys.stdout, indent=1)
         print()

@@ -424,15 +424,17 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
         max_halo = max(1, (pes - 8) // 2)
         halo = min(16, max_halo)
         while True:
-            parts, stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, halo,
-                                       pad_value={"SRC": True})
-            result = parts[0].astype(np.int32)
-            if result.max() <= halo:
-                break
+            # a strip without a 0 pixel would erode for ever: its distances exceed the halo
+            if all(not image[:, i0:i1].all() for i0, i1, _, _ in strip_bounds(w, pes, halo)):
+                parts, stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, halo,
+                                           pad_value={"SRC": True})
+                result = parts[0].astype(np.int32)
+                if result.max() <= halo:
+                    break
             if halo == max_halo:
                 raise UserError(f"distance: the image is too wide for exact strips on {pes} "
-                                f"PEs (distances reach {result.max()}, more than the widest "
-                                f"halo, {halo}); use more PEs")
+                                f"PEs (distances reach more than the widest halo, {halo}); "
+                                "use more PEs")
             halo = min(2 * halo, max_halo)
         stats["halo"] = halo
     return _finish(result, stats, return_stats, t0)
