@@ -119,3 +119,29 @@ def origins_for(shape) -> st.SearchStrategy:
 
 
 assert MAX_SIZE >= 15
+
+
+@st.composite
+def grey_images(draw, max_rows: int = 6, machines=(8, 16)):
+    """(pes, image): uint8, int16 or float images with widths around the machine's, few or
+    many distinct values, single bright or dark pixels on a border."""
+    pes = draw(st.sampled_from(machines))
+    rows = draw(st.sampled_from([1, 2, max_rows]))
+    cols = draw(widths_for(pes))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    kind = draw(st.sampled_from(["random", "few", "pixel"]))
+    if kind == "pixel":
+        img = np.full((rows, cols), 100, np.int64)
+        img[draw(st.sampled_from([0, rows - 1])), draw(st.sampled_from([0, cols - 1]))] = \
+            draw(st.sampled_from([0, 255]))
+    elif kind == "few":
+        img = rng.integers(0, 3, (rows, cols)) * 100
+    else:
+        img = rng.integers(0, 256, (rows, cols))
+    dtype = draw(st.sampled_from([np.uint8, np.int16, np.float64]))
+    return pes, img.astype(dtype)
+
+
+def scipy_structures(max_size: int = 5) -> st.SearchStrategy:
+    """Structures with any sides (even ones too), off-centre and one-sided."""
+    return hard_footprints(max_size, odd=False)
