@@ -7,6 +7,7 @@ assembles the program and compiles the executor), SciPy's (or scikit-image's) wa
 OpenCV's wall time for the same operation where it has one, and the ratios.
 
     PYTHONPATH=. python bench/morphology.py [--pes 512] [--repeat 3] [--quick]
+    PYTHONPATH=. python bench/morphology.py --drop-in   # the drop-in's cycles by option
 
 Every result is also checked for equality with the reference (column ``equal``).
 """
@@ -30,6 +31,48 @@ def best_of(fn, repeat: int) -> tuple[float, object]:
     return best, out
 
 
+def drop_in_table() -> int:
+    """Cycles of the SciPy-named functions by option (64 x 64 image, 64 PEs, seed 0)."""
+    from host import morphology as m
+
+    rng = np.random.default_rng(0)
+    img = rng.random((64, 64)) < 0.5
+    g = rng.integers(0, 256, (64, 64)).astype(np.uint8)
+    mask = rng.random((64, 64)) < 0.7
+    sq = np.ones((3, 3), bool)
+    calls = [
+        ("binary_erosion(img)  (cross, border 0)", m.binary_erosion, (img,), {}),
+        ("binary_erosion(img, S)", m.binary_erosion, (img, sq), {}),
+        ("binary_erosion(img, S, border_value=1)", m.binary_erosion, (img, sq),
+         {"border_value": 1}),
+        ("binary_erosion(img, S, origin=(1, -1))", m.binary_erosion, (img, sq),
+         {"origin": (1, -1)}),
+        ("binary_erosion(img, S, mask=mask)", m.binary_erosion, (img, sq), {"mask": mask}),
+        ("binary_erosion(img, np.ones((2, 4)))", m.binary_erosion, (img, np.ones((2, 4))), {}),
+        ("binary_erosion(img, S, iterations=3)", m.binary_erosion, (img, sq),
+         {"iterations": 3}),
+        ("binary_dilation(img, S, iterations=-1, mask=mask)", m.binary_dilation, (img, sq),
+         {"iterations": -1, "mask": mask}),
+        ("binary_hit_or_miss(img, S)", m.binary_hit_or_miss, (img, sq), {}),
+        ("binary_opening(img, S)", m.binary_opening, (img, sq), {}),
+        ("grey_erosion(g, size=3)  (mode reflect)", m.grey_erosion, (g,), {"size": 3}),
+        ("grey_erosion(g, size=3, mode='constant', cval=9)", m.grey_erosion, (g,),
+         {"size": 3, "mode": "constant", "cval": 9}),
+        ("grey_erosion(g.astype(float), size=3)", m.grey_erosion, (g.astype(float),),
+         {"size": 3}),
+        ("white_tophat(g, size=3)", m.white_tophat, (g,), {"size": 3}),
+        ("distance_transform_cdt(img, 'taxicab')", m.distance_transform_cdt,
+         (img, "taxicab"), {}),
+    ]
+    print("| call (64 x 64 image, 64 PEs) | cycles | runs | iterations |")
+    print("|---|---|---|---|")
+    for name, fn, args, kw in calls:
+        _, st = fn(*args, pes=64, return_stats=True, **kw)
+        print(f"| `{name}` | {st['cycles']} | {st.get('runs', '')} | "
+              f"{st.get('iterations', '')} |")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pes", type=int, default=512)
@@ -37,9 +80,13 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="a few operations only")
     ap.add_argument("--cycles", action="store_true",
                     help="print the cycle table of docs/programs.md instead (no timing)")
+    ap.add_argument("--drop-in", action="store_true",
+                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md)")
     args = ap.parse_args(argv)
     if args.cycles:
         return cycle_table(args.pes)
+    if args.drop_in:
+        return drop_in_table()
 
     import cv2
     from skimage import data
