@@ -118,9 +118,11 @@ def main(argv=None) -> int:
         # name, machine call, reference call, opencv call (or None)
         ("copy (program)", lambda: run_program(assembled["copy"], {"SRC": binary}, pes=pes),
          lambda: binary.copy(), lambda: u8.copy()),
-        ("add8_sat (program)", lambda: run_program(assembled["add8_sat"], {"X": grey, "Y": grey}, pes=pes),
+        ("add8_sat (program)",
+         lambda: run_program(assembled["add8_sat"], {"X": grey, "Y": grey}, pes=pes),
          lambda: R.add8_sat(grey, grey), lambda: cv2.add(grey, grey)),
-        ("min8 (program)", lambda: run_program(assembled["min8"], {"X": grey, "Y": grey.T.copy()}, pes=pes),
+        ("min8 (program)",
+         lambda: run_program(assembled["min8"], {"X": grey, "Y": grey.T.copy()}, pes=pes),
          lambda: R.min8(grey, grey.T), lambda: cv2.min(grey, grey.T.copy())),
         ("erode square:3", lambda: M.erode(binary, "square:3", pes=pes, return_stats=True),
          lambda: R.erode(binary, "square:3"), cv_bin(cv2.erode, "square:3")),

@@ -52,7 +52,7 @@ def test_distance_transform_equals_scipy_cdt(metric, case, density, seed):
     pes, _ = case
     shape = case[1].shape
     image = np.random.default_rng(seed).random(shape) < density
-    out, stats = morphology.distance(image, metric, pes=pes, return_stats=True)
+    out = morphology.distance(image, metric, pes=pes)
     assert out.dtype == np.int32
     np.testing.assert_array_equal(out, reference.distance(image, metric))
 

@@ -85,3 +85,21 @@ def test_an_image_wider_than_the_machine_skeletonizes_in_strips_to_the_same_resu
     out, stats = morphology.skeletonize(image, pes=24, return_stats=True)
     assert stats["strips"] > 1
     assert (out == sk_skeletonize(image)).all()
+
+
+def test_the_embedded_thinning_tables_build_programs_that_thin_like_skimage():
+    # the tables are data in the package (no import of scikit-image's private module);
+    # a program built from them now must thin random images exactly as skimage does
+    from skimage.morphology import thin as sk_thin
+
+    from host.morphology import generator
+    from host.morphology.thin_tables import G123_LUT, G123P_LUT
+
+    text = generator.thin_program([G123_LUT, G123P_LUT]).text()
+    assert text == generator.shipped_programs()["thin"]
+    seed = int(np.random.SeedSequence().entropy % (2**31))
+    print("thin seed", seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(6):
+        img = rng.random((int(rng.integers(1, 12)), int(rng.integers(1, 40)))) < 0.6
+        np.testing.assert_array_equal(morphology.thin(img, pes=64), sk_thin(img))

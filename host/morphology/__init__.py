@@ -54,6 +54,10 @@ NDIMAGE = ["binary_closing", "binary_dilation", "binary_erosion", "binary_hit_or
            "grey_closing", "grey_dilation", "grey_erosion", "grey_opening",
            "morphological_gradient", "white_tophat"]
 
-__all__ = [*NDIMAGE, "DEFAULT_PES", "binary_image", "closing", "dilate", "distance", "erode",
-           "grey_dilate", "grey_erode", "grey_image", "hit_or_miss", "opening", "reconstruct",
-           "skeletonize", "strip_bounds", "thin"]
+__all__ = ["DEFAULT_PES", "binary_closing", "binary_dilation", "binary_erosion",
+           "binary_hit_or_miss", "binary_image", "binary_opening", "binary_propagation",
+           "black_tophat", "closing", "dilate", "distance", "distance_transform_cdt", "erode",
+           "grey_closing", "grey_dilate", "grey_dilation", "grey_erode", "grey_erosion",
+           "grey_image", "grey_opening", "hit_or_miss", "morphological_gradient", "opening",
+           "reconstruct", "skeletonize", "strip_bounds", "thin", "white_tophat"]
+assert set(NDIMAGE) <= set(__all__)

@@ -351,8 +351,8 @@ def reconstruct_program(connectivity: str = "square3") -> Source:
         else:
             b = [f"ld   a, {at(old)}", f"lut  a, {TT_OR3:#04x}, left, a, right",
                  f"or   a, a, {at(old, -1)}", f"or   a, a, {at(old, 1)}"]
-        return b + [f"and  a, a, {at('MASK')}", f"andn b, a, {at(old)}", "or   d, d, b",
-                    f"st   {at(new)}, a"]
+        return [*b, f"and  a, a, {at('MASK')}", f"andn b, a, {at(old)}", "or   d, d, b",
+                f"st   {at(new)}, a"]
 
     def test() -> None:
         src.emit("ld   a, d", "gor", f"bnf  {done}")

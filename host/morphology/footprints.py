@@ -1,7 +1,7 @@
 """Footprints (structuring elements) for the morphology programs, and their decompositions.
 
-A footprint is an odd-sized boolean array of at most 99 x 99 pixels (:data:`MAX_SIZE`) whose centre is the
-middle pixel. Named footprints follow scikit-image's shapes:
+A footprint is an odd-sized boolean array of at most 99 x 99 pixels (:data:`MAX_SIZE`)
+whose centre is the middle pixel. Named footprints follow scikit-image's shapes:
 
 =================  ==========================================================================
 ``square:k``       k x k ones (``skimage.morphology.footprint_rectangle((k, k))``), k odd

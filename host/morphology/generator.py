@@ -55,7 +55,7 @@ from host.morphology.thinning import (  # noqa: F401
 def shipped_programs() -> dict[str, str]:
     """The generated programs kept as files in ``programs/generated/`` (their source does not depend
     on the image): name -> source text. ``python -m host.morphology.generator`` rewrites them."""
-    from skimage.morphology._skeletonize import G123_LUT, G123P_LUT
+    from host.morphology.thin_tables import G123_LUT, G123P_LUT
 
     return {
         "reconstruct8": reconstruct_program("square3").text(),

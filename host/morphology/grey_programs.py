@@ -52,7 +52,8 @@ def grey_pair(src: Source, out: str, p: str, dy1: int, dx1: int, q: str, dy2: in
     ps = _NEIGHBOUR[dx1]
     body = ["ld   c, 1"]
     for j in range(8):
-        body += [f"ld   a, {at_bit(p, j, dy1)}", f"lut  c, {TT_GE:#04x}, {ps}, {at_bit(q, j, dy2)}, c"]
+        body += [f"ld   a, {at_bit(p, j, dy1)}",
+                 f"lut  c, {TT_GE:#04x}, {ps}, {at_bit(q, j, dy2)}, c"]
     body.append("ld   d, c")
     for j in range(8):
         body += [f"ld   a, {at_bit(p, j, dy1)}",
@@ -164,7 +165,7 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     dec = fp.decomposition
     if dec is not None:
         results = []
-        for t, term in enumerate(dec):
+        for term in dec:
             target = "DST" if len(dec) == 1 else tmp.new()
             cur = "SRC"
             if not term:

@@ -359,7 +359,7 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     while True:
         sweeps += 1
         before = current.copy()
-        for i0, i1, c0, c1 in strips:
+        for i0, i1, _, _ in strips:
             (out,), stats = _run(src, {"MARKER": np.ascontiguousarray(current[:, i0:i1]),
                                        "MASK": np.ascontiguousarray(mask[:, i0:i1])},
                                  ["DST"], pes)
@@ -527,7 +527,7 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     """Thinning, equal to ``skimage.morphology.thin(image)``.
 
     Guo and Hall's two parallel sub-iterations: scikit-image's two 256-entry deletion
-    tables (``G123_LUT``, ``G123P_LUT``, read from scikit-image at run time) become Boolean
+    tables (``G123_LUT``, ``G123P_LUT``, kept in :mod:`host.morphology.thin_tables`) become Boolean
     functions of the 8 neighbours evaluated by luts on the array, row by row; iterations
     repeat until one removes nothing, which the global OR reports. An image wider than the
     machine runs in column strips one iteration at a time (see ``_run_sub_iterations``).

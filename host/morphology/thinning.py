@@ -166,19 +166,8 @@ def _schedule(table, order, inp, out, changed, scratch, bits, evaluation="levels
         loc[victim] = ("mem", slot)
         free_regs.append(reg)
 
-    def release(ch) -> None:
-        if not isinstance(ch, _Node):
-            return
-        uses[id(ch)] -= 1
-        if uses[id(ch)] == 0:
-            kind, where = loc.pop(id(ch))
-            if kind == "reg":
-                free_regs.append(where)
-            else:
-                free_slots.append(where)
-
     current_row = None
-    for i, n in enumerate(todo):
+    for n in todo:
         dy, dx = bits[n.bit]
         if dy != current_row:
             body.append(f"ld   a, {at(inp, dy)}")
