@@ -102,6 +102,114 @@ def _best_schedule_order(table: tuple, bits_items: tuple) -> tuple[tuple[int, ..
     return best[1], best[2]
 
 
+def _uses(root, nodes) -> dict[int, int]:
+    """Parents per node (uses); the root is used once more by the final andn."""
+    uses: dict[int, int] = {}
+    for n in nodes:
+        for ch in (n.lo, n.hi):
+            if isinstance(ch, _Node):
+                uses[id(ch)] = uses.get(id(ch), 0) + 1
+    if isinstance(root, _Node):
+        uses[id(root)] = uses.get(id(root), 0) + 1
+    return uses
+
+
+def _evaluation_order(root, nodes, level: dict, evaluation: str) -> list:
+    """Children before parents: deepest variable first ("levels") or depth-first
+    post-order ("dfs" low child first, "dfs-hi" high child first)."""
+    if evaluation == "levels":
+        return sorted(nodes, key=lambda n: -level[n.bit])
+    todo: list = []
+    seen: set = set()
+
+    def visit(n) -> None:
+        if not isinstance(n, _Node) or id(n) in seen:
+            return
+        seen.add(id(n))
+        first, second = (n.hi, n.lo) if evaluation == "dfs-hi" else (n.lo, n.hi)
+        visit(first)
+        visit(second)
+        todo.append(n)
+
+    visit(root)
+    return todo
+
+
+class _Allocator:
+    """Registers b, c, d and scratch-row slots for the BDD nodes' values of one row body.
+
+    ``loc`` maps a node to ("reg", register), ("mem", slot) or ("dst", register: a dying
+    child's register taken by its parent's result).
+    """
+
+    def __init__(self, body: list[str], scratch: str, next_use: dict, index: dict) -> None:
+        self.body, self.scratch = body, scratch
+        self.next_use, self.index = next_use, index
+        self.loc: dict[int, tuple[str, object]] = {}
+        self.free_regs = ["b", "c", "d"]
+        self.free_slots: list[int] = []
+        self.slots_used = 0
+
+    def operand(self, ch) -> str:
+        if not isinstance(ch, _Node):
+            return str(ch)
+        kind, where = self.loc[id(ch)]
+        return str(where) if kind == "reg" else f"[{self.scratch} + {where}]"
+
+    def spill(self, avoid: set) -> None:
+        """The register value needed latest goes to the scratch row; ties go to the node
+        created first (never to id(), which varies from run to run)."""
+        cands = [(self.next_use.get(k, 1 << 30), -self.index[k], k)
+                 for k, (kind, _) in self.loc.items() if kind == "reg" and k not in avoid]
+        _, _, victim = max(cands)
+        reg = self.loc[victim][1]
+        slot = self.free_slots.pop() if self.free_slots else self.slots_used
+        if slot == self.slots_used:
+            self.slots_used += 1
+        self.body.append(f"st   [{self.scratch} + {slot}], {reg}")
+        self.loc[victim] = ("mem", slot)
+        self.free_regs.append(str(reg))
+
+    def reload_one(self, n, children: set) -> None:
+        """With both children in the scratch row, bring the first back to a register."""
+        mem = [c for c in (n.lo, n.hi) if isinstance(c, _Node) and self.loc[id(c)][0] == "mem"]
+        if len(mem) < 2:
+            return
+        if not self.free_regs:
+            self.spill(children)
+        reg = self.free_regs.pop()
+        c = mem[0]
+        self.body.append(f"ld   {reg}, {self.operand(c)}")
+        self.free_slots.append(self.loc[id(c)][1])  # type: ignore[arg-type]
+        self.loc[id(c)] = ("reg", reg)
+
+    def result_register(self, n, children: set, uses: dict) -> str:
+        """A register for n's value: a free one, a dying child's (the lut reads its
+        operands before it writes; freed scratch slots are reused only after), or a
+        spilled one."""
+        dying = [c for c in (n.lo, n.hi) if isinstance(c, _Node) and uses[id(c)] == 1
+                 and self.loc[id(c)][0] == "reg"]
+        if self.free_regs:
+            return self.free_regs.pop()
+        if dying:
+            dst = str(self.loc[id(dying[0])][1])
+            self.loc[id(dying[0])] = ("dst", dst)
+            return dst
+        self.spill(children)
+        return self.free_regs.pop()
+
+    def release_children(self, n, uses: dict) -> None:
+        for c in (n.lo, n.hi):
+            if isinstance(c, _Node):
+                uses[id(c)] -= 1
+                if uses[id(c)] == 0:
+                    kind, where = self.loc.pop(id(c))
+                    if kind == "reg":
+                        self.free_regs.append(str(where))
+                    elif kind == "mem":
+                        self.free_slots.append(where)  # type: ignore[arg-type]
+
+
 def _schedule(table, order, inp, out, changed, scratch, bits, evaluation="levels"):
     """The row body of one sub-iteration for a variable order: (instructions, scratch rows).
 
@@ -111,61 +219,15 @@ def _schedule(table, order, inp, out, changed, scratch, bits, evaluation="levels
     root, nodes = build_bdd(table, order)
     level = {b: i for i, b in enumerate(order)}
     index = {id(n): i for i, n in enumerate(nodes)}
-    # parents per node (uses); the root is used once by the final andn
-    uses: dict[int, int] = {}
-    for n in nodes:
-        for ch in (n.lo, n.hi):
-            if isinstance(ch, _Node):
-                uses[id(ch)] = uses.get(id(ch), 0) + 1
-    if isinstance(root, _Node):
-        uses[id(root)] = uses.get(id(root), 0) + 1
-    # evaluation order: deepest variable first, so children come before parents
-    if evaluation == "levels":
-        todo = sorted(nodes, key=lambda n: -level[n.bit])
-    else:
-        todo, seen = [], set()
-
-        def visit(n) -> None:
-            if not isinstance(n, _Node) or id(n) in seen:
-                return
-            seen.add(id(n))
-            first, second = (n.hi, n.lo) if evaluation == "dfs-hi" else (n.lo, n.hi)
-            visit(first)
-            visit(second)
-            todo.append(n)
-
-        visit(root)
-    body: list[str] = []
-    loc: dict[int, tuple[str, object]] = {}
-    free_regs = ["b", "c", "d"]
-    free_slots: list[int] = []
-    slots_used = [0]
+    uses = _uses(root, nodes)
+    todo = _evaluation_order(root, nodes, level, evaluation)
     next_use: dict[int, int] = {}
     for i, n in enumerate(todo):
         for ch in (n.lo, n.hi):
             if isinstance(ch, _Node):
                 next_use[id(ch)] = max(next_use.get(id(ch), -1), i)
-
-    def operand(ch) -> str:
-        if not isinstance(ch, _Node):
-            return str(ch)
-        kind, where = loc[id(ch)]
-        return where if kind == "reg" else f"[{scratch} + {where}]"
-
-    def spill(avoid: set) -> None:
-        # the register value needed latest goes to the scratch row
-        # ties go to the node created first (never to id(), which varies from run to run)
-        cands = [(next_use.get(k, 1 << 30), -index[k], k) for k, (kind, w) in loc.items()
-                 if kind == "reg" and k not in avoid]
-        _, _, victim = max(cands)
-        reg = loc[victim][1]
-        slot = free_slots.pop() if free_slots else slots_used[0]
-        if slot == slots_used[0]:
-            slots_used[0] += 1
-        body.append(f"st   [{scratch} + {slot}], {reg}")
-        loc[victim] = ("mem", slot)
-        free_regs.append(reg)
-
+    body: list[str] = []
+    alloc = _Allocator(body, scratch, next_use, index)
     current_row = None
     for n in todo:
         dy, dx = bits[n.bit]
@@ -173,44 +235,16 @@ def _schedule(table, order, inp, out, changed, scratch, bits, evaluation="levels
             body.append(f"ld   a, {at(inp, dy)}")
             current_row = dy
         children = {id(c) for c in (n.lo, n.hi) if isinstance(c, _Node)}
-        mem_children = [c for c in (n.lo, n.hi) if isinstance(c, _Node) and loc[id(c)][0] == "mem"]
-        if len(mem_children) == 2:
-            if not free_regs:
-                spill(children)
-            reg = free_regs.pop()
-            c = mem_children[0]
-            body.append(f"ld   {reg}, {operand(c)}")
-            free_slots.append(loc[id(c)][1])
-            loc[id(c)] = ("reg", reg)
-        hi, lo = operand(n.hi), operand(n.lo)
-        # a child whose last use this is may give its register to the result (the lut
-        # reads its operands before it writes); freed scratch slots are reused only after
-        dying = [c for c in (n.lo, n.hi) if isinstance(c, _Node) and uses[id(c)] == 1
-                 and loc[id(c)][0] == "reg"]
-        if free_regs:
-            dst = free_regs.pop()
-        elif dying:
-            dst = loc[id(dying[0])][1]
-            loc[id(dying[0])] = ("dst", dst)
-        else:
-            spill(children)
-            dst = free_regs.pop()
-        var = _NEIGHBOUR[dx]
-        body.append(f"lut  {dst}, {TT_MUX:#04x}, {var}, {hi}, {lo}")
-        for c in (n.lo, n.hi):
-            if isinstance(c, _Node):
-                uses[id(c)] -= 1
-                if uses[id(c)] == 0:
-                    kind, where = loc.pop(id(c))
-                    if kind == "reg":
-                        free_regs.append(where)
-                    elif kind == "mem":
-                        free_slots.append(where)
-        loc[id(n)] = ("reg", dst)
+        alloc.reload_one(n, children)
+        hi, lo = alloc.operand(n.hi), alloc.operand(n.lo)
+        dst = alloc.result_register(n, children, uses)
+        body.append(f"lut  {dst}, {TT_MUX:#04x}, {_NEIGHBOUR[dx]}, {hi}, {lo}")
+        alloc.release_children(n, uses)
+        alloc.loc[id(n)] = ("reg", dst)
     # out = inp and not root; removed = inp xor out, ORed into the changed row
     if isinstance(root, _Node):
-        r = operand(root)
-        if loc[id(root)][0] == "mem":
+        r = alloc.operand(root)
+        if alloc.loc[id(root)][0] == "mem":
             body.append(f"ld   b, {r}")
             r = "b"
         body.append(f"andn c, {at(inp)}, {r}")
@@ -218,7 +252,7 @@ def _schedule(table, order, inp, out, changed, scratch, bits, evaluation="levels
         body.append(f"{'ld ' if root == 0 else 'and'}  c, {at(inp)}" + (", 0" if root else ""))
     body += [f"st   {at(out)}, c", f"xor  d, c, {at(inp)}", f"or   d, d, [{changed}]",
              f"st   [{changed}], d"]
-    return body, slots_used[0]
+    return body, alloc.slots_used
 
 
 def thin_program(tables) -> Source:
