@@ -43,10 +43,9 @@ from host.morphology.operations import (
                                         hit_or_miss,
                                         opening,
                                         reconstruct,
-                                        skeletonize,
                                         strip_bounds,
-                                        thin,
 )
+from host.morphology.thin_ops import skeletonize, thin
 
 #: SciPy's names (scipy.ndimage), run on the emulated array
 NDIMAGE = ["binary_closing", "binary_dilation", "binary_erosion", "binary_hit_or_miss",

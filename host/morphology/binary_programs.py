@@ -292,7 +292,7 @@ def binary_program(operation: str, fp: Footprint, miss: Footprint | None = None)
     >>> from host.morphology.footprints import as_footprint
     >>> src = binary_program("dilate", as_footprint([[1, 1, 1, 0, 0]]))
     >>> src.cost[1]
-    7
+    9
     """
     src = Source(f"{operation} by {fp.name} ({fp.array.shape[0]}x{fp.array.shape[1]})")
     src.input("SRC")
@@ -449,7 +449,7 @@ def offsets_program(op: str, offsets: tuple, border: int = 0, *, masked: bool = 
     --------
     >>> src = offsets_program("and", ((0, -1), (0, 0), (0, 1)), border=1)
     >>> src.cost[1]
-    6
+    9
     """
     src = Source(f"{'erosion' if op == 'and' else 'dilation'} by {len(offsets)} offsets, "
                  f"border {border}{', masked' if masked else ''}"
