@@ -63,7 +63,7 @@ def grey_pair(src: Source, out: str, p: str, dy1: int, dx1: int, q: str, dy2: in
 
 
 def grey_shift(src: Source, out: str, p: str, dx: int) -> None:
-    """out(y, x) = p(y, x + dx), |dx| = 1: 16 cycles + loop."""
+    """out(y, x) = p(y, x + dx), abs(dx) = 1: 16 cycles + loop."""
     body = []
     for j in range(8):
         body += [f"ld   a, {at_bit(p, j)}", f"st   {at_bit(out, j)}, {_NEIGHBOUR[dx]}"]
@@ -71,7 +71,7 @@ def grey_shift(src: Source, out: str, p: str, dx: int) -> None:
 
 
 def grey_copy(src: Source, out: str, p: str, dy: int = 0, dx: int = 0) -> None:
-    """out(y, x) = p(y + dy, x + dx), |dx| <= 1: 16 cycles + loop."""
+    """out(y, x) = p(y + dy, x + dx), abs(dx) <= 1: 16 cycles + loop."""
     body = []
     for j in range(8):
         body += [f"ld   a, {at_bit(p, j, dy)}", f"st   {at_bit(out, j)}, {_NEIGHBOUR[dx]}"]

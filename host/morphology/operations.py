@@ -9,23 +9,20 @@ time), ``strips`` and ``runs`` (column strips and programs run), ``cycles_formul
 non-iterating programs; for the iterating ones ``per_row`` is per pass, step or
 iteration), ``sweeps`` (reconstruct) and ``halo`` (distance, when in strips).
 
-Results equal SciPy's / scikit-image's (see :mod:`host.reference`):
+Results equal SciPy's / scikit-image's (see :mod:`host.reference`); the border rule in
+brackets:
 
-=================  ====================================================  =================
-function           equals                                                border
-=================  ====================================================  =================
-erode, dilate      ``scipy.ndimage.binary_erosion`` / ``binary_dilation``  value 0
-opening, closing   ``scipy.ndimage.binary_opening`` / ``binary_closing``   value 0 (scipy,
-                                                                          not skimage's
-                                                                          ``mode='ignore'``)
-hit_or_miss        ``scipy.ndimage.binary_hit_or_miss``                    scipy's
-reconstruct        ``skimage.morphology.reconstruction`` (dilation)        none needed
-distance           ``scipy.ndimage.distance_transform_cdt``               border is not
-                                                                          background
-grey_erode/dilate  ``scipy.ndimage.grey_erosion`` / ``grey_dilation``      mode 'reflect'
-thin               ``skimage.morphology.thin``                             value 0
-skeletonize        ``skimage.morphology.skeletonize`` (2-D, Zhang-Suen)    value 0
-=================  ====================================================  =================
+- ``erode``, ``dilate``: ``scipy.ndimage.binary_erosion`` / ``binary_dilation`` (value 0).
+- ``opening``, ``closing``: ``scipy.ndimage.binary_opening`` / ``binary_closing`` (value 0,
+  SciPy's, not scikit-image's ``mode='ignore'``).
+- ``hit_or_miss``: ``scipy.ndimage.binary_hit_or_miss`` (SciPy's).
+- ``reconstruct``: ``skimage.morphology.reconstruction``, dilation (none needed).
+- ``distance``: ``scipy.ndimage.distance_transform_cdt`` (the border is not background).
+- ``grey_erode``, ``grey_dilate``: ``scipy.ndimage.grey_erosion`` / ``grey_dilation``
+  (mode 'reflect').
+- ``thin``: ``skimage.morphology.thin`` (value 0); ``skeletonize``:
+  ``skimage.morphology.skeletonize``, 2-D, Zhang-Suen (value 0); both in
+  :mod:`host.morphology.thin_ops`.
 
 Images wider than the machine are processed in column strips with overlapping halos as
 wide as the operation's reach, so the result is the same as one pass on a wide machine.
