@@ -64,14 +64,15 @@ def _reference(op: str) -> Callable:
     from scipy import ndimage as ndi
     from skimage import morphology as skm
 
-    return {
+    table: dict[str, Callable] = {
         "erode": lambda im, fp, miss=None: ndi.binary_erosion(im, fp),
         "dilate": lambda im, fp, miss=None: ndi.binary_dilation(im, fp),
         "opening": lambda im, fp, miss=None: ndi.binary_opening(im, fp),
         "closing": lambda im, fp, miss=None: ndi.binary_closing(im, fp),
         "hit_or_miss": lambda im, fp, miss=None: ndi.binary_hit_or_miss(im, fp, miss),
         "thin": lambda im: skm.thin(im), "skeletonize": lambda im: skm.skeletonize(im),
-    }[op]
+    }
+    return table[op]
 
 
 def _batched(op: str, cases: list, pes: int) -> list[bool]:
@@ -218,7 +219,8 @@ def _grey_group(op: str, cases: list[dict], pes: int) -> list[bool]:
     rx = max(abs(b) for _, b in offs)
     pad = hm.ndimage.PAD_MODES[kw["mode"]]
     extra = {"constant_values": kw["cval"]} if pad == "constant" else {}
-    blocks = [np.pad(c["grey"], ((ry, ry), (rx, rx)), mode=pad, **extra) for c in cases]
+    blocks = [np.pad(c["grey"], ((ry, ry), (rx, rx)), mode=pad, **extra)  # type: ignore
+              for c in cases]
     big, where = _side_by_side(blocks, 0, 0, np.uint8)
     out = getattr(hm, op)(big, footprint=kw["footprint"], origin=kw["origin"],
                           mode="constant", cval=0, pes=pes)
@@ -327,7 +329,7 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
     from tqdm import tqdm
 
     if seed is None:
-        seed = int(np.random.SeedSequence().entropy % (2**31))
+        seed = int(np.random.SeedSequence().entropy) % (2**31)  # type: ignore[arg-type]
     ops = list(ops or OPS)
     unknown = [o for o in ops if o not in OPS]
     if unknown:
@@ -335,7 +337,8 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
     if cases < 1:
         raise UserError(f"verify: --cases must be at least 1, not {cases}")
     rng = np.random.default_rng(seed)
-    rows, repros = [], []
+    rows: list[dict] = []
+    repros: list[str] = []
     bar = tqdm(total=cases * len(ops), disable=not progress, unit="case")
     for op in ops:
         t0, bad, done = time.perf_counter(), 0, 0
@@ -346,8 +349,8 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
                 if op == "hit_or_miss" and rng.random() < 0.7:
                     miss = (rng.random(fp.shape) < 0.3) & ~fp
                 n = min(batch, cases - done)
-                group = [(_image(rng), fp, miss) for _ in range(n)]
-                for ok, (im, f, m) in zip(_batched(op, group, pes), group):
+                trios = [(_image(rng), fp, miss) for _ in range(n)]
+                for ok, (im, f, m) in zip(_batched(op, trios, pes), trios):
                     if not ok:
                         bad += 1
                         if len(repros) < 10:

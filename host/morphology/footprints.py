@@ -257,10 +257,10 @@ def named(spec: str) -> Footprint:
                             f"degrees, not {args[1]!r}")
         _odd(length, "the length", spec)
         arr = _line(length, angle)
-        a = angle % 180
-        step = {0: "hline3", 45: "diag3", 90: "vline3", 135: "antidiag3"}.get(a)
-        dec = [[step] * (length // 2)] if step is not None else None
-        return _checked(Footprint(arr, spec, dec), spec)
+        folded = angle % 180
+        step = {0.0: "hline3", 45.0: "diag3", 90.0: "vline3", 135.0: "antidiag3"}.get(folded)
+        line_dec = [[step] * (length // 2)] if step is not None else None
+        return _checked(Footprint(arr, spec, line_dec), spec)
     raise UserError(f"footprint {spec!r}: unknown shape {kind!r} (known: square, rectangle, "
                     "diamond, cross, octagon, disk, line)")
 

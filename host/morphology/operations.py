@@ -153,7 +153,7 @@ def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], 
     """Run a local program over column strips; returns (outputs, stats)."""
     width = next(a for n, a in inputs.items() if n != "VALID").shape[1]
     total = None
-    results = {n: None for n in outputs}
+    results: dict[str, np.ndarray | None] = {n: None for n in outputs}
     for i0, i1, c0, c1 in strip_bounds(width, pes, halo):
         part = {}
         if pad_value and valid:
@@ -172,8 +172,8 @@ def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], 
         for n, o in zip(outputs, outs):
             if results[n] is None:
                 results[n] = np.zeros((o.shape[0], width), dtype=o.dtype)
-            results[n][:, c0:c1] = o[:, c0 - i0:c1 - i0]
-    return [results[n] for n in outputs], total
+            results[n][:, c0:c1] = o[:, c0 - i0:c1 - i0]  # type: ignore[index]
+    return [r for r in (results[n] for n in outputs) if r is not None], total
 
 
 def _finish(array, stats, return_stats: bool, t0: float):
@@ -316,7 +316,7 @@ def _shipped(name: str) -> tuple[str, tuple[int, int]]:
     """A generated program shipped in programs/ (kept current by a test) and its cost."""
     import programs
 
-    text = programs.path(name).read_text(encoding="utf-8")
+    text = programs.path(name).read_text(encoding="utf-8")  # type: ignore[union-attr]
     return text, morphgen.cost_model(text)
 
 
@@ -377,6 +377,7 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
             current[:, i0:i1] |= out
         if len(strips) == 1 or (current == before).all():
             break
+    assert total is not None
     total["sweeps"] = sweeps
     return _finish(current, total, return_stats, t0)
 

@@ -111,6 +111,7 @@ def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
         if (new == current).all():
             break
         current = new
+    assert total is not None
     total["strips"] = len(strips)
     total["passes"] = iterations
     return _finish(current, total, return_stats, t0)

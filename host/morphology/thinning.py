@@ -50,7 +50,7 @@ def best_row_order(table, bits=THIN_BITS) -> tuple[int, ...]:
     """The variable order, grouped by neighbour row, with the smallest BDD."""
     import itertools
 
-    groups = {}
+    groups: dict[int, list] = {}
     for b, (dy, _) in bits.items():
         groups.setdefault(dy, []).append(b)
     best = None
@@ -60,6 +60,7 @@ def best_row_order(table, bits=THIN_BITS) -> tuple[int, ...]:
             size = len(build_bdd(table, order)[1])
             if best is None or size < best[0]:
                 best = (size, order)
+    assert best is not None
     return best[1]
 
 
@@ -80,7 +81,7 @@ def neighbourhood_pass(src: Source, table, inp: str, out: str, changed: str, scr
                                                  tuple(sorted(bits.items())))
     body, slots = _schedule(table, order, inp, out, changed, scratch, bits, evaluation)
     src.row_loop([body])
-    src.scratch_rows = max(getattr(src, "scratch_rows", 0), slots)
+    setattr(src, "scratch_rows", max(getattr(src, "scratch_rows", 0), slots))  # noqa: B010
 
 
 @functools.lru_cache(maxsize=16)
@@ -99,6 +100,7 @@ def _best_schedule_order(table: tuple, bits_items: tuple) -> tuple[tuple[int, ..
                 body, _ = _schedule(table, order, "P", "Q", "C", "S", bits, evaluation)
                 if best is None or len(body) < best[0]:
                     best = (len(body), order, evaluation)
+    assert best is not None
     return best[1], best[2]
 
 

@@ -196,7 +196,7 @@ class Proxy:
         from host import morphology as hm
 
         rec = self.record
-        inp = args[0] if args else kwargs.get("input")
+        inp: Any = args[0] if args else kwargs.get("input")
         if np.ndim(inp) != 2:
             rec.not_2d[f"{name} {np.ndim(inp)}-D"] += 1
             return real(*args, **kwargs)
