@@ -263,8 +263,20 @@ def _whole_group(op: str, cases: list[dict], pes: int) -> list[bool]:
 
 
 def shrink(op: str, image: np.ndarray, fp: np.ndarray, miss, pes: int):
-    """The smallest image (and footprint) found by deleting rows and columns that still
-    mismatches: a greedy pass over the image's rows and columns, then the footprint's."""
+    """The smallest image found by deleting rows and columns that still mismatches (a
+    greedy pass over the image's rows and columns).
+
+    Returns
+    -------
+    (image, fp, miss)
+        The shrunk image with the footprint and miss unchanged.
+
+    Examples
+    --------
+    >>> im = np.ones((3, 3), bool)
+    >>> shrink("erode", im, np.ones((3, 3), bool), None, 64)[0].shape   # no mismatch
+    (3, 3)
+    """
     def bad(im, f, m) -> bool:
         try:
             args = (im, f, m) if op == "hit_or_miss" else (im, f)
@@ -287,7 +299,22 @@ def shrink(op: str, image: np.ndarray, fp: np.ndarray, miss, pes: int):
 
 
 def reproducer(op: str, image, fp, miss) -> str:
-    """Runnable Python that shows a mismatch."""
+    """Runnable Python that shows a mismatch.
+
+    Returns
+    -------
+    str
+        Four lines of Python printing both results.
+
+    Examples
+    --------
+    >>> print(reproducer("erode", np.ones((1, 2), bool), np.ones((1, 1), bool), None))
+    ... # doctest: +NORMALIZE_WHITESPACE
+    import numpy as np; from scipy import ndimage; from host import morphology
+    img = np.array([[1, 1]], bool)
+    print(morphology.erode(img, np.array([[1]])).astype(int))
+    print(ndimage.binary_erosion(img, np.array([[1]])).astype(int))
+    """
     args = f"np.array({fp.astype(int).tolist()})"
     if op == "hit_or_miss":
         args += ", None" if miss is None else f", np.array({miss.astype(int).tolist()})"
@@ -377,7 +404,19 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
 
 
 def table(report: dict) -> str:
-    """The summary table of a report."""
+    """The summary table of a report.
+
+    Returns
+    -------
+    str
+        One line per operation: cases, mismatches, seconds.
+
+    Examples
+    --------
+    >>> print(table({"seed": 1, "pes": 8, "rows": [{"op": "erode", "cases": 2,
+    ...       "mismatches": 0, "seconds": 0.1}]}).splitlines()[-1])
+    erode                           2          0      0.1
+    """
     lines = [f"seed {report['seed']}, {report['pes']} PEs",
              f"{'operation':24s} {'cases':>8s} {'mismatches':>10s} {'time s':>8s}"]
     for r in report["rows"]:

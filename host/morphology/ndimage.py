@@ -81,6 +81,11 @@ def offsets(struct: np.ndarray, origin: tuple[int, int], op: str) -> tuple:
     Erosion ("and") reads ``in(p + s - n // 2 - origin)`` for every set s; dilation ("or")
     reflects the structure and the origin, moving even sides by one, as SciPy does.
 
+    Returns
+    -------
+    tuple of (dy, dx)
+        Sorted offsets.
+
     Examples
     --------
     >>> offsets(np.array([[1, 1, 0]], bool), (0, 0), "or")
@@ -206,6 +211,10 @@ def binary_dilation(input, structure=None, iterations=1, mask=None, output=None,
     """``scipy.ndimage.binary_dilation`` on the emulated array (2-D).
 
     Parameters, returns and errors as :func:`binary_erosion`.
+
+    Returns
+    -------
+    out : bool array (or ``output``), or ``(out, stats)``.
 
     Examples
     --------

@@ -169,6 +169,10 @@ def grey_dilation(input, size=None, footprint=None, structure=None, output=None,
 
     Parameters, returns and errors as :func:`grey_erosion`.
 
+    Returns
+    -------
+    out : array of the input's dtype (or ``output``), or ``(out, stats)``.
+
     Examples
     --------
     >>> import numpy as np

@@ -253,6 +253,10 @@ def dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats:
 
     Parameters and returns as :func:`erode`.
 
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
+
     Examples
     --------
     >>> import numpy as np
@@ -265,6 +269,10 @@ def dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats:
 
 def opening(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
     """Binary opening (dilation of the erosion), equal to ``scipy.ndimage.binary_opening``.
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -280,6 +288,10 @@ def closing(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats
     """Binary closing (erosion of the dilation), equal to ``scipy.ndimage.binary_closing``
     with border_value 0: next to the image border it is not extensive (scikit-image's
     ``binary_closing`` uses ``mode='ignore'`` and differs there).
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -298,6 +310,10 @@ def hit_or_miss(image, hit="cross:3", miss=None, *, pes: int = DEFAULT_PES,
     ``hit`` must be set in the image and ``miss`` clear (``miss`` defaults to the
     complement of ``hit`` in its bounding box, as in SciPy). Pixels outside the image count
     as clear for ``miss`` and as clear (so no hit) for ``hit``.
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -337,6 +353,10 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     The array dilates the marker by the 3x3 footprint and ANDs it with the mask, pass after
     pass, until the global OR of what a pass added is 0. Wider images run in strips; the
     strips are swept again until a sweep changes nothing, which gives the same fixed point.
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -506,6 +526,10 @@ def grey_dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES,
                 return_stats: bool = False):
     """Grey-level dilation by a flat footprint, equal to
     ``scipy.ndimage.grey_dilation(image, footprint=fp)`` (mode 'reflect').
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------

@@ -41,6 +41,10 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     repeat until one removes nothing, which the global OR reports. An image wider than the
     machine runs in column strips one iteration at a time (see ``_run_sub_iterations``).
 
+    Returns
+    -------
+    out : bool array, or ``(out, stats)``.
+
     Examples
     --------
     >>> import numpy as np
@@ -63,6 +67,10 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     (:data:`host.morphology.generator.SKELETONIZE_TABLE`) run as luts on the neighbour links,
     repeated until the global OR says an iteration removed nothing. An image wider than the
     machine runs in column strips one iteration at a time, like :func:`thin`.
+
+    Returns
+    -------
+    out : bool array, or ``(out, stats)``.
 
     Examples
     --------
