@@ -77,3 +77,16 @@ def test_a_strip_without_background_is_refused_not_run_for_ever():
         morphology.distance_transform_cdt(img, "chessboard", pes=64)
     np.testing.assert_array_equal(morphology.distance_transform_cdt(img, pes=256),
                                   ndi.distance_transform_cdt(img))
+
+
+def test_an_oscillating_until_stable_erosion_is_refused_by_cycle_detection():
+    # found by verify --cases 10000: the old cap (as many iterations as pixels) refused a
+    # case that still settles; now only a return to an earlier image is refused
+    img = np.zeros((1, 8), bool)
+    img[0, ::2] = True
+    with pytest.raises(UserError, match="oscillates"):
+        morphology.binary_erosion(img, [[1, 0, 1]], iterations=-1, border_value=1, pes=8)
+    np.testing.assert_array_equal(
+        morphology.binary_dilation(img, [[1, 0, 1]], iterations=-1, border_value=1, pes=8),
+        ndi.binary_dilation(img, [[1, 0, 1]], iterations=-1, border_value=1,
+                            brute_force=True))

@@ -20,6 +20,7 @@ np.int64(1)
 from __future__ import annotations
 
 import functools
+import hashlib
 import time
 
 import numpy as np
@@ -146,19 +147,25 @@ def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, p
     inputs = {"SRC": img} if msk is None else {"SRC": img, "MASK": msk}
     total, count = None, 0
     limit = int(iterations) if iterations >= 1 else None
-    # a sequence of images that changes more often than it has pixels never settles
-    # (structures without their centre can oscillate; SciPy then loops forever)
-    cap = img.size + 1
+    # the step is a fixed map of a finite set of images: the sequence settles, or it comes
+    # back to an image it had (structures without their centre can oscillate; SciPy then
+    # loops forever); it may settle after more steps than the image has pixels
+    seen: set[bytes] = set()
     while limit is None or count < limit:
-        if limit is None and count > cap:
-            raise UserError(f"iterations < 1: the result still changes after {cap} "
-                            "iterations (a structure without its centre can oscillate)")
         (out,), stats = _run_strips(src, inputs, ["DST"], pes, reach)
         total = _merge(total, stats)
         total["strips"] = stats["strips"]
         count += 1
         if (out == inputs["SRC"]).all():
             break
+        if limit is None:
+            key = hashlib.sha256(np.packbits(out).tobytes()).digest()
+            if key in seen:
+                raise UserError(f"iterations < 1: the result oscillates (it came back to an "
+                                f"earlier image after {count} iterations; a structure "
+                                "without its centre can do that, and SciPy then loops for "
+                                "ever)")
+            seen.add(key)
         inputs["SRC"] = out
     return out, total, count
 
