@@ -391,7 +391,11 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
             else:
                 n = 1
                 case = _draw_single(op, rng)
-                if not _single(op, case, pes):
+                try:
+                    ok = _single(op, case, pes)
+                except UserError as err:      # a refusal where SciPy answers is a mismatch
+                    ok, case["repro"] = False, f"# {op} refused: {err}"
+                if not ok:
                     bad += 1
                     if "repro" in case and len(repros) < 10:
                         repros.append(case["repro"])
