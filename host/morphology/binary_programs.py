@@ -292,7 +292,7 @@ def binary_program(operation: str, fp: Footprint, miss: Footprint | None = None)
     >>> from host.morphology.footprints import as_footprint
     >>> src = binary_program("dilate", as_footprint([[1, 1, 1, 0, 0]]))
     >>> src.cost[1]
-    7
+    9
     """
     src = Source(f"{operation} by {fp.name} ({fp.array.shape[0]}x{fp.array.shape[1]})")
     src.input("SRC")
@@ -351,8 +351,8 @@ def reconstruct_program(connectivity: str = "square3") -> Source:
         else:
             b = [f"ld   a, {at(old)}", f"lut  a, {TT_OR3:#04x}, left, a, right",
                  f"or   a, a, {at(old, -1)}", f"or   a, a, {at(old, 1)}"]
-        return b + [f"and  a, a, {at('MASK')}", f"andn b, a, {at(old)}", "or   d, d, b",
-                    f"st   {at(new)}, a"]
+        return [*b, f"and  a, a, {at('MASK')}", f"andn b, a, {at(old)}", "or   d, d, b",
+                f"st   {at(new)}, a"]
 
     def test() -> None:
         src.emit("ld   a, d", "gor", f"bnf  {done}")
@@ -449,7 +449,7 @@ def offsets_program(op: str, offsets: tuple, border: int = 0, *, masked: bool = 
     --------
     >>> src = offsets_program("and", ((0, -1), (0, 0), (0, 1)), border=1)
     >>> src.cost[1]
-    6
+    9
     """
     src = Source(f"{'erosion' if op == 'and' else 'dilation'} by {len(offsets)} offsets, "
                  f"border {border}{', masked' if masked else ''}"

@@ -20,6 +20,7 @@ np.int64(1)
 from __future__ import annotations
 
 import functools
+import hashlib
 import time
 
 import numpy as np
@@ -81,6 +82,11 @@ def offsets(struct: np.ndarray, origin: tuple[int, int], op: str) -> tuple:
     Erosion ("and") reads ``in(p + s - n // 2 - origin)`` for every set s; dilation ("or")
     reflects the structure and the origin, moving even sides by one, as SciPy does.
 
+    Returns
+    -------
+    tuple of (dy, dx)
+        Sorted offsets.
+
     Examples
     --------
     >>> offsets(np.array([[1, 1, 0]], bool), (0, 0), "or")
@@ -122,6 +128,9 @@ def _put(result: np.ndarray, output):
 def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, pes):
     """Iterate one masked step of ``op`` on the array; returns (result, stats, iterations)."""
     pes = _pes(pes)
+    if isinstance(iterations, bool) or not isinstance(iterations, (int, np.integer)):
+        raise UserError(f"iterations: an integer is needed, not {iterations!r} "
+                        f"({type(iterations).__name__})")
     img = _input2d(image) != 0
     struct = _structure(struct)
     org = _origin(origin, struct.shape)
@@ -138,19 +147,25 @@ def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, p
     inputs = {"SRC": img} if msk is None else {"SRC": img, "MASK": msk}
     total, count = None, 0
     limit = int(iterations) if iterations >= 1 else None
-    # a sequence of images that changes more often than it has pixels never settles
-    # (structures without their centre can oscillate; SciPy then loops forever)
-    cap = img.size + 1
+    # the step is a fixed map of a finite set of images: the sequence settles, or it comes
+    # back to an image it had (structures without their centre can oscillate; SciPy then
+    # loops forever); it may settle after more steps than the image has pixels
+    seen: set[bytes] = set()
     while limit is None or count < limit:
-        if limit is None and count > cap:
-            raise UserError(f"iterations < 1: the result still changes after {cap} "
-                            "iterations (a structure without its centre can oscillate)")
         (out,), stats = _run_strips(src, inputs, ["DST"], pes, reach)
         total = _merge(total, stats)
         total["strips"] = stats["strips"]
         count += 1
         if (out == inputs["SRC"]).all():
             break
+        if limit is None:
+            key = hashlib.sha256(np.packbits(out).tobytes()).digest()
+            if key in seen:
+                raise UserError(f"iterations < 1: the result oscillates (it came back to an "
+                                f"earlier image after {count} iterations; a structure "
+                                "without its centre can do that, and SciPy then loops for "
+                                "ever)")
+            seen.add(key)
         inputs["SRC"] = out
     return out, total, count
 
@@ -203,6 +218,10 @@ def binary_dilation(input, structure=None, iterations=1, mask=None, output=None,
     """``scipy.ndimage.binary_dilation`` on the emulated array (2-D).
 
     Parameters, returns and errors as :func:`binary_erosion`.
+
+    Returns
+    -------
+    out : bool array (or ``output``), or ``(out, stats)``.
 
     Examples
     --------

@@ -9,23 +9,20 @@ time), ``strips`` and ``runs`` (column strips and programs run), ``cycles_formul
 non-iterating programs; for the iterating ones ``per_row`` is per pass, step or
 iteration), ``sweeps`` (reconstruct) and ``halo`` (distance, when in strips).
 
-Results equal SciPy's / scikit-image's (see :mod:`host.reference`):
+Results equal SciPy's / scikit-image's (see :mod:`host.reference`); the border rule in
+brackets:
 
-=================  ====================================================  =================
-function           equals                                                border
-=================  ====================================================  =================
-erode, dilate      ``scipy.ndimage.binary_erosion`` / ``binary_dilation``  value 0
-opening, closing   ``scipy.ndimage.binary_opening`` / ``binary_closing``   value 0 (scipy,
-                                                                          not skimage's
-                                                                          ``mode='ignore'``)
-hit_or_miss        ``scipy.ndimage.binary_hit_or_miss``                    scipy's
-reconstruct        ``skimage.morphology.reconstruction`` (dilation)        none needed
-distance           ``scipy.ndimage.distance_transform_cdt``               border is not
-                                                                          background
-grey_erode/dilate  ``scipy.ndimage.grey_erosion`` / ``grey_dilation``      mode 'reflect'
-thin               ``skimage.morphology.thin``                             value 0
-skeletonize        ``skimage.morphology.skeletonize`` (2-D, Zhang-Suen)    value 0
-=================  ====================================================  =================
+- ``erode``, ``dilate``: ``scipy.ndimage.binary_erosion`` / ``binary_dilation`` (value 0).
+- ``opening``, ``closing``: ``scipy.ndimage.binary_opening`` / ``binary_closing`` (value 0,
+  SciPy's, not scikit-image's ``mode='ignore'``).
+- ``hit_or_miss``: ``scipy.ndimage.binary_hit_or_miss`` (SciPy's).
+- ``reconstruct``: ``skimage.morphology.reconstruction``, dilation (none needed).
+- ``distance``: ``scipy.ndimage.distance_transform_cdt`` (the border is not background).
+- ``grey_erode``, ``grey_dilate``: ``scipy.ndimage.grey_erosion`` / ``grey_dilation``
+  (mode 'reflect').
+- ``thin``: ``skimage.morphology.thin`` (value 0); ``skeletonize``:
+  ``skimage.morphology.skeletonize``, 2-D, Zhang-Suen (value 0); both in
+  :mod:`host.morphology.thin_ops`.
 
 Images wider than the machine are processed in column strips with overlapping halos as
 wide as the operation's reach, so the result is the same as one pass on a wide machine.
@@ -156,7 +153,7 @@ def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], 
     """Run a local program over column strips; returns (outputs, stats)."""
     width = next(a for n, a in inputs.items() if n != "VALID").shape[1]
     total = None
-    results = {n: None for n in outputs}
+    results: dict[str, np.ndarray | None] = {n: None for n in outputs}
     for i0, i1, c0, c1 in strip_bounds(width, pes, halo):
         part = {}
         if pad_value and valid:
@@ -175,8 +172,8 @@ def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], 
         for n, o in zip(outputs, outs):
             if results[n] is None:
                 results[n] = np.zeros((o.shape[0], width), dtype=o.dtype)
-            results[n][:, c0:c1] = o[:, c0 - i0:c1 - i0]
-    return [results[n] for n in outputs], total
+            results[n][:, c0:c1] = o[:, c0 - i0:c1 - i0]  # type: ignore[index]
+    return [r for r in (results[n] for n in outputs) if r is not None], total
 
 
 def _finish(array, stats, return_stats: bool, t0: float):
@@ -256,6 +253,10 @@ def dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats:
 
     Parameters and returns as :func:`erode`.
 
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
+
     Examples
     --------
     >>> import numpy as np
@@ -268,6 +269,10 @@ def dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats:
 
 def opening(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
     """Binary opening (dilation of the erosion), equal to ``scipy.ndimage.binary_opening``.
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -283,6 +288,10 @@ def closing(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats
     """Binary closing (erosion of the dilation), equal to ``scipy.ndimage.binary_closing``
     with border_value 0: next to the image border it is not extensive (scikit-image's
     ``binary_closing`` uses ``mode='ignore'`` and differs there).
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -302,6 +311,10 @@ def hit_or_miss(image, hit="cross:3", miss=None, *, pes: int = DEFAULT_PES,
     complement of ``hit`` in its bounding box, as in SciPy). Pixels outside the image count
     as clear for ``miss`` and as clear (so no hit) for ``hit``.
 
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
+
     Examples
     --------
     >>> import numpy as np
@@ -313,6 +326,16 @@ def hit_or_miss(image, hit="cross:3", miss=None, *, pes: int = DEFAULT_PES,
 
 
 # --- reconstruction ---------------------------------------------------------------------
+# --- shipped programs ---------------------------------------------------------------------
+@functools.lru_cache(maxsize=4)
+def _shipped(name: str) -> tuple[str, tuple[int, int]]:
+    """A generated program shipped in programs/ (kept current by a test) and its cost."""
+    import programs
+
+    text = programs.path(name).read_text(encoding="utf-8")  # type: ignore[union-attr]
+    return text, morphgen.cost_model(text)
+
+
 def _connectivity(footprint) -> str:
     fp = _footprint(footprint)
     for name in ("square3", "cross3"):
@@ -330,6 +353,10 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     The array dilates the marker by the 3x3 footprint and ANDs it with the mask, pass after
     pass, until the global OR of what a pass added is 0. Wider images run in strips; the
     strips are swept again until a sweep changes nothing, which gives the same fixed point.
+
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
 
     Examples
     --------
@@ -359,7 +386,7 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     while True:
         sweeps += 1
         before = current.copy()
-        for i0, i1, c0, c1 in strips:
+        for i0, i1, _, _ in strips:
             (out,), stats = _run(src, {"MARKER": np.ascontiguousarray(current[:, i0:i1]),
                                        "MASK": np.ascontiguousarray(mask[:, i0:i1])},
                                  ["DST"], pes)
@@ -370,6 +397,7 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
             current[:, i0:i1] |= out
         if len(strips) == 1 or (current == before).all():
             break
+    assert total is not None
     total["sweeps"] = sweeps
     return _finish(current, total, return_stats, t0)
 
@@ -424,15 +452,17 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
         max_halo = max(1, (pes - 8) // 2)
         halo = min(16, max_halo)
         while True:
-            parts, stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, halo,
-                                       pad_value={"SRC": True})
-            result = parts[0].astype(np.int32)
-            if result.max() <= halo:
-                break
+            # a strip without a 0 pixel would erode for ever: its distances exceed the halo
+            if all(not image[:, i0:i1].all() for i0, i1, _, _ in strip_bounds(w, pes, halo)):
+                parts, stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, halo,
+                                           pad_value={"SRC": True})
+                result = parts[0].astype(np.int32)
+                if result.max() <= halo:
+                    break
             if halo == max_halo:
                 raise UserError(f"distance: the image is too wide for exact strips on {pes} "
-                                f"PEs (distances reach {result.max()}, more than the widest "
-                                f"halo, {halo}); use more PEs")
+                                f"PEs (distances reach more than the widest halo, {halo}); "
+                                "use more PEs")
             halo = min(2 * halo, max_halo)
         stats["halo"] = halo
     return _finish(result, stats, return_stats, t0)
@@ -497,6 +527,10 @@ def grey_dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES,
     """Grey-level dilation by a flat footprint, equal to
     ``scipy.ndimage.grey_dilation(image, footprint=fp)`` (mode 'reflect').
 
+    Returns
+    -------
+    out : bool array (uint8 for grey), or ``(out, stats)``.
+
     Examples
     --------
     >>> import numpy as np
@@ -505,110 +539,3 @@ def grey_dilate(image, footprint="square:3", *, pes: int = DEFAULT_PES,
     [[9, 7, 7], [9, 9, 7]]
     """
     return _grey("max", image, footprint, pes, return_stats)
-
-
-# --- thinning ------------------------------------------------------------------------------
-@functools.lru_cache(maxsize=4)
-def _shipped(name: str) -> tuple[str, tuple[int, int]]:
-    """A generated program shipped in programs/ (kept current by a test) and its cost."""
-    import programs
-
-    text = programs.path(name).read_text(encoding="utf-8")
-    return text, morphgen.cost_model(text)
-
-
-def _thin_source() -> tuple[str, tuple[int, int]]:
-    return _shipped("thin")
-
-
-def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
-    """Thinning, equal to ``skimage.morphology.thin(image)``.
-
-    Guo and Hall's two parallel sub-iterations: scikit-image's two 256-entry deletion
-    tables (``G123_LUT``, ``G123P_LUT``, read from scikit-image at run time) become Boolean
-    functions of the 8 neighbours evaluated by luts on the array, row by row; iterations
-    repeat until one removes nothing, which the global OR reports. An image wider than the
-    machine runs in column strips one iteration at a time (see ``_run_sub_iterations``).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> img = np.zeros((5, 7), bool); img[1:4, 1:6] = True
-    >>> int(thin(img, pes=8).sum())
-    3
-    """
-    return _run_sub_iterations("thin", "thinning", _thin_source, image, pes, return_stats)
-
-
-def _skeletonize_source() -> tuple[str, tuple[int, int]]:
-    return _shipped("skeletonize")
-
-
-def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
-    """Skeletonisation, equal to ``skimage.morphology.skeletonize(image)`` for 2-D images
-    (Zhang and Suen's method).
-
-    Like :func:`thin`: two parallel 3x3 sub-iterations whose deletion tables
-    (:data:`host.morphology.generator.SKELETONIZE_TABLE`) run as luts on the neighbour links,
-    repeated until the global OR says an iteration removed nothing. An image wider than the
-    machine runs in column strips one iteration at a time, like :func:`thin`.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> img = np.zeros((5, 9), bool); img[1:4, 1:8] = True
-    >>> int(skeletonize(img, pes=16).sum())
-    6
-    """
-    return _run_sub_iterations("skeletonize", "skeletonisation", _skeletonize_source, image,
-                               pes, return_stats)
-
-
-def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
-    """Run a program of parallel 3x3 sub-iterations (thin, skeletonize).
-
-    An image that fits the machine runs in one pass, iterating on the array until the
-    global OR says an iteration removed nothing. A wider one runs in column strips, one
-    iteration at a time: an iteration (two sub-iterations) reaches two columns each side,
-    so strips with two-column halos compute exactly one iteration of the whole image; the
-    host repeats until an iteration changes nothing, which is the same fixed point reached
-    by the same sequence of images.
-    """
-    t0 = time.perf_counter()
-    image = binary_image(image)
-    pes = _pes(pes)
-    text, cost = source()
-    if image.shape[1] <= pes:
-        (out,), stats = _run(text, {"SRC": image}, ["DST"], pes)
-        stats = _merge(None, stats)
-        stats["strips"] = 1
-        stats["cycles_formula"] = cost
-        return _finish(out, stats, return_stats, t0)
-    once = _one_iteration(text)
-    strips = strip_bounds(image.shape[1], pes, 2)
-    current = image
-    total = None
-    iterations = 0
-    while True:
-        iterations += 1
-        new = np.empty_like(current)
-        for i0, i1, c0, c1 in strips:
-            (out,), stats = _run(once, {"SRC": np.ascontiguousarray(current[:, i0:i1])},
-                                 ["DST"], pes)
-            new[:, c0:c1] = out[:, c0 - i0:c1 - i0]
-            total = _merge(total, stats)
-        if (new == current).all():
-            break
-        current = new
-    total["strips"] = len(strips)
-    total["passes"] = iterations
-    return _finish(current, total, return_stats, t0)
-
-
-def _one_iteration(text: str) -> str:
-    """The sub-iteration program with its repeat branch removed: one iteration, then halt."""
-    lines = text.splitlines(keepends=True)
-    for k in range(len(lines) - 1, -1, -1):
-        if lines[k].split()[:1] == ["bf"]:
-            return "".join(lines[:k] + lines[k + 1:])
-    raise AssertionError("the sub-iteration program has no repeat branch")
