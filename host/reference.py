@@ -21,12 +21,14 @@ SQUARE3 = np.ones((3, 3), bool)
 CROSS3 = ndi.generate_binary_structure(2, 1)
 
 
-# --- first programs (issue 2) -------------------------------------------------------------
+# --- first programs ------------------------------------------------------------------------
 def copy(src: np.ndarray) -> np.ndarray:
+    """programs/copy.asm: the plane itself."""
     return np.asarray(src, bool).copy()
 
 
 def invert(src: np.ndarray) -> np.ndarray:
+    """programs/invert.asm: every pixel flipped."""
     return ~np.asarray(src, bool)
 
 
@@ -59,34 +61,42 @@ def shift_down(src: np.ndarray) -> np.ndarray:
 
 
 def erode3_square(src):
+    """programs/erode3_square.asm: binary erosion by the 3x3 square, border 0."""
     return ndi.binary_erosion(src, SQUARE3, border_value=0)
 
 
 def dilate3_square(src):
+    """programs/dilate3_square.asm: binary dilation by the 3x3 square, border 0."""
     return ndi.binary_dilation(src, SQUARE3, border_value=0)
 
 
 def erode3_cross(src):
+    """programs/erode3_cross.asm: binary erosion by the 3x3 cross, border 0."""
     return ndi.binary_erosion(src, CROSS3, border_value=0)
 
 
 def dilate3_cross(src):
+    """programs/dilate3_cross.asm: binary dilation by the 3x3 cross, border 0."""
     return ndi.binary_dilation(src, CROSS3, border_value=0)
 
 
 def add8_wrap(x, y):
+    """programs/add8_wrap.asm: 8-bit sum modulo 256."""
     return (x.astype(np.uint16) + y).astype(np.uint8)
 
 
 def add8_sat(x, y):
+    """programs/add8_sat.asm: 8-bit sum saturated at 255."""
     return np.minimum(x.astype(np.uint16) + y, 255).astype(np.uint8)
 
 
 def min8(x, y):
+    """programs/min8.asm: the smaller of two 8-bit images, pixel by pixel."""
     return np.minimum(x, y)
 
 
 def max8(x, y):
+    """programs/max8.asm: the larger of two 8-bit images, pixel by pixel."""
     return np.maximum(x, y)
 
 
@@ -111,7 +121,7 @@ PROGRAMS = {
 }
 
 
-# --- morphology operations (issue 3) -------------------------------------------------------
+# --- morphology operations ------------------------------------------------------------------
 def _fp(footprint) -> np.ndarray:
     fp = footprint if isinstance(footprint, Footprint) else as_footprint(footprint)
     return fp.array

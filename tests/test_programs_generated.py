@@ -17,7 +17,8 @@ from tests.strategies import machine_and_binary_image
 def test_the_shipped_file_is_what_the_generator_writes(name):
     text = programs.path(name).read_text(encoding="utf-8")
     assert text == morphgen.shipped_programs()[name], (
-        f"programs/generated/{name}.asm is stale: run PYTHONPATH=. python -m host.morphology.generator")
+        f"programs/generated/{name}.asm is stale: run "
+        "PYTHONPATH=. python -m host.morphology.generator")
 
 
 @given(case=machine_and_binary_image(max_rows=12, max_pes=64))

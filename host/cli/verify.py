@@ -14,6 +14,7 @@ from host import verify as hv
 
 
 def register(sub) -> None:
+    """Add the ``verify`` subcommand."""
     p = sub.add_parser(
         "verify", help="check every morphology operation against SciPy / scikit-image",
         description="Run N random cases of every host.morphology operation on the emulated "
@@ -39,6 +40,7 @@ def register(sub) -> None:
 
 
 def handler(args) -> int:
+    """``ais5000 verify``: the differential check, its table and its reproducers."""
     from host.errors import UserError
 
     if args.executors:

@@ -137,6 +137,27 @@ def ignores_reflected_border(fp: Footprint) -> bool:
     return True
 
 
+def _grey_decomposed(src: Source, dec: list[list[str]], op: str, tmp: _Planes) -> None:
+    """A decomposed footprint: each term's 3x3 steps in turn, the terms combined by op."""
+    results = []
+    for term in dec:
+        target = "DST" if len(dec) == 1 else tmp.new()
+        cur = "SRC"
+        if not term:
+            grey_copy(src, target, "SRC")
+        for k, kind in enumerate(term):
+            nxt = target if k == len(term) - 1 else tmp.new()
+            grey_step(src, kind, cur, nxt, op, tmp)
+            cur = nxt
+        results.append(target)
+    if len(results) > 1:
+        acc = results[0]
+        for k, r in enumerate(results[1:]):
+            dst = "DST" if k == len(results) - 2 else tmp.new()
+            grey_pair(src, dst, r, 0, 0, acc, 0, op)
+            acc = dst
+
+
 def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     """Grey erosion (op "min") or dilation (op "max") of the 8-bit plane SRC by the flat
     footprint fp, into DST.
@@ -162,25 +183,8 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     tmp = _Planes(src, "G")
     if op == "max":
         fp = fp.reflected()
-    dec = fp.decomposition
-    if dec is not None:
-        results = []
-        for term in dec:
-            target = "DST" if len(dec) == 1 else tmp.new()
-            cur = "SRC"
-            if not term:
-                grey_copy(src, target, "SRC")
-            for k, kind in enumerate(term):
-                nxt = target if k == len(term) - 1 else tmp.new()
-                grey_step(src, kind, cur, nxt, op, tmp)
-                cur = nxt
-            results.append(target)
-        if len(results) > 1:
-            acc = results[0]
-            for k, r in enumerate(results[1:]):
-                dst = "DST" if k == len(results) - 2 else tmp.new()
-                grey_pair(src, dst, r, 0, 0, acc, 0, op)
-                acc = dst
+    if fp.decomposition is not None:
+        _grey_decomposed(src, fp.decomposition, op, tmp)
         if border:
             _neutral_border(src, op)
         return src
