@@ -116,9 +116,24 @@ def _documents() -> list[Path]:
     return [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 
 
+#: Documents whose commands need files the document itself defines (``File `name`:``
+#: blocks, one of them a one-line change to another), run instead by a test of their own
+#: that writes those files and checks every printed line exactly.
+OWN_TESTS = {"docs/debugging.md": "tests/test_debugger.py::"
+                                  "test_the_chapter_runs_and_prints_what_it_shows"}
+
+
 def _with_commands() -> list[str]:
     return [str(p.relative_to(ROOT)) for p in _documents()
-            if extract(p.read_text(encoding="utf-8"), p.name)]
+            if extract(p.read_text(encoding="utf-8"), p.name)
+            and str(p.relative_to(ROOT)) not in OWN_TESTS]
+
+
+@pytest.mark.parametrize("doc", sorted(OWN_TESTS))
+def test_documents_left_to_their_own_test_are_run_there(doc):
+    path, _, name = OWN_TESTS[doc].partition("::")
+    text = (ROOT / path).read_text(encoding="utf-8")
+    assert f"def {name}(" in text and doc.split("/")[-1] in text
 
 
 def _split(cmd: Command) -> tuple[list[str], str | None]:

@@ -366,7 +366,13 @@ def main(argv: list[str] | None = None) -> int:
     >>> main(["run", "--max-cycles", "-5", "invert"])
     2
     """
-    errors = _user_error_types()
+    try:
+        errors = _user_error_types()
+    except KeyboardInterrupt:  # interrupted while the emulator is still loading
+        print("ais5000: interrupted", file=sys.stderr)
+        if argv is None:
+            _exit_now(130)
+        return 130
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
