@@ -179,8 +179,8 @@ class Assembler:
                        "to parse (the source, included files and macro and .rept expansions)")
         left = MAX_TOKENS - self.tokens
         text = "\n".join(line.text for line in lines)
-        counted = sum(1 for m in itertools.islice(_TOKEN.finditer(text), left + 1)
-                      if not m.group().startswith(";"))
+        tokens = (m for m in _TOKEN.finditer(text) if not m.group().startswith(";"))
+        counted = sum(1 for _ in itertools.islice(tokens, left + 1))
         self.tokens += counted + 1
         if self.tokens > MAX_TOKENS:
             raise over(f"the program is too large: more than {MAX_TOKENS} tokens to parse "

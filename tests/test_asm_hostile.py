@@ -336,3 +336,14 @@ def test_hostile_sources_assemble_or_raise_asm_error_within_two_seconds(source):
         assert str(exc).startswith(exc.file)
         assert "root:" not in str(exc)
     assert time.perf_counter() - start < 2.0
+
+
+def test_comments_do_not_hide_tokens_from_the_token_budget():
+    # regression: comments among the first tokens let a 40,000-term line through to lark
+    from asm.source_text import MAX_TOKENS
+
+    source = "; a comment\n" * 20 + "li r1, " + "+".join(["1"] * (MAX_TOKENS // 2 + 10)) + "\n"
+    t0 = time.perf_counter()
+    with pytest.raises(asm.AsmError, match=f"more than {MAX_TOKENS} tokens"):
+        asm.assemble(source)
+    assert time.perf_counter() - t0 < 2
