@@ -64,3 +64,20 @@ def test_upstream_tests_still_pass_with_the_proxy(report):
 def test_the_project_refuses_what_scipy_refuses(report):
     accepted = [k for k in report["scipy_raised"] if "project accepted" in k]
     assert not accepted
+
+
+def test_scipy_fixtures_load_whatever_the_working_directory():
+    """Regression: from a working directory at or below SciPy's tests (a fresh venv in a
+    temporary folder), pytest rooted the run below scipy/conftest.py, so SciPy's ``xp``
+    fixture was missing and every upstream test errored."""
+    path = upstream.upstream_file()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    code = ("import json; from host.morphology import upstream; "
+            "print(json.dumps(upstream.run_upstream(pes=8, select='test_binary_erosion20')))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=dict(os.environ, PYTHONPATH=root), cwd=os.path.dirname(path),
+                         timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    out = json.loads(run.stdout.strip().splitlines()[-1])
+    assert out["tests"].get("passed", 0) > 0 and not out["tests"].get("failed", 0)
+    assert out["routed"] > 0 and out["equal"] == out["routed"]

@@ -317,7 +317,12 @@ def run_upstream(pes: int = 64, select: str | None = None, quiet: bool = True) -
     path = upstream_file()
     proxy = Proxy(pes=pes)
     plugin = _Plugin(proxy)
-    argv = [path, "-p", "no:cacheprovider", "-p", "no:randomly", "-W", "ignore"]
+    # SciPy's fixtures (``xp``) and marks live in scipy/conftest.py: root the run at the
+    # scipy package, or pytest's rootdir (from the working directory and the venv's place)
+    # may sit below it and every test then errors with "fixture 'xp' not found"
+    scipy_dir = os.path.dirname(os.path.dirname(os.path.dirname(path)))
+    argv = [path, "-p", "no:cacheprovider", "-p", "no:randomly", "-W", "ignore",
+            "--rootdir", scipy_dir, "--confcutdir", scipy_dir]
     argv += ["-q", "-q"] if quiet else []
     argv += ["-k", select] if select else []
     t0 = time.perf_counter()
