@@ -266,6 +266,21 @@ class _Parser(argparse.ArgumentParser):
         raise UserError(f"{command}: {message}" if command else message)
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: print ``ais5000 X.Y.Z`` and exit; looks the version up only then
+    (importlib.metadata takes longer to load than the whole parser)."""
+
+    def __init__(self, option_strings: list[str], dest: str = argparse.SUPPRESS,
+                 default: str = argparse.SUPPRESS, help: str | None = None) -> None:
+        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0,
+                         help=help)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        parser._print_message(f"ais5000 {version()}\n", sys.stdout)
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``ais5000`` argument parser with every subcommand.
 
@@ -282,7 +297,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="ais5000",
                      description="AIS-5000 linear-array emulator, assembler and "
                                  "photointerpretation methods")
-    parser.add_argument("--version", action="version", version=f"ais5000 {version()}",
+    parser.add_argument("--version", action=_VersionAction,
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
@@ -292,16 +307,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _user_error_types() -> tuple[type[BaseException], ...]:
+    """UserError, and AsmError / MachineFault once their packages are loaded.
+
+    Neither can be raised before its package is imported, so looking them up only then
+    keeps ``ais5000 --help`` from loading the assembler and the emulator.
+    """
     types: list[type[BaseException]] = [UserError]
-    try:
+    if "asm" in sys.modules:
         from asm import AsmError
 
         types.append(AsmError)
-    except ImportError:  # pragma: no cover - asm is part of the package
-        pass
-    from ais5000 import MachineFault
+    if "ais5000" in sys.modules:
+        from ais5000 import MachineFault
 
-    types.append(MachineFault)
+        types.append(MachineFault)
     return tuple(types)
 
 
@@ -342,6 +361,24 @@ def _exit_now(code: int) -> None:
     os._exit(code)
 
 
+def _handle_error(exc: Exception) -> int:
+    """The exit status of a failed command, after its one-line message; re-raise a bug."""
+    if isinstance(exc, _user_error_types()):
+        _print_error(exc)
+        return 2
+    if isinstance(exc, BrokenPipeError):
+        _quiet_stdout()
+        return 0
+    if isinstance(exc, OSError):
+        print(f"ais5000: error: {_os_error_text(exc)}", file=sys.stderr)
+        return 2
+    if isinstance(exc, MemoryError):
+        print("ais5000: error: out of memory (the input or the machine is too large)",
+              file=sys.stderr)
+        return 2
+    raise exc
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``ais5000`` command line.
 
@@ -367,30 +404,12 @@ def main(argv: list[str] | None = None) -> int:
     2
     """
     try:
-        errors = _user_error_types()
-    except KeyboardInterrupt:  # interrupted while the emulator is still loading
-        print("ais5000: interrupted", file=sys.stderr)
-        if argv is None:
-            _exit_now(130)
-        return 130
-    try:
         parser = build_parser()
         args = parser.parse_args(argv)
         code = args.func(args)
         return int(code or 0)
-    except errors as exc:
-        _print_error(exc)
-        return 2
-    except OSError as exc:
-        if isinstance(exc, BrokenPipeError):
-            _quiet_stdout()
-            return 0
-        print(f"ais5000: error: {_os_error_text(exc)}", file=sys.stderr)
-        return 2
-    except MemoryError:
-        print("ais5000: error: out of memory (the input or the machine is too large)",
-              file=sys.stderr)
-        return 2
+    except Exception as exc:
+        return _handle_error(exc)
     except KeyboardInterrupt:
         print("ais5000: interrupted", file=sys.stderr)
         if argv is None:  # the real command line: leave now, not after a slow shutdown

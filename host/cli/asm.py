@@ -7,14 +7,13 @@ import json
 import os
 import re
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import asm
-from ais5000.program import Program
 from host.cli import add_include_dir, include_path
 from host.errors import UserError
-from host.files import atomic_write_json, check_output_path
-from host.runner import include_kwargs, is_object_text, object_from_text, read_program_text
+
+if TYPE_CHECKING:
+    from ais5000.program import Program
 
 #: Suffixes an object file may have.
 OBJECT_SUFFIXES = (".aso", ".json")
@@ -97,6 +96,9 @@ def load_program(path: str, params: dict[str, int] | None = None,
     >>> len(load_program(p))
     1
     """
+    import asm
+    from host.runner import include_kwargs, is_object_text, object_from_text, read_program_text
+
     text = read_program_text(path)
     if is_object_text(text):
         if params:
@@ -152,6 +154,10 @@ def cmd_asm(args: argparse.Namespace) -> int:
     h.asm: 1 instructions, no planes
     0
     """
+    import asm
+    from host.files import atomic_write_json, check_output_path
+    from host.runner import include_kwargs, is_object_text, read_program_text
+
     params = parse_params(args.param)
     if args.output:
         target = check_output_path(args.output, suffixes=OBJECT_SUFFIXES, what="--output")
@@ -209,6 +215,8 @@ def cmd_disasm(args: argparse.Namespace) -> int:
             halt ...
     0
     """
+    import asm
+
     params = parse_params(args.param)
     program = load_program(args.file, params, include_path(args))
     text = asm.disassemble(program)

@@ -14,8 +14,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from host.errors import UserError
 
 
@@ -64,6 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _open_mosaic(path: str) -> Any:
     import dask.array as da
+    import numpy as np
 
     p = Path(path)
     if not p.exists():
@@ -90,6 +89,8 @@ def _open_mosaic(path: str) -> Any:
 
 
 def _prepare(arr: Any, op: str) -> Any:
+    import numpy as np
+
     if arr.ndim != 2:
         raise UserError(f"the mosaic must be 2-D, not {arr.ndim}-D")
     if op.startswith("grey"):
@@ -138,6 +139,8 @@ def _morph(args: argparse.Namespace) -> int:
 def _store(result: Any, out: Path) -> None:
     """Write a computed result to ``out`` through a temporary name, so no partial output
     is ever left at ``out``."""
+    import numpy as np
+
     tmp = out.with_name(out.name + ".partial" + out.suffix)
     _remove(tmp)
     try:

@@ -15,23 +15,28 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from tqdm import tqdm
-
-from host import files as hio
 from host.classifiers import checks
-from host.classifiers import ga as clf
-from host.classifiers import point_classes as pc
-from host.classifiers.records import load_record
+from host.cli._help import CLASSIFY_CLASSES, CLASSIFY_CROWDING_POOLS, CLASSIFY_SOURCES
 from host.errors import UserError
-from host.plots import fitness_picture
 
-CLASSES: dict[str, Callable[..., Any]] = {
-    "triangles": pc.triangles,
-    "vertical-horizontal": pc.vertical_horizontal,
-    "a-or-b": pc.a_or_b,
-    "conjunction": pc.conjunction_of_orders,
-}
+
+def _classes() -> dict[str, Callable[..., Any]]:
+    """The built-in image classes (``CLASSES``), imported on first use."""
+    from host.classifiers import point_classes as pc
+
+    return {
+        "triangles": pc.triangles,
+        "vertical-horizontal": pc.vertical_horizontal,
+        "a-or-b": pc.a_or_b,
+        "conjunction": pc.conjunction_of_orders,
+    }
+
+
+def __getattr__(name: str) -> Any:
+    """``CLASSES``: name -> image generator of :mod:`host.classifiers.point_classes`."""
+    if name == "CLASSES":
+        return _classes()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def progress_bar(label: str, enabled: bool = True) -> Callable[[int, int], None]:
@@ -52,6 +57,8 @@ def progress_bar(label: str, enabled: bool = True) -> Callable[[int, int], None]
         if bar is None or bar.total != total:
             if bar is not None:
                 bar.close()
+            from tqdm import tqdm
+
             bar = state["bar"] = tqdm(total=total, desc=label, file=sys.stderr,
                                       mininterval=0.5, leave=True)
         bar.update(done - bar.n)
@@ -71,6 +78,8 @@ def read_messages_file(path: str) -> list[list[str]]:
     Traceback (most recent call last):
     host.errors.UserError: no-such-file.txt: no such file
     """
+    from host.classifiers import ga as clf
+
     p = Path(path)
     if not p.exists():
         raise UserError(f"{path}: no such file")
@@ -104,6 +113,9 @@ def read_messages_file(path: str) -> list[list[str]]:
 
 def _images_from_args(args, *, seed_offset: int = 0):
     """(image messages, labels, criteria or None, description)."""
+    from host.classifiers import ga as clf
+    from host.classifiers import point_classes as pc
+
     if args.messages:
         images = read_messages_file(args.messages)
         labels = [int(img[0][-1]) for img in images]
@@ -112,9 +124,10 @@ def _images_from_args(args, *, seed_offset: int = 0):
         images = [[m] for m in clf.SEED_ORDER1_MESSAGES]
         return images, [int(m[-1]) for m in clf.SEED_ORDER1_MESSAGES], None, {
             "classes": "seed", "note": "the 1989 report's six printed order-1 messages"}
-    gen = CLASSES.get(args.classes)
+    classes = _classes()
+    gen = classes.get(args.classes)
     if gen is None:
-        raise UserError(f"--classes {args.classes!r}: use one of seed, {', '.join(CLASSES)}")
+        raise UserError(f"--classes {args.classes!r}: use one of seed, {', '.join(classes)}")
     images_per_class = checks.integer("--images", args.images, 1, checks.MAX_IMAGES_PER_CLASS)
     image_seed = checks.integer("--image-seed", args.image_seed + seed_offset, 0)
     data = gen(images_per_class, seed=image_seed)
@@ -151,6 +164,13 @@ def _species_for_order(images, criteria, order: int, target_class):
 
 
 def _train(args) -> int:
+    import numpy as np
+
+    from host import files as hio
+    from host.classifiers import ga as clf
+    from host.classifiers import point_classes as pc
+    from host.plots import fitness_picture
+
     checks.integer("--seed", args.seed, 0)
     images, labels, criteria, data = _images_from_args(args)
     n_orders = max(len(m) for m in images)
@@ -229,6 +249,10 @@ def _train(args) -> int:
 
 
 def _test(args) -> int:
+    import numpy as np
+
+    from host.classifiers.records import load_record
+
     model, orders, record_data = load_record(args.run)
     record = {"data": record_data}
     if not args.messages and not args.classes:
@@ -257,6 +281,7 @@ def _test(args) -> int:
 
 
 def _lcs(args) -> int:
+    from host import files as hio
     from host.classifiers.lcs import (
         BucketBrigadeConfig,
         ClassifierSystem,
@@ -329,7 +354,7 @@ def _add_data_args(p, *, default_classes):
     g.add_argument("--messages", metavar="FILE",
                    help="a messages file (see 'ais5000 classify --help')")
     g.add_argument("--classes", default=default_classes,
-                   help="built-in images: seed, " + ", ".join(CLASSES) +
+                   help="built-in images: seed, " + ", ".join(CLASSIFY_CLASSES) +
                         (f" (default {default_classes})" if default_classes
                          else " (default: the record's)"))
     g.add_argument("--images", type=int, default=None if default_classes is None else 50,
@@ -339,7 +364,7 @@ def _add_data_args(p, *, default_classes):
     g.add_argument("--image-seed", type=int, default=0,
                    help="seed of the image generator (default %(default)s; for test: the "
                         "record's plus 1, held-out images)")
-    g.add_argument("--source", default="auto", choices=pc.SOURCES,
+    g.add_argument("--source", default="auto", choices=CLASSIFY_SOURCES,
                    help="Pebble_Pond messages from the emulated array (array), the NumPy "
                         "reference (reference; the same messages, about 100 times faster) "
                         "or the array when available (auto, default)")
@@ -360,7 +385,7 @@ def _add_ga_args(t) -> None:
                         "docs/classifier.md; default off)")
     g.add_argument("--crowding-factor", type=int, default=4,
                    help="crowding pool size (default %(default)s)")
-    g.add_argument("--crowding-pool", default="all", choices=clf.CROWDING_POOLS,
+    g.add_argument("--crowding-pool", default="all", choices=CLASSIFY_CROWDING_POOLS,
                    help="crowd among all members (the 1989 report's) or, for an accurate "
                         "offspring, among accurate members only (default %(default)s)")
     g.add_argument("--dont-care-rate", type=float, default=0.6,

@@ -11,10 +11,12 @@ from __future__ import annotations
 import cmd
 import sys
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
-from host.debugger import COMMANDS, Debugger
 from host.errors import UserError
+
+if TYPE_CHECKING:
+    from host.debugger import Debugger
 
 PROMPT = "(ais5000) "
 
@@ -62,6 +64,8 @@ class Shell(cmd.Cmd):
         return None
 
     def completenames(self, text: str, *ignored: Any) -> list[str]:
+        from host.debugger import COMMANDS
+
         return [c for c in (*COMMANDS, "help", "quit") if c.startswith(text)]
 
     def completedefault(self, text: str, line: str, begidx: int, endidx: int) -> list[str]:
@@ -121,6 +125,7 @@ def run_script(debugger: Debugger, lines: list[str], out: IO[str]) -> None:
     Examples
     --------
     >>> import io
+    >>> from host.debugger import Debugger
     >>> buf = io.StringIO()
     >>> run_script(Debugger("li r2, 5\\nhalt", pes=8), ["step", "print r2", "quit"], buf)
     >>> print(buf.getvalue(), end="")
@@ -157,6 +162,7 @@ def cmd_debug(args) -> int:
         The exit status (0).
     """
     from host.cli.run import _prepare_inputs
+    from host.debugger import Debugger
 
     arrays, program = _prepare_inputs(args)
     debugger = Debugger(program, arrays, pes=args.pes, mem_bits=args.mem_bits,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from host import examples
+from host.cli._help import EXAMPLES_DESCRIPTION
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -14,7 +14,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "examples", help="write the example inputs the README and the tutorial use",
         description="Write example inputs (images from scikit-image's bundled data, "
                     "programs, points, a model and a scene) into DIR. Files already there "
-                    "are kept unless --force.\n\n" + examples.describe(),
+                    "are kept unless --force.\n\n" + EXAMPLES_DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("folder", metavar="DIR", help="an existing folder, e.g. .")
     p.add_argument("--force", action="store_true",
@@ -25,6 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def handler(args: argparse.Namespace) -> int:
     """Write the files and say which."""
+    from host import examples
+
     written = examples.write_examples(args.folder, force=args.force)
     if args.json:
         print(json.dumps({"written": [str(p) for p in written]}))

@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 from host.errors import UserError
-from host.plots import match_picture as plot_match
 
 #: The command line's default time limit for one search, seconds (the API has none).
 DEFAULT_TIMEOUT_S = 60.0
@@ -116,6 +115,8 @@ def cmd_match(args) -> int:
               "the match shown is the best found so far, not necessarily the optimum",
               file=sys.stderr)
     if args.plot:
+        from host.plots import match_picture as plot_match
+
         plot_match(args.plot, model, scene, found, scene_image=scene_img)
     if args.json:
         print(json.dumps({"model": {"path": args.model, "features": len(model)},

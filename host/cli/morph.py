@@ -8,14 +8,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from host import images as hio
-from host import morphology
 from host.cli import check_outputs, pes_count
 from host.errors import UserError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 BINARY_OPS = ("erode", "dilate", "opening", "closing", "hit_or_miss", "thin", "skeletonize",
               "reconstruct", "distance")
@@ -79,6 +78,8 @@ def register(sub: Any) -> None:
 
 
 def _binary(arr: np.ndarray, threshold: int | None, what: str) -> np.ndarray:
+    from host import images as hio
+
     return hio.to_plane(arr, threshold, what)
 
 
@@ -104,6 +105,7 @@ def handler(args: argparse.Namespace) -> int:
     Examples
     --------
     >>> import os, tempfile
+    >>> import numpy as np
     >>> from host.cli import main
     >>> folder = tempfile.mkdtemp()
     >>> np.save(os.path.join(folder, "a.npy"), np.ones((3, 3), bool))
@@ -112,6 +114,11 @@ def handler(args: argparse.Namespace) -> int:
     >>> np.load(f"{folder}/b.npy").astype(int).tolist()
     [[0, 0, 0], [0, 1, 0], [0, 0, 0]]
     """
+    import numpy as np
+
+    from host import images as hio
+    from host import morphology
+
     op = args.op
     if op not in OPS:
         raise UserError(f"morph: unknown operation {op!r} (choose from {', '.join(OPS)})")

@@ -5,14 +5,25 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
+from host.cli._help import POND_LIMITS, POND_METRICS, POND_PRODUCTS
 from host.errors import UserError
-from host.pebble_pond.inputs import LIMITS, load_points, parse_shape
+
+if TYPE_CHECKING:  # at run time through __getattr__, so the parser stays light
+    from host.pebble_pond.inputs import load_points, parse_shape
 
 # the old import path of these helpers
 __all__ = ["cmd_pond", "load_points", "parse_shape", "register"]
+
+
+def __getattr__(name: str) -> Any:
+    """``load_points`` and ``parse_shape`` from :mod:`host.pebble_pond.inputs`, on first use."""
+    if name in ("load_points", "parse_shape"):
+        from host.pebble_pond import inputs
+
+        return getattr(inputs, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def register(sub) -> None:
@@ -23,9 +34,7 @@ def register(sub) -> None:
     sub : argparse subparsers action
         From ``parser.add_subparsers()``.
     """
-    from host.pebble_pond import METRICS
-    from host.pebble_pond.catalogue import PRODUCTS
-
+    LIMITS, METRICS, PRODUCTS = POND_LIMITS, POND_METRICS, POND_PRODUCTS
     p = sub.add_parser(
         "pond", help="Pebble_Pond wavefront messages of a point set (on the array)",
         description="Spread a wave from every source point on the emulated AIS-5000 and "
@@ -96,6 +105,10 @@ def _message_format(text: str, n: int, shape, horizon):
 
 
 def _resolve_shape(args, points, shape):
+    import numpy as np
+
+    from host.pebble_pond.inputs import parse_shape
+
     if isinstance(points, np.ndarray) and points.dtype == bool:
         return points.shape
     if shape is None:
@@ -112,6 +125,7 @@ def _resolve_shape(args, points, shape):
 
 def _check(args, n: int, shape, products) -> None:
     from host.pebble_pond.catalogue import needs_waves
+    from host.pebble_pond.inputs import LIMITS
 
     rows, cols = shape
     if args.k < 0:
@@ -160,6 +174,7 @@ def cmd_pond(args) -> int:
     """
     from host.pebble_pond import run
     from host.pebble_pond.catalogue import compute, needs_waves, parse_products
+    from host.pebble_pond.inputs import load_points, parse_shape
     from host.pebble_pond.products import meeting_histogram, nearest_neighbours
 
     shape = parse_shape(args.shape) if args.shape else None

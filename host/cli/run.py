@@ -7,12 +7,8 @@ import importlib
 import json
 import os
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from ais5000 import DEFAULT_MAX_CYCLES, MachineFault
-from host import images as hio
 from host.cli import (
     add_include_dir,
     check_machine_size,
@@ -21,16 +17,11 @@ from host.cli import (
     include_path,
     pes_count,
 )
+from host.cli._help import DEFAULT_MAX_CYCLES, MAX_CYCLES_LIMIT, TRACED_DEFAULT_MAX_CYCLES
 from host.errors import UserError
-from host.files import atomic_open_text
-from host.runner import (
-    MAX_CYCLES_LIMIT,
-    TRACED_DEFAULT_MAX_CYCLES,
-    format_stats,
-    load_program,
-    profile_by_line,
-    run_program,
-)
+
+if TYPE_CHECKING:
+    import numpy as np
 
 #: Largest trace file ``run --trace`` writes by default (1 GiB).
 DEFAULT_MAX_TRACE_BYTES = 1 << 30
@@ -200,6 +191,11 @@ def _check_widths(arrays: dict[str, np.ndarray], files: dict[str, str],
 
 
 def _prepare_inputs(args: argparse.Namespace) -> tuple[dict[str, np.ndarray], Any]:
+    import numpy as np
+
+    from host import images as hio
+    from host.runner import load_program
+
     files = parse_assignments(args.input, "--input")
     params = parse_assignments(args.param, "--param", integer=True)
     arrays = {name: hio.load_array(path) for name, path in files.items()}
@@ -234,6 +230,9 @@ def _subsections_flag(text: str) -> int | str:
 def _run(args: argparse.Namespace, program: Any, arrays: dict[str, np.ndarray],
          **kw: Any) -> Any:
     """run_program with the command line's options; a budget fault names --max-cycles."""
+    from ais5000 import MachineFault
+    from host.runner import run_program
+
     pes = DEFAULT_PES if args.pes is None else args.pes
     check_machine_size(pes, args.mem_bits)
     try:
@@ -253,6 +252,8 @@ def _run(args: argparse.Namespace, program: Any, arrays: dict[str, np.ndarray],
 
 def _print_run_report(args: argparse.Namespace, program: Any, result: Any,
                       outputs: dict[str, str]) -> None:
+    from host.runner import format_stats, profile_by_line
+
     stats = dict(result.stats)
     lines = profile_by_line(program, result.profile) if args.profile else None
     if args.json:
@@ -293,6 +294,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     Examples
     --------
     >>> import os, tempfile
+    >>> import numpy as np
     >>> from host.cli import main
     >>> folder = tempfile.mkdtemp()
     >>> np.save(os.path.join(folder, "a.npy"), np.eye(2, dtype=bool))
@@ -302,6 +304,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     >>> np.load(out).tolist()
     [[False, True], [True, False]]
     """
+    from host import images as hio
+    from host.files import atomic_open_text
+
     outputs = parse_assignments(args.output, "--output")
     check_outputs({f"--output {n}": p for n, p in outputs.items()},
                   {"--trace": args.trace} if args.trace else {})
@@ -348,6 +353,7 @@ def cmd_trace(args: argparse.Namespace) -> int:
     Examples
     --------
     >>> import os, tempfile
+    >>> import numpy as np
     >>> from host.cli import main
     >>> src = os.path.join(tempfile.mkdtemp(), "a.npy")
     >>> np.save(src, np.eye(2, dtype=bool))
@@ -355,6 +361,8 @@ def cmd_trace(args: argparse.Namespace) -> int:
     cycle=0 ...
     0
     """
+    from host.runner import format_stats
+
     arrays, program = _prepare_inputs(args)
     count = 0
     out = sys.stdout

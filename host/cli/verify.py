@@ -10,7 +10,7 @@ import argparse
 import json
 import sys
 
-from host import verify as hv
+from host.cli._help import VERIFY_OPS
 
 
 def register(sub) -> None:
@@ -25,7 +25,7 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=None, help="NumPy seed (default: random, "
                                                           "printed)")
     p.add_argument("--ops", nargs="+", default=None, metavar="OP",
-                   help="operations (default all: " + ", ".join(hv.OPS) + ")")
+                   help="operations (default all: " + ", ".join(VERIFY_OPS) + ")")
     p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
     p.add_argument("--batch", type=int, default=16,
                    help="cases per machine run for the batched operations (default 16)")
@@ -41,6 +41,7 @@ def register(sub) -> None:
 
 def handler(args) -> int:
     """``ais5000 verify``: the differential check, its table and its reproducers."""
+    from host import verify as hv
     from host.errors import UserError
 
     if args.executors:
