@@ -7,6 +7,7 @@ same states and the same cycle counts.
 
 from __future__ import annotations
 
+import mmap
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -104,6 +105,20 @@ def check_budget(max_cycles: object) -> int:
 _COSTS = cost_table()
 
 
+def _clear_bank(bank: np.ndarray) -> None:
+    """Zero every row of a state's bank (see :meth:`Machine.reset_in_place`)."""
+    flat = bank.base
+    mapped = getattr(flat.base, "obj", None) if isinstance(flat, np.ndarray) else None
+    if isinstance(flat, np.ndarray) and isinstance(mapped, mmap.mmap) and \
+            hasattr(mmap, "MADV_REMOVE") and flat.nbytes == len(mapped) == bank.nbytes:
+        try:
+            mapped.madvise(mmap.MADV_REMOVE)
+            return
+        except OSError:  # a kernel without it for this mapping: clear by hand
+            pass
+    bank.fill(0)
+
+
 class Machine:
     """An AIS-5000 linear array of ``pes`` bit-serial PEs with ``mem_bits`` bits each.
 
@@ -162,6 +177,35 @@ class Machine:
     def reset(self) -> None:
         """Everything to its reset state: memory zeroed, registers reset, counters 0."""
         self.state = MachineState(self.pes, self.mem_bits, self.subsections)
+
+    def reset_in_place(self) -> None:
+        """As :meth:`reset`, but keeping the state object and its memory block.
+
+        PE memory is cleared by handing the pages of its anonymous memory map back to the
+        kernel (``madvise(MADV_REMOVE)``: the next read of a page sees zeros), so a large
+        memory is cleared in microseconds whatever the last run wrote; a small or copied
+        memory is filled with zeros.  The result equals a new machine's state
+        (``tests/test_runner_reuse.py``).  Used by :func:`host.runner.run_program` to run
+        one small program after another without building a machine each time.
+
+        Examples
+        --------
+        >>> m = Machine(pes=8, mem_bits=4)
+        >>> m.write_plane(0, np.ones((2, 8), bool)); m.set_register(1, 5)
+        >>> m.reset_in_place()
+        >>> m.state == Machine(pes=8, mem_bits=4).state
+        True
+        """
+        st = self.state
+        _clear_bank(st.bank)
+        st._set_bank(st.bank)
+        st.ctrl[:] = 0
+        st.stack[:] = 0
+        st.scalars[:] = 0
+        st.io_cycles = 0
+        st.reset_registers()
+        self._tmp[:] = 0
+        self.program = None
 
     # --- controller registers ------------------------------------------------------
     def get_register(self, n: int) -> int:

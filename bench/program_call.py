@@ -80,6 +80,8 @@ def main() -> int:
                               cwd=Path(args.before).resolve(),
                               text=True, check=True)
         before = json.loads(done.stdout.strip().splitlines()[-1])
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"({os.cpu_count()} cores, shared)")
     print(f"median of {args.calls} calls after the first, milliseconds of wall time")
     head = f"{'part':<14}" + (f"{'before':>10}" if before else "") + f"{'now':>10}"
     print(head + ("   ratio" if before else ""))

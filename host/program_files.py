@@ -269,17 +269,51 @@ def load_program(program: Program | str | os.PathLike, *,
                                 "does not apply")
             return object_from_text(source, path)
     elif "\n" not in str(program):
-        ref = bundled.path(str(program))
-        if ref is None:
-            raise UserError(f"no program file or bundled program named {str(program)!r} "
-                            f"(bundled: {', '.join(bundled.names()) or 'none'})")
-        path = str(ref)
-        source = ref.read_text(encoding="utf-8")
+        path, source = _bundled_source(str(program))
     else:
         source = str(program)
     _fill_shape_params(source, path, params, shape, include_path)
     return asm.assemble(source, params=params, path=path,
                         **include_kwargs(asm.assemble, include_path))
+
+
+#: bundled name -> (path, (inode, mtime_ns, size), text) of its last read
+_BUNDLED: dict[str, tuple[str, tuple[int, int, int], str]] = {}
+_BUNDLED_MAX = 256
+
+
+def _bundled_source(name: str) -> tuple[str, str]:
+    """(path, text) of bundled program ``name``, read again only when the file changed.
+
+    A call by name used to search the package folders through importlib.resources and
+    read the file every time (about half of a small run_program call).  The cached text
+    is used while the file's inode, modification time and size are the same (the rule
+    of the assembler's cache for include files); otherwise the name is looked up again.
+    """
+    got = _BUNDLED.get(name)
+    if got is not None:
+        path, sig, text = got
+        try:
+            st = os.stat(path)
+        except OSError:
+            st = None
+        if st is not None and (st.st_ino, st.st_mtime_ns, st.st_size) == sig:
+            return path, text
+        del _BUNDLED[name]
+    ref = bundled.path(name)
+    if ref is None:
+        raise UserError(f"no program file or bundled program named {name!r} "
+                        f"(bundled: {', '.join(bundled.names()) or 'none'})")
+    path = str(ref)
+    try:
+        st = os.stat(path)
+    except OSError:  # not a plain file (a zip install): read it through resources
+        return path, ref.read_text(encoding="utf-8")
+    text = ref.read_text(encoding="utf-8")
+    if len(_BUNDLED) >= _BUNDLED_MAX:
+        _BUNDLED.clear()
+    _BUNDLED[name] = (path, (st.st_ino, st.st_mtime_ns, st.st_size), text)
+    return path, text
 
 
 def _fill_shape_params(source: str, path: str | None, params: dict[str, int],

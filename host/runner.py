@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import os
+import sys
+import threading
 import time
+from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -168,12 +171,61 @@ def _subsections(value: int | str, pes: int, shape: tuple[int, int] | None) -> i
     return int(value)
 
 
+#: Machines kept for reuse, by (pes, mem_bits, subsections); see :func:`_pooled_machine`.
+_POOL: OrderedDict[tuple[int, int, int], list[Machine]] = OrderedDict()
+_POOL_LOCK = threading.Lock()
+#: Machines kept per size, sizes kept, and the largest PE memory pooled (bytes).
+POOL_PER_SIZE = 2
+POOL_SIZES = 8
+POOL_MAX_BYTES = 64 << 20
+#: sys.getrefcount of a pooled machine that nothing else holds: the pool's list and the
+#: call's own argument.
+_FREE_REFS = 2
+
+
+def _pooled_machine(pes: int, mem_bits: int, subsections: int) -> Machine:
+    """A machine in its reset state: a pooled one nothing else holds, or a new one.
+
+    A run's :class:`Result` keeps its machine; while a caller (or a traceback, or an
+    ``on_sync`` callback) still holds it, its reference count says so and it is not
+    reused.  A free one is reset in place (:meth:`ais5000.Machine.reset_in_place`), which
+    gives the same state as a new machine without building its memory again.
+    """
+    key = (int(pes), int(mem_bits), int(subsections))
+    if isinstance(pes, bool) or mem_bits * (-(-pes * subsections // 64)) * 8 > POOL_MAX_BYTES:
+        return Machine(pes=pes, mem_bits=mem_bits, subsections=subsections)
+    with _POOL_LOCK:
+        kept = _POOL.get(key)
+        if kept is not None:
+            _POOL.move_to_end(key)
+            for i in range(len(kept)):
+                if sys.getrefcount(kept[i]) <= _FREE_REFS:
+                    machine = kept[i]
+                    st = machine.state
+                    if (st.pes, st.mem_bits, st.subsections) == (pes * subsections, mem_bits,
+                                                                 subsections):
+                        machine.reset_in_place()
+                        return machine
+                    kept.pop(i)  # its state was replaced by one of another size
+                    break
+    machine = Machine(pes=pes, mem_bits=mem_bits, subsections=subsections)
+    with _POOL_LOCK:
+        kept = _POOL.setdefault(key, [])
+        _POOL.move_to_end(key)
+        if len(kept) >= POOL_PER_SIZE:
+            kept.pop(0)
+        kept.append(machine)
+        while len(_POOL) > POOL_SIZES:
+            _POOL.popitem(last=False)
+    return machine
+
+
 def _make_machine(prog: Program, pes: int, mem_bits: int | None,
                   subsections: int = 1) -> Machine:
     if mem_bits is None:
         mem_bits = max(32768, prog.mem_required)
     try:
-        machine = Machine(pes=pes, mem_bits=mem_bits, subsections=subsections)
+        machine = _pooled_machine(pes, mem_bits, subsections)
     except (ValueError, TypeError) as exc:
         raise UserError(str(exc)) from None
     if prog.mem_required > mem_bits:
