@@ -266,7 +266,7 @@ def _byte_step(prog, pc, bank, mem_bits, ctrl, pes, edge, tmp):
     return _GO
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_kernel(prog, costs, bank, mem_bits, ctrl, stack, scal, pes, max_cycles, tmp):
     """Run from scal[pc] until halt, sync, a fault or ``max_cycles`` cycles more.
 

@@ -1,6 +1,7 @@
 """Emulator speed: emulated cycles per wall second, as a ratio to the 10 MHz hardware.
 
-Run: ``python bench/emulator.py`` (add ``--quick`` for a short run).
+Run: ``python bench/emulator.py`` (add ``--quick`` for a short run;
+``--bound`` for the memory-traffic bound of the fast executor beside its measured rate).
 
 (a) a 512-row 3x3 square erosion, repeated in an outer loop on the array;
 (b) a mixed program: bit-serial 8-bit addition (fadd), a global-OR test of the carry and a
@@ -95,6 +96,13 @@ def measure(source: str, params: dict, pes: int, executor: str, planes: dict,
             repeats: int = 1) -> tuple[int, float, float]:
     """Cycles, and the best and median wall time over ``repeats`` runs (the machine is
     shared: the best run is the one least disturbed by other work)."""
+    cycles, best, median, _ = measure_all(source, params, pes, executor, planes, repeats)
+    return cycles, best, median
+
+
+def measure_all(source: str, params: dict, pes: int, executor: str, planes: dict,
+                repeats: int = 1) -> tuple[int, float, float, int]:
+    """As :func:`measure`, and the instructions executed."""
     program = asm.assemble(source, params=params)
     m = Machine(pes=pes, mem_bits=max(32768, program.mem_required))
     rng = np.random.default_rng(0)
@@ -110,7 +118,7 @@ def measure(source: str, params: dict, pes: int, executor: str, planes: dict,
         assert cycles in (None, stats.cycles), "cycle counts must not vary between runs"
         cycles = stats.cycles
         walls.append(stats.wall_s)
-    return cycles, min(walls), float(np.median(walls))
+    return cycles, min(walls), float(np.median(walls)), stats.instructions
 
 
 def warm_up_seconds() -> float:
@@ -126,10 +134,91 @@ def warm_up_seconds() -> float:
     return cold, warm
 
 
+def _row_bandwidth(rows: int, words: int, repeats: int = 200) -> float:
+    """Bytes per second of ``c = a & b`` on (rows, words) uint64 rows (2 read, 1 written):
+    the host's bandwidth for a working set the size of the program's planes."""
+    rng = np.random.default_rng(0)
+    a, b = (rng.integers(0, 2**63, (rows, words), dtype=np.uint64) for _ in range(2))
+    c = np.empty_like(a)
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        np.bitwise_and(a, b, out=c)
+        best = min(best, time.perf_counter() - t0)
+    return 3 * a.nbytes / best
+
+
+def _array_share(source: str, params: dict, planes: dict) -> float:
+    """The share of the cycles spent in array instructions (traced profile of a 16-row
+    run on 64 PEs): only those move rows."""
+    from ais5000 import isa
+
+    program = asm.assemble(source, params=dict(params, REPS=1) if "REPS" in params
+                           else params)
+    m = Machine(pes=64, mem_bits=max(4096, program.mem_required))
+    rng = np.random.default_rng(0)
+    for name, bits in planes.items():
+        plane = program.planes[name]
+        for j in range(bits):
+            m.write_plane(plane.plane_address(j), rng.random((plane.rows, 64)) < 0.7)
+    m.load(program)
+    counts = np.zeros(len(program), dtype=np.int64)
+    m.run(executor="traced", profile=counts)
+    ops = program.decoded[:, 0] if program.decoded.ndim == 2 else program.decoded["opcode"]
+    array = np.array([isa.BY_OPCODE[int(op)].format != "controller" for op in ops])
+    return float(counts[array].sum() / max(1, counts.sum()))
+
+
+def _thin_case(name: str) -> tuple[str, dict, dict]:
+    from host.morphology.operations import _shipped
+
+    return _shipped(name)[0], {"ROWS": 512}, {"SRC": 1}
+
+
+def bound_table(quick: bool) -> None:
+    """Measured rate beside the memory-traffic bound: every array instruction reads two rows
+    and writes one (3 x words x 8 bytes), at the bandwidth numpy gets on a working set of
+    the same size; the fraction is measured rate / bound."""
+    from ais5000.state import words_for
+
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print(f"{'program':34s} {'pes':>5s} {'instr':>10s} {'cycles/s':>10s} {'x 10 MHz':>9s} "
+          f"{'GB/s':>6s} {'bound x':>8s} {'fraction':>8s} {'ns/instr':>8s}")
+    reps = 5 if quick else 40
+    cases = [("(a) 3x3 erosion, 512 rows", EROSION, {"ROWS": 512, "REPS": reps}, {"SRC": 1}),
+             ("(b) mixed: add8 + saturate", MIXED, {"ROWS": 512, "REPS": reps},
+              {"X": 8, "Y": 8})]
+    cases += [(f"(c) {n}, 512 rows, random", *_thin_case(n)) for n in ("thin", "skeletonize")]
+    for title, source, params, planes in cases:
+        for pes in (1024, 8192):
+            program = asm.assemble(source, params=params)
+            measure(source, params, pes, "fast", planes)  # warm caches
+            cycles, best, _, instr = measure_all(source, params, pes, "fast", planes,
+                                                 repeats=5)
+            words = words_for(pes)
+            rows = sum(program.planes[n].rows * b for n, b in planes.items()) * 2
+            bw = _row_bandwidth(rows, words)
+            share = _array_share(source, dict(params, ROWS=16), planes)
+            bound_rate = bw / (3 * words * 8 * share)
+            rate = cycles / best
+            print(f"{title:34s} {pes:5d} {instr:10d} {rate:10.3g} {rate / CLOCK_HZ:9.2f} "
+                  f"{bw / 1e9:6.1f} {bound_rate / CLOCK_HZ:8.1f} {rate / bound_rate:8.2f} "
+                  f"{best / instr * 1e9:8.2f}", flush=True)
+    print("\nbound x = the 10 MHz multiple if every array cycle only moved its 3 rows at the "
+          "measured bandwidth\n(controller cycles free); fraction = measured / bound; "
+          "ns/instr = wall time per executed instruction.")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
+    ap.add_argument("--bound", action="store_true",
+                    help="the fast executor's rate beside the memory-traffic bound (and "
+                         "thin / skeletonize)")
     args = ap.parse_args()
+    if args.bound:
+        bound_table(args.quick)
+        return
     reps = 10 if args.quick else 300
     # a second of emulation first, so that the processor has left any idle clock state
     t0 = time.perf_counter()

@@ -8,6 +8,15 @@ OpenCV's wall time for the same operation where it has one, and the ratios.
 
     PYTHONPATH=. python bench/morphology.py [--pes 512] [--repeat 3] [--quick]
     PYTHONPATH=. python bench/morphology.py --drop-in   # the drop-in's cycles by option
+    PYTHONPATH=. python bench/morphology.py --strips [--size 2048] [--pes 1024]
+    PYTHONPATH=. python bench/morphology.py --vs-scipy [--sizes 512 2048]
+
+``--strips``: wide images on a narrow machine beside one pass on a machine as wide as the
+image (thin, skeletonize, distance in one machine session of subsections; erosion in
+column strips on 1 and 2 threads), side by side, with the ratios.  ``--vs-scipy``: the
+distance transform, grey erosion 3x3 and skeletonize beside SciPy / scikit-image.  Both
+print the load average (the machine is shared), the image seed (drawn at run time unless
+--seed), and check every result against the reference.
 
 Every result is also checked for equality with the reference (column ``equal``).
 """
@@ -15,6 +24,7 @@ Every result is also checked for equality with the reference (column ``equal``).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
@@ -73,6 +83,113 @@ def drop_in_table() -> int:
     return 0
 
 
+def _load() -> str:
+    return (f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} on "
+            f"{os.cpu_count()} shared cores")
+
+
+def _images(size: int, seed: int) -> dict[str, np.ndarray]:
+    """The camera scaled to size x size (> 127) and a random image of blobs (seeded)."""
+    from scipy import ndimage as ndi
+    from skimage import data, transform
+
+    cam = transform.resize(data.camera(), (size, size), order=0, preserve_range=True) > 127
+    rng = np.random.default_rng(seed)
+    blobs = ndi.binary_dilation(rng.random((size, size)) < 0.002, np.ones((9, 9), bool))
+    return {"camera": cam, f"blobs(seed {seed})": ~blobs}
+
+
+def strips_table(size: int, pes: int, seed: int, repeat: int) -> int:
+    """Wide images on ``pes`` PEs beside one pass on ``size`` PEs (target: within 1.3x)."""
+    from host import morphology as M
+    from host import reference as R
+    from host.morphology import strips
+
+    print(f"# {size} x {size} images; {pes} PEs beside one pass on {size} PEs; best of "
+          f"{repeat}; {_load()}", flush=True)
+    print("| operation | image | one pass (s) | narrow (s) | ratio | how | equal |")
+    print("|---|---|---|---|---|---|---|")
+    for name, img in _images(size, seed).items():
+        for op, call, ref in (("thin", lambda p, x: M.thin(x, pes=p, return_stats=True),
+                               R.thin),
+                              ("skeletonize",
+                               lambda p, x: M.skeletonize(x, pes=p, return_stats=True),
+                               R.skeletonize),
+                              ("distance chessboard",
+                               lambda p, x: M.distance(x, "chessboard", pes=p,
+                                                       return_stats=True),
+                               lambda x: R.distance(x, "chessboard"))):
+            print(f"  running {op} on {name} ...", file=sys.stderr, flush=True)
+            t_one, (one, _) = best_of(lambda c=call, x=img: c(size, x), repeat)
+            t_narrow, (narrow, st) = best_of(lambda c=call, x=img: c(pes, x), repeat)
+            equal = np.array_equal(one, narrow) and np.array_equal(narrow, ref(img))
+            how = (f"{st['subsections']} subsections" if "subsections" in st
+                   else f"{st['strips']} strips")
+            print(f"| {op} | {name} | {t_one:.3f} | {t_narrow:.3f} | {t_narrow / t_one:.2f} | "
+                  f"{how} | {'yes' if equal else 'NO'} |", flush=True)
+    print(f"\n# erosion disk:3 in column strips on {pes} PEs: 1 against 2 threads; {_load()}")
+    print("| image | 1 thread (s) | 2 threads (s) | speed-up | strips | identical |")
+    print("|---|---|---|---|---|---|")
+    for name, img in _images(size, seed).items():
+        got = {}
+        for w in (1, 2):
+            old = strips.set_workers(w)
+            try:
+                got[w] = best_of(lambda x=img: M.erode(x, "disk:3", pes=pes,
+                                                       return_stats=True), repeat)
+            finally:
+                strips.set_workers(old)
+        (t1, (o1, s1)), (t2, (o2, s2)) = got[1], got[2]
+        same = np.array_equal(o1, o2) and s1["cycles"] == s2["cycles"]
+        print(f"| {name} | {t1:.3f} | {t2:.3f} | {t1 / t2:.2f} | {s1['strips']} | "
+              f"{'yes' if same else 'NO'} |", flush=True)
+    return 0
+
+
+def scipy_table(sizes: list[int], pes: int, seed: int, repeat: int) -> int:
+    """Distance, grey erosion 3x3 and skeletonize beside SciPy / scikit-image."""
+    from scipy import ndimage as ndi
+    from skimage import data, transform
+    from skimage import morphology as skm
+
+    from host import morphology as M
+    from host import reference as R
+
+    print(f"# the machine beside SciPy / scikit-image, {pes} PEs; best of {repeat}; "
+          f"{_load()}", flush=True)
+    print("| operation | size | image | machine (s) | scipy/skimage (s) | ratio | how | equal |")
+    print("|---|---|---|---|---|---|---|---|")
+    for size in sizes:
+        grey = (transform.resize(data.camera(), (size, size), preserve_range=True)
+                .astype(np.uint8))
+        for name, img in _images(size, seed).items():
+            # (name, machine, the library timed, the reference the result must equal)
+            cases = [("distance chessboard", lambda x=img: M.distance(x, "chessboard", pes=pes,
+                                                                      return_stats=True),
+                      lambda x=img: ndi.distance_transform_cdt(x, "chessboard"),
+                      lambda x=img: R.distance(x, "chessboard")),
+                     ("skeletonize", lambda x=img: M.skeletonize(x, pes=pes,
+                                                                 return_stats=True),
+                      lambda x=img: skm.skeletonize(x), lambda x=img: R.skeletonize(x))]
+            if name == "camera":
+                cases.append(("grey_erode square:3",
+                              lambda g=grey: M.grey_erode(g, "square:3", pes=pes,
+                                                          return_stats=True),
+                              lambda g=grey: skm.erosion(g, np.ones((3, 3), bool)),
+                              lambda g=grey: R.grey_erode(g, "square:3")))
+            for op, mine, theirs, expected in cases:
+                print(f"  running {op} {size} {name} ...", file=sys.stderr, flush=True)
+                t_m, (out, st) = best_of(mine, repeat)
+                t_r, _ = best_of(theirs, repeat)
+                ref = expected()
+                how = (f"{st['subsections']} subsections" if "subsections" in st
+                       else f"{st.get('strips', 1)} strips")
+                label = "camera (grey)" if op.startswith("grey") else name
+                print(f"| {op} | {size} | {label} | {t_m:.3f} | {t_r:.4f} | {t_m / t_r:.1f} | "
+                      f"{how} | {'yes' if np.array_equal(out, ref) else 'NO'} |", flush=True)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pes", type=int, default=512)
@@ -82,7 +199,23 @@ def main(argv=None) -> int:
                     help="print the cycle table of docs/programs.md instead (no timing)")
     ap.add_argument("--drop-in", action="store_true",
                     help="print the SciPy-named drop-in's cycles by option (docs/programs.md)")
+    ap.add_argument("--strips", action="store_true",
+                    help="wide images on --pes PEs beside one pass on a wide machine, and "
+                         "strips on 1 and 2 threads")
+    ap.add_argument("--vs-scipy", action="store_true",
+                    help="distance, grey erosion 3x3 and skeletonize beside SciPy / "
+                         "scikit-image at --sizes")
+    ap.add_argument("--size", type=int, default=2048, help="--strips: image side (2048)")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[512, 2048],
+                    help="--vs-scipy: image sides (512 2048)")
+    ap.add_argument("--seed", type=int, default=None,
+                    help="seed of the random image (default: drawn at run time, printed)")
     args = ap.parse_args(argv)
+    seed = int(np.random.SeedSequence().entropy % 2**31) if args.seed is None else args.seed
+    if args.strips:
+        return strips_table(args.size, args.pes, seed, args.repeat)
+    if args.vs_scipy:
+        return scipy_table(args.sizes, args.pes, seed, args.repeat)
     if args.cycles:
         return cycle_table(args.pes)
     if args.drop_in:

@@ -98,7 +98,7 @@ def test_thinning_an_image_wider_than_the_smallest_machine_runs_in_strips():
     from skimage.morphology import thin as sk_thin
     image = np.ones((3, 20), bool)
     out, stats = morphology.thin(image, pes=8, return_stats=True)
-    assert stats["strips"] == 5 and (out == sk_thin(image)).all()
+    assert stats["strips"] == 3 and (out == sk_thin(image)).all()  # 3 subsections of 8
 
 
 def test_distance_of_an_all_background_image_costs_one_count_pass():

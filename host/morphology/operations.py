@@ -43,15 +43,21 @@ import time
 
 import numpy as np
 
-import asm
 from host.errors import UserError
 from host.morphology import generator as morphgen
 from host.morphology.footprints import STEPS, Footprint, as_footprint
-from host.runner import run_program
+from host.morphology.strips import SUM_STATS as _SUM_STATS
+from host.morphology.strips import (
+    assembled,
+    merge,
+    run_once,
+    run_session,
+    run_strips,
+    session_subsections,
+    strip_bounds,
+)
 
 DEFAULT_PES = 1024
-
-_SUM_STATS = ("cycles", "instructions", "io_cycles", "wall_s", "hw_s", "io_hw_s")
 
 
 # --- input checks -------------------------------------------------------------------------
@@ -102,78 +108,11 @@ def _pes(pes) -> int:
     return int(pes)
 
 
-# --- running, with strips -----------------------------------------------------------------
-@functools.lru_cache(maxsize=256)
-def _assembled(source: str, rows: int):
-    return asm.assemble(source, params={"ROWS": rows}, path="<morphology>")
-
-
-def _merge(total: dict | None, stats: dict) -> dict:
-    if total is None:
-        total = {k: stats[k] for k in _SUM_STATS if k in stats}
-        total.update(pes=stats.get("pes"), strips=0, runs=0)
-    else:
-        for k in _SUM_STATS:
-            total[k] = total.get(k, 0) + stats.get(k, 0)
-    total["runs"] += 1
-    return total
-
-
-def _run(source: str, inputs: dict, outputs: list[str], pes: int):
-    first = next(a for n, a in inputs.items() if n != "VALID")
-    rows = first.shape[0]
-    program = _assembled(source, rows)
-    if "VALID" in program.inputs and "VALID" not in inputs:
-        inputs = dict(inputs, VALID=np.ones((1, first.shape[1]), bool))
-    result = run_program(program, inputs, pes=pes)
-    return [result.outputs[n] for n in outputs], result.stats
-
-
-def strip_bounds(width: int, pes: int, halo: int) -> list[tuple[int, int, int, int]]:
-    """Column strips for an image ``width`` wide on ``pes`` PEs with ``halo`` columns of
-    overlap each side: (input start, input stop, output start, output stop) per strip."""
-    if width <= pes:
-        return [(0, width, 0, width)]
-    core = pes - 2 * halo
-    if core < 1:
-        raise UserError(f"the operation reaches {halo} columns each side, too far for strips "
-                        f"on {pes} PEs; use more PEs")
-    out = []
-    c0 = 0
-    while c0 < width:
-        c1 = min(width, c0 + core)
-        i0, i1 = max(0, c0 - halo), min(width, c1 + halo)
-        out.append((i0, i1, c0, c1))
-        c0 = c1
-    return out
-
-
-def _run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], pes: int,
-                halo: int, *, pad_value: dict | None = None, valid: bool = True):
-    """Run a local program over column strips; returns (outputs, stats)."""
-    width = next(a for n, a in inputs.items() if n != "VALID").shape[1]
-    total = None
-    results: dict[str, np.ndarray | None] = {n: None for n in outputs}
-    for i0, i1, c0, c1 in strip_bounds(width, pes, halo):
-        part = {}
-        if pad_value and valid:
-            part["VALID"] = np.zeros((1, pes), bool)
-            part["VALID"][0, :i1 - i0] = True
-        for n, a in inputs.items():
-            piece = a[:, i0:i1]
-            if pad_value and n in pad_value and piece.shape[1] < pes:
-                padded = np.full((a.shape[0], pes), pad_value[n], dtype=a.dtype)
-                padded[:, :piece.shape[1]] = piece
-                piece = padded
-            part[n] = np.ascontiguousarray(piece)
-        outs, stats = _run(source, part, outputs, pes)
-        total = _merge(total, stats)
-        total["strips"] += 1
-        for n, o in zip(outputs, outs):
-            if results[n] is None:
-                results[n] = np.zeros((o.shape[0], width), dtype=o.dtype)
-            results[n][:, c0:c1] = o[:, c0 - i0:c1 - i0]  # type: ignore[index]
-    return [r for r in (results[n] for n in outputs) if r is not None], total
+# --- running, with strips: host.morphology.strips ---------------------------------------
+_assembled = assembled
+_merge = merge
+_run = run_once
+_run_strips = run_strips
 
 
 def _finish(array, stats, return_stats: bool, t0: float):
@@ -444,6 +383,11 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
     src = morphgen.distance_program(_METRIC_STEPS[metric], bits).text()
     if w <= pes:
         (out,), stats = _run_strips(src, {"SRC": image}, ["DIST"], pes, 0,
+                                    pad_value={"SRC": True})
+        result = out.astype(np.int32)
+    elif session_subsections(w, pes) is not None:
+        # one machine session of subsections: no halo to guess, one pass
+        (out,), stats = run_session(src, {"SRC": image}, ["DIST"], pes,
                                     pad_value={"SRC": True})
         result = out.astype(np.int32)
     else:

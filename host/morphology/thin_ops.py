@@ -25,6 +25,7 @@ from host.morphology.operations import (
     binary_image,
     strip_bounds,
 )
+from host.morphology.strips import run_session, session_subsections
 
 
 # --- thinning ------------------------------------------------------------------------------
@@ -102,6 +103,10 @@ def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
         stats = _merge(None, stats)
         stats["strips"] = 1
         stats["cycles_formula"] = cost
+        return _finish(out, stats, return_stats, t0)
+    if session_subsections(image.shape[1], pes) is not None:
+        # one machine session of subsections iterates on the array (host.morphology.strips)
+        (out,), stats = run_session(text, {"SRC": image}, ["DST"], pes)
         return _finish(out, stats, return_stats, t0)
     once = _one_iteration(text)
     strips = strip_bounds(image.shape[1], pes, 2)
