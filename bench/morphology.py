@@ -190,65 +190,26 @@ def scipy_table(sizes: list[int], pes: int, seed: int, repeat: int) -> int:
     return 0
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pes", type=int, default=512)
-    ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--quick", action="store_true", help="a few operations only")
-    ap.add_argument("--cycles", action="store_true",
-                    help="print the cycle table of docs/programs.md instead (no timing)")
-    ap.add_argument("--drop-in", action="store_true",
-                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md)")
-    ap.add_argument("--strips", action="store_true",
-                    help="wide images on --pes PEs beside one pass on a wide machine, and "
-                         "strips on 1 and 2 threads")
-    ap.add_argument("--vs-scipy", action="store_true",
-                    help="distance, grey erosion 3x3 and skeletonize beside SciPy / "
-                         "scikit-image at --sizes")
-    ap.add_argument("--size", type=int, default=2048, help="--strips: image side (2048)")
-    ap.add_argument("--sizes", type=int, nargs="+", default=[512, 2048],
-                    help="--vs-scipy: image sides (512 2048)")
-    ap.add_argument("--seed", type=int, default=None,
-                    help="seed of the random image (default: drawn at run time, printed)")
-    args = ap.parse_args(argv)
-    seed = int(np.random.SeedSequence().entropy % 2**31) if args.seed is None else args.seed
-    if args.strips:
-        return strips_table(args.size, args.pes, seed, args.repeat)
-    if args.vs_scipy:
-        return scipy_table(args.sizes, args.pes, seed, args.repeat)
-    if args.cycles:
-        return cycle_table(args.pes)
-    if args.drop_in:
-        return drop_in_table()
+def _kernel(spec: str) -> np.ndarray:
+    """A footprint as OpenCV's uint8 kernel."""
+    from host.morphology.footprints import as_footprint
 
+    return as_footprint(spec).array.astype(np.uint8)
+
+
+def _program_cases(pes: int, binary: np.ndarray, grey: np.ndarray) -> list:
+    """The bundled programs' rows of the 512 x 512 table."""
     import cv2
-    from skimage import data
 
     import asm
     import programs
-    from host import morphology as M
     from host import reference as R
-    from host.morphology.footprints import as_footprint
     from host.runner import run_program
 
-    cv2.setNumThreads(1)
     assembled = {n: asm.assemble_file(str(programs.path(n)), params={"ROWS": 512})
                  for n in ("copy", "add8_sat", "min8")}
-    grey = data.camera()
-    binary = grey > 127
     u8 = binary.astype(np.uint8)
-    marker = np.zeros_like(binary)
-    marker[0] = binary[0]
-    pes = args.pes
-
-    def k(spec):
-        return as_footprint(spec).array.astype(np.uint8)
-
-    def cv_bin(fn, spec):
-        return lambda: fn(u8, k(spec), borderType=cv2.BORDER_CONSTANT, borderValue=0)
-
-    cases = [
-        # name, machine call, reference call, opencv call (or None)
+    return [
         ("copy (program)", lambda: run_program(assembled["copy"], {"SRC": binary}, pes=pes),
          lambda: binary.copy(), lambda: u8.copy()),
         ("add8_sat (program)",
@@ -257,6 +218,32 @@ def main(argv=None) -> int:
         ("min8 (program)",
          lambda: run_program(assembled["min8"], {"X": grey, "Y": grey.T.copy()}, pes=pes),
          lambda: R.min8(grey, grey.T), lambda: cv2.min(grey, grey.T.copy())),
+    ]
+
+
+def _cases(pes: int) -> list:
+    """(name, machine call, reference call, OpenCV call or None) for the 512 x 512 table."""
+    import cv2
+    from skimage import data
+
+    from host import morphology as M
+    from host import reference as R
+
+    cv2.setNumThreads(1)
+    grey = data.camera()
+    binary = grey > 127
+    u8 = binary.astype(np.uint8)
+    marker = np.zeros_like(binary)
+    marker[0] = binary[0]
+
+    k = _kernel
+
+    def cv_bin(fn, spec):
+        return lambda: fn(u8, k(spec), borderType=cv2.BORDER_CONSTANT, borderValue=0)
+
+    cases = [
+        # name, machine call, reference call, opencv call (or None)
+        *_program_cases(pes, binary, grey),
         ("erode square:3", lambda: M.erode(binary, "square:3", pes=pes, return_stats=True),
          lambda: R.erode(binary, "square:3"), cv_bin(cv2.erode, "square:3")),
         ("dilate square:3", lambda: M.dilate(binary, "square:3", pes=pes, return_stats=True),
@@ -313,6 +300,42 @@ def main(argv=None) -> int:
          lambda: R.grey_erode(grey, "disk:3"),
          lambda: cv2.erode(grey, k("disk:3"), borderType=cv2.BORDER_REFLECT)),
     ]
+    return cases
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--pes", type=int, default=512)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--quick", action="store_true", help="a few operations only")
+    ap.add_argument("--cycles", action="store_true",
+                    help="print the cycle table of docs/programs.md instead (no timing)")
+    ap.add_argument("--drop-in", action="store_true",
+                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md)")
+    ap.add_argument("--strips", action="store_true",
+                    help="wide images on --pes PEs beside one pass on a wide machine, and "
+                         "strips on 1 and 2 threads")
+    ap.add_argument("--vs-scipy", action="store_true",
+                    help="distance, grey erosion 3x3 and skeletonize beside SciPy / "
+                         "scikit-image at --sizes")
+    ap.add_argument("--size", type=int, default=2048, help="--strips: image side (2048)")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[512, 2048],
+                    help="--vs-scipy: image sides (512 2048)")
+    ap.add_argument("--seed", type=int, default=None,
+                    help="seed of the random image (default: drawn at run time, printed)")
+    args = ap.parse_args(argv)
+    seed = int(np.random.SeedSequence().entropy % 2**31) if args.seed is None else args.seed
+    if args.strips:
+        return strips_table(args.size, args.pes, seed, args.repeat)
+    if args.vs_scipy:
+        return scipy_table(args.sizes, args.pes, seed, args.repeat)
+    if args.cycles:
+        return cycle_table(args.pes)
+    if args.drop_in:
+        return drop_in_table()
+
+    pes = args.pes
+    cases = _cases(pes)
     if args.quick:
         cases = cases[3:5] + cases[-3:-2]
     print(f"# 512 x 512 images (skimage camera; > 127 for binary), {pes} PEs, best of "

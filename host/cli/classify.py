@@ -163,6 +163,18 @@ def _species_for_order(images, criteria, order: int, target_class):
 
 
 
+def _ga_options(args, tc) -> dict[str, Any]:
+    """The genetic algorithm's keyword arguments from the command line."""
+    return dict(population=args.population, generations=args.generations,
+                crowding=args.crowding, crowding_factor=args.crowding_factor,
+                dont_care_rate=args.dont_care_rate, mutation_rate=args.mutation_rate,
+                crossover_rate=args.crossover_rate, target_class=tc, covering=args.covering,
+                crowding_pool=args.crowding_pool,
+                shift=None if args.shift == "none" else
+                (args.shift if args.shift in ("floor", "min") else float(args.shift)),
+                record_every=args.record_every)
+
+
 def _train(args) -> int:
     import numpy as np
 
@@ -193,14 +205,7 @@ def _train(args) -> int:
         except ValueError:
             raise UserError(f"--shift {args.shift!r}: use floor, min, none or a number") from None
         checks.real("--shift", shift)
-    ga = dict(population=args.population, generations=args.generations,
-              crowding=args.crowding, crowding_factor=args.crowding_factor,
-              dont_care_rate=args.dont_care_rate, mutation_rate=args.mutation_rate,
-              crossover_rate=args.crossover_rate, target_class=tc, covering=args.covering,
-              crowding_pool=args.crowding_pool,
-              shift=None if args.shift == "none" else
-              (args.shift if args.shift in ("floor", "min") else float(args.shift)),
-              record_every=args.record_every)
+    ga = _ga_options(args, tc)
     bar = progress_bar("classify train", enabled=not args.quiet)
     total = len(orders) * args.generations
     runs = []

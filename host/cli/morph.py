@@ -83,6 +83,35 @@ def _binary(arr: np.ndarray, threshold: int | None, what: str) -> np.ndarray:
     return hio.to_plane(arr, threshold, what)
 
 
+def _apply(op: str, image: np.ndarray, args: argparse.Namespace) -> tuple[np.ndarray, dict]:
+    """Run operation ``op`` on the loaded INPUT with the command line's options."""
+    import numpy as np
+
+    from host import images as hio
+    from host import morphology
+
+    kw = dict(pes=args.pes, return_stats=True)
+    if op in GREY_OPS:
+        if image.dtype != np.uint8:
+            raise UserError(f"{args.input}: grey operations take 8-bit images, not "
+                            f"{image.dtype}")
+        return getattr(morphology, op)(image, args.footprint, **kw)
+    image = _binary(image, args.threshold, args.input)
+    if op == "reconstruct":
+        if args.mask is None:
+            raise UserError("morph reconstruct: give the mask with --mask PATH (INPUT is "
+                            "the marker)")
+        mask = _binary(hio.load_array(args.mask), args.threshold, args.mask)
+        return morphology.reconstruct(image, mask, args.footprint, **kw)
+    if op == "distance":
+        return morphology.distance(image, args.metric, **kw)
+    if op in ("thin", "skeletonize"):
+        return getattr(morphology, op)(image, **kw)
+    if op == "hit_or_miss":
+        return morphology.hit_or_miss(image, args.footprint, args.miss, **kw)
+    return getattr(morphology, op)(image, args.footprint, **kw)
+
+
 def handler(args: argparse.Namespace) -> int:
     """``ais5000 morph OP INPUT OUTPUT``: check the output, run the operation, write it.
 
@@ -117,7 +146,6 @@ def handler(args: argparse.Namespace) -> int:
     import numpy as np
 
     from host import images as hio
-    from host import morphology
 
     op = args.op
     if op not in OPS:
@@ -125,29 +153,7 @@ def handler(args: argparse.Namespace) -> int:
     if args.footprint != "square:3" and op not in WITH_FOOTPRINT:
         raise UserError(f"morph {op}: takes no --footprint")
     check_outputs({"OUTPUT": args.output})
-    image = hio.load_array(args.input)
-    kw = dict(pes=args.pes, return_stats=True)
-    if op in GREY_OPS:
-        if image.dtype != np.uint8:
-            raise UserError(f"{args.input}: grey operations take 8-bit images, not "
-                            f"{image.dtype}")
-        out, stats = getattr(morphology, op)(image, args.footprint, **kw)
-    else:
-        image = _binary(image, args.threshold, args.input)
-        if op == "reconstruct":
-            if args.mask is None:
-                raise UserError("morph reconstruct: give the mask with --mask PATH (INPUT is "
-                                "the marker)")
-            mask = _binary(hio.load_array(args.mask), args.threshold, args.mask)
-            out, stats = morphology.reconstruct(image, mask, args.footprint, **kw)
-        elif op == "distance":
-            out, stats = morphology.distance(image, args.metric, **kw)
-        elif op in ("thin", "skeletonize"):
-            out, stats = getattr(morphology, op)(image, **kw)
-        elif op == "hit_or_miss":
-            out, stats = morphology.hit_or_miss(image, args.footprint, args.miss, **kw)
-        else:
-            out, stats = getattr(morphology, op)(image, args.footprint, **kw)
+    out, stats = _apply(op, hio.load_array(args.input), args)
     if op == "distance" and out.max() > 255 and not args.output.lower().endswith(".npy"):
         raise UserError(f"{args.output}: distances reach {out.max()}, more than 8 bits; "
                         "write a .npy file")
