@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import importlib
 import os
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import NoReturn
 
 from host.errors import UserError
@@ -301,9 +302,29 @@ def build_parser() -> argparse.ArgumentParser:
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for name in SUBCOMMAND_MODULES:
-        importlib.import_module(name).register(sub)
+    with _remembered_translations():
+        for name in SUBCOMMAND_MODULES:
+            importlib.import_module(name).register(sub)
     return parser
+
+
+@contextlib.contextmanager
+def _remembered_translations() -> Iterator[None]:
+    """While the parser is built, argparse's gettext lookups remember their answers.
+
+    argparse passes every message through :func:`gettext.gettext`, which searches the disk
+    for message catalogues on each call: a third of the time to build the parser.  The
+    answers cannot change while it is built, so each is looked up once.
+    """
+    saved = getattr(argparse, "_", None)
+    if saved is None:  # an argparse without it: nothing to speed up
+        yield
+        return
+    argparse._ = functools.lru_cache(maxsize=None)(saved)  # type: ignore[attr-defined]
+    try:
+        yield
+    finally:
+        argparse._ = saved  # type: ignore[attr-defined]
 
 
 def _user_error_types() -> tuple[type[BaseException], ...]:
