@@ -10,6 +10,7 @@ OpenCV's wall time for the same operation where it has one, and the ratios.
     PYTHONPATH=. python bench/morphology.py --drop-in   # the drop-in's cycles by option
     PYTHONPATH=. python bench/morphology.py --strips [--size 2048] [--pes 1024]
     PYTHONPATH=. python bench/morphology.py --vs-scipy [--sizes 512 2048]
+    PYTHONPATH=. python bench/morphology.py --threads [--size 2048]
 
 ``--strips``: wide images on a narrow machine beside one pass on a machine as wide as the
 image (thin, skeletonize, distance in one machine session of subsections; erosion in
@@ -143,6 +144,44 @@ def strips_table(size: int, pes: int, seed: int, repeat: int) -> int:
         same = np.array_equal(o1, o2) and s1["cycles"] == s2["cycles"]
         print(f"| {name} | {t1:.3f} | {t2:.3f} | {t1 / t2:.2f} | {s1['strips']} | "
               f"{'yes' if same else 'NO'} |", flush=True)
+    return 0
+
+
+def threads_table(size: int, pes_list: list[int], seed: int) -> int:
+    """Local operations in column strips on 1 and 2 threads, best of two each, one run."""
+    from host import morphology as M
+    from host.morphology import strips
+
+    rng = np.random.default_rng(seed)
+    images = {"erode disk:3": (rng.random((size, size)) < 0.5, M.erode, "disk:3"),
+              "grey_erode square:3": (rng.integers(0, 256, (size, size), dtype=np.uint8),
+                                      M.grey_erode, "square:3")}
+    print(f"# {size} x {size} random images (seed {seed}), 1 against 2 threads, best of 2; "
+          f"{_load()}")
+    print("| operation | pes | strips | 1 thread (s) | 2 threads (s) | speed-up | cpu/wall "
+          "(2 threads) | identical |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, (img, fn, fp) in images.items():
+        for pes in pes_list:
+            fn(img, fp, pes=pes)  # warm-up
+            got: dict[int, list] = {1: [], 2: []}
+            for w in (1, 2, 1, 2):
+                old = strips.set_workers(w)
+                try:
+                    c0, t0 = time.process_time(), time.perf_counter()
+                    out, st = fn(img, fp, pes=pes, return_stats=True)
+                    wall = time.perf_counter() - t0
+                    got[w].append((wall, time.process_time() - c0, out, st["cycles"]))
+                finally:
+                    strips.set_workers(old)
+            first = got[1][0]
+            same = all(np.array_equal(g[2], first[2]) and g[3] == first[3]
+                       for g in got[1] + got[2])
+            t1, t2 = min(g[0] for g in got[1]), min(g[0] for g in got[2])
+            cpu = max(g[1] / g[0] for g in got[2])
+            print(f"| {name} | {pes} | {st['strips']} | {t1:.3f} | {t2:.3f} | {t1 / t2:.2f} | "
+                  f"{cpu:.2f} | {'yes' if same else 'NO'} |", flush=True)
+    print(_load())
     return 0
 
 
@@ -318,6 +357,8 @@ def main(argv=None) -> int:
     ap.add_argument("--vs-scipy", action="store_true",
                     help="distance, grey erosion 3x3 and skeletonize beside SciPy / "
                          "scikit-image at --sizes")
+    ap.add_argument("--threads", action="store_true",
+                    help="local operations in strips on 1 and 2 threads (pes 256 512 1024)")
     ap.add_argument("--size", type=int, default=2048, help="--strips: image side (2048)")
     ap.add_argument("--sizes", type=int, nargs="+", default=[512, 2048],
                     help="--vs-scipy: image sides (512 2048)")
@@ -327,6 +368,8 @@ def main(argv=None) -> int:
     seed = int(np.random.SeedSequence().entropy % 2**31) if args.seed is None else args.seed
     if args.strips:
         return strips_table(args.size, args.pes, seed, args.repeat)
+    if args.threads:
+        return threads_table(args.size, [256, 512, 1024], seed)
     if args.vs_scipy:
         return scipy_table(args.sizes, args.pes, seed, args.repeat)
     if args.cycles:

@@ -1,6 +1,8 @@
 """Wall time of one small ``run_program`` call after the first, and where it goes.
 
-Run: ``python bench/program_call.py [--before DIR] [--calls N]``
+Run: ``python bench/program_call.py [--before DIR] [--calls N]``, or
+``python bench/program_call.py --cli RUNS [--before DIR]`` for the wall time of
+``python -m host.cli --help``.
 
 Times ``run_program("erode3_square", {"SRC": image})`` on a 16 x 16 image (1024 PEs), the
 median of N calls after a first one (which assembles and compiles), and the parts of a call:
@@ -59,12 +61,42 @@ def measure(calls: int) -> dict[str, float]:
     return {k: statistics.median(v) * 1e3 for k, v in out.items()}
 
 
+def help_times(trees: list[Path], runs: int) -> int:
+    """Wall seconds of ``python -m host.cli --help`` in each tree, alternating, and of a bare
+    interpreter; printed side by side."""
+    times: dict[str, list[float]] = {str(t): [] for t in trees}
+    for _ in range(runs):
+        for tree in trees:
+            env = {**os.environ, "PYTHONPATH": str(tree)}
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "host.cli", "--help"], cwd=tree, env=env,
+                           stdout=subprocess.DEVNULL, check=True)
+            times[str(tree)].append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], check=True)
+    bare = time.perf_counter() - t0
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; wall seconds of "
+          f"'python -m host.cli --help', {runs} runs alternating")
+    for label, ts in zip(("this tree", "--before tree"), times.values()):
+        print(f"{label:22s} median {statistics.median(ts):.3f}  "
+              + " ".join(f"{t:.3f}" for t in ts))
+    print(f"{'bare python -c pass':22s} {bare:.3f}")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--before", metavar="DIR", help="another source tree to compare with")
     ap.add_argument("--calls", type=int, default=50, help="calls to time (default 50)")
+    ap.add_argument("--cli", type=int, metavar="RUNS", default=None,
+                    help="instead: time 'python -m host.cli --help' RUNS times in this tree "
+                         "(and in --before)")
     ap.add_argument("--json", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.cli:
+        here = Path(__file__).resolve().parent.parent
+        return help_times([here] + ([Path(args.before).resolve()] if args.before else []),
+                          args.cli)
     now = measure(args.calls)
     if args.json:
         print(json.dumps(now))
