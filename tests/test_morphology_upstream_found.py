@@ -73,8 +73,13 @@ def test_a_strip_without_background_is_refused_not_run_for_ever():
     # found by batching verify's distance cases: a 64-PE strip of ones never emptied
     img = np.ones((3, 200), bool)
     img[1, 0] = False
+    # 200 columns on 64 PEs now run in one session of 4 subsections: exact, no strips
+    np.testing.assert_array_equal(morphology.distance_transform_cdt(img, "chessboard", pes=64),
+                                  ndi.distance_transform_cdt(img, "chessboard"))
+    wide = np.ones((3, 600), bool)  # 75 subsections of 8 PEs: too many, so host strips
+    wide[1, 0] = False
     with pytest.raises(UserError, match="too wide for exact strips"):
-        morphology.distance_transform_cdt(img, "chessboard", pes=64)
+        morphology.distance_transform_cdt(wide, "chessboard", pes=8)
     np.testing.assert_array_equal(morphology.distance_transform_cdt(img, pes=256),
                                   ndi.distance_transform_cdt(img))
 
