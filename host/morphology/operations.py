@@ -25,7 +25,9 @@ brackets:
   :mod:`host.morphology.thin_ops`.
 
 Images wider than the machine are processed in column strips with overlapping halos as
-wide as the operation's reach, so the result is the same as one pass on a wide machine.
+wide as the operation's reach, so the result is the same as one pass on a wide machine;
+the distance transform (like thinning) runs them in one machine session of subsections
+(:mod:`host.morphology.strips`).
 
 Examples
 --------

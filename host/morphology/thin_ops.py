@@ -40,7 +40,7 @@ def thin(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     tables (``G123_LUT``, ``G123P_LUT``, kept in :mod:`host.morphology.thin_tables`) become Boolean
     functions of the 8 neighbours evaluated by luts on the array, row by row; iterations
     repeat until one removes nothing, which the global OR reports. An image wider than the
-    machine runs in column strips one iteration at a time (see ``_run_sub_iterations``).
+    machine runs in one session of subsections (see ``_run_sub_iterations``).
 
     Returns
     -------
@@ -67,7 +67,7 @@ def skeletonize(image, *, pes: int = DEFAULT_PES, return_stats: bool = False):
     Like :func:`thin`: two parallel 3x3 sub-iterations whose deletion tables
     (:data:`host.morphology.generator.SKELETONIZE_TABLE`) run as luts on the neighbour links,
     repeated until the global OR says an iteration removed nothing. An image wider than the
-    machine runs in column strips one iteration at a time, like :func:`thin`.
+    machine runs in one session of subsections, like :func:`thin`.
 
     Returns
     -------
@@ -88,7 +88,9 @@ def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
     """Run a program of parallel 3x3 sub-iterations (thin, skeletonize).
 
     An image that fits the machine runs in one pass, iterating on the array until the
-    global OR says an iteration removed nothing. A wider one runs in column strips, one
+    global OR says an iteration removed nothing. A wider one runs the same way in one
+    machine session of subsections (:func:`host.morphology.strips.run_session`); only one
+    too wide for a session runs in column strips, one
     iteration at a time: an iteration (two sub-iterations) reaches two columns each side,
     so strips with two-column halos compute exactly one iteration of the whole image; the
     host repeats until an iteration changes nothing, which is the same fixed point reached
