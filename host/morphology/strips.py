@@ -101,6 +101,23 @@ def _executor(n: int) -> ThreadPoolExecutor:
 def assembled(source: str, rows: int) -> Any:
     """The program ``source`` assembled with ``ROWS = rows`` (kept for reuse).
 
+    Parameters
+    ----------
+    source : str
+        An assembly source declaring ``.param ROWS``.
+    rows : int
+        The image's rows.
+
+    Returns
+    -------
+    ais5000.Program
+        The assembled program (the same object for the same arguments).
+
+    Raises
+    ------
+    asm.AsmError
+        For an error in the source.
+
     Examples
     --------
     >>> len(assembled(".param ROWS\\nhalt", 4))
@@ -111,6 +128,18 @@ def assembled(source: str, rows: int) -> Any:
 
 def merge(total: dict | None, stats: dict) -> dict:
     """Add one run's statistics to ``total`` (None: start one); counts the run.
+
+    Parameters
+    ----------
+    total : dict or None
+        The sums so far.
+    stats : dict
+        One run's ``Result.stats``.
+
+    Returns
+    -------
+    dict
+        ``total`` (a new dict when None), with :data:`SUM_STATS` added and ``runs`` + 1.
 
     Examples
     --------
@@ -132,6 +161,29 @@ def run_once(source: str, inputs: dict, outputs: list[str], pes: int,
     """Run ``source`` (``ROWS`` from the inputs) on one machine; (outputs, stats).
 
     A program with a ``VALID`` input that is not given gets an all-true one.
+
+    Parameters
+    ----------
+    source : str
+        The program.
+    inputs : dict
+        Plane name -> array (every plane as many rows).
+    outputs : list of str
+        The planes to read back.
+    pes : int
+        PEs of the machine (per subsection).
+    subsections : int
+        Subsections of the machine (1: none).
+
+    Returns
+    -------
+    (list of ndarray, dict)
+        The outputs and the run's statistics.
+
+    Raises
+    ------
+    host.errors.UserError
+        For inputs the runner refuses.
 
     Examples
     --------
@@ -271,6 +323,16 @@ def run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], p
 def session_subsections(width: int, pes: int) -> int | None:
     """Subsections of ``pes`` PEs that hold an image ``width`` wide in one machine session,
     or None when no machine can (more than 64 subsections, or more than 8192 columns).
+
+    Parameters
+    ----------
+    width, pes : int
+        Image width and physical PEs.
+
+    Returns
+    -------
+    int or None
+        ``ceil(width / pes)``, or None.
 
     Examples
     --------
