@@ -299,7 +299,7 @@ def _bundled_source(name: str) -> tuple[str, str]:
             st = None
         if st is not None and (st.st_ino, st.st_mtime_ns, st.st_size) == sig:
             return path, text
-        del _BUNDLED[name]
+        _BUNDLED.pop(name, None)
     ref = bundled.path(name)
     if ref is None:
         raise UserError(f"no program file or bundled program named {name!r} "

@@ -174,10 +174,12 @@ def _subsections(value: int | str, pes: int, shape: tuple[int, int] | None) -> i
 #: Machines kept for reuse, by (pes, mem_bits, subsections); see :func:`_pooled_machine`.
 _POOL: OrderedDict[tuple[int, int, int], list[Machine]] = OrderedDict()
 _POOL_LOCK = threading.Lock()
-#: Machines kept per size, sizes kept, and the largest PE memory pooled (bytes).
+#: Machines kept per size, sizes kept, the largest PE memory pooled and the most PE memory
+#: all pooled machines may hold together (bytes; a kept machine keeps the pages it wrote).
 POOL_PER_SIZE = 2
 POOL_SIZES = 8
 POOL_MAX_BYTES = 64 << 20
+POOL_TOTAL_BYTES = 256 << 20
 #: sys.getrefcount of a pooled machine that nothing else holds: the pool's list and the
 #: call's own argument.
 _FREE_REFS = 2
@@ -192,7 +194,7 @@ def _pooled_machine(pes: int, mem_bits: int, subsections: int) -> Machine:
     gives the same state as a new machine without building its memory again.
     """
     key = (int(pes), int(mem_bits), int(subsections))
-    if isinstance(pes, bool) or mem_bits * (-(-pes * subsections // 64)) * 8 > POOL_MAX_BYTES:
+    if isinstance(pes, bool) or _machine_bytes(key) > POOL_MAX_BYTES:
         return Machine(pes=pes, mem_bits=mem_bits, subsections=subsections)
     with _POOL_LOCK:
         kept = _POOL.get(key)
@@ -215,9 +217,15 @@ def _pooled_machine(pes: int, mem_bits: int, subsections: int) -> Machine:
         if len(kept) >= POOL_PER_SIZE:
             kept.pop(0)
         kept.append(machine)
-        while len(_POOL) > POOL_SIZES:
+        while len(_POOL) > POOL_SIZES or (len(_POOL) > 1 and sum(
+                _machine_bytes(k) * len(v) for k, v in _POOL.items()) > POOL_TOTAL_BYTES):
             _POOL.popitem(last=False)
     return machine
+
+
+def _machine_bytes(key: tuple[int, int, int]) -> int:
+    pes, mem_bits, subsections = key
+    return mem_bits * (-(-pes * subsections // 64)) * 8
 
 
 def _make_machine(prog: Program, pes: int, mem_bits: int | None,

@@ -120,3 +120,14 @@ def test_a_changed_bundled_file_is_read_again(tmp_path, monkeypatch) -> None:
     src.unlink()
     with pytest.raises(runner.UserError, match="no program file or bundled program"):
         runner.run_program("mine", {"SRC": image}, pes=8)
+
+
+def test_the_pool_keeps_at_most_its_total_bytes(monkeypatch) -> None:
+    _fresh()
+    one = runner._machine_bytes((8, 32768, 1))
+    monkeypatch.setattr(runner, "POOL_TOTAL_BYTES", one)
+    image = np.eye(8, dtype=bool)
+    runner.run_program("invert", {"SRC": image}, pes=8)
+    runner.run_program("invert", {"SRC": image}, pes=16)
+    assert list(runner._POOL) == [(16, 32768, 1)]
+    assert sum(runner._machine_bytes(k) * len(v) for k, v in runner._POOL.items()) <= 2 * one

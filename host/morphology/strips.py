@@ -299,11 +299,12 @@ def run_strips(source: str, inputs: dict[str, np.ndarray], outputs: list[str], p
     """
     width = next(a for n, a in inputs.items() if n != "VALID").shape[1]
     bounds = strip_bounds(width, pes, halo)
+    rows = next(a for n, a in inputs.items() if n != "VALID").shape[0]
+    assembled(source, rows)  # once, here: the threads then share the assembled program
 
     def one(b: tuple[int, int, int, int]) -> tuple[list[np.ndarray], dict]:
         return run_once(source, _strip_inputs(inputs, b, pes, pad_value, valid), outputs, pes)
 
-    rows = next(a for n, a in inputs.items() if n != "VALID").shape[0]
     workers = min(WORKERS, len(bounds)) if rows * width >= PARALLEL_MIN_PIXELS else 1
     done = list(_executor(workers).map(one, bounds)) if workers > 1 else [one(b)
                                                                           for b in bounds]
