@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
+from ais5000 import random_programs as _rp
+
 # --- size limits ----------------------------------------------------------------------
 MIN_PES = 8
 MAX_PES = 1024
@@ -47,159 +49,29 @@ def grey_images(draw, max_rows: int = MAX_ROWS, max_cols: int = 1024, min_rows: 
     return img
 
 
-class _Pick:
-    """The two kinds of choice a program generator makes, from Hypothesis or a seeded RNG."""
+class _HypothesisPick(_rp.Pick):
+    """The program generator's choices drawn from Hypothesis (so failures shrink)."""
 
-    def __init__(self, draw=None, rng=None):
-        self._draw, self._rng = draw, rng
+    def __init__(self, draw):
+        super().__init__()
+        self._draw = draw
 
     def integer(self, lo: int, hi: int) -> int:
-        if self._draw is not None:
-            return self._draw(st.integers(lo, hi))
-        return self._rng.randint(lo, hi)
-
-    def choice(self, options):
-        options = list(options)
-        return options[self.integer(0, len(options) - 1)]
-
-    def rarely(self) -> bool:
-        return self.integer(0, 15) == 0
+        return self._draw(st.integers(lo, hi))
 
 
-#: Controller registers of a generated program: r1..r3 index memory (small values, never
-#: written), r15 counts the one backward loop, the body writes only r4..r14.
-_INDEX_REGISTERS = (1, 2, 3)
-_LOOP_REGISTER = 15
-_WRITABLE = tuple(range(4, 15))
-#: The instructions that end a run or pop the stack: drawn rarely in straight-line code.
-_RARE = {"ret", "halt", "sync"}
-
-
-def _operand_fields(pick: _Pick, spec, pc: int, forward_end: int, subroutines: list[int],
-                    mem_bits: int) -> dict[str, int]:
-    """Field values for every operand of ``spec`` at ``pc``, drawn by operand kind."""
-    from ais5000 import isa
-
-    fields: dict[str, int] = {}
-    memory = spec.mnemonic == "st"
-    for kind, name in zip(spec.operand_kinds, spec.operand_fields):
-        if kind == "preg":
-            fields[name] = pick.integer(0, 15) if pick.rarely() else pick.integer(0, 4)
-        elif kind == "psrc":
-            code = (pick.integer(isa.SRC_LAST + 1, 15) if pick.rarely()
-                    else pick.integer(0, isa.SRC_LAST))
-            memory = memory or code == isa.SRC_MEM
-            fields[name] = code
-        elif kind == "xmem":
-            # the PE register whose byte each group adds (rarely a bad code)
-            fields[name] = pick.integer(0, 15) if pick.rarely() else pick.integer(0, 4)
-            memory = True
-        elif kind == "tt":
-            # small byte constants now and then, so that bli makes in-range indices
-            fields[name] = pick.integer(0, 7) if pick.integer(0, 1) else pick.integer(0, 255)
-        elif kind == "bit":
-            fields[name] = pick.integer(0, 1)
-        elif kind == "creg":
-            writes = name == "ra" and spec.mnemonic not in ("beq", "bne", "blt", "bge")
-            if writes:
-                fields[name] = pick.choice(_WRITABLE)
-            elif spec.mnemonic == "tp" and pick.integer(0, 1):
-                fields[name] = pick.choice(_INDEX_REGISTERS)  # a small stride
-            else:
-                fields[name] = pick.integer(0, 15)
-        elif kind == "imm":
-            f = isa.FORMATS[spec.format][-1]
-            fields[name] = (pick.integer(f.min, f.max) if pick.integer(0, 3) == 0
-                            else pick.integer(-100, 100))
-        elif kind == "reg_or_imm":
-            if pick.integer(0, 1):
-                fields.update(cmp_imm=1, imm=pick.integer(-8, 8))
-            else:
-                fields["rb"] = pick.integer(0, 15)
-        elif kind == "label":
-            if spec.mnemonic == "call":
-                fields[name] = pick.choice(subroutines)
-            elif pick.rarely():
-                fields[name] = pick.integer(0, (1 << 16) - 1)   # anywhere: may leave the code
-            else:
-                fields[name] = pick.integer(pc + 1, forward_end)  # forward only
-    if memory:
-        if pick.rarely():
-            fields["base"] = pick.integer(-4, mem_bits + 4)     # may fault
-        elif pick.integer(0, 1):
-            fields.update(ix_en=1, ix=pick.choice(_INDEX_REGISTERS),
-                          base=pick.integer(0, mem_bits - 8))
-        else:
-            fields["base"] = pick.integer(0, mem_bits - 1)
-    return fields
-
-
-def _instruction(pick: _Pick, pc: int, forward_end: int, subroutines: list[int],
-                 mem_bits: int) -> int:
-    from ais5000 import isa
-
-    spec = pick.choice(isa.INSTRUCTIONS)
-    while spec.mnemonic in _RARE and not pick.rarely():
-        spec = pick.choice(isa.INSTRUCTIONS)
-    if spec.mnemonic == "call" and not subroutines:
-        spec = isa.BY_MNEMONIC["b"]
-    return isa.encode(spec.mnemonic, **_operand_fields(pick, spec, pc, forward_end,
-                                                        subroutines, mem_bits))
-
-
-def build_machine_program(pick: _Pick, mem_bits: int = 32, max_body: int = 24):
-    """A random program over the whole instruction table whose run always ends.
-
-    Layout: index registers r1..r3 get 0..7, register D a byte 0..7 in every group; a body
-    of instructions drawn from
-    :data:`ais5000.isa.INSTRUCTIONS` (control flow and calls included) runs 1..4 times under
-    ``loop r15``; ``halt``; then up to three subroutines, each a few instructions and
-    ``ret``.  Branches in the body and in subroutines go forward only (now and then to any
-    address, which may leave the program), calls go to a later subroutine, so every run
-    ends: by ``halt``, a fault, or the cycle budget.  Memory operands stay inside
-    ``mem_bits`` except now and then; operand codes are valid except now and then.
-    """
-    from ais5000 import Program, SourceLocation, isa
-
-    E = isa.encode
-    words = [E("li", ra=r, imm=pick.integer(0, 7)) for r in _INDEX_REGISTERS]
-    # register D starts with a small byte in every group (an in-range index for ldx / stx)
-    words.append(E("bli", dst=isa.PE_REGISTERS.index("d"), tt=pick.integer(0, 7)))
-    words.append(E("li", ra=_LOOP_REGISTER, imm=pick.integer(1, 4)))
-    body_start = len(words)
-    n = pick.integer(1, max_body)
-    loop_pc = body_start + n
-    sub_sizes = [pick.integer(1, 4) for _ in range(pick.integer(0, 3))]
-    sub_starts = []
-    at = loop_pc + 2
-    for size in sub_sizes:
-        sub_starts.append(at)
-        at += size + 1
-    for pc in range(body_start, loop_pc):
-        words.append(_instruction(pick, pc, loop_pc, sub_starts, mem_bits))
-    words.append(E("loop", ra=_LOOP_REGISTER, target=body_start))
-    words.append(E("halt"))
-    for k, (start, size) in enumerate(zip(sub_starts, sub_sizes)):
-        ret_pc = start + size
-        for pc in range(start, ret_pc):
-            words.append(_instruction(pick, pc, ret_pc, sub_starts[k + 1:], mem_bits))
-        words.append(E("ret"))
-    locations = [SourceLocation("<generated>", i + 1) for i in range(len(words))]
-    return Program(words=words, locations=locations)
+build_machine_program = _rp.build_machine_program
 
 
 @st.composite
 def machine_programs(draw, mem_bits: int = 32, max_body: int = 24):
     """Random programs over the whole instruction table (:func:`build_machine_program`)."""
-    return build_machine_program(_Pick(draw=draw), mem_bits, max_body)
+    return build_machine_program(_HypothesisPick(draw), mem_bits, max_body)
 
 
 def seeded_machine_programs(seed: int, count: int, mem_bits: int = 32):
     """``count`` programs of :func:`build_machine_program` from a seeded RNG."""
-    import random
-
-    rng = random.Random(seed)
-    return [build_machine_program(_Pick(rng=rng), mem_bits) for _ in range(count)]
+    return _rp.seeded_programs(seed, count, mem_bits)
 
 
 # --- asm ----------------------------------------------------------------------------------
