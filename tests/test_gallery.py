@@ -134,6 +134,19 @@ def _expect_grey_morphology(mod: ModuleType) -> dict[str, object]:
             "erode_equals_scipy": True, "dilate_equals_scipy": True}
 
 
+def _expect_detect_scene(mod: ModuleType) -> dict[str, object]:
+    from host.photointerp import detect, score
+    from host.scenes import load_library
+
+    lib = load_library()
+    image, truth = mod.scene()
+    found = detect(image, lib)
+    sc = score(found, truth, lib)
+    return {"truth_objects": len(truth.objects), "detections": len(found), "right": sc["tp"],
+            "false_alarms": sc["fp"], "missed": sc["fn"], "cycles": found.stats["cycles"],
+            "regions": found.stats["regions"], "features": found.stats["features"]}
+
+
 #: script -> (the PNG it writes, the function giving the numbers it must print)
 SCRIPTS = {
     "plot_erode_skeletonize": ("erode_skeletonize.png", _expect_erode_skeletonize),
@@ -142,6 +155,7 @@ SCRIPTS = {
     "plot_find_the_horse": ("find_the_horse.png", _expect_find_the_horse),
     "plot_classifier": ("classifier.png", _expect_classifier),
     "plot_grey_morphology": ("grey_morphology.png", _expect_grey_morphology),
+    "plot_detect_scene": ("detect_scene.png", _expect_detect_scene),
 }
 
 
