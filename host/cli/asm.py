@@ -243,14 +243,14 @@ def register(subparsers: Any) -> None:
     p.add_argument("file", metavar="FILE", help="assembly source (.asm)")
     p.add_argument("-o", "--output", metavar="OUT.aso", default=None,
                    help="write the object file (JSON of the program; .aso or .json; "
-                        "default: %(default)s, none)")
+                        "default: none written)")
     p.add_argument("--listing", action="store_true",
                    help="print address, encoding, cycles, file:line and source per instruction "
-                        "(default %(default)s)")
+                        "(default: not printed)")
     p.add_argument("--param", action="append", metavar="K=V",
                    help="value for a .param of the program (repeatable; default: none)")
     p.add_argument("--json", action="store_true",
-                   help="print a JSON summary (default %(default)s)")
+                   help="print a JSON summary (default: text)")
     add_include_dir(p)
     p.set_defaults(func=cmd_asm)
 
@@ -261,6 +261,6 @@ def register(subparsers: Any) -> None:
     d.add_argument("--param", action="append", metavar="K=V",
                    help="value for a .param when FILE is a source (repeatable; default: none)")
     d.add_argument("--json", action="store_true",
-                   help="print the text inside a JSON object (default %(default)s)")
+                   help="print the text inside a JSON object (default: the text alone)")
     add_include_dir(d)
     d.set_defaults(func=cmd_disasm)

@@ -23,11 +23,14 @@ def _cluster_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="worker processes of a local cluster (default: one per core)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="connect to a running Dask scheduler instead (tcp://host:8786)")
+                   help="connect to a running Dask scheduler instead (tcp://host:8786; "
+                        "default: start a local cluster)")
     p.add_argument("--pes", type=int, default=1024, help="PEs of each emulated array "
                    "(default %(default)s)")
-    p.add_argument("--quiet", action="store_true", help="no dashboard link, no progress bar")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--quiet", action="store_true", help="no dashboard link, no progress bar "
+                   "(default: print both)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON (default: "
+                   "text)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -43,21 +46,23 @@ def register(sub: argparse._SubParsersAction) -> None:
                                      "the operation block by block with halos sized from "
                                      "the footprint, write a .zarr folder (or .npy).")
     m.add_argument("op", help="erode, dilate, opening, closing, grey_erode or grey_dilate")
-    m.add_argument("input", metavar="IN")
-    m.add_argument("output", metavar="OUT")
+    m.add_argument("input", metavar="IN", help="the mosaic: a .zarr folder, .npy, .tif or .png")
+    m.add_argument("output", metavar="OUT", help="where to write the result (the same kinds)")
     m.add_argument("--footprint", default="square:3",
                    help="footprint spec, file or array (default %(default)s)")
     m.add_argument("--block", type=int, default=1024,
                    help="block side for inputs without chunks (default %(default)s)")
-    m.add_argument("--force", action="store_true", help="replace OUT if it exists")
+    m.add_argument("--force", action="store_true", help="replace OUT if it exists "
+                   "(default: refuse)")
     _cluster_args(m)
     m.set_defaults(func=_morph)
     q = forms.add_parser("pond", help="Pebble_Pond on many point sets, one task each",
                          description="Run Pebble_Pond on each JSON point file "
                                      "([[x, y], ...]) and write all messages as JSON.")
-    q.add_argument("inputs", nargs="+", metavar="POINTS.json")
+    q.add_argument("inputs", nargs="+", metavar="POINTS.json", help="point sets, one JSON file "
+                   "each (a list of [x, y] integers)")
     q.add_argument("--shape", required=True, metavar="ROWSxCOLS", help="image shape")
-    q.add_argument("--out", required=True, metavar="OUT.json")
+    q.add_argument("--out", required=True, metavar="OUT.json", help="the messages of every set")
     _cluster_args(q)
     q.set_defaults(func=_pond)
 

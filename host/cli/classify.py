@@ -327,7 +327,8 @@ blank lines is one message per image.
 def _add_data_args(p, *, default_classes):
     g = p.add_argument_group("data")
     g.add_argument("--messages", metavar="FILE",
-                   help="a messages file (see 'ais5000 classify --help')")
+                   help="a messages file (see 'ais5000 classify --help'; default: "
+                        "the --classes images)")
     g.add_argument("--classes", default=default_classes,
                    help="built-in images: seed, " + ", ".join(CLASSES) +
                         (f" (default {default_classes})" if default_classes
@@ -337,14 +338,17 @@ def _add_data_args(p, *, default_classes):
                         (" (default %(default)s)" if default_classes else
                          " (default: the record's, else 50)"))
     g.add_argument("--image-seed", type=int, default=0,
-                   help="seed of the image generator (default %(default)s; for test: the "
-                        "record's plus 1, held-out images)")
+                   help="seed of the image generator " +
+                        ("(default %(default)s)" if default_classes else
+                         "(default: the record's plus 1, held-out images)"))
     g.add_argument("--source", default="auto", choices=pc.SOURCES,
                    help="Pebble_Pond messages from the emulated array (array), the NumPy "
                         "reference (reference; the same messages, about 100 times faster) "
                         "or the array when available (auto, default)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="print the result as JSON "
+                   "(default: text)")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar "
+                   "(default: a progress bar on stderr)")
 
 
 def _add_ga_args(t) -> None:
@@ -395,8 +399,10 @@ def register(sub) -> None:
                       description="Evolve one population of classifiers per message order.")
     _add_data_args(t, default_classes="triangles")
     _add_ga_args(t)
-    t.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record of the run")
-    t.add_argument("--plot", metavar="PNG", help="write fitness over generations per species")
+    t.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record of the run "
+                   "(default: not written)")
+    t.add_argument("--plot", metavar="PNG", help="write fitness over generations per "
+                   "species (default: no picture)")
     t.set_defaults(func=_train)
     lc = sp.add_parser("lcs", help="the full classifier system (message list, chains "
                        "across message order) on images of several messages",
@@ -415,10 +421,11 @@ def register(sub) -> None:
     lc.add_argument("--population", type=int, default=800,
                     help="classifiers (default %(default)s)")
     lc.add_argument("--seed", type=int, default=0, help="seed (default %(default)s)")
-    lc.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record")
+    lc.add_argument("--out", "-o", metavar="RUN.json", help="write the JSON record "
+                    "(default: not written)")
     lc.set_defaults(func=_lcs, images=100)
     s = sp.add_parser("test", help="classify images with a trained run",
                       description="Classify images with the populations of a JSON run record.")
-    s.add_argument("run", metavar="RUN.json")
+    s.add_argument("run", metavar="RUN.json", help="a run record from 'classify train -o'")
     _add_data_args(s, default_classes=None)
     s.set_defaults(func=_test, image_seed=None)

@@ -104,7 +104,8 @@ def register(sub) -> None:
                                    "executor). Inputs load as for 'ais5000 run'.")
     _add_program_args(p, traced=True)
     p.add_argument("--commands", metavar="FILE", default=None,
-                   help="run the commands in FILE (one a line) instead of a prompt")
+                   help="run the commands in FILE (one a line) instead of a prompt "
+                        "(default: the prompt)")
     p.set_defaults(func=cmd_debug)
 
 

@@ -17,13 +17,20 @@ def register(sub) -> None:
                     "and/or edge features per region, and match every library model by "
                     "minimum representation size; print the detections.")
     p.add_argument("image", metavar="IMAGE", help="grey-level image (objects bright)")
-    p.add_argument("--library", default="default", help="library name or folder of models")
-    p.add_argument("--features", choices=("skeleton", "edges", "both"), default="skeleton")
-    p.add_argument("--truth", metavar="TRUTH.json", help="ground truth: score the detections")
-    p.add_argument("--plot", metavar="OUT.png", help="draw the detections")
-    p.add_argument("-o", "--output", metavar="DETECTIONS.json", help="write the detections")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--method", choices=("exact", "approximate"), default="approximate")
+    p.add_argument("--library", default="default", help="library name or folder of models "
+                   "(default %(default)s)")
+    p.add_argument("--features", choices=("skeleton", "edges", "both"), default="skeleton",
+                   help="features per region (default %(default)s)")
+    p.add_argument("--truth", metavar="TRUTH.json", help="ground truth: score the "
+                   "detections (default: no score)")
+    p.add_argument("--plot", metavar="OUT.png", help="draw the detections (default: no "
+                   "picture)")
+    p.add_argument("-o", "--output", metavar="DETECTIONS.json", help="write the detections "
+                   "(default: not written)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON (default: "
+                   "text)")
+    p.add_argument("--method", choices=("exact", "approximate"), default="approximate",
+                   help="MRM search (default %(default)s)")
     p.set_defaults(func=cmd_detect)
 
 

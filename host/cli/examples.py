@@ -19,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("folder", metavar="DIR", help="an existing folder, e.g. .")
     p.add_argument("--force", action="store_true",
                    help="replace example files already in DIR (default: keep them)")
-    p.add_argument("--json", action="store_true", help="print the files written as JSON")
+    p.add_argument("--json", action="store_true", help="print the files written as "
+                   "JSON (default: one line each)")
     p.set_defaults(func=handler)
 
 

@@ -27,17 +27,22 @@ def register(sub) -> None:
     p.add_argument("--features", choices=("skeleton", "edges"), default="skeleton",
                    help="how to extract features from images (default skeleton)")
     p.add_argument("--bright", action="store_true",
-                   help="skeleton features: objects are brighter than the background")
+                   help="skeleton features: objects are brighter than the background "
+                        "(default: darker)")
     p.add_argument("--s-a", type=float, default=5.5, metavar="BITS",
                    help="size of an unmodelled feature, S_a (default 5.5)")
-    p.add_argument("--method", choices=("exact", "naive", "approximate"), default="exact")
+    p.add_argument("--method", choices=("exact", "naive", "approximate"), default="exact",
+                   help="MRM search (default %(default)s)")
     p.add_argument("--prescreen", type=int, default=200,
                    help="approximate: candidates to evaluate (default 200)")
     p.add_argument("--scale", type=float, nargs=2, metavar=("LOW", "HIGH"),
-                   help="bounds on the scale s")
-    p.add_argument("--positions-only", action="store_true", help="ignore the attributes")
+                   help="bounds on the scale s (default: "
+                   "unbounded)")
+    p.add_argument("--positions-only", action="store_true", help="ignore the attributes "
+                   "(default: match them too)")
     p.add_argument("--refine", action="store_true",
-                   help="refine the transform by local minimisation")
+                   help="refine the transform by local minimisation "
+                        "(default: the search's transform)")
     p.add_argument("--instances", type=int, default=1, metavar="K",
                    help="find up to K successive instances (default 1)")
     p.add_argument("--max-features", type=int, default=None, metavar="N",
@@ -50,8 +55,10 @@ def register(sub) -> None:
                    help="PEs of the emulated array for skeleton features (default: the image "
                         "width rounded up to a multiple of 8, at most 8192; wider images run "
                         "in column strips)")
-    p.add_argument("--plot", metavar="OUT.png", help="draw the model over the scene")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--plot", metavar="OUT.png", help="draw the model over the scene "
+                   "(default: no picture)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON (default: "
+                   "text)")
     p.set_defaults(func=cmd_match)
 
 

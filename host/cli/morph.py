@@ -61,20 +61,20 @@ def register(sub: Any) -> None:
                    help="hit_or_miss: the footprint that must be clear (default: the "
                         "complement of --footprint)")
     p.add_argument("--mask", default=None, metavar="PATH",
-                   help="reconstruct: the mask image (default: %(default)s; required)")
+                   help="reconstruct: the mask image (required for reconstruct; no default)")
     p.add_argument("--metric", default="chessboard",
                    choices=("chessboard", "taxicab", "octagonal"),
                    help="distance metric (default %(default)s)")
     p.add_argument("--threshold", type=int, default=None, metavar="T",
                    help="binary operations: take pixel > T as foreground (default: "
-                        "%(default)s, images must be 0/1 or 0/255)")
+                        "no threshold, images must be 0/1 or 0/255)")
     p.add_argument("--pes", type=pes_count, default=1024, metavar="N",
                    help="number of PEs, a multiple of 8 from 8 to 8192; wider images run "
                         "in strips (default %(default)s)")
     p.add_argument("--stats", action="store_true",
-                   help="print cycles and hardware time (default %(default)s)")
+                   help="print cycles and hardware time (default: not printed)")
     p.add_argument("--json", action="store_true",
-                   help="print the statistics as JSON (default %(default)s)")
+                   help="print the statistics as JSON (default: text)")
     p.set_defaults(func=handler)
 
 

@@ -64,24 +64,28 @@ def register(sub) -> None:
                         "several passes over groups of sources (default: refuse)")
     p.add_argument("--products", metavar="LIST", default=None,
                    help="comma-separated products to compute and print (and draw with "
-                        "--png): " + "; ".join(f"{k}: {v}" for k, v in PRODUCTS.items()))
+                        "--png; default: only the messages and GG(k)): "
+                        + "; ".join(f"{k}: {v}" for k, v in PRODUCTS.items()))
     p.add_argument("--class-bit", type=int, choices=(0, 1), default=None,
-                   help="also print each message encoded, with this class bit")
+                   help="also print each message encoded, with this class bit "
+                        "(default: not encoded)")
     p.add_argument("--format", default="report", metavar="FMT",
                    help="field widths of the encoded messages: 'report' (the 1989 report's "
                         "42 bits: t7,i4,j4,x7,y7,waves4,theta8 + class), 'auto' (wide "
                         "enough for these points, image and horizon) or a list like "
                         "t9,i10,j10 (default: report)")
     p.add_argument("--saturate", action="store_true",
-                   help="with --class-bit: clamp fields that overflow instead of failing")
+                   help="with --class-bit: clamp fields that overflow instead of failing "
+                        "(default: fail)")
     p.add_argument("--json", action="store_true",
                    help="print everything as one JSON document (default: tables)")
     p.add_argument("--png", metavar="OUT.png", default=None,
                    help="draw the points, the GG(k) edges and their midpoints; each product "
-                        "of --products goes to OUT-<product>.png")
+                        "of --products goes to OUT-<product>.png (default: no picture)")
     p.add_argument("--frames", metavar="OUT", default=None,
                    help="the waves spreading, read from the array after every step: an "
-                        "animated GIF (OUT.gif) or a grid of labelled steps (OUT.png)")
+                        "animated GIF (OUT.gif) or a grid of labelled steps (OUT.png) "
+                        "(default: none)")
     p.set_defaults(func=cmd_pond)
 
 

@@ -110,7 +110,7 @@ def _add_program_args(p: argparse.ArgumentParser, traced: bool) -> None:
                            if not traced else ")"))
     p.add_argument("--threshold", type=int, default=None, metavar="T",
                    help="turn grey images given for binary planes into planes: pixel > T "
-                        "(default: %(default)s, inputs must be 0/1 or 0/255)")
+                        "(default: no threshold, inputs must be 0/1 or 0/255)")
     add_include_dir(p)
 
 
@@ -138,18 +138,18 @@ def register(sub: Any) -> None:
                    help="write the .output plane NAME to a .png or .npy file (repeatable; "
                         "default: none)")
     p.add_argument("--stats", action="store_true",
-                   help="print cycles and hardware time (default %(default)s)")
+                   help="print cycles and hardware time (default: not printed)")
     p.add_argument("--json", action="store_true",
-                   help="print the statistics as JSON (default %(default)s)")
+                   help="print the statistics as JSON (default: text)")
     p.add_argument("--trace", metavar="PATH", default=None,
                    help="write one trace line per instruction to PATH (traced executor; "
-                        "default: %(default)s)")
+                        "default: no trace)")
     p.add_argument("--max-trace-bytes", type=count_type(1, 1 << 40),
                    default=DEFAULT_MAX_TRACE_BYTES, metavar="N",
                    help="largest --trace file (default %(default)s bytes)")
     p.add_argument("--profile", action="store_true",
                    help="print the cycles spent on every source line (traced executor; "
-                        "default %(default)s)")
+                        "default: no profile)")
     p.set_defaults(func=cmd_run)
 
     t = sub.add_parser("trace", help="run a program and print one line per instruction",
@@ -158,10 +158,10 @@ def register(sub: Any) -> None:
                                    "wrote).")
     _add_program_args(t, traced=True)
     t.add_argument("--limit", type=count_type(0, MAX_CYCLES_LIMIT), default=None, metavar="N",
-                   help="stop after N instructions (default: %(default)s, no limit)")
+                   help="stop after N instructions (default: no limit)")
     t.add_argument("--json", action="store_true",
                    help='print JSON Lines: {"trace": LINE} per instruction, then '
-                        '{"program": ..., "stats": ...} (default %(default)s)')
+                        '{"program": ..., "stats": ...} (default: text lines)')
     t.set_defaults(func=cmd_trace)
 
     from host.cli.demo import DEMOS
@@ -175,7 +175,7 @@ def register(sub: Any) -> None:
     d.add_argument("--pes", type=pes_count, default=DEFAULT_PES, metavar="N",
                    help="number of PEs (default %(default)s)")
     d.add_argument("--json", action="store_true",
-                   help="print the result as JSON (default %(default)s)")
+                   help="print the result as JSON (default: text)")
     d.set_defaults(func=cmd_demo)
 
 

@@ -15,16 +15,20 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, required=True, help="random seed (the scene is a "
                    "function of it)")
     p.add_argument("-o", "--output", required=True, metavar="SCENE.png", help="image to write")
-    p.add_argument("--truth", metavar="TRUTH.json", help="ground truth to write")
-    p.add_argument("--size", type=int, nargs=2, default=(512, 512), metavar=("ROWS", "COLS"))
+    p.add_argument("--truth", metavar="TRUTH.json", help="ground truth to write "
+                   "(default: not written)")
+    p.add_argument("--size", type=int, nargs=2, default=(512, 512), metavar=("ROWS", "COLS"),
+                   help="scene size (default 512 512)")
     p.add_argument("--objects", type=int, default=None, help="library objects (default 1-4)")
-    p.add_argument("--clutter", type=int, default=None, help="clutter items")
+    p.add_argument("--clutter", type=int, default=None, help="clutter items (default 0-3, "
+                   "10-18 in clutter scenes)")
     p.add_argument("--difficulty", default=None,
                    help="easy, occlusion, look-alikes, clutter, noise or empty (default: "
                         "drawn from the seed)")
     p.add_argument("--library", default="default", help="library name or folder (default "
                    "%(default)s)")
-    p.add_argument("--json", action="store_true", help="print the ground truth as JSON")
+    p.add_argument("--json", action="store_true", help="print the ground truth as "
+                   "JSON (default: a one-line summary)")
     p.set_defaults(func=cmd_scene)
 
 

@@ -29,13 +29,16 @@ def register(sub) -> None:
     p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
     p.add_argument("--batch", type=int, default=16,
                    help="cases per machine run for the batched operations (default 16)")
-    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--json", action="store_true", help="print the report as JSON (default: "
+                   "a table)")
     p.add_argument("--upstream", action="store_true",
                    help="run SciPy's own scipy/ndimage/tests/test_morphology.py with every "
                         "2-D call the project can express also run on the array, and "
-                        "compare (routed, equal, different, refused, not 2-D)")
+                        "compare (routed, equal, different, refused, not 2-D; default: the "
+                        "differential check instead)")
     p.add_argument("--executors", action="store_true",
-                   help="not available: needs a program strategy usable without pytest")
+                   help="not available: needs a program strategy usable without pytest "
+                        "(default: not run)")
     p.set_defaults(func=handler)
 
 
