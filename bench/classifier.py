@@ -361,12 +361,18 @@ def main(argv=None) -> int:
     ap.add_argument("--chain-orders", default="2,3,4", help="chain lengths (default 2,3,4)")
     ap.add_argument("--crowding-seeds", type=int, default=10,
                     help="random seeds of the crowding section (default 10)")
-    ap.add_argument("--lcs-seeds", type=int, default=8)
-    ap.add_argument("--lcs-episodes", type=int, default=40000)
-    ap.add_argument("--seeds", type=int, default=20, help="seeds for seed1 and aorb")
-    ap.add_argument("--disjunctive-seeds", type=int, default=3)
-    ap.add_argument("--no-baselines", action="store_true")
-    ap.add_argument("--json", help="write every figure to this JSON file")
+    ap.add_argument("--lcs-seeds", type=int, default=8,
+                    help="seeds of the lcs section (default %(default)s)")
+    ap.add_argument("--lcs-episodes", type=int, default=40000,
+                    help="training episodes per lcs run (default %(default)s)")
+    ap.add_argument("--seeds", type=int, default=20, help="seeds for seed1 and aorb "
+                    "(default %(default)s)")
+    ap.add_argument("--disjunctive-seeds", type=int, default=3,
+                    help="seeds of the disjunctive section (default %(default)s)")
+    ap.add_argument("--no-baselines", action="store_true",
+                    help="disjunctive: skip the library baselines (default: run them)")
+    ap.add_argument("--json", help="write every figure to this JSON file "
+                    "(default: not written)")
     ap.add_argument("--source", default="array", choices=("array", "reference"),
                     help="Pebble_Pond messages for the image experiments (default array)")
     args = ap.parse_args(argv)

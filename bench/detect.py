@@ -162,7 +162,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed-start", type=int, default=None,
                     help="first seed (default: drawn at random from [10**6, 2**31))")
     ap.add_argument("--methods", default="skeleton,edges,both,orb,akaze,skimage-ransac,"
-                    "template,chamfer", help="comma-separated methods")
+                    "template,chamfer", help="comma-separated methods (default "
+                    "%(default)s)")
     args = ap.parse_args(argv)
     from tqdm import tqdm
 

@@ -128,7 +128,8 @@ def warm_up_seconds() -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer repetitions")
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions (default: 300 "
+                    "per measurement, 10 with --quick)")
     args = ap.parse_args()
     reps = 10 if args.quick else 300
     # a second of emulation first, so that the processor has left any idle clock state

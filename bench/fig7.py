@@ -270,10 +270,14 @@ def summarise(rs):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--trials", type=int, default=200)
-    ap.add_argument("--sweep-trials", type=int, default=50)
-    ap.add_argument("--no-sweep", action="store_true")
-    ap.add_argument("--json", help="write all figures to this JSON file")
+    ap.add_argument("--trials", type=int, default=200,
+                    help="trials per strategy, seeds 0.. (default %(default)s)")
+    ap.add_argument("--sweep-trials", type=int, default=50,
+                    help="trials per sweep row, seeds 10000.. (default %(default)s)")
+    ap.add_argument("--no-sweep", action="store_true",
+                    help="skip the sweeps (default: run them)")
+    ap.add_argument("--json", help="write all figures to this JSON file "
+                    "(default: not written)")
     ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS,
                     help="run only these methods (default all)")
     args = ap.parse_args(argv)

@@ -88,7 +88,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=2000, help="number of cases (default 2000)")
     ap.add_argument("--seed", type=int, default=None, help="random seed (default: drawn, printed)")
-    ap.add_argument("--cli-every", type=int, default=50, help="run every K-th case via the CLI")
+    ap.add_argument("--cli-every", type=int, default=50, help="run every K-th case via the CLI "
+                    "(default %(default)s)")
     args = ap.parse_args(argv)
     seed = args.seed if args.seed is not None else random.SystemRandom().randrange(1 << 32)
     print(f"seed {seed} (rerun with --seed {seed})", flush=True)

@@ -23,7 +23,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--size", type=int, default=512, help="image rows and columns (512)")
+    ap.add_argument("--size", type=int, default=512, help="image rows and columns (default "
+                    "%(default)s)")
     ap.add_argument("--pes", type=int, nargs="+", default=[1024, 512],
                     help="machine sizes (default 1024 512)")
     ap.add_argument("--seed", type=int, default=None, help="image seed (default: random)")

@@ -75,13 +75,18 @@ def drop_in_table() -> int:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pes", type=int, default=512)
-    ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--quick", action="store_true", help="a few operations only")
+    ap.add_argument("--pes", type=int, default=512,
+                    help="PEs of the emulated machine (default %(default)s)")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="timed runs per operation, best taken (default %(default)s)")
+    ap.add_argument("--quick", action="store_true", help="a few operations only (default: "
+                    "all)")
     ap.add_argument("--cycles", action="store_true",
-                    help="print the cycle table of docs/programs.md instead (no timing)")
+                    help="print the cycle table of docs/programs.md instead (no timing; "
+                         "default: time)")
     ap.add_argument("--drop-in", action="store_true",
-                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md)")
+                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md; "
+                         "default: time)")
     args = ap.parse_args(argv)
     if args.cycles:
         return cycle_table(args.pes)

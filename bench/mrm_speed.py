@@ -78,7 +78,8 @@ def main(argv=None) -> int:
                     help="base seed (default: drawn at run time); size M, factor f uses "
                          "seed + 100 M + f")
     ap.add_argument("--positions", action="store_true",
-                    help="drop the attributes (kinds and positions only)")
+                    help="drop the attributes (kinds and positions only; default: "
+                         "keep them)")
     args = ap.parse_args(argv)
     if any(M < 4 or M % 2 for M in args.sizes):
         ap.error("--sizes must be even numbers >= 4")

@@ -133,7 +133,8 @@ def main(argv=None) -> int:
     ap.add_argument("--systems", default="ours,exstracs,xcsf",
                     help="comma-separated systems (default ours,exstracs,xcsf)")
     ap.add_argument("--no-peer-budgets", action="store_true",
-                    help="run the peers at the full budget only (no 99 % search)")
+                    help="run the peers at the full budget only (no 99 %% search; "
+                         "default: search)")
     args = ap.parse_args(argv)
     rng0 = np.random.default_rng()
     seeds = [int(s) for s in rng0.integers(0, 2**31 - 1, args.seeds)]

@@ -173,8 +173,10 @@ def _host_only_jaccards(xy, eu, metric, tau_fn, meet_fn) -> list[float]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer growth points and sets")
-    ap.add_argument("--no-quality", action="store_true", help="skip the GG(k) comparison")
+    ap.add_argument("--quick", action="store_true", help="fewer growth points and sets "
+                    "(default: all)")
+    ap.add_argument("--no-quality", action="store_true", help="skip the GG(k) comparison "
+                    "(default: run it)")
     ap.add_argument("--only", choices=("all", "speed", "euclid", "schedules"), default="all",
                     help="run one section (default: all)")
     ap.add_argument("--seed", type=int, default=None,

@@ -61,7 +61,8 @@ def measure(calls: int) -> dict[str, float]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--before", metavar="DIR", help="another source tree to compare with")
+    ap.add_argument("--before", metavar="DIR", help="another source tree to compare with "
+                    "(default: none, this tree only)")
     ap.add_argument("--calls", type=int, default=50, help="calls to time (default 50)")
     ap.add_argument("--json", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()

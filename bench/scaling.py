@@ -75,7 +75,8 @@ def per_block_seconds(block: int, footprint: str, pes: int, seed: int, repeat: i
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--quick", action="store_true", help="smaller sizes")
+    p.add_argument("--quick", action="store_true", help="smaller sizes (default: the full "
+                   "sizes)")
     p.add_argument("--footprint", default="disk:5", help="default %(default)s")
     p.add_argument("--block", type=int, default=1024, help="block side (default %(default)s)")
     p.add_argument("--seed", type=int, default=None, help="default: random, printed")
