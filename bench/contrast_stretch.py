@@ -42,7 +42,7 @@ def _images(seed: int, n_random: int):
     yield "constant", np.full((64, 64), 7.0)
 
 
-def skimage_a(img, low, high):
+def _skimage_a(img, low, high):
     """``rescale_intensity(..., out_range="uint8")``."""
     from skimage.exposure import rescale_intensity
 
@@ -50,7 +50,7 @@ def skimage_a(img, low, high):
     return rescale_intensity(img.astype(float), in_range=(lo, hi), out_range="uint8")
 
 
-def skimage_b(img, low, high):
+def _skimage_b(img, low, high):
     """``rescale_intensity(..., out_range=(0, 255))``, rounded half up, to uint8."""
     from skimage.exposure import rescale_intensity
 
@@ -95,9 +95,9 @@ def main(argv=None) -> None:
     for name, img in _images(seed, args.random):
         for low, high in PERCENTILES:
             ours = enhance_contrast(img, low, high)
-            a, b = skimage_a(img, low, high), skimage_b(img, low, high)
+            a, b = _skimage_a(img, low, high), _skimage_b(img, low, high)
             t_o = _best(lambda i=img, p=(low, high): enhance_contrast(i, *p), args.repeat)
-            t_b = _best(lambda i=img, p=(low, high): skimage_b(i, *p), args.repeat)
+            t_b = _best(lambda i=img, p=(low, high): _skimage_b(i, *p), args.repeat)
             rows += 1
             exact_b += bool((ours == b).all())
             ratios.append(t_b / t_o)

@@ -46,7 +46,7 @@ def _skeletons(seed: int, n_random: int):
         yield f"scene {s}", skeletonize(threshold(enhance_contrast(img), dark=False))
 
 
-def ours(skel):
+def _ours(skel):
     """(nodes, branch lengths) of the project's raw graph."""
     from host.matching.features import _path_length, skeleton_graph
 
@@ -54,7 +54,7 @@ def ours(skel):
     return len(g.nodes), sorted(_path_length(p) for *_, p in g.branches)
 
 
-def skan_graph(skel, merge: bool):
+def _skan_graph(skel, merge: bool):
     """(nodes, branch lengths) of skan's graph, junction clusters merged or not."""
     from skan import Skeleton
 
@@ -115,12 +115,15 @@ def main(argv=None) -> None:
     ap.add_argument("--seed", type=int, default=None,
                     help="seed of the random skeletons' seeds (default: drawn, printed)")
     args = ap.parse_args(argv)
-    import skan
+    try:
+        import skan
+    except ImportError:
+        raise SystemExit("skeleton_graph.py: needs skan (pip install skan)") from None
 
     seed = args.seed if args.seed is not None else int(np.random.SeedSequence().entropy
                                                        % 2**31)
     print(f"seed {seed}; skan {skan.__version__}")
-    skan_graph(np.eye(8, dtype=bool), True)             # numba compilation, not timed
+    _skan_graph(np.eye(8, dtype=bool), True)             # numba compilation, not timed
     print("| skeleton | pixels | single pixels | ours: nodes / branches | skan: Δnodes / "
           "Δbranches / max Δlength | skan+merge: same | ours ms | skan ms | skan / ours |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -128,9 +131,9 @@ def main(argv=None) -> None:
     total = 0
     ratios = []
     for name, skel in _skeletons(seed, args.random):
-        o, raw, merged = ours(skel), skan_graph(skel, False), skan_graph(skel, True)
-        t_o = _best(lambda s=skel: ours(s), args.repeat)
-        t_s = _best(lambda s=skel: skan_graph(s, False), args.repeat)
+        o, raw, merged = _ours(skel), _skan_graph(skel, False), _skan_graph(skel, True)
+        t_o = _best(lambda s=skel: _ours(s), args.repeat)
+        t_s = _best(lambda s=skel: _skan_graph(s, False), args.repeat)
         ratios.append(t_s / t_o)
         total += 1
         same += (o[0], len(o[1])) == (merged[0], len(merged[1]))
