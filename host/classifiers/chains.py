@@ -35,6 +35,7 @@ import numpy as np
 
 from host.classifiers import checks
 from host.classifiers.messages import CLASS_POSITION, DONT_CARE
+from host.classifiers.poster_search import count_combinations, screen
 from host.classifiers.stream import prepare_images as _prepare
 from host.classifiers.xcs_population import DECIDER, LIT0, Params, Population, word_bits
 from host.errors import UserError
@@ -67,6 +68,9 @@ class ChainConfig:
     mutation_rate: float = 0.04
     dont_care_rate: float = 0.9
     explore: float = 0.5
+    search: str = "joint"
+    joint_limit: int = 2_000_000
+    candidates: int = 64
 
     def check(self) -> None:
         """Raise a UserError naming the first bad field.
@@ -83,6 +87,10 @@ class ChainConfig:
         for name in ("reward", "epsilon0", "nu", "ga_threshold"):
             checks.real(name, getattr(self, name), 0.0, 1e12)
         checks.integer("extensions", self.extensions, 0, 1000)
+        checks.integer("joint_limit", self.joint_limit, 1, 10**9)
+        checks.integer("candidates", self.candidates, 1, 10**6)
+        if self.search not in ("joint", "step"):
+            raise UserError(f"search {self.search!r} is not 'joint' or 'step'")
         for name in ("keep", "promising", "validation", "beta", "alpha", "crossover_rate",
                      "mutation_rate", "dont_care_rate", "explore"):
             checks.real(name, getattr(self, name), 0.0, 1.0)
@@ -120,6 +128,8 @@ class ChainSystem:
         self.pop: Population | None = None
         self._held: list[int] = []
         self._extended = 0
+        self._candidates: list[tuple[int, ...]] = []   # joint search: addresses per step
+        self._next = 0
 
     # --- set-up ----------------------------------------------------------------------------
     def _setup(self, words: list[list[int]]) -> None:
@@ -148,6 +158,36 @@ class ChainSystem:
             self.sources[k] = rng.permutation(np.resize(rng.permutation(pool), c.posters))
         self.current = [0] * self.steps
         self.tried = [{0} for _ in range(self.steps)]
+
+    def _screen(self, words: list[list[int]], labels: list[int], learn_from: list[int]) -> None:
+        """Rank the posting steps' posters jointly (:mod:`host.classifiers.poster_search`)
+        on the images learned from; the best combination posts first."""
+        assert self.sources is not None and self.steps is not None
+        if self.config.search != "joint" or self.steps == 0:
+            return
+        rng = self.rng
+        bits = [np.array([word_bits(words[n][k]) for n in learn_from])
+                for k in range(self.steps + 1)]
+        positions = [rng.permutation(np.unique(self.sources[k])).tolist()
+                     for k in range(self.steps)]
+        last = np.array([words[n][-1] for n in learn_from], dtype=np.uint64)
+        both = int(np.bitwise_or.reduce(last)) & int(np.bitwise_or.reduce(~last))
+        vary = np.flatnonzero(word_bits(both))
+        positions.append(rng.permutation(vary if vary.size else np.arange(CLASS_POSITION))
+                         .tolist())
+        if count_combinations(positions) > self.config.joint_limit:
+            return                     # too many: try one step at a time
+        ranked = screen(bits, np.array([labels[n] for n in learn_from]), positions,
+                        keep=self.config.candidates, limit=self.config.joint_limit)
+        first = {k: {} for k in range(self.steps)}       # position -> its first poster
+        for k in range(self.steps):
+            for a, src in enumerate(self.sources[k].tolist()):
+                first[k].setdefault(src, a)
+        self._candidates = [tuple(first[k][p] for k, p in enumerate(combo[:-1]))
+                            for combo, _ in ranked]
+        self._next = 1
+        self.current = list(self._candidates[0])
+        self.tried = [{a} for a in self.current]
 
     def _tag(self, words: Sequence[int]) -> int:
         assert self.sources is not None
@@ -215,6 +255,12 @@ class ChainSystem:
             self._extended += 1      # the deciders are still learning: more time
             return
         self._extended = 0
+        if self._next < len(self._candidates):
+            self.current = list(self._candidates[self._next])
+            self._next += 1
+            for k, a in enumerate(self.current):
+                self.tried[k].add(a)
+            return
         k = int(np.argmin([len(t) for t in self.tried]))
         untried = [a for a in range(c.posters) if a not in self.tried[k]]
         if not untried:
@@ -262,6 +308,8 @@ class ChainSystem:
                             "training images")
         held = set(self._held)
         learn_from = [n for n in range(len(words)) if n not in held] or list(range(len(words)))
+        if self.episodes == 0 and not self._candidates:
+            self._screen(words, labels, learn_from)
         for e in range(total):
             pool = learn_from if not self.locked else None
             n = (pool[int(self.rng.integers(len(pool)))] if pool is not None
