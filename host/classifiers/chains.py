@@ -130,6 +130,8 @@ class ChainSystem:
         self._extended = 0
         self._candidates: list[tuple[int, ...]] = []   # joint search: addresses per step
         self._next = 0
+        self._last: list[int] = []      # joint search: the last message's position per candidate
+        self.hint: int | None = None     # the last message's position covering specifies
 
     # --- set-up ----------------------------------------------------------------------------
     def _setup(self, words: list[list[int]]) -> None:
@@ -185,7 +187,9 @@ class ChainSystem:
                 first[k].setdefault(src, a)
         self._candidates = [tuple(first[k][p] for k, p in enumerate(combo[:-1]))
                             for combo, _ in ranked]
+        self._last = [int(combo[-1]) for combo, _ in ranked]
         self._next = 1
+        self.hint = self._last[0]
         self.current = list(self._candidates[0])
         self.tried = [{a} for a in self.current]
 
@@ -209,6 +213,8 @@ class ChainSystem:
                 if a not in present:
                     env = np.where(self.rng.random(CLASS_POSITION) < c.dont_care_rate,
                                    DONT_CARE, word_bits(word)).astype(np.int8)
+                    if self.hint is not None:       # the screen's position of the last message
+                        env[self.hint] = word_bits(word)[self.hint]
                     T = pop.prm.tag_bits
                     tbits = ((tag >> np.arange(T - 1, -1, -1)) & 1).astype(np.int8)
                     pop.insert(env, tbits, DECIDER, a, np.full(T, LIT0, np.int16),
@@ -238,12 +244,28 @@ class ChainSystem:
                 pop.genetic_step(A, word_bits(word), tbits, float(self.episodes))
         return int(choice)
 
+    def period(self) -> int:
+        """Episodes between two judgements of the posters: ``patience``, and under the joint
+        search ``patience * 2 ** (steps - 1)`` (the deciders have ``2 ** steps`` cells of tag
+        and last bit to learn; the screen's candidates are all good on the training images,
+        so switching early throws the deciders' learning away).
+
+        Examples
+        --------
+        >>> ChainSystem().period()
+        400
+        """
+        c = self.config
+        if c.search != "joint" or not self.steps:
+            return c.patience
+        return c.patience * 2 ** (self.steps - 1)
+
     def _maybe_switch(self, words: list[list[int]], labels: list[int]) -> None:
         """After ``patience`` episodes with the current posters: keep them for good if the
         validation images are classified right at ``keep``, else try a new poster (of the
         step whose poster has been tried least)."""
         c = self.config
-        if self.locked or self.episodes % c.patience:
+        if self.locked or self.episodes % self.period():
             return
         held = self._held or list(range(len(words)))
         right = float(np.mean([self._decide(words[n], None, False) == labels[n]
@@ -257,10 +279,12 @@ class ChainSystem:
         self._extended = 0
         if self._next < len(self._candidates):
             self.current = list(self._candidates[self._next])
+            self.hint = self._last[self._next]
             self._next += 1
             for k, a in enumerate(self.current):
                 self.tried[k].add(a)
             return
+        self.hint = None
         k = int(np.argmin([len(t) for t in self.tried]))
         untried = [a for a in range(c.posters) if a not in self.tried[k]]
         if not untried:
