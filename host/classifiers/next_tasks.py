@@ -71,7 +71,7 @@ def order_before(n_per_class: int, *, seed: int = 0) -> ImageClasses:
 
 
 def lattice_or_random(n_per_class: int, *, seed: int = 0) -> ImageClasses:
-    """Class 1: a square lattice (4x4 or 5x5 points, spacing 5 to 8, random offset) in a
+    """Class 1: a square lattice (3x3 or 4x4 points (the message fields i and j hold 16 ids), spacing 5 to 8, random offset) in a
     64x64 image; class 0: as many points drawn uniformly (distinct).
 
     Parameters
@@ -94,7 +94,7 @@ def lattice_or_random(n_per_class: int, *, seed: int = 0) -> ImageClasses:
     pts, labels, crit = [], [], []
     for cls in (1, 0):
         for _ in range(n):
-            m, d = int(rng.integers(4, 6)), int(rng.integers(5, 9))
+            m, d = int(rng.integers(3, 5)), int(rng.integers(5, 9))
             x0 = int(rng.integers(1, 64 - (m - 1) * d))
             y0 = int(rng.integers(1, 64 - (m - 1) * d))
             if cls:

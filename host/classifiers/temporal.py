@@ -99,8 +99,8 @@ class TemporalCondition:
     --------
     >>> v, h = field_form(theta=0), field_form(theta=90)
     >>> c = TemporalCondition("before", v, h, name="V before H")
-    >>> msgs = ["0000001" + "0" * 27 + "00000000" + "0",
-    ...         "0000011" + "0" * 27 + "01011010" + "0"]
+    >>> msgs = ["0000001" + "0" * 26 + "00000000" + "0",
+    ...         "0000011" + "0" * 26 + "01011010" + "0"]
     >>> c.holds(msgs), c.holds(msgs[::-1])
     (True, False)
     >>> TemporalCondition("window", v, orders=(1, 1), steps=(1, 2)).holds(msgs)
@@ -142,6 +142,8 @@ class TemporalCondition:
         False
         """
         t_sl = field_slices()["t"]
+        if any(len(m) != CLASS_POSITION + 1 for m in messages):
+            raise UserError("temporal conditions read 42-character messages")
         first_a = None
         for k, m in enumerate(messages, start=1):
             t = int(m[t_sl], 2)
@@ -223,7 +225,7 @@ class TemporalClassifier:
     Examples
     --------
     >>> v, h = field_form(theta=0), field_form(theta=90)
-    >>> m_v, m_h = "0000001" + "0" * 35, "0000011" + "0" * 27 + "01011010" + "0"
+    >>> m_v, m_h = "0000001" + "0" * 35, "0000011" + "0" * 26 + "01011010" + "0"
     >>> imgs = [[m_v, m_h], [m_h[:-1] + "1", m_v[:-1] + "1"]] * 10
     >>> tc = TemporalClassifier(condition_bank({"V": v, "H": h}, orders=1), seed=0)
     >>> tc.fit(imgs, instances=2000).accuracy(imgs)

@@ -260,6 +260,30 @@ class XCS:
                 out[n] = max(sorted(pa), key=lambda a: (pa[a], -a))
         return out
 
+    def predictions(self, X: np.ndarray) -> np.ndarray:
+        """The fitness-weighted prediction of each class for every row (NaN where no
+        classifier of that class matches).
+
+        Parameters
+        ----------
+        X : (n, k) array of 0/1, k <= 41
+
+        Returns
+        -------
+        (n, 2) float array
+
+        Examples
+        --------
+        >>> XCS(XCSConfig(population=20)).predictions(np.zeros((1, 3), int)).tolist()
+        [[nan, nan]]
+        """
+        out = np.full((len(X), 2), np.nan)
+        for n, w in enumerate(pack_rows(X)):
+            M, acts = self._match(int(w), False)
+            for a, v in self._predict(M, acts).items():
+                out[n, a] = v
+        return out
+
     def score(self, X: np.ndarray, y: np.ndarray) -> float:
         """Fraction of rows whose class :meth:`predict` gets right.
 
