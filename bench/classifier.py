@@ -17,6 +17,13 @@ Sections (all by default; pick with --only):
   against one GA population per message order, held-out accuracy over seeds.
 - ``chains``: the default ``ClassifierSystem()`` on conjunctions of 2, 3 and 4 orders over
   seeds drawn at random at run time (printed), every run reported.
+- ``next``: the 1989 report's next steps, each against the per-order GA (or the weighted
+  vote) on the same images, over seeds drawn at random at run time (printed): temporal
+  rules (host.classifiers.temporal) on ``order_before``; the second-level population
+  (host.classifiers.hierarchy) against the weighted vote on the conjunctions "and" and
+  "equal" and on triangles; triggering classifiers (host.classifiers.triggering) on
+  ``lattice_or_random``; the monitor's derived messages (host.classifiers.monitor) on the
+  conjunction "equal" and on triangles.
 - ``crowding``: crowding off / on (the report's pool) / on among accurate members, on the
   six-message task and on "A or B", over seeds drawn at random at run time.
 
@@ -295,6 +302,76 @@ def bench_chains(seeds: int, episodes: int, orders: list[int]) -> dict:
     return out
 
 
+#: The per-order GA of the next-steps section (as the conjunction experiment's).
+PER_ORDER = dict(population=200, generations=300, dont_care_rate=0.6, record_every=100)
+
+
+def _pair_sets(make, seed: int, n_train: int = 100, n_test: int = 100):
+    tr_c, te_c = make(n_train, seed % 100003), make(n_test, seed % 100003 + 1)
+    return (tr_c, pc.messages_for_images(tr_c, source=SOURCE),
+            te_c, pc.messages_for_images(te_c, source=SOURCE))
+
+
+def _next_one(seed: int) -> dict:
+    """Every next step on one seed: {row: held-out accuracy}."""
+    from host.classifiers.hierarchy import SecondLevel
+    from host.classifiers.monitor import Monitor
+    from host.classifiers.next_tasks import lattice_or_random, order_before
+    from host.classifiers.temporal import TemporalClassifier, condition_bank, field_form
+    from host.classifiers.triggering import TriggeredSystem
+    from host.pebble_pond import decode, triggers
+
+    r: dict = {}
+    tr_c, tr, te_c, te = _pair_sets(lambda n, s: order_before(n, seed=s), seed)
+    forms = {"V": field_form(theta=0), "H": field_form(theta=90),
+             "D45": field_form(theta=45), "D135": field_form(theta=135)}
+    tc = TemporalClassifier(condition_bank(forms, orders=4), seed=seed).fit(tr, instances=5000)
+    r["a temporal rules"] = tc.accuracy(te, te_c.labels)
+    r["a per-order GA"] = clf.evolve_orders(tr, seed=seed, **PER_ORDER).accuracy(te, te_c.labels)
+    for name, make, orders in (
+            ("and", lambda n, s: pc.conjunction_of_orders(n, kind="and", seed=s), 2),
+            ("equal", lambda n, s: pc.conjunction_of_orders(n, seed=s), 2),
+            ("triangles", lambda n, s: pc.triangles(n, seed=s), 3)):
+        tr_c, tr, te_c, te = _pair_sets(make, seed)
+        sl = SecondLevel(seed=seed).fit(tr, labels=tr_c.labels, orders=orders, **PER_ORDER)
+        r[f"b {name}: second level"] = sl.accuracy(te, te_c.labels)
+        r[f"b {name}: weighted vote"] = sl.vote_accuracy(te, te_c.labels)
+        if name != "and":
+            mon = Monitor("consecutive" if name == "equal" else "shared")
+            po = clf.evolve_orders(mon.derive_images(tr), seed=seed, **PER_ORDER)
+            r[f"d {name}: GA on {mon.combine} derived"] = po.accuracy(
+                mon.derive_images(te), te_c.labels)
+            r[f"d {name}: GA on messages"] = sl.vote_accuracy(te, te_c.labels)
+    tr_c, tr, te_c, te = _pair_sets(lambda n, s: lattice_or_random(n, seed=s), seed)
+    r["c triggered classifiers"] = TriggeredSystem(seed=seed).fit(tr, instances=5000).accuracy(
+        te, te_c.labels)
+    lat = [any(g.kind == "lattice" for g in triggers([decode(x)[0] for x in m])) for m in te]
+    r["c 'a lattice trigger fires'"] = float(np.mean(np.array(lat) == te_c.labels))
+    r["c per-order GA (3 orders)"] = clf.evolve_orders(tr, orders=3, seed=seed,
+                                                       **PER_ORDER).accuracy(te, te_c.labels)
+    return r
+
+
+def bench_next(seeds: int) -> dict:
+    """The report's next steps over seeds drawn now; every run printed, then a summary."""
+    drawn = _random_seeds(seeds)
+    say(f"## next steps: 100 training and 100 held-out images per class; seeds drawn now: "
+        f"{drawn}")
+    runs = []
+    for seed in drawn:
+        t = time.perf_counter()
+        r = _next_one(seed)
+        runs.append({"seed": seed, **r})
+        say(f"  seed {seed} ({time.perf_counter() - t:.0f} s): "
+            + "; ".join(f"{k} {v:.3f}" for k, v in r.items()))
+    say("  row: min / median / max held-out accuracy over the seeds")
+    for k in runs[0]:
+        if k != "seed":
+            v = np.array([run[k] for run in runs])
+            say(f"    {k:<40} {v.min():.3f} / {np.median(v):.3f} / {v.max():.3f}")
+    return {"runs": runs}
+
+
 def bench_crowding(seeds: int) -> dict:
     """Crowding off, on with the report's pool, and on among accurate members only, on the
     single-species six-message task and the two-species 'A or B' (the report's GA, no
@@ -352,13 +429,16 @@ def bench_source() -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", default="speed,seed1,aorb,disjunctive,lcs,source,chains,crowding",
+    ap.add_argument("--only",
+                    default="speed,seed1,aorb,disjunctive,lcs,source,chains,next,crowding",
                     help="sections (default all)")
     ap.add_argument("--chain-seeds", type=int, default=20,
                     help="random seeds per chain length (default 20)")
     ap.add_argument("--chain-episodes", type=int, default=10000,
                     help="episodes of each chains run (default 10000)")
     ap.add_argument("--chain-orders", default="2,3,4", help="chain lengths (default 2,3,4)")
+    ap.add_argument("--next-seeds", type=int, default=10,
+                    help="random seeds of the next-steps section (default 10)")
     ap.add_argument("--crowding-seeds", type=int, default=10,
                     help="random seeds of the crowding section (default 10)")
     ap.add_argument("--lcs-seeds", type=int, default=8)
@@ -390,6 +470,8 @@ def main(argv=None) -> int:
     if "chains" in which:
         res["chains"] = bench_chains(args.chain_seeds, args.chain_episodes,
                                      [int(o) for o in args.chain_orders.split(",")])
+    if "next" in which:
+        res["next"] = bench_next(args.next_seeds)
     if "crowding" in which:
         res["crowding"] = bench_crowding(args.crowding_seeds)
     if args.json:

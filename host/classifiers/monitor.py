@@ -18,8 +18,9 @@ A derived message's fields:
     t = the later message's t,  i, j = the two messages' arrival orders (at most 15),
     x = the difference of their t (at most 127),  y = 0,
     waves = 1 if they share a source else 0,
-    theta = the angle between their edges, 0..90 degrees (their theta fields' difference
-    folded: 0 is parallel, 90 perpendicular),  class = the image's class.
+    theta = the angle from the first edge to the second, (theta2 - theta1) mod 180
+    (0: parallel, 90: perpendicular; a mirror image gives 180 minus it),
+    class = the image's class.
 
 The angle between two edges does not depend on where the edges are, or on how the image
 is turned: a form of the pair that no single message has.  Measured in
@@ -38,8 +39,7 @@ COMBINATIONS = ("consecutive", "shared")
 
 
 def _angle(a: int, b: int) -> int:
-    d = abs(a - b) % 180
-    return min(d, 180 - d)
+    return (b - a) % 180
 
 
 def derived_message(first: str, second: str, k1: int, k2: int) -> str:

@@ -71,8 +71,9 @@ def order_before(n_per_class: int, *, seed: int = 0) -> ImageClasses:
 
 
 def lattice_or_random(n_per_class: int, *, seed: int = 0) -> ImageClasses:
-    """Class 1: a square lattice (3x3 or 4x4 points (the message fields i and j hold 16 ids), spacing 5 to 8, random offset) in a
-    64x64 image; class 0: as many points drawn uniformly (distinct).
+    """Class 1: a square lattice (3x3 or 4x4 points, spacing 5 to 8, random offset) in a
+    64x64 image; class 0: as many points drawn uniformly (distinct).  (At most 16 points:
+    the message fields i and j hold 16 ids.)
 
     Parameters
     ----------

@@ -118,7 +118,7 @@ def screen(bits: Sequence[np.ndarray], labels: np.ndarray,
         for a in range(Va):
             head_sel = tuple(head_pos[k][c] for k, c in enumerate(combo))
             if n >= 2:
-                full = head_sel + (pos[-2][a], pos[-1][int(best_b[a])])
+                full = (*head_sel, pos[-2][a], pos[-1][int(best_b[a])])
             else:
                 full = (pos[-1][int(best_b[a])],)
             found.append((float(purity[a, best_b[a]]), full))

@@ -63,8 +63,8 @@ def triggered_word(trig: Trigger, m: Message) -> list[int]:
     (35, [1, 0])
     """
     strong = trig.count >= 2 * trig.threshold
-    return ([int(trig.kind == "lattice"), int(strong)] + _bits(m.t, 7) + _bits(m.x, 7)
-            + _bits(m.y, 7) + _bits(m.waves, 4) + _bits(m.theta, 8))
+    return [int(trig.kind == "lattice"), int(strong), *_bits(m.t, 7), *_bits(m.x, 7),
+            *_bits(m.y, 7), *_bits(m.waves, 4), *_bits(m.theta, 8)]
 
 
 def triggered_messages(messages: Sequence[str], *, about: int = 8) -> np.ndarray:
