@@ -327,7 +327,8 @@ def _next_one(seed: int) -> dict:
              "D45": field_form(theta=45), "D135": field_form(theta=135)}
     tc = TemporalClassifier(condition_bank(forms, orders=4), seed=seed).fit(tr, instances=5000)
     r["a temporal rules"] = tc.accuracy(te, te_c.labels)
-    r["a per-order GA"] = clf.evolve_orders(tr, seed=seed, **PER_ORDER).accuracy(te, te_c.labels)
+    r["a per-order GA"] = clf.evolve_orders(tr, orders=2, seed=seed, **PER_ORDER).accuracy(
+        te, te_c.labels)        # every image has V and H; orders 3, 4 only some
     for name, make, orders in (
             ("and", lambda n, s: pc.conjunction_of_orders(n, kind="and", seed=s), 2),
             ("equal", lambda n, s: pc.conjunction_of_orders(n, seed=s), 2),

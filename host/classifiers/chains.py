@@ -213,7 +213,8 @@ class ChainSystem:
                 if a not in present:
                     env = np.where(self.rng.random(CLASS_POSITION) < c.dont_care_rate,
                                    DONT_CARE, word_bits(word)).astype(np.int8)
-                    if self.hint is not None:       # the screen's position of the last message
+                    if self.hint is not None:   # only the screen's position of the last message
+                        env[:] = DONT_CARE
                         env[self.hint] = word_bits(word)[self.hint]
                     T = pop.prm.tag_bits
                     tbits = ((tag >> np.arange(T - 1, -1, -1)) & 1).astype(np.int8)
