@@ -181,7 +181,8 @@ class ChainSystem:
             return                     # too many: try one step at a time
         ranked = screen(bits, np.array([labels[n] for n in learn_from]), positions,
                         keep=self.config.candidates, limit=self.config.joint_limit)
-        first = {k: {} for k in range(self.steps)}       # position -> its first poster
+        # each position -> its first poster
+        first: dict[int, dict[int, int]] = {k: {} for k in range(self.steps)}
         for k in range(self.steps):
             for a, src in enumerate(self.sources[k].tolist()):
                 first[k].setdefault(src, a)
