@@ -11,6 +11,15 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
   and the tag: accuracy-based, so a decider that reads an informative tag and the right
   bit of the last message becomes accurate, and one that reads nothing stays at half
   the reward with a large error.
+- **Which posters to try first** (``search="joint"``, the default): before any episode,
+  :mod:`host.classifiers.poster_search` scores every combination of one varying position
+  per message (the posting steps' and the last message's) by the class purity of the
+  training images grouped by those bits, and the posters passing the best combinations'
+  positions are tried in that order, all steps at once; covering then specifies only the
+  combination's position of the last message.  A chain of three or four steps is the
+  parity of one bit a message, which no single step's poster reveals: trying the steps
+  one at a time (``search="step"``, the earlier default, and the fallback when there
+  are more than ``joint_limit`` combinations) found it in 2 of 3 and 0 of 3 runs.
 - **Which posters post** is learned by trial with patience: the current posters post for
   ``patience`` episodes; when the system classifies a validation share (``validation``)
   of the training images, set aside and never learned from while posters are being
@@ -19,7 +28,8 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
   image is used from then on.  A poster at ``promising`` or better gets up to
   ``extensions`` more periods first (its deciders may still be learning).  (Judged on
   the images it learns from, a poster that carries nothing was sometimes kept: the
-  deciders had memorised the images.)  A poster passing an
+  deciders had memorised the images.)  Under the joint search the period is
+  ``patience * 2 ** (steps - 1)`` (:meth:`ChainSystem.period`).  A poster passing an
   uninformative bit cannot be made good by the deciders, so no credit is wasted on it.
 
 Deterministic for a seed.  ``docs/classifier.md`` measures it against the bucket brigade.
