@@ -392,7 +392,7 @@ class ChainSystem:
 
         Examples
         --------
-        >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=1).chain()[0][:17]
+        >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=1).chain()[0][:15]
         'step 1: address 0'
         """
         assert self.sources is not None
