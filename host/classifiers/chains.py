@@ -393,7 +393,7 @@ class ChainSystem:
         Examples
         --------
         >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=1).chain()[0][:15]
-        'step 1: address 0'
+        'step 1: address'
         """
         assert self.sources is not None
         return [f"step {k + 1}: address {a} passes bit {int(self.sources[k, a])}"
