@@ -60,13 +60,14 @@ def _run(orders: int, seed: int) -> float:
 def test_chains_of_three_and_four_steps_form_on_a_seed_drawn_now(orders):
     # A run fails (1) when the screen's best combination does not carry the class: with
     # 160 training images in 2^orders cells, a combination missing one step's bit scores
-    # near 0.6 and a spurious perfect one has probability below 2^-100, and every varying
+    # near 0.6, a spurious perfect one has probability below 2^-100, and every varying
     # position has a poster (32 posters >= 28 positions), so this does not happen; or (2)
-    # when the deciders do not reach 95 % held out in 10000 episodes.  Measured (2) on
-    # seeds drawn at random (docs/classifier.md): 0 failures in 20 runs at three orders
-    # and in 20 at four, so p < 14 % at 95 % confidence by measurement alone; the runs'
-    # median is 1.000, and the worst 0.98 (four orders).  One run per order keeps this
-    # test under half a minute.
+    # when the deciders do not reach 95 % held out in 10000 episodes.  Measured on seeds
+    # drawn at random (docs/classifier.md): 20 of 20 runs at three orders and 20 of 20 at
+    # four (worst 0.995), and 20 of 20 at two: 0 failures in 60 runs bounds the failure
+    # rate below 5 % at 95 % confidence by measurement alone (the margins, 0.995 and
+    # above against 0.95, say far less).  One run per order keeps each test under half a
+    # minute.
     seed = int(np.random.default_rng().integers(0, 2**31 - 1))
     print("seed", seed)
     acc = _run(orders, seed)

@@ -75,8 +75,8 @@ def test_bad_temporal_conditions_are_user_errors(make, text):
 
 
 def test_temporal_rules_learn_which_form_arrived_first():
-    # measured in docs/classifier.md: 1.000 held out in every seed drawn; here one fixed,
-    # small slice (50 images a class), with the bound at 0.95
+    # measured in docs/classifier.md: 1.000 held out in 9 of 10 seeds drawn, 0.990 in the
+    # other; here one fixed, small slice (50 images a class), with the bound at 0.95
     tr_c, te_c = order_before(50, seed=11), order_before(50, seed=12)
     tr = pc.messages_for_images(tr_c, source="reference")
     te = pc.messages_for_images(te_c, source="reference")
