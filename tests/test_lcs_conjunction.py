@@ -127,6 +127,9 @@ def test_the_default_system_forms_the_chain_on_three_seeds_drawn_now():
     # (docs/classifier.md); computed p <= 0.7 % (0.82 ** 25, the bound before the sources
     # were spread; about 0.1 % now).  At p = 0.7 % two failures of three have probability
     # 3 p^2 = 0.015 %, so asserting at least 2 of 3 holds with > 99.9 % probability.
+    # With the joint poster search (the default now) a run fails only when its deciders
+    # do not learn: 0 failures in 60 runs (docs/classifier.md), p < 5 % at 95 %
+    # confidence, two of three below 0.75 %.
     seeds = [int(s) for s in np.random.default_rng().integers(0, 2**31 - 1, 3)]
     print("seeds", seeds)
     ok = []
