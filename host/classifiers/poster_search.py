@@ -125,6 +125,13 @@ def screen(bits: Sequence[np.ndarray], labels: np.ndarray,
         if len(found) > 8 * keep:
             found.sort(key=lambda f: -f[0])
             del found[keep:]
+    return _best_distinct(found, keep)
+
+
+def _best_distinct(found: list[tuple[float, tuple[int, ...]]],
+                   keep: int) -> list[tuple[tuple[int, ...], float]]:
+    """The ``keep`` best (purity, positions), distinct in all but the last position, best
+    first (a stable sort: ties keep their order)."""
     found.sort(key=lambda f: -f[0])
     seen: set[tuple[int, ...]] = set()
     out = []
