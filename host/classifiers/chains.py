@@ -14,12 +14,13 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
 - **Which posters to try first** (``search="joint"``, the default): before any episode,
   :mod:`host.classifiers.poster_search` scores every combination of one varying position
   per message (the posting steps' and the last message's) by the class purity of the
-  training images grouped by those bits, and the posters passing the best combinations'
-  positions are tried in that order, all steps at once; covering then specifies only the
-  combination's position of the last message.  A chain of three or four steps is the
-  parity of one bit a message, which no single step's poster reveals: trying the steps
-  one at a time (``search="step"``, the earlier default, and the fallback when there
-  are more than ``joint_limit`` combinations) found it in 2 of 3 and 0 of 3 runs.
+  training images grouped by those bits, and the posters passing the best
+  ``candidates`` (64) combinations' positions are tried in that order, all steps at
+  once; covering then specifies only the combination's position of the last message.
+  A chain of three or four steps is the parity of one bit a message, which no single
+  step's poster reveals: trying the steps one at a time (``search="step"``, the earlier
+  default, and the fallback when there are more than ``joint_limit`` combinations)
+  found it in 2 of 3 and 0 of 3 runs.
 - **Which posters post** is learned by trial with patience: the current posters post for
   ``patience`` episodes; when the system classifies a validation share (``validation``)
   of the training images, set aside and never learned from while posters are being
