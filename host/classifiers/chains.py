@@ -11,6 +11,16 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
   and the tag: accuracy-based, so a decider that reads an informative tag and the right
   bit of the last message becomes accurate, and one that reads nothing stays at half
   the reward with a large error.
+- **Which posters to try first** (``search="joint"``, the default): before any episode,
+  :mod:`host.classifiers.poster_search` scores every combination of one varying position
+  per message (the posting steps' and the last message's) by the class purity of the
+  training images grouped by those bits, and the posters passing the best
+  ``candidates`` (64) combinations' positions are tried in that order, all steps at
+  once; covering then specifies only the combination's position of the last message.
+  A chain of three or four steps is the parity of one bit a message, which no single
+  step's poster reveals: trying the steps one at a time (``search="step"``, the earlier
+  default, and the fallback when there are more than ``joint_limit`` combinations)
+  found it in 2 of 3 and 0 of 3 runs.
 - **Which posters post** is learned by trial with patience: the current posters post for
   ``patience`` episodes; when the system classifies a validation share (``validation``)
   of the training images, set aside and never learned from while posters are being
@@ -19,7 +29,8 @@ The learning is split where the bucket brigade (:mod:`host.classifiers.lcs`) mix
   image is used from then on.  A poster at ``promising`` or better gets up to
   ``extensions`` more periods first (its deciders may still be learning).  (Judged on
   the images it learns from, a poster that carries nothing was sometimes kept: the
-  deciders had memorised the images.)  A poster passing an
+  deciders had memorised the images.)  Under the joint search the period is
+  ``patience * 2 ** (steps - 1)`` (:meth:`ChainSystem.period`).  A poster passing an
   uninformative bit cannot be made good by the deciders, so no credit is wasted on it.
 
 Deterministic for a seed.  ``docs/classifier.md`` measures it against the bucket brigade.
@@ -35,6 +46,7 @@ import numpy as np
 
 from host.classifiers import checks
 from host.classifiers.messages import CLASS_POSITION, DONT_CARE
+from host.classifiers.poster_search import count_combinations, screen
 from host.classifiers.stream import prepare_images as _prepare
 from host.classifiers.xcs_population import DECIDER, LIT0, Params, Population, word_bits
 from host.errors import UserError
@@ -67,6 +79,9 @@ class ChainConfig:
     mutation_rate: float = 0.04
     dont_care_rate: float = 0.9
     explore: float = 0.5
+    search: str = "joint"
+    joint_limit: int = 2_000_000
+    candidates: int = 64
 
     def check(self) -> None:
         """Raise a UserError naming the first bad field.
@@ -83,6 +98,10 @@ class ChainConfig:
         for name in ("reward", "epsilon0", "nu", "ga_threshold"):
             checks.real(name, getattr(self, name), 0.0, 1e12)
         checks.integer("extensions", self.extensions, 0, 1000)
+        checks.integer("joint_limit", self.joint_limit, 1, 10**9)
+        checks.integer("candidates", self.candidates, 1, 10**6)
+        if self.search not in ("joint", "step"):
+            raise UserError(f"search {self.search!r} is not 'joint' or 'step'")
         for name in ("keep", "promising", "validation", "beta", "alpha", "crossover_rate",
                      "mutation_rate", "dont_care_rate", "explore"):
             checks.real(name, getattr(self, name), 0.0, 1.0)
@@ -120,6 +139,10 @@ class ChainSystem:
         self.pop: Population | None = None
         self._held: list[int] = []
         self._extended = 0
+        self._candidates: list[tuple[int, ...]] = []   # joint search: addresses per step
+        self._next = 0
+        self._last: list[int] = []      # joint search: the last message's position per candidate
+        self.hint: int | None = None     # the last message's position covering specifies
 
     # --- set-up ----------------------------------------------------------------------------
     def _setup(self, words: list[list[int]]) -> None:
@@ -149,6 +172,39 @@ class ChainSystem:
         self.current = [0] * self.steps
         self.tried = [{0} for _ in range(self.steps)]
 
+    def _screen(self, words: list[list[int]], labels: list[int], learn_from: list[int]) -> None:
+        """Rank the posting steps' posters jointly (:mod:`host.classifiers.poster_search`)
+        on the images learned from; the best combination posts first."""
+        assert self.sources is not None and self.steps is not None
+        if self.config.search != "joint" or self.steps == 0:
+            return
+        rng = self.rng
+        bits = [np.array([word_bits(words[n][k]) for n in learn_from])
+                for k in range(self.steps + 1)]
+        positions = [rng.permutation(np.unique(self.sources[k])).tolist()
+                     for k in range(self.steps)]
+        last = np.array([words[n][-1] for n in learn_from], dtype=np.uint64)
+        both = int(np.bitwise_or.reduce(last)) & int(np.bitwise_or.reduce(~last))
+        vary = np.flatnonzero(word_bits(both))
+        positions.append(rng.permutation(vary if vary.size else np.arange(CLASS_POSITION))
+                         .tolist())
+        if count_combinations(positions) > self.config.joint_limit:
+            return                     # too many: try one step at a time
+        ranked = screen(bits, np.array([labels[n] for n in learn_from]), positions,
+                        keep=self.config.candidates, limit=self.config.joint_limit)
+        # each position -> its first poster
+        first: dict[int, dict[int, int]] = {k: {} for k in range(self.steps)}
+        for k in range(self.steps):
+            for a, src in enumerate(self.sources[k].tolist()):
+                first[k].setdefault(src, a)
+        self._candidates = [tuple(first[k][p] for k, p in enumerate(combo[:-1]))
+                            for combo, _ in ranked]
+        self._last = [int(combo[-1]) for combo, _ in ranked]
+        self._next = 1
+        self.hint = self._last[0]
+        self.current = list(self._candidates[0])
+        self.tried = [{a} for a in self.current]
+
     def _tag(self, words: Sequence[int]) -> int:
         assert self.sources is not None
         tag = 0
@@ -169,6 +225,9 @@ class ChainSystem:
                 if a not in present:
                     env = np.where(self.rng.random(CLASS_POSITION) < c.dont_care_rate,
                                    DONT_CARE, word_bits(word)).astype(np.int8)
+                    if self.hint is not None:   # only the screen's position of the last message
+                        env[:] = DONT_CARE
+                        env[self.hint] = word_bits(word)[self.hint]
                     T = pop.prm.tag_bits
                     tbits = ((tag >> np.arange(T - 1, -1, -1)) & 1).astype(np.int8)
                     pop.insert(env, tbits, DECIDER, a, np.full(T, LIT0, np.int16),
@@ -198,12 +257,28 @@ class ChainSystem:
                 pop.genetic_step(A, word_bits(word), tbits, float(self.episodes))
         return int(choice)
 
+    def period(self) -> int:
+        """Episodes between two judgements of the posters: ``patience``, and under the joint
+        search ``patience * 2 ** (steps - 1)`` (the deciders have ``2 ** steps`` cells of tag
+        and last bit to learn; the screen's candidates are all good on the training images,
+        so switching early throws the deciders' learning away).
+
+        Examples
+        --------
+        >>> ChainSystem().period()
+        400
+        """
+        c = self.config
+        if c.search != "joint" or not self.steps:
+            return c.patience
+        return c.patience * 2 ** (self.steps - 1)
+
     def _maybe_switch(self, words: list[list[int]], labels: list[int]) -> None:
         """After ``patience`` episodes with the current posters: keep them for good if the
         validation images are classified right at ``keep``, else try a new poster (of the
         step whose poster has been tried least)."""
         c = self.config
-        if self.locked or self.episodes % c.patience:
+        if self.locked or self.episodes % self.period():
             return
         held = self._held or list(range(len(words)))
         right = float(np.mean([self._decide(words[n], None, False) == labels[n]
@@ -215,6 +290,14 @@ class ChainSystem:
             self._extended += 1      # the deciders are still learning: more time
             return
         self._extended = 0
+        if self._next < len(self._candidates):
+            self.current = list(self._candidates[self._next])
+            self.hint = self._last[self._next]
+            self._next += 1
+            for k, a in enumerate(self.current):
+                self.tried[k].add(a)
+            return
+        self.hint = None
         k = int(np.argmin([len(t) for t in self.tried]))
         untried = [a for a in range(c.posters) if a not in self.tried[k]]
         if not untried:
@@ -262,6 +345,8 @@ class ChainSystem:
                             "training images")
         held = set(self._held)
         learn_from = [n for n in range(len(words)) if n not in held] or list(range(len(words)))
+        if self.episodes == 0 and not self._candidates:
+            self._screen(words, labels, learn_from)
         for e in range(total):
             pool = learn_from if not self.locked else None
             n = (pool[int(self.rng.integers(len(pool)))] if pool is not None
@@ -308,8 +393,8 @@ class ChainSystem:
 
         Examples
         --------
-        >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=1).chain()[0][:17]
-        'step 1: address 0'
+        >>> ChainSystem().train([["0" * 42, "0" * 42]], episodes=1).chain()[0][:15]
+        'step 1: address'
         """
         assert self.sources is not None
         return [f"step {k + 1}: address {a} passes bit {int(self.sources[k, a])}"
