@@ -29,6 +29,8 @@ from host.errors import UserError
 from host.morphology.binary_programs import offsets_program
 from host.morphology.footprints import MAX_SIZE
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
+from host.morphology import stacks_ops
+from host.morphology.stacks import is_stack
 
 CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
 #: SciPy's grey modes -> NumPy's pad modes (SciPy's 'reflect' repeats the edge pixel)
@@ -127,6 +129,9 @@ def _put(result: np.ndarray, output):
 # --- binary ----------------------------------------------------------------------------------
 def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, pes):
     """Iterate one masked step of ``op`` on the array; returns (result, stats, iterations)."""
+    if is_stack(image):
+        return stacks_ops.binary_iterate(op, image, struct, iterations, mask, border_value,
+                                         origin, pes)
     pes = _pes(pes)
     if isinstance(iterations, bool) or not isinstance(iterations, (int, np.integer)):
         raise UserError(f"iterations: an integer is needed, not {iterations!r} "
@@ -333,6 +338,11 @@ def binary_hit_or_miss(input, structure1=None, structure2=None, output=None, ori
     [0, 0, 0, 0, 0, 0, 0, 1]
     """
     t0 = time.perf_counter()
+    if is_stack(input):
+        out, st = stacks_ops.hit_or_miss_nd(input, structure1, structure2, origin1, origin2,
+                                            pes)
+        out = _put(out, output)
+        return (out, _stats(st, t0, 1)) if return_stats else out
     pes = _pes(pes)
     img = _input2d(input) != 0
     s1 = _structure(structure1, "structure1")

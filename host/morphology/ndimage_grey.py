@@ -28,6 +28,8 @@ from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 from host.morphology.operations import distance as _distance
+from host.morphology import stacks_ops
+from host.morphology.stacks import is_stack
 
 
 def _ranks(input, cval=None) -> tuple[np.ndarray, np.ndarray]:
@@ -105,6 +107,10 @@ def _centred(offs: tuple) -> tuple[Footprint, int, int]:
 
 def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes):
     t0 = time.perf_counter()
+    if is_stack(input):
+        out, st = stacks_ops.grey_nd(op, input, size, footprint, structure, mode, cval,
+                                     origin, pes)
+        return _put(out, output), _stats(st, t0, 1)
     pes = _pes(pes)
     fp = _flat_footprint(size, footprint, structure)
     org = _origin(origin, fp.shape)
@@ -241,7 +247,11 @@ def _difference(kind, input, size, footprint, structure, output, mode, cval, ori
                 return_stats):
     """Gradient and top-hats: the array's grey passes, the difference on the host, in
     SciPy's order and types (``np.subtract`` in the input's or ``output``'s dtype)."""
-    img = _input2d(input)
+    if isinstance(input, (list, tuple)) and is_stack(input):   # a list: image by image
+        return stacks_ops.per_image(lambda a: _difference(
+            kind, a, size, footprint, structure, output, mode, cval, origin, pes, True),
+            input, return_stats)
+    img = stacks_ops.stack_or_image(input)
     args = (size, footprint, structure)
     rest = dict(mode=mode, cval=cval, origin=origin, pes=pes, return_stats=True)
     if kind == "gradient":
@@ -386,7 +396,7 @@ def distance_transform_cdt(input, metric="chessboard", return_distances=True,
             raise UserError("metric: only the 3x3 square and cross structures are supported"
                             f" (this {np.asarray(metric).dtype} metric is read by SciPy as "
                             f"{m.astype(int).tolist()})")
-    img = _input2d(input) != 0
+    img = stacks_ops.nonzero(input) if is_stack(input) else _input2d(input) != 0
     out, stats = _distance(img, name, pes=pes, return_stats=True)
     if isinstance(distances, np.ndarray):
         distances[...] = out

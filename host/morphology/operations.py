@@ -47,6 +47,8 @@ import asm
 from host.errors import UserError
 from host.morphology import generator as morphgen
 from host.morphology.footprints import STEPS, Footprint, as_footprint
+from host.morphology import stacks_ops
+from host.morphology.stacks import is_stack as _is_stack
 from host.runner import run_program
 
 DEFAULT_PES = 1024
@@ -187,6 +189,8 @@ def _footprint(footprint) -> Footprint:
 
 # --- binary operations -------------------------------------------------------------------
 def _binary(operation: str, image, footprint, pes, return_stats, miss=None):
+    if _is_stack(image):
+        return stacks_ops.binary(operation, image, footprint, pes, return_stats, miss)
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)
@@ -366,6 +370,8 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     >>> int(reconstruct(marker, mask, pes=8).sum())
     6
     """
+    if _is_stack(marker):
+        return stacks_ops.reconstruct(marker, mask, footprint, pes, return_stats)
     t0 = time.perf_counter()
     marker = binary_image(marker, "marker")
     mask = binary_image(mask, "mask")
@@ -428,6 +434,8 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
     >>> int(distance(img, "taxicab", pes=8)[4, 4])
     8
     """
+    if _is_stack(image):
+        return stacks_ops.distance(image, metric, pes, return_stats)
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)
@@ -470,6 +478,8 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
 
 # --- grey erosion and dilation ------------------------------------------------------------
 def _grey(op: str, image, footprint, pes, return_stats):
+    if _is_stack(image):
+        return stacks_ops.grey(op, image, footprint, pes, return_stats)
     t0 = time.perf_counter()
     image = grey_image(image)
     pes = _pes(pes)

@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 
+from host.morphology import stacks_ops
 from host.morphology.operations import (
     DEFAULT_PES,
     _finish,
@@ -25,6 +26,7 @@ from host.morphology.operations import (
     binary_image,
     strip_bounds,
 )
+from host.morphology.stacks import is_stack
 
 
 # --- thinning ------------------------------------------------------------------------------
@@ -93,6 +95,8 @@ def _run_sub_iterations(name: str, what: str, source, image, pes, return_stats):
     host repeats until an iteration changes nothing, which is the same fixed point reached
     by the same sequence of images.
     """
+    if is_stack(image):
+        return stacks_ops.thinning(name, image, pes, return_stats)
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)

@@ -173,7 +173,10 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     Parameters
     ----------
     points : array_like
-        (n, 2) integer (x, y) sources, or a binary image.
+        (n, 2) integer (x, y) sources, or a binary image; or a stack of binary images
+        ((k, h, w), or a list of bool images), run one image at a time (see
+        :mod:`host.morphology.stacks` for why it is not packed): the result is then a
+        list of PondResult.
     shape : (rows, cols)
         The image shape (optional for an image).
     metric : str
@@ -225,6 +228,14 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     >>> [(m.t, m.i, m.j, m.waves, m.theta) for m in r.messages]
     [(1, 0, 2, 0, 45), (2, 0, 1, 0, 108), (2, 1, 2, 1, 90)]
     """
+    from host.morphology import stacks
+
+    if (isinstance(points, np.ndarray) and points.ndim == 3) or (
+            stacks.is_stack(points) and points[0].dtype == bool):
+        return stacks.pond(run, points, shape=shape, metric=metric,  # type: ignore[return-value]
+                           horizon=horizon, pes=pes, mem_bits=mem_bits, frames=frames,
+                           max_cycles=max_cycles, multipass=multipass, progress=progress,
+                           arrival=arrival, max_order=max_order, algorithm=algorithm)
     check_metric(metric)
     if algorithm not in ("auto", "planes", "labels"):
         raise UserError(f"unknown algorithm {algorithm!r}; choose auto, planes or labels")
