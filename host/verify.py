@@ -2,23 +2,14 @@
 on random cases, with a minimised reproducer for every mismatch.
 
 Cases are small (images up to 8 x 24, footprints up to 7 x 7) and drawn with NumPy from
-one seed. Most operations run several cases (one footprint, one set of keywords) in one
-machine run, where that is exact by construction:
-
-- erode, dilate, hit_or_miss, opening: the images sit side by side, separated by zero
-  columns and followed by zero rows at least as wide as the footprint's reach, which is
-  exactly their border 0 (an opening's first stage, an erosion by a footprint holding
-  its centre, leaves the gaps 0; openings by footprints without their centre run one
-  case per run).
-  Closing is not batched: its dilation spills into the gaps, where SciPy's erosion sees
-  the border 0.
-- binary_erosion, binary_dilation with a mask: the gaps hold ``border_value`` and are
-  outside the mask, so no iteration changes them; without a mask, one iteration only.
-- grey_erosion, grey_dilation: each image is extended by its ``mode`` on the host first,
-  then the extended images sit side by side; the array reads no pixel outside a case's
-  extension (the first case of each group also runs alone, through the function's own
-  extension).
-- thin, skeletonize, distance_transform_cdt: see :func:`_whole_group`.
+one seed. The cases of one group share a footprint and keywords and run as one stack
+(:mod:`host.morphology.stacks`): the images sit side by side across the PEs, as many per
+machine run as fit, with guards that make the result exactly one call per image. Each
+case is compared with its own SciPy / scikit-image call. Grey groups also run one case
+alone (the tallest, so its program is usually the stack's), through the function's own
+boundary extension, since the stack extends the images on the host before packing.
+Binary erosion / dilation groups whose iterations oscillate (a structure without its
+centre) run case by case, where SciPy loops for ever and the array refuses.
 
 Examples
 --------
@@ -37,13 +28,13 @@ import numpy as np
 from host import morphology as hm
 from host.errors import UserError
 
-#: zero gaps between cases are exactly their border 0 (closing's dilation would spill)
-BATCHED = ("erode", "dilate", "hit_or_miss", "opening")
-#: batched with shared keywords (see the module docstring)
+#: one footprint (and miss) per group, SciPy's border 0
+BATCHED = ("erode", "dilate", "hit_or_miss", "opening", "closing")
+#: one footprint and set of keywords per group
 GROUPED = ("binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation")
-#: batched with gaps of the right value (see :func:`_whole_group`)
+#: no footprint (distance: one metric per group)
 WHOLE = ("thin", "skeletonize", "distance_transform_cdt")
-OPS = (*BATCHED, "closing", *GROUPED, *WHOLE)
+OPS = (*BATCHED, *GROUPED, *WHOLE)
 
 
 def _footprint(rng: np.random.Generator, odd: bool = True, size: int = 7) -> np.ndarray:
@@ -76,52 +67,26 @@ def _reference(op: str) -> Callable:
 
 
 def _batched(op: str, cases: list, pes: int) -> list[bool]:
-    """Run cases with one footprint in one machine run; True where a case matches."""
+    """Run cases with one footprint as one stack; True where a case matches."""
     fp, miss = cases[0][1], cases[0][2]
-    if op == "opening" and not fp[fp.shape[0] // 2, fp.shape[1] // 2]:
-        # without its centre the erosion sets gap pixels next to the following case,
-        # which its dilation would read where SciPy reads the border 0: one run each
-        return [bool((hm.opening(im, fp, pes=pes) == _reference(op)(im, fp)).all())
-                for im, _, _ in cases]
-    reach = max(fp.shape[0], fp.shape[1], *(miss.shape if miss is not None else (0,)))
-    gap = reach
-    rows = max(im.shape[0] for im, _, _ in cases) + gap
-    big = np.zeros((rows, sum(im.shape[1] + gap for im, _, _ in cases)), bool)
-    x = 0
-    spans = []
-    for im, _, _ in cases:
-        big[:im.shape[0], x:x + im.shape[1]] = im
-        spans.append((x, im.shape))
-        x += im.shape[1] + gap
+    images = [im for im, _, _ in cases]
     if op == "hit_or_miss":
-        out = hm.hit_or_miss(big, fp, miss, pes=pes)
+        outs = hm.hit_or_miss(images, fp, miss, pes=pes)
     else:
-        out = getattr(hm, op)(big, fp, pes=pes)
+        outs = getattr(hm, op)(images, fp, pes=pes)
     ref = _reference(op)
-    return [bool((out[:s[0], x0:x0 + s[1]] == ref(im, fp, miss)).all())
-            for (x0, s), (im, _, _) in zip(spans, cases)]
+    return [bool((out == ref(im, fp, miss)).all()) for out, im in zip(outs, images)]
 
 
 def _single(op: str, case: dict, pes: int) -> bool:
+    """One grouped case through the public single-image function."""
     from scipy import ndimage as ndi
 
-    im = case["image"]
-    if op in ("thin", "skeletonize"):
-        return bool((getattr(hm, op)(im, pes=pes) == _reference(op)(im)).all())
-    if op in ("opening", "closing"):
-        fp = case["structure"]
-        if not (getattr(hm, op)(im, fp, pes=pes) == _reference(op)(im, fp)).all():
-            case["repro"] = reproducer(op, *shrink(op, im, fp, None, pes))
-            return False
-        return True
-    if op == "distance_transform_cdt":
-        m = case["metric"]
-        return bool((hm.distance_transform_cdt(im, m, pes=pes)
-                     == ndi.distance_transform_cdt(im, m)).all())
     kw = {k: case[k] for k in case if k not in ("image", "grey")}
     if op.startswith("grey"):
         return bool((getattr(hm, op)(case["grey"], pes=pes, **kw)
                      == getattr(ndi, op)(case["grey"], **kw)).all())
+    im = case["image"]
     return bool((getattr(hm, op)(im, pes=pes, **kw) == getattr(ndi, op)(im, **kw,
                 **_scipy_safe(kw))).all())
 
@@ -139,8 +104,6 @@ def _draw_single(op: str, rng: np.random.Generator) -> dict:
         return {"image": im}
     if op == "distance_transform_cdt":
         return {"image": im, "metric": str(rng.choice(["chessboard", "taxicab"]))}
-    if op in ("opening", "closing"):
-        return {"image": im, "structure": _footprint(rng)}
     fp = _footprint(rng, odd=False, size=5)
     origin = tuple(int(rng.integers(-(n // 2), (n - 1) // 2 + 1)) for n in fp.shape)
     if op.startswith("grey"):
@@ -168,98 +131,48 @@ def _draw_group(op: str, rng: np.random.Generator, n: int) -> list[dict]:
     return cases
 
 
-def _side_by_side(blocks: list[np.ndarray], gap: int, fill, dtype) -> tuple[np.ndarray, list]:
-    """The blocks in one image, ``gap`` columns apart and ``gap`` rows above the bottom."""
-    rows = max(b.shape[0] for b in blocks) + gap
-    big = np.full((rows, sum(b.shape[1] + gap for b in blocks)), fill, dtype)
-    x, where = 0, []
-    for b in blocks:
-        big[:b.shape[0], x:x + b.shape[1]] = b
-        where.append(x)
-        x += b.shape[1] + gap
-    return big, where
-
-
 def _binary_group(op: str, cases: list[dict], pes: int) -> list[bool]:
-    """binary_erosion / binary_dilation cases in one run: gaps of ``border_value``,
-    frozen by the mask (or one iteration only)."""
+    """binary_erosion / binary_dilation cases as one stack (a mask stack where masked)."""
     from scipy import ndimage as ndi
 
     kw = {k: cases[0][k] for k in ("structure", "origin", "border_value", "iterations")}
-    masked = cases[0]["mask"] is not None
-    if not masked and kw["iterations"] != 1:
-        return [_single(op, c, pes) for c in cases]
-    offs = hm.ndimage.offsets(kw["structure"], kw["origin"], "and" if "erosion" in op
-                              else "or")
-    gap = max(max(abs(a), abs(b)) for a, b in offs) + 1
-    big, where = _side_by_side([c["image"] for c in cases], gap, bool(kw["border_value"]),
-                               bool)
-    mask = None
-    if masked:
-        mask, _ = _side_by_side([c["mask"] for c in cases], gap, False, bool)
+    masks = [c["mask"] for c in cases] if cases[0]["mask"] is not None else None
     try:
-        out = getattr(hm, op)(big, mask=mask, pes=pes, **kw)
+        outs = getattr(hm, op)([c["image"] for c in cases], mask=masks, pes=pes, **kw)
     except UserError:                     # e.g. an oscillating mask-free structure
         return [_single(op, c, pes) for c in cases]
-    return [bool((out[:h, x:x + w] == getattr(ndi, op)(c["image"], mask=c["mask"], **kw,
-                                                               **_scipy_safe(kw))
-                  ).all()) for c, x, (h, w) in zip(cases, where,
-                                                   (c["image"].shape for c in cases))]
+    return [bool((out == getattr(ndi, op)(c["image"], mask=c["mask"], **kw,
+                                          **_scipy_safe(kw))).all())
+            for out, c in zip(outs, cases)]
 
 
 def _grey_group(op: str, cases: list[dict], pes: int) -> list[bool]:
-    """grey cases in one run: each extended by its mode on the host, then side by side;
-    the first case also runs alone through the public function (its own extension)."""
+    """grey cases as one stack; the tallest case also runs alone through the public
+    function's own boundary extension."""
     from scipy import ndimage as ndi
 
     kw = {k: cases[0][k] for k in ("footprint", "origin", "mode", "cval")}
-    offs = hm.ndimage.offsets(kw["footprint"] != 0, kw["origin"],
-                              "and" if "erosion" in op else "or")
-    ry = max(abs(a) for a, _ in offs)
-    rx = max(abs(b) for _, b in offs)
-    pad = hm.ndimage.PAD_MODES[kw["mode"]]
-    extra = {"constant_values": kw["cval"]} if pad == "constant" else {}
-    blocks = [np.pad(c["grey"], ((ry, ry), (rx, rx)), mode=pad, **extra)  # type: ignore
-              for c in cases]
-    big, where = _side_by_side(blocks, 0, 0, np.uint8)
-    out = getattr(hm, op)(big, footprint=kw["footprint"], origin=kw["origin"],
-                          mode="constant", cval=0, pes=pes)
-    ok = [bool((out[ry:ry + h, x + rx:x + rx + w] == getattr(ndi, op)(c["grey"], **kw)).all())
-          for c, x, (h, w) in zip(cases, where, (c["grey"].shape for c in cases))]
-    ok[0] = ok[0] and _single(op, cases[0], pes)
+    outs = getattr(hm, op)([c["grey"] for c in cases], pes=pes, **kw)
+    ok = [bool((out == getattr(ndi, op)(c["grey"], **kw)).all())
+          for out, c in zip(outs, cases)]
+    tall = max(range(len(cases)), key=lambda k: cases[k]["grey"].shape[0])
+    ok[tall] = ok[tall] and _single(op, cases[tall], pes)
     return ok
 
 
 def _whole_group(op: str, cases: list[dict], pes: int) -> list[bool]:
-    """thin / skeletonize / distance_transform_cdt cases in one run.
-
-    Thinning only removes pixels and reads the 3 x 3 neighbourhood: a zero column between
-    cases stays zero, exactly their border 0. The chamfer distance's border is not
-    background: the gaps are ones, wider than any distance inside a case, and cases
-    without a zero pixel run alone.
-    """
+    """thin / skeletonize / distance_transform_cdt cases as one stack."""
     from scipy import ndimage as ndi
 
+    images = [c["image"] for c in cases]
     if op in ("thin", "skeletonize"):
-        big, where = _side_by_side([c["image"] for c in cases], 1, False, bool)
-        out = getattr(hm, op)(big, pes=pes)
-        ref = [_reference(op)(c["image"]) for c in cases]
+        outs = getattr(hm, op)(images, pes=pes)
+        ref = [_reference(op)(im) for im in images]
     else:
-        alone = [c for c in cases if c["image"].all()]
-        rest = [c for c in cases if not c["image"].all()]
-        if not rest:
-            return [_single(op, c, pes) for c in alone]
-        ref = [ndi.distance_transform_cdt(c["image"], cases[0]["metric"]) for c in rest]
-        # another case's 0 pixels are farther than the gap, every own distance is nearer
-        gap = max(int(r.max()) for r in ref) + 1
-        big, where = _side_by_side([c["image"] for c in rest], gap, True, bool)
-        try:
-            out = hm.distance_transform_cdt(big, cases[0]["metric"], pes=pes)
-        except UserError:                 # distances beyond a strip's halo: one by one
-            return [_single(op, c, pes) for c in cases]
-        return [_single(op, c, pes) for c in alone] + [
-            bool((out[:r.shape[0], x:x + r.shape[1]] == r).all()) for r, x in zip(ref, where)]
-    return [bool((out[:r.shape[0], x:x + r.shape[1]] == r).all()) for r, x in zip(ref, where)]
+        metric = cases[0]["metric"]
+        outs = hm.distance_transform_cdt(images, metric, pes=pes)
+        ref = [ndi.distance_transform_cdt(im, metric) for im in images]
+    return [bool((o == r).all()) for o, r in zip(outs, ref)]
 
 
 def shrink(op: str, image: np.ndarray, fp: np.ndarray, miss, pes: int):
@@ -326,8 +239,48 @@ def reproducer(op: str, image, fp, miss) -> str:
             f"print(ndimage.{ref}(img, {args}).astype(int))")
 
 
-def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
-           progress: bool = True, batch: int = 16) -> dict:
+#: PEs of the machine verify runs on by default (the largest: the most cases per run)
+DEFAULT_PES = 8192
+
+
+def default_batch(cases: int) -> int:
+    """Cases per group (one footprint and set of keywords, one stack) by default: a
+    fiftieth of the cases, from 16 to 2048, so a short run still draws many footprints
+    and a long one shares each program (whose assembly dominates) among many cases.
+
+    Parameters
+    ----------
+    cases : cases per operation.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> default_batch(300), default_batch(100000), default_batch(10**7)
+    (16, 2000, 2048)
+    """
+    return int(min(2048, max(16, cases // 50)))
+
+
+def draw_seed() -> int:
+    """A seed drawn at random from the operating system's entropy.
+
+    Returns
+    -------
+    int from 0 to 2**31 - 1.
+
+    Examples
+    --------
+    >>> 0 <= draw_seed() < 2**31
+    True
+    """
+    return int(np.random.SeedSequence().entropy) % (2**31)  # type: ignore[arg-type]
+
+
+def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAULT_PES,
+           progress: bool = True, batch: int | None = None) -> dict:
     """Run ``cases`` random cases per operation; returns the report (rows, mismatches).
 
     Parameters
@@ -337,7 +290,7 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
     ops : operation names (default :data:`OPS`).
     pes : PEs of the emulated machine.
     progress : show a tqdm bar.
-    batch : cases per machine run for the batched operations.
+    batch : cases per group (one footprint, one stack); default :func:`default_batch`.
 
     Returns
     -------
@@ -356,13 +309,16 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
     from tqdm import tqdm
 
     if seed is None:
-        seed = int(np.random.SeedSequence().entropy) % (2**31)  # type: ignore[arg-type]
+        seed = draw_seed()
     ops = list(ops or OPS)
     unknown = [o for o in ops if o not in OPS]
     if unknown:
         raise UserError(f"verify: unknown operation {unknown[0]!r} (known: {', '.join(OPS)})")
     if cases < 1:
         raise UserError(f"verify: --cases must be at least 1, not {cases}")
+    batch = default_batch(cases) if batch is None else batch
+    if batch < 1:
+        raise UserError(f"verify: --batch must be at least 1, not {batch}")
     rng = np.random.default_rng(seed)
     rows: list[dict] = []
     repros: list[str] = []
@@ -382,23 +338,12 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = 64,
                         bad += 1
                         if len(repros) < 10:
                             repros.append(reproducer(op, *shrink(op, im, f, m, pes)))
-            elif op in GROUPED or op in WHOLE:
+            else:
                 n = min(batch, cases - done)
                 group = _draw_group(op, rng, n)
                 runner = (_whole_group if op in WHOLE else _grey_group
                           if op.startswith("grey") else _binary_group)
                 bad += sum(not ok for ok in runner(op, group, pes))
-            else:
-                n = 1
-                case = _draw_single(op, rng)
-                try:
-                    ok = _single(op, case, pes)
-                except UserError as err:      # a refusal where SciPy answers is a mismatch
-                    ok, case["repro"] = False, f"# {op} refused: {err}"
-                if not ok:
-                    bad += 1
-                    if "repro" in case and len(repros) < 10:
-                        repros.append(case["repro"])
             done += n
             bar.update(n)
         rows.append({"op": op, "cases": done, "mismatches": bad,

@@ -26,9 +26,12 @@ def register(sub) -> None:
                                                           "printed)")
     p.add_argument("--ops", nargs="+", default=None, metavar="OP",
                    help="operations (default all: " + ", ".join(hv.OPS) + ")")
-    p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
-    p.add_argument("--batch", type=int, default=16,
-                   help="cases per machine run for the batched operations (default 16)")
+    p.add_argument("--pes", type=int, default=hv.DEFAULT_PES,
+                   help=f"PEs of the machine (default {hv.DEFAULT_PES})")
+    p.add_argument("--batch", type=int, default=None,
+                   help="cases per group: one footprint and set of keywords, run as one "
+                        "stack packed across the PEs (default: cases / 50, from 16 to "
+                        "2048)")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument("--upstream", action="store_true",
                    help="run SciPy's own scipy/ndimage/tests/test_morphology.py with every "
@@ -58,7 +61,10 @@ def handler(args) -> int:
             for r in up["reproducers"]:
                 print("\n# mismatch:\n" + r)
         return 1 if up["different"] else 0
-    report = hv.verify(cases=args.cases, seed=args.seed, ops=args.ops, pes=args.pes,
+    seed = hv.draw_seed() if args.seed is None else args.seed
+    if not args.json:
+        print(f"verify: seed {seed}", file=sys.stderr, flush=True)
+    report = hv.verify(cases=args.cases, seed=seed, ops=args.ops, pes=args.pes,
                        progress=not args.json, batch=args.batch)
     if args.json:
         json.dump(report, sys.stdout, indent=1)

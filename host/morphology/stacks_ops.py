@@ -252,18 +252,31 @@ def distance(stack, metric: str, pes: int, return_stats: bool):
 
 
 def _distance_pass(images, metric, pes, gap, exact):
+    from host.morphology import generator as morphgen
     from host.morphology import operations as ops
 
+    # no canvas pixel is farther from a 0 pixel than the canvas' rows plus a guard plus an
+    # image's width: the counter needs that many bits (fewer programs than the canvas'
+    # own h + w, which a single call would use)
+    rows = max(a.shape[0] for a in images)
+    bits = (rows + gap + max(a.shape[1] for a in images) + 2).bit_length()
+    src = morphgen.distance_program(ops._METRIC_STEPS[metric], bits).text()
     results: list[np.ndarray | None] = [None] * len(images)
     all_stats = []
     for group in hs.plan([a.shape[1] for a in images], gap, pes):
+        if len(group) == 1:              # alone: the single call (strips when wide)
+            out, stats = ops.distance(images[group[0]], metric, pes=pes, return_stats=True)
+            results[group[0]] = out
+            all_stats.append(stats)
+            continue
         canvas, xs = hs.pack([images[k] for k in group], gap, True)
-        out, stats = ops.distance(canvas, metric, pes=pes, return_stats=True)
+        (out,), stats = ops._run_strips(src, {"SRC": canvas}, ["DIST"], pes, 0,
+                                        pad_value={"SRC": True})
         all_stats.append(stats)
         for k, x in zip(group, xs):
             h, w = images[k].shape
-            part = np.ascontiguousarray(out[:h, x:x + w])
-            if exact or len(group) == 1 or part.max() <= gap:
+            part = out[:h, x:x + w].astype(np.int32)
+            if exact or part.max() <= gap:
                 results[k] = part
     return results, all_stats
 
