@@ -87,8 +87,41 @@ def _single(op: str, case: dict, pes: int) -> bool:
         return bool((getattr(hm, op)(case["grey"], pes=pes, **kw)
                      == getattr(ndi, op)(case["grey"], **kw)).all())
     im = case["image"]
-    return bool((getattr(hm, op)(im, pes=pes, **kw) == getattr(ndi, op)(im, **kw,
-                **_scipy_safe(kw))).all())
+    try:
+        out = getattr(hm, op)(im, pes=pes, **kw)
+    except UserError as err:
+        if "oscillates" not in str(err):
+            raise
+        return _scipy_oscillates(op, im, kw)
+    return bool((out == getattr(ndi, op)(im, **kw, **_scipy_safe(kw))).all())
+
+
+def _scipy_oscillates(op: str, im: np.ndarray, kw: dict, limit: int = 10_000) -> bool:
+    """True when SciPy's iteration of ``op`` (one step at a time, as its loop until
+    nothing changes does) comes back to an earlier image without settling: then SciPy
+    loops for ever, and the array's refusal is the right answer.
+
+    Examples
+    --------
+    >>> im = np.zeros((1, 4), bool); im[0, 0] = True
+    >>> _scipy_oscillates("binary_dilation", im, {"structure": np.array([[1, 0, 1]]),
+    ...                   "origin": 0, "border_value": 0, "iterations": -1, "mask": None})
+    False
+    """
+    from scipy import ndimage as ndi
+
+    one = dict(kw, iterations=1)
+    seen = {im.tobytes()}
+    x = im
+    for _ in range(limit):
+        y = getattr(ndi, op)(x, brute_force=True, **one)
+        if (y == x).all():
+            return False
+        if y.tobytes() in seen:
+            return True
+        seen.add(y.tobytes())
+        x = y
+    return False
 
 
 def _scipy_safe(kw: dict) -> dict:
