@@ -103,10 +103,10 @@ def _scipy_oscillates(op: str, im: np.ndarray, kw: dict, limit: int = 10_000) ->
 
     Examples
     --------
-    >>> im = np.zeros((1, 4), bool); im[0, 0] = True
-    >>> _scipy_oscillates("binary_dilation", im, {"structure": np.array([[1, 0, 1]]),
-    ...                   "origin": 0, "border_value": 0, "iterations": -1, "mask": None})
-    False
+    >>> im = np.array([[1, 0, 1, 0]], bool)
+    >>> _scipy_oscillates("binary_erosion", im, {"structure": np.array([[1, 0, 1]]),
+    ...                   "origin": 0, "border_value": 1, "iterations": -1, "mask": None})
+    True
     """
     from scipy import ndimage as ndi
 

@@ -58,10 +58,10 @@ def test_a_mismatch_still_gives_a_minimised_reproducer(monkeypatch):
     assert report["rows"][0]["mismatches"] > 0
     repro = report["reproducers"][0]
     img_line = next(line for line in repro.splitlines() if line.startswith("img = "))
-    img = eval(img_line[len("img = "):], {"np": np})  # noqa: S307 - our own output
+    img = eval(img_line[len("img = "):], {"np": np})
     assert img.shape == (1, 3)
     fp_text = repro.splitlines()[2].split("(img, ")[1].rsplit(").astype", 1)[0]
-    fp = eval(fp_text, {"np": np})  # noqa: S307
+    fp = eval(fp_text, {"np": np})
     assert (broken_erode(img, fp) != ndi.binary_erosion(img, fp)).any()
 
 

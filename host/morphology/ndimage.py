@@ -26,10 +26,10 @@ import time
 import numpy as np
 
 from host.errors import UserError
+from host.morphology import stacks_ops
 from host.morphology.binary_programs import offsets_program
 from host.morphology.footprints import MAX_SIZE
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
-from host.morphology import stacks_ops
 from host.morphology.stacks import is_stack
 
 CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)

@@ -24,11 +24,11 @@ import numpy as np
 
 from host.errors import UserError
 from host.morphology import generator as morphgen
+from host.morphology import stacks_ops
 from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 from host.morphology.operations import distance as _distance
-from host.morphology import stacks_ops
 from host.morphology.stacks import is_stack
 
 

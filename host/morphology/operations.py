@@ -46,8 +46,8 @@ import numpy as np
 import asm
 from host.errors import UserError
 from host.morphology import generator as morphgen
-from host.morphology.footprints import STEPS, Footprint, as_footprint
 from host.morphology import stacks_ops
+from host.morphology.footprints import STEPS, Footprint, as_footprint
 from host.morphology.stacks import is_stack as _is_stack
 from host.runner import run_program
 

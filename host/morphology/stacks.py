@@ -47,16 +47,20 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
 from host.errors import UserError
 
+#: a stack: a 3-D array (n, h, w) or a list of 2-D arrays
+Stack = np.ndarray | list[np.ndarray]
+
 _SUM = ("cycles", "instructions", "io_cycles", "wall_s", "hw_s", "io_hw_s", "runs", "strips")
 
 
 # --- what a stack is ---------------------------------------------------------------------
-def is_stack(x) -> bool:
+def is_stack(x: Any) -> bool:
     """True for a stack of images: a 3-D array, or a non-empty list or tuple of 2-D arrays.
 
     Parameters
@@ -81,7 +85,7 @@ def is_stack(x) -> bool:
             and all(isinstance(a, np.ndarray) and a.ndim == 2 for a in x))
 
 
-def items(stack, what: str = "image") -> list[np.ndarray]:
+def items(stack: Stack, what: str = "image") -> list[np.ndarray]:
     """The images of a stack as a list of 2-D arrays.
 
     Parameters
@@ -110,7 +114,7 @@ def items(stack, what: str = "image") -> list[np.ndarray]:
     return seq
 
 
-def like(stack, outs: Sequence[np.ndarray]):
+def like(stack: Stack, outs: Sequence[np.ndarray]) -> Stack:
     """Results in the stack's form: a 3-D array for a 3-D stack, else a list.
 
     Parameters
@@ -164,7 +168,7 @@ def plan(widths: Sequence[int], gap: int, capacity: int) -> list[list[int]]:
     return groups
 
 
-def pack(blocks: Sequence[np.ndarray], gap: int, fill) -> tuple[np.ndarray, list[int]]:
+def pack(blocks: Sequence[np.ndarray], gap: int, fill: Any) -> tuple[np.ndarray, list[int]]:
     """The blocks side by side in one canvas, ``gap`` columns of ``fill`` between them and
     ``fill`` below the shorter ones.
 
@@ -275,7 +279,8 @@ def run_packed(parts: Sequence[tuple[np.ndarray, ...]], fills: tuple, gap: int, 
     return outs, total
 
 
-def finish(stack, outs, stats: dict, return_stats: bool, t0: float):
+def finish(stack: Stack, outs: Sequence[np.ndarray], stats: dict, return_stats: bool,
+           t0: float) -> Any:
     """The stack's result in its form, with the wall time, and the stats if asked.
 
     Parameters
@@ -302,7 +307,7 @@ def finish(stack, outs, stats: dict, return_stats: bool, t0: float):
 
 
 def extend(image: np.ndarray, ry: int, rx: int, mode: str = "symmetric",
-           cval=0) -> np.ndarray:
+           cval: Any = 0) -> np.ndarray:
     """An image extended by ``ry`` rows and ``rx`` columns each side by NumPy's pad
     ``mode`` (SciPy's grey 'reflect' is NumPy's 'symmetric', see
     :data:`host.morphology.ndimage.PAD_MODES`).
@@ -358,7 +363,7 @@ def run_extended(blocks: Sequence[np.ndarray], ry: int, rx: int, pes: int,
     return [o[ry:o.shape[0] - ry, rx:o.shape[1] - rx] for o in outs], stats
 
 
-def pond(run: Callable, stack, **kwargs) -> list:
+def pond(run: Callable, stack: Stack, **kwargs: Any) -> list:
     """Pebble_Pond on a stack of binary images, one image at a time (see the module
     docstring for why it cannot be packed).
 

@@ -16,11 +16,14 @@ Examples
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from host.errors import UserError
 from host.morphology import stacks as hs
+from host.morphology.stacks import Stack
 
 
 def _checked(stack, check, what: str) -> list[np.ndarray]:
@@ -37,7 +40,7 @@ def _miss_reach(miss) -> int:
     return int(np.asarray(miss).shape[-1]) // 2
 
 
-def per_image(fn, stack, return_stats: bool):
+def per_image(fn: Callable, stack: Stack, return_stats: bool) -> Any:
     """One call per image (where packing cannot be exact), the statistics summed.
 
     Parameters
@@ -69,7 +72,8 @@ def per_image(fn, stack, return_stats: bool):
 
 
 # --- host.morphology.operations ------------------------------------------------------------
-def binary(operation: str, stack, footprint, pes: int, return_stats: bool, miss=None):
+def binary(operation: str, stack: Stack, footprint: Any, pes: int, return_stats: bool,
+           miss: Any = None) -> Any:
     """erode, dilate, opening, closing, hit_or_miss of a stack (border value 0).
 
     Parameters
@@ -117,7 +121,7 @@ def binary(operation: str, stack, footprint, pes: int, return_stats: bool, miss=
     return hs.finish(stack, outs, stats, return_stats, t0)
 
 
-def grey(op: str, stack, footprint, pes: int, return_stats: bool):
+def grey(op: str, stack: Stack, footprint: Any, pes: int, return_stats: bool) -> Any:
     """grey_erode (``op`` 'min') and grey_dilate ('max') of a stack, SciPy's 'reflect'.
 
     A symmetric, orthogonally convex footprint packs with guards of the neutral value
@@ -163,7 +167,8 @@ def grey(op: str, stack, footprint, pes: int, return_stats: bool):
     return hs.finish(stack, outs, stats, return_stats, t0)
 
 
-def reconstruct(markers, masks, footprint, pes: int, return_stats: bool):
+def reconstruct(markers: Stack, masks: Any, footprint: Any, pes: int,
+                return_stats: bool) -> Any:
     """Binary reconstruction of a stack of markers under a stack of masks: one guard
     column of mask 0, where nothing can grow.
 
@@ -204,7 +209,7 @@ def reconstruct(markers, masks, footprint, pes: int, return_stats: bool):
     return hs.finish(markers, outs, stats, return_stats, t0)
 
 
-def distance(stack, metric: str, pes: int, return_stats: bool):
+def distance(stack: Stack, metric: str, pes: int, return_stats: bool) -> Any:
     """The distance transform of a stack: guards of foreground ``g`` columns wide; an
     image's result is kept where its largest distance is at most ``g`` (every other
     image's background is more than ``g`` away), the rest run again with ``2 g``, up to
@@ -281,7 +286,7 @@ def _distance_pass(images, metric, pes, gap, exact):
     return results, all_stats
 
 
-def thinning(name: str, stack, pes: int, return_stats: bool):
+def thinning(name: str, stack: Stack, pes: int, return_stats: bool) -> Any:
     """thin / skeletonize of a stack: one guard column of 0, which thinning (it only
     removes pixels, reading the 3 x 3 neighbourhood) keeps 0, exactly the border 0.
 
@@ -313,8 +318,8 @@ def thinning(name: str, stack, pes: int, return_stats: bool):
 
 
 # --- host.morphology.ndimage / ndimage_grey -----------------------------------------------
-def binary_iterate(op: str, stack, structure, iterations, mask, border_value, origin,
-                   pes: int):
+def binary_iterate(op: str, stack: Stack, structure: Any, iterations: int, mask: Any,
+                   border_value: int, origin: Any, pes: int) -> tuple[Any, dict, int]:
     """SciPy's binary_erosion ('and') / binary_dilation ('or') of a stack: guards of
     ``border_value`` as wide as the structure's sideways reach; with more than one
     iteration they are frozen by a mask clear only there (so each iteration sees the
@@ -373,7 +378,8 @@ def binary_iterate(op: str, stack, structure, iterations, mask, border_value, or
     return hs.like(stack, outs), stats, stats.get("iterations", 1)
 
 
-def hit_or_miss_nd(stack, structure1, structure2, origin1, origin2, pes: int):
+def hit_or_miss_nd(stack: Stack, structure1: Any, structure2: Any, origin1: Any,
+                   origin2: Any, pes: int) -> tuple[Any, dict]:
     """SciPy's binary_hit_or_miss of a stack: guards of 0 (the outside is clear) as wide
     as the reach of both structures.
 
@@ -409,7 +415,8 @@ def hit_or_miss_nd(stack, structure1, structure2, origin1, origin2, pes: int):
     return hs.like(stack, outs), stats
 
 
-def grey_nd(op: str, stack, size, footprint, structure, mode, cval, origin, pes: int):
+def grey_nd(op: str, stack: Stack, size: Any, footprint: Any, structure: Any, mode: str,
+            cval: Any, origin: Any, pes: int) -> tuple[Any, dict]:
     """SciPy's grey_erosion ('min') / grey_dilation ('max') of a stack: each image is
     extended by ``mode`` on the host (:func:`host.morphology.stacks.extend`), the extended
     images run side by side (constant mode, nothing of the canvas' own border is read).
@@ -458,7 +465,7 @@ def grey_nd(op: str, stack, size, footprint, structure, mode, cval, origin, pes:
     return hs.like(stack, outs), stats
 
 
-def nonzero(stack) -> np.ndarray | list[np.ndarray]:
+def nonzero(stack: Stack) -> Stack:
     """The stack's images as bool (non-zero is True), for the distance transform.
 
     Parameters
@@ -481,7 +488,7 @@ def nonzero(stack) -> np.ndarray | list[np.ndarray]:
                            for k, a in enumerate(hs.items(stack))])
 
 
-def stack_or_image(input):
+def stack_or_image(input: Any) -> np.ndarray:
     """A 3-D stack as one array (for the host's differences of gradient and top-hats),
     a 2-D image checked as SciPy's drop-in does.
 
