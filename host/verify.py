@@ -89,10 +89,8 @@ def _single(op: str, case: dict, pes: int) -> bool:
     im = case["image"]
     try:
         out = getattr(hm, op)(im, pes=pes, **kw)
-    except UserError as err:
-        if "oscillates" not in str(err):
-            raise
-        return _scipy_oscillates(op, im, kw)
+    except UserError as err:           # a refusal where SciPy answers is a mismatch
+        return "oscillates" in str(err) and _scipy_oscillates(op, im, kw)
     return bool((out == getattr(ndi, op)(im, **kw, **_scipy_safe(kw))).all())
 
 
@@ -376,7 +374,13 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAU
                 group = _draw_group(op, rng, n)
                 runner = (_whole_group if op in WHOLE else _grey_group
                           if op.startswith("grey") else _binary_group)
-                bad += sum(not ok for ok in runner(op, group, pes))
+                try:
+                    oks = runner(op, group, pes)
+                except UserError as err:  # a refusal where SciPy answers is a mismatch
+                    oks = [False] * n
+                    if len(repros) < 10:
+                        repros.append(f"# {op} refused a group of {n}: {err}")
+                bad += sum(not ok for ok in oks)
             done += n
             bar.update(n)
         rows.append({"op": op, "cases": done, "mismatches": bad,

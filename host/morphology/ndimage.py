@@ -6,7 +6,9 @@ result is computed by array programs; the host only checks arguments, turns the 
 and origin into the offsets the program reads, repeats iterations and, for grey images,
 extends the image by the boundary ``mode`` (see :func:`grey_erosion`). Each function also
 takes ``pes`` (PEs of the emulated machine) and ``return_stats`` (also return the run's
-statistics: ``cycles`` summed over every run, ``runs``, ``iterations``).
+statistics: ``cycles`` summed over every run, ``runs``, ``iterations``). Each also takes a
+stack (an ``(n, h, w)`` array or a list of 2-D images; ``mask`` then a stack too), packed
+across the PEs (:mod:`host.morphology.stacks`).
 
 Examples
 --------

@@ -26,6 +26,9 @@ brackets:
 
 Images wider than the machine are processed in column strips with overlapping halos as
 wide as the operation's reach, so the result is the same as one pass on a wide machine.
+A stack (an ``(n, h, w)`` array, or a list of 2-D images) runs packed side by side across
+the PEs, with guards that make the result equal to one call per image
+(:mod:`host.morphology.stacks`); its stats add ``images`` and ``packed_runs``.
 
 Examples
 --------
@@ -34,6 +37,8 @@ Examples
 >>> img = np.zeros((7, 7), bool); img[1:6, 1:6] = True
 >>> int(morphology.erode(img, "square:3", pes=8).sum())
 9
+>>> morphology.erode(np.stack([img, ~img]), "square:3", pes=16).sum(axis=(1, 2)).tolist()
+[9, 0]
 """
 
 from __future__ import annotations
