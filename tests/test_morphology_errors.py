@@ -16,7 +16,7 @@ from host.morphology.footprints import as_footprint
     (np.array([[0, 2], [1, 0]]), "threshold it first, e.g. image > 127"),
     (np.zeros((0, 5), bool), "empty"),
     (np.zeros((3, 0), bool), "empty"),
-    (np.zeros((2, 3, 3), bool), "2-D"),
+    (np.zeros((2, 2, 3, 3), bool), "2-D"),   # 3-D is a stack (host.morphology.stacks)
     (np.array([["a", "b"]]), "dtype"),
 ])
 def test_bad_binary_images_are_user_errors(image, message):

@@ -8,7 +8,8 @@ extends the image by the boundary ``mode`` (see :func:`grey_erosion`). Each func
 takes ``pes`` (PEs of the emulated machine) and ``return_stats`` (also return the run's
 statistics: ``cycles`` summed over every run, ``runs``, ``iterations``). Each also takes a
 stack (an ``(n, h, w)`` array or a list of 2-D images; ``mask`` then a stack too), packed
-across the PEs (:mod:`host.morphology.stacks`).
+across the PEs (:mod:`host.morphology.stacks`): each image on its own, not SciPy's 3-D
+morphology of a volume.
 
 Examples
 --------
