@@ -15,20 +15,13 @@ The images are drawn from ``--seed`` (default: drawn at random and printed).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
-import time
 
 import numpy as np
 
-
-def best_of(fn, repeat: int) -> tuple[float, object]:
-    out = fn()  # warm-up: assembly, compilation
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from morphology import best_of  # bench/morphology.py: a warm-up, then the best of n
 
 
 def _cases(images: int, size: int, pes: int, seed: int) -> list[tuple]:

@@ -73,7 +73,6 @@ def is_stack(x: Any) -> bool:
 
     Examples
     --------
-    >>> import numpy as np
     >>> is_stack(np.zeros((2, 3, 4))), is_stack([np.zeros((2, 2)), np.ones((3, 1))])
     (True, True)
     >>> is_stack(np.zeros((3, 4))), is_stack([[0, 1], [1, 0]])
@@ -104,7 +103,6 @@ def items(stack: Stack, what: str = "image") -> list[np.ndarray]:
 
     Examples
     --------
-    >>> import numpy as np
     >>> [a.shape for a in items(np.zeros((2, 3, 4)))]
     [(3, 4), (3, 4)]
     """
@@ -128,7 +126,6 @@ def like(stack: Stack, outs: Sequence[np.ndarray]) -> Stack:
 
     Examples
     --------
-    >>> import numpy as np
     >>> like(np.zeros((2, 1, 1)), [np.ones((1, 1)), np.ones((1, 1))]).shape
     (2, 1, 1)
     """
@@ -184,7 +181,6 @@ def pack(blocks: Sequence[np.ndarray], gap: int, fill: Any) -> tuple[np.ndarray,
 
     Examples
     --------
-    >>> import numpy as np
     >>> c, xs = pack([np.ones((1, 2), int), np.ones((2, 1), int)], 1, 0)
     >>> c.tolist(), xs
     ([[1, 1, 0, 1], [0, 0, 0, 1]], [0, 3])
@@ -255,7 +251,6 @@ def run_packed(parts: Sequence[tuple[np.ndarray, ...]], fills: tuple, gap: int, 
 
     Examples
     --------
-    >>> import numpy as np
     >>> outs, st = run_packed([(np.ones((1, 2)),), (np.zeros((1, 1)),)], (5,), 1, 8,
     ...                       lambda c: (c * 2, {"runs": 1}))
     >>> [o.tolist() for o in outs], st["packed_runs"]
@@ -297,7 +292,6 @@ def finish(stack: Stack, outs: Sequence[np.ndarray], stats: dict, return_stats: 
 
     Examples
     --------
-    >>> import numpy as np
     >>> finish([np.ones((1, 1))], [np.zeros((1, 1))], {}, False, 0.0)
     [array([[0.]])]
     """
@@ -325,7 +319,6 @@ def extend(image: np.ndarray, ry: int, rx: int, mode: str = "symmetric",
 
     Examples
     --------
-    >>> import numpy as np
     >>> extend(np.array([[1, 2]]), 0, 1).tolist()
     [[1, 1, 2, 2]]
     """
@@ -353,7 +346,6 @@ def run_extended(blocks: Sequence[np.ndarray], ry: int, rx: int, pes: int,
 
     Examples
     --------
-    >>> import numpy as np
     >>> blocks = [extend(np.array([[3, 1]]), 0, 1)]
     >>> outs, _ = run_extended(blocks, 0, 1, 8, lambda c: (c + 1, {}))
     >>> outs[0].tolist()
@@ -380,7 +372,6 @@ def pond(run: Callable, stack: Stack, **kwargs: Any) -> list:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from host.pebble_pond import run
     >>> imgs = np.zeros((2, 8, 8), bool); imgs[:, 2, 2] = imgs[:, 5, 6] = True
     >>> [len(r.messages) for r in run(imgs, pes=8)]

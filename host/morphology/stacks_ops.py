@@ -55,7 +55,6 @@ def per_image(fn: Callable, stack: Stack, return_stats: bool) -> Any:
 
     Examples
     --------
-    >>> import numpy as np
     >>> per_image(lambda a: (a + 1, {"runs": 1}), [np.zeros((1, 1))], True)
     ([array([[1.]])], {'runs': 1, 'packed_runs': 1, 'images': 1})
     """
@@ -87,9 +86,12 @@ def binary(operation: str, stack: Stack, footprint: Any, pes: int, return_stats:
     -------
     the results in the stack's form, or ``(results, stats)``.
 
+    See Also
+    --------
+    host.morphology.erode : and dilate, opening, closing, hit_or_miss, one image.
+
     Examples
     --------
-    >>> import numpy as np
     >>> s = np.zeros((2, 3, 3), bool); s[:, 1, 1] = True
     >>> binary("dilate", s, "square:3", 16, False).sum(axis=(1, 2)).tolist()
     [9, 9]
@@ -136,11 +138,15 @@ def grey(op: str, stack: Stack, footprint: Any, pes: int, return_stats: bool) ->
 
     Returns
     -------
-    the results in the stack's form, or ``(results, stats)``.
+    uint8 results in the stack's form, or ``(results, stats)`` with the cycles of every
+    packed run summed.
+
+    See Also
+    --------
+    host.morphology.grey_erode : and grey_dilate, one image.
 
     Examples
     --------
-    >>> import numpy as np
     >>> s = np.array([[[5, 1, 7]], [[9, 4, 3]]], np.uint8)
     >>> grey("min", s, "square:3", 16, False).tolist()
     [[[1, 1, 1]], [[4, 3, 3]]]
@@ -186,9 +192,12 @@ def reconstruct(markers: Stack, masks: Any, footprint: Any, pes: int,
     UserError
         for stacks of other lengths or shapes.
 
+    See Also
+    --------
+    host.morphology.reconstruct : one marker under one mask.
+
     Examples
     --------
-    >>> import numpy as np
     >>> mask = np.ones((2, 2, 3), bool); mark = np.zeros_like(mask); mark[0, 0, 0] = True
     >>> reconstruct(mark, mask, "square:3", 16, False).sum(axis=(1, 2)).tolist()
     [6, 0]
@@ -225,9 +234,12 @@ def distance(stack: Stack, metric: str, pes: int, return_stats: bool) -> Any:
     -------
     int32 results in the stack's form, or ``(results, stats)``.
 
+    See Also
+    --------
+    host.morphology.distance : one image, in strips when wide.
+
     Examples
     --------
-    >>> import numpy as np
     >>> s = np.ones((2, 1, 4), bool); s[0, 0, 0] = False
     >>> distance(s, "taxicab", 16, False).tolist()
     [[[0, 1, 2, 3]], [[-1, -1, -1, -1]]]
@@ -297,11 +309,15 @@ def thinning(name: str, stack: Stack, pes: int, return_stats: bool) -> Any:
 
     Returns
     -------
-    the results in the stack's form, or ``(results, stats)``.
+    bool results, thinned or skeletonised, in the stack's form (a 3-D array for a 3-D
+    stack, else a list), or ``(results, stats)``.
+
+    See Also
+    --------
+    host.morphology.skeletonize : and thin, one image.
 
     Examples
     --------
-    >>> import numpy as np
     >>> s = np.zeros((2, 5, 7), bool); s[:, 1:4, 1:6] = True
     >>> thinning("thin", s, 32, False).sum(axis=(1, 2)).tolist()
     [3, 3]
@@ -341,9 +357,12 @@ def binary_iterate(op: str, stack: Stack, structure: Any, iterations: int, mask:
     UserError
         for a mask stack of another length or shapes, or what a single call refuses.
 
+    See Also
+    --------
+    host.morphology.binary_erosion : and binary_dilation, one image.
+
     Examples
     --------
-    >>> import numpy as np
     >>> s = np.ones((2, 3, 3), bool)
     >>> out, stats, n = binary_iterate("and", s, None, 1, None, 1, 0, 16)
     >>> out.all(), stats["images"], n
@@ -392,9 +411,12 @@ def hit_or_miss_nd(stack: Stack, structure1: Any, structure2: Any, origin1: Any,
     -------
     (results, stats) : results in the stack's form and the summed statistics.
 
+    See Also
+    --------
+    host.morphology.binary_hit_or_miss : one image.
+
     Examples
     --------
-    >>> import numpy as np
     >>> s = np.zeros((2, 3, 3), bool); s[0, 1, 1] = True
     >>> hit_or_miss_nd(s, [[1]], [[1, 0, 1]], 0, None, 16)[0].sum(axis=(1, 2)).tolist()
     [1, 0]
@@ -433,12 +455,16 @@ def grey_nd(op: str, stack: Stack, size: Any, footprint: Any, structure: Any, mo
     -------
     (results, stats) : results in the stack's form and the summed statistics.
 
+    See Also
+    --------
+    host.morphology.grey_erosion : and grey_dilation, one image.
+
     Examples
     --------
-    >>> import numpy as np
-    >>> s = np.array([[[5, 1, 7]], [[9, 4, 3]]], np.uint8)
-    >>> grey_nd("max", s, (1, 3), None, None, "nearest", 0, 0, 16)[0].tolist()
-    [[[5, 7, 7]], [[9, 9, 4]]]
+    >>> out, stats = grey_nd("max", np.array([[[5, 1, 7]], [[9, 4, 3]]], np.uint8), (1, 3),
+    ...                      None, None, "nearest", 0, 0, 16)
+    >>> out.tolist(), stats["images"]
+    ([[[5, 7, 7]], [[9, 9, 4]]], 2)
     """
     from host.morphology import ndimage as nd
     from host.morphology import ndimage_grey as ng
@@ -478,7 +504,6 @@ def nonzero(stack: Stack) -> Stack:
 
     Examples
     --------
-    >>> import numpy as np
     >>> nonzero(np.array([[[0, 2]]])).tolist()
     [[[False, True]]]
     """
@@ -502,7 +527,6 @@ def stack_or_image(input: Any) -> np.ndarray:
 
     Examples
     --------
-    >>> import numpy as np
     >>> stack_or_image(np.zeros((2, 3, 4))).shape
     (2, 3, 4)
     """
