@@ -355,7 +355,29 @@ def run_extended(blocks: Sequence[np.ndarray], ry: int, rx: int, pes: int,
     return [o[ry:o.shape[0] - ry, rx:o.shape[1] - rx] for o in outs], stats
 
 
-def pond(run: Callable, stack: Stack, **kwargs: Any) -> list:
+def is_image_stack(points: Any) -> bool:
+    """True for a stack of binary images given to :func:`host.pebble_pond.run`: a 3-D
+    array, or a list of 2-D bool arrays (a list of (n, 2) point arrays is not one).
+
+    Parameters
+    ----------
+    points : what ``run`` was given.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> is_image_stack(np.zeros((2, 4, 4), bool)), is_image_stack([np.zeros((3, 2), int)])
+    (True, False)
+    """
+    if isinstance(points, np.ndarray):
+        return points.ndim == 3
+    return is_stack(points) and all(a.dtype == bool for a in points)
+
+
+def pond(run: Callable, stack: Stack, **kwargs: Any) -> Any:
     """Pebble_Pond on a stack of binary images, one image at a time (see the module
     docstring for why it cannot be packed).
 

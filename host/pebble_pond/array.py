@@ -18,6 +18,7 @@ import asm
 import programs
 from ais5000 import CLOCK_HZ, Machine, Program
 from host.errors import UserError
+from host.morphology import stacks
 from host.pebble_pond.reference import (
     Message,
     arrival_order,
@@ -173,10 +174,7 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     Parameters
     ----------
     points : array_like
-        (n, 2) integer (x, y) sources, or a binary image; or a stack of binary images
-        ((k, h, w), or a list of bool images), run one image at a time (see
-        :mod:`host.morphology.stacks` for why it is not packed): the result is then a
-        list of PondResult.
+        (n, 2) integer (x, y) sources, or a binary image; a stack of images: PondResult list.
     shape : (rows, cols)
         The image shape (optional for an image).
     metric : str
@@ -228,14 +226,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     >>> [(m.t, m.i, m.j, m.waves, m.theta) for m in r.messages]
     [(1, 0, 2, 0, 45), (2, 0, 1, 0, 108), (2, 1, 2, 1, 90)]
     """
-    from host.morphology import stacks
-
-    if (isinstance(points, np.ndarray) and points.ndim == 3) or (
-            stacks.is_stack(points) and points[0].dtype == bool):
-        return stacks.pond(run, points, shape=shape, metric=metric,  # type: ignore[return-value]
-                           horizon=horizon, pes=pes, mem_bits=mem_bits, frames=frames,
-                           max_cycles=max_cycles, multipass=multipass, progress=progress,
-                           arrival=arrival, max_order=max_order, algorithm=algorithm)
+    if stacks.is_image_stack(points):      # one image at a time (host.morphology.stacks)
+        return stacks.pond(run, points, **{k: v for k, v in locals().items() if k != "points"})
     check_metric(metric)
     if algorithm not in ("auto", "planes", "labels"):
         raise UserError(f"unknown algorithm {algorithm!r}; choose auto, planes or labels")
