@@ -27,6 +27,7 @@ import numpy as np
 
 from host import morphology as hm
 from host.errors import UserError
+from host.morphology.stacks import each
 
 #: one footprint (and miss) per group, SciPy's border 0
 BATCHED = ("erode", "dilate", "hit_or_miss", "opening", "closing")
@@ -169,7 +170,7 @@ def _binary_group(op: str, cases: list[dict], pes: int) -> list[bool]:
     kw = {k: cases[0][k] for k in ("structure", "origin", "border_value", "iterations")}
     masks = [c["mask"] for c in cases] if cases[0]["mask"] is not None else None
     try:
-        outs = getattr(hm, op)([c["image"] for c in cases], mask=masks, pes=pes, **kw)
+        outs = each(getattr(hm, op), [c["image"] for c in cases], mask=masks, pes=pes, **kw)
     except UserError:                     # e.g. an oscillating mask-free structure
         return [_single(op, c, pes) for c in cases]
     return [bool((out == getattr(ndi, op)(c["image"], mask=c["mask"], **kw,
@@ -183,7 +184,7 @@ def _grey_group(op: str, cases: list[dict], pes: int) -> list[bool]:
     from scipy import ndimage as ndi
 
     kw = {k: cases[0][k] for k in ("footprint", "origin", "mode", "cval")}
-    outs = getattr(hm, op)([c["grey"] for c in cases], pes=pes, **kw)
+    outs = each(getattr(hm, op), [c["grey"] for c in cases], pes=pes, **kw)
     ok = [bool((out == getattr(ndi, op)(c["grey"], **kw)).all())
           for out, c in zip(outs, cases)]
     tall = max(range(len(cases)), key=lambda k: cases[k]["grey"].shape[0])
@@ -201,7 +202,7 @@ def _whole_group(op: str, cases: list[dict], pes: int) -> list[bool]:
         ref = [_reference(op)(im) for im in images]
     else:
         metric = cases[0]["metric"]
-        outs = hm.distance_transform_cdt(images, metric, pes=pes)
+        outs = each(hm.distance_transform_cdt, images, metric, pes=pes)
         ref = [ndi.distance_transform_cdt(im, metric) for im in images]
     return [bool((o == r).all()) for o, r in zip(outs, ref)]
 

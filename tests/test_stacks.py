@@ -4,6 +4,8 @@ for one-row images, stacks of one, and packed widths around the machine's PEs.""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -46,7 +48,7 @@ BINARY_REF = {"erode": ndi.binary_erosion, "dilate": ndi.binary_dilation,
 @pytest.mark.parametrize("op", sorted(BINARY_REF))
 @given(stack=binary_stacks(), fp=odd_footprints(), pes=PES)
 def test_binary_stack_equals_loop_and_scipy(op, stack, fp, pes):
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     out, stats = fn(stack, fp, pes=pes, return_stats=True)
     _same(stack, out, [fn(a, fp, pes=pes) for a in stack],
           [BINARY_REF[op](a, fp) for a in stack])
@@ -70,7 +72,7 @@ GREY_FP = st.one_of(st.just(np.ones((3, 3), bool)), st.just(CROSS), odd_footprin
 @pytest.mark.parametrize("op", ["grey_erode", "grey_dilate"])
 @given(stack=grey_stacks(), fp=GREY_FP, pes=PES)
 def test_grey_stack_equals_loop_and_scipy(op, stack, fp, pes):
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     ref = ndi.grey_erosion if op == "grey_erode" else ndi.grey_dilation
     _same(stack, fn(stack, fp, pes=pes), [fn(a, fp, pes=pes) for a in stack],
           [ref(a, footprint=fp) for a in stack])
@@ -79,7 +81,7 @@ def test_grey_stack_equals_loop_and_scipy(op, stack, fp, pes):
 @pytest.mark.parametrize("op", ["thin", "skeletonize"])
 @given(stack=binary_stacks(), pes=PES)
 def test_thinning_stack(op, stack, pes):
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     _same(stack, fn(stack, pes=pes), [fn(a, pes=pes) for a in stack],
           [getattr(skm, op)(a) for a in stack])
 
@@ -89,7 +91,7 @@ def test_distance_stack(stack, metric, pes):
     _same(stack, hm.distance(stack, metric, pes=pes),
           [hm.distance(a, metric, pes=pes) for a in stack],
           [ndi.distance_transform_cdt(a, metric) for a in stack])
-    _same(stack, hm.distance_transform_cdt(stack, metric, pes=pes),
+    _same(stack, stacks.each(hm.distance_transform_cdt, stack, metric, pes=pes),
           [hm.distance(a, metric, pes=pes) for a in stack],
           [ndi.distance_transform_cdt(a, metric) for a in stack])
 
@@ -133,7 +135,7 @@ def test_ndimage_binary_stack(op, stack, so, border, iterations, masked, seed, p
     rng = np.random.default_rng(seed)
     mask = stacks.like(stack, [rng.random(a.shape) < 0.7 for a in stack]) if masked else None
     kw = dict(structure=s, origin=origin, border_value=border, iterations=iterations)
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     masks = list(mask) if mask is not None else [None] * len(stack)
     _same(stack, fn(stack, mask=mask, pes=pes, **kw),
           [fn(a, mask=m, pes=pes, **kw) for a, m in zip(stack, masks)],
@@ -145,7 +147,7 @@ def test_ndimage_binary_stack(op, stack, so, border, iterations, masked, seed, p
 def test_ndimage_binary_two_stage_stack(op, stack, so, pes):
     s, origin = so
     kw = {"origin1": origin} if op == "binary_hit_or_miss" else {"origin": origin}
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     _same(stack, fn(stack, s, pes=pes, **kw), [fn(a, s, pes=pes, **kw) for a in stack],
           [getattr(ndi, op)(a, s, **kw) for a in stack])
 
@@ -158,7 +160,7 @@ MODES = st.sampled_from(["reflect", "mirror", "nearest", "wrap", "constant"])
 def test_ndimage_grey_stack(op, stack, so, mode, cval, pes):
     fp, origin = so
     kw = dict(footprint=fp, origin=origin, mode=mode, cval=cval)
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     _same(stack, fn(stack, pes=pes, **kw), [fn(a, pes=pes, **kw) for a in stack],
           [getattr(ndi, op)(a, **kw) for a in stack])
 
@@ -168,7 +170,7 @@ def test_ndimage_grey_stack(op, stack, so, mode, cval, pes):
 @given(stack=grey_stacks(same_shape=True), size=st.tuples(st.integers(1, 3),
                                                            st.integers(1, 3)), pes=PES)
 def test_ndimage_grey_compound_stack(op, stack, size, pes):
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     _same(stack, fn(stack, size=size, pes=pes), [fn(a, size=size, pes=pes) for a in stack],
           [getattr(ndi, op)(a, size=size) for a in stack])
 
@@ -188,7 +190,7 @@ def test_packed_widths_around_pes(op, data, pes):
         images = [rng.integers(0, 256, (rows, w)).astype(np.uint8) for w in widths]
     args = {"erode": ("square:3",), "closing": ("square:3",), "grey_erode": ("square:3",),
             "thin": (), "distance": ("chessboard",)}[op]
-    fn = getattr(hm, op)
+    fn = functools.partial(stacks.each, getattr(hm, op))
     out, stats = fn(images, *args, pes=pes, return_stats=True)
     ref = {"erode": lambda a: ndi.binary_erosion(a, np.ones((3, 3))),
            "closing": lambda a: ndi.binary_closing(a, np.ones((3, 3))),
@@ -229,6 +231,29 @@ def test_bad_stacks_are_refused_with_a_message():
     with pytest.raises(UserError, match=r"image\[1\]"):
         hm.erode([np.zeros((2, 2), bool), np.full((2, 2), 7)], pes=16)
     with pytest.raises(UserError, match="mask"):
-        hm.binary_erosion(np.zeros((2, 3, 3), bool), mask=np.ones((1, 3, 3), bool), pes=16)
+        stacks.each(hm.binary_erosion, np.zeros((2, 3, 3), bool), mask=np.ones((1, 3, 3), bool),
+                    pes=16)
     with pytest.raises(UserError, match="markers"):
         hm.reconstruct(np.zeros((2, 3, 3), bool), np.ones((3, 3), bool), pes=16)
+
+
+SCIPY_NAMED = ("binary_erosion", "binary_dilation", "binary_opening", "binary_closing",
+               "binary_hit_or_miss", "binary_propagation", "grey_erosion", "grey_dilation",
+               "grey_opening", "grey_closing", "morphological_gradient", "white_tophat",
+               "black_tophat", "distance_transform_cdt")
+
+
+@pytest.mark.parametrize("name", SCIPY_NAMED)
+@pytest.mark.parametrize("as_list", [False, True])
+def test_the_scipy_named_functions_refuse_a_volume_outside_each(name, as_list):
+    """Regression: a 3-D input to the SciPy names ran image by image, where SciPy computes
+    the volume's 3-D morphology (a different answer, silently)."""
+    volume = np.zeros((2, 5, 5), np.uint8)
+    volume[:, 1:4, 1:4] = 1
+    volume[1, 2, 2] = 0
+    kw = {"size": (3, 3)} if not name.startswith(("binary", "distance")) else {}
+    fn = getattr(hm, name)
+    with pytest.raises(UserError, match=f"{name}: a 3-D input is a volume to SciPy"):
+        fn(list(volume) if as_list else volume, pes=16, **kw)
+    out = stacks.each(fn, list(volume) if as_list else volume, pes=16, **kw)
+    assert [(o == fn(a, pes=16, **kw)).all() for o, a in zip(out, volume)] == [True, True]

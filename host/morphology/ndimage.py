@@ -6,10 +6,10 @@ result is computed by array programs; the host only checks arguments, turns the 
 and origin into the offsets the program reads, repeats iterations and, for grey images,
 extends the image by the boundary ``mode`` (see :func:`grey_erosion`). Each function also
 takes ``pes`` (PEs of the emulated machine) and ``return_stats`` (also return the run's
-statistics: ``cycles`` summed over every run, ``runs``, ``iterations``). Each also takes a
-stack (an ``(n, h, w)`` array or a list of 2-D images; ``mask`` then a stack too), packed
-across the PEs (:mod:`host.morphology.stacks`): each image on its own, not SciPy's 3-D
-morphology of a volume.
+statistics: ``cycles`` summed over every run, ``runs``, ``iterations``). A 3-D input is
+refused (to SciPy it is a volume); ``host.morphology.stacks.each(binary_erosion, images,
+...)`` runs a stack of 2-D images (an ``(n, h, w)`` array or a list; ``mask`` then a stack
+too) packed across the PEs, each image on its own.
 
 Examples
 --------
@@ -33,7 +33,7 @@ from host.morphology import stacks_ops
 from host.morphology.binary_programs import offsets_program
 from host.morphology.footprints import MAX_SIZE
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
-from host.morphology.stacks import is_stack
+from host.morphology.stacks import nd_stack
 
 CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
 #: SciPy's grey modes -> NumPy's pad modes (SciPy's 'reflect' repeats the edge pixel)
@@ -132,7 +132,7 @@ def _put(result: np.ndarray, output):
 # --- binary ----------------------------------------------------------------------------------
 def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, pes):
     """Iterate one masked step of ``op`` on the array; returns (result, stats, iterations)."""
-    if is_stack(image):
+    if nd_stack(image, {"and": "binary_erosion", "or": "binary_dilation"}.get(op, op)):
         return stacks_ops.binary_iterate(op, image, struct, iterations, mask, border_value,
                                          origin, pes)
     pes = _pes(pes)
@@ -278,6 +278,7 @@ def binary_opening(input, structure=None, iterations=1, output=None, origin=0, m
     >>> int(binary_opening(a, np.ones((3, 3)), pes=8).sum())
     9
     """
+    nd_stack(input, "binary_opening")          # a volume is refused by this name
     return _chain_binary(binary_erosion, binary_dilation, input, structure, iterations,
                          output, origin, mask, border_value, pes, return_stats)
 
@@ -300,6 +301,7 @@ def binary_closing(input, structure=None, iterations=1, output=None, origin=0, m
     >>> bool(binary_closing(a, pes=8)[2, 2])
     True
     """
+    nd_stack(input, "binary_closing")          # a volume is refused by this name
     return _chain_binary(binary_dilation, binary_erosion, input, structure, iterations,
                          output, origin, mask, border_value, pes, return_stats)
 
@@ -320,6 +322,7 @@ def binary_propagation(input, structure=None, mask=None, output=None, border_val
     >>> binary_propagation(seed, mask=m, pes=8).astype(int)[1].tolist()
     [1, 1, 1, 1, 0, 0]
     """
+    nd_stack(input, "binary_propagation")          # a volume is refused by this name
     return binary_dilation(input, structure, -1, mask, output, border_value, origin,
                            pes=pes, return_stats=return_stats)
 
@@ -341,7 +344,7 @@ def binary_hit_or_miss(input, structure1=None, structure2=None, output=None, ori
     [0, 0, 0, 0, 0, 0, 0, 1]
     """
     t0 = time.perf_counter()
-    if is_stack(input):
+    if nd_stack(input, "binary_hit_or_miss"):
         out, st = stacks_ops.hit_or_miss_nd(input, structure1, structure2, origin1, origin2,
                                             pes)
         out = _put(out, output)

@@ -29,7 +29,7 @@ from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 from host.morphology.operations import distance as _distance
-from host.morphology.stacks import is_stack
+from host.morphology.stacks import nd_stack
 
 
 def _ranks(input, cval=None) -> tuple[np.ndarray, np.ndarray]:
@@ -107,7 +107,7 @@ def _centred(offs: tuple) -> tuple[Footprint, int, int]:
 
 def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes):
     t0 = time.perf_counter()
-    if is_stack(input):
+    if nd_stack(input, {"min": "grey_erosion", "max": "grey_dilation"}.get(op, op)):
         out, st = stacks_ops.grey_nd(op, input, size, footprint, structure, mode, cval,
                                      origin, pes)
         return _put(out, output), _stats(st, t0, 1)
@@ -215,6 +215,7 @@ def grey_opening(input, size=None, footprint=None, structure=None, output=None,
     >>> grey_opening(a, size=(1, 3), pes=8).tolist()
     [[0, 0, 0], [0, 0, 0]]
     """
+    nd_stack(input, "grey_opening")          # a volume is refused by this name
     out, stats = _two(grey_erosion, grey_dilation, input, size, footprint, structure, mode,
                       cval, origin, pes)
     out = _put(out, output)
@@ -237,6 +238,7 @@ def grey_closing(input, size=None, footprint=None, structure=None, output=None,
     >>> grey_closing(a, size=(1, 3), pes=8).tolist()
     [[9, 9, 9], [9, 9, 9]]
     """
+    nd_stack(input, "grey_closing")          # a volume is refused by this name
     out, stats = _two(grey_dilation, grey_erosion, input, size, footprint, structure, mode,
                       cval, origin, pes)
     out = _put(out, output)
@@ -247,7 +249,9 @@ def _difference(kind, input, size, footprint, structure, output, mode, cval, ori
                 return_stats):
     """Gradient and top-hats: the array's grey passes, the difference on the host, in
     SciPy's order and types (``np.subtract`` in the input's or ``output``'s dtype)."""
-    if isinstance(input, (list, tuple)) and is_stack(input):   # a list: image by image
+    name = {"gradient": "morphological_gradient", "white": "white_tophat",
+            "black": "black_tophat"}[kind]
+    if nd_stack(input, name) and isinstance(input, (list, tuple)):  # a list: image by image
         return stacks_ops.per_image(lambda a: _difference(
             kind, a, size, footprint, structure, output, mode, cval, origin, pes, True),
             input, return_stats)
@@ -396,7 +400,8 @@ def distance_transform_cdt(input, metric="chessboard", return_distances=True,
             raise UserError("metric: only the 3x3 square and cross structures are supported"
                             f" (this {np.asarray(metric).dtype} metric is read by SciPy as "
                             f"{m.astype(int).tolist()})")
-    img = stacks_ops.nonzero(input) if is_stack(input) else _input2d(input) != 0
+    img = (stacks_ops.nonzero(input) if nd_stack(input, "distance_transform_cdt")
+           else _input2d(input) != 0)
     out, stats = _distance(img, name, pes=pes, return_stats=True)
     if isinstance(distances, np.ndarray):
         distances[...] = out

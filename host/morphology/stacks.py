@@ -1,8 +1,7 @@
 """Stacks of images packed side by side across the PEs: one machine run for many images.
 
-Every public operation of :mod:`host.morphology` (and the SciPy-named drop-ins of
-:mod:`host.morphology.ndimage` and :mod:`host.morphology.ndimage_grey`) accepts, besides
-one 2-D image, a stack: a 3-D array ``(n, h, w)`` (the result is a 3-D array) or a list of
+Every public operation of :mod:`host.morphology` with a scikit-image-style name accepts,
+besides one 2-D image, a stack: a 3-D array ``(n, h, w)`` (the result is a 3-D array) or a list of
 2-D arrays of any shapes (the result is a list). The images are placed side by side along
 the PE axis, separated by guard columns, as many per machine run as fit ``pes``; an image
 wider than the machine runs alone, in strips, as a single call would. The result equals
@@ -30,6 +29,11 @@ one call per image, exactly:
   by a global OR over every PE and its waves count covers every source on the array, so
   the sources of two packed images would meet each other and count each other's waves.
 
+The SciPy-named drop-ins (:mod:`host.morphology.ndimage`, :mod:`host.morphology.ndimage_grey`)
+take stacks only through :func:`each`: to SciPy a 3-D array (or a list of equal images) is
+a volume, whose 3-D morphology the array does not compute, so outside :func:`each` they
+refuse it rather than answer image by image where SciPy would answer for the volume.
+
 With ``return_stats=True`` the statistics are summed over the machine runs and give
 ``images`` (images in the stack) and ``packed_runs`` (packed machine runs).
 
@@ -45,6 +49,7 @@ Examples
 
 from __future__ import annotations
 
+import contextvars
 import time
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -55,6 +60,9 @@ from host.errors import UserError
 
 #: a stack: a 3-D array (n, h, w) or a list of 2-D arrays
 Stack = np.ndarray | list[np.ndarray]
+
+#: True inside :func:`each`: the SciPy-named functions then take stacks image by image
+_ND_STACKS: contextvars.ContextVar[bool] = contextvars.ContextVar("nd_stacks", default=False)
 
 _SUM = ("cycles", "instructions", "io_cycles", "wall_s", "hw_s", "io_hw_s", "runs", "strips")
 
@@ -82,6 +90,72 @@ def is_stack(x: Any) -> bool:
         return x.ndim == 3
     return (isinstance(x, (list, tuple)) and len(x) > 0
             and all(isinstance(a, np.ndarray) and a.ndim == 2 for a in x))
+
+
+def nd_stack(x: Any, function: str) -> bool:
+    """For the SciPy-named functions: is ``x`` a stack to run image by image?
+
+    Parameters
+    ----------
+    x : the input.
+    function : the SciPy name, for the message.
+
+    Returns
+    -------
+    bool
+        True for a stack inside :func:`each`, False for one image.
+
+    Raises
+    ------
+    UserError
+        for a stack outside :func:`each` (SciPy would compute on the volume).
+
+    Examples
+    --------
+    >>> nd_stack(np.zeros((3, 4)), "binary_erosion")
+    False
+    >>> nd_stack(np.zeros((2, 3, 4)), "binary_erosion")
+    Traceback (most recent call last):
+    ...
+    host.errors.UserError: binary_erosion: a 3-D input is a volume to SciPy, ...
+    """
+    if not is_stack(x):
+        return False
+    if _ND_STACKS.get():
+        return True
+    raise UserError(f"{function}: a 3-D input is a volume to SciPy, and the array computes "
+                    "2-D images only; for image-by-image results use "
+                    f"host.morphology.stacks.each({function}, images, ...) or a "
+                    "scikit-image-style name (erode, dilate, ...)")
+
+
+def each(function: Callable, images: Stack, *args: Any, **kwargs: Any) -> Any:
+    """Run a SciPy-named function on every image of a stack, packed across the PEs.
+
+    Parameters
+    ----------
+    function : a function of :mod:`host.morphology.ndimage` or
+        :mod:`host.morphology.ndimage_grey`.
+    images : the stack (an ``(n, h, w)`` array or a list of 2-D images).
+    *args, **kwargs : the function's other arguments (a ``mask`` is a stack too).
+
+    Returns
+    -------
+    The function's result for each image, as a stack (and the summed stats with
+    ``return_stats=True``): equal to one call per image.
+
+    Examples
+    --------
+    >>> from host import morphology as ndi
+    >>> a = np.zeros((2, 5, 5), bool); a[:, 1:4, 1:4] = True
+    >>> [int(x.sum()) for x in each(ndi.binary_erosion, a, pes=32)]
+    [1, 1]
+    """
+    token = _ND_STACKS.set(True)
+    try:
+        return function(images, *args, **kwargs)
+    finally:
+        _ND_STACKS.reset(token)
 
 
 def items(stack: Stack, what: str = "image") -> list[np.ndarray]:
