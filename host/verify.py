@@ -28,6 +28,7 @@ import numpy as np
 from host import morphology as hm
 from host.errors import UserError
 from host.morphology.stacks import each
+from host.verify_executors import check_executors
 
 #: one footprint (and miss) per group, SciPy's border 0
 BATCHED = ("erode", "dilate", "hit_or_miss", "opening", "closing")
@@ -35,7 +36,9 @@ BATCHED = ("erode", "dilate", "hit_or_miss", "opening", "closing")
 GROUPED = ("binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation")
 #: no footprint (distance: one metric per group)
 WHOLE = ("thin", "skeletonize", "distance_transform_cdt")
-OPS = (*BATCHED, *GROUPED, *WHOLE)
+#: random programs on the fast and the traced executor (host.verify_executors)
+EXECUTORS = "executors"
+OPS = (*BATCHED, *GROUPED, *WHOLE, EXECUTORS)
 
 
 def _footprint(rng: np.random.Generator, odd: bool = True, size: int = 7) -> np.ndarray:
@@ -357,6 +360,10 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAU
     bar = tqdm(total=cases * len(ops), disable=not progress, unit="case")
     for op in ops:
         t0, bad, done = time.perf_counter(), 0, 0
+        if op == EXECUTORS:
+            bad = check_executors(cases, int(rng.integers(2**31)), None, repros,
+                                  bar.update)["mismatches"]
+            done = cases
         while done < cases:
             if op in BATCHED:
                 fp = _footprint(rng)

@@ -1,7 +1,8 @@
 """Differential check of the machine's two executors on random programs.
 
-``ais5000 verify --ops executors`` runs programs drawn from the whole instruction table
-(:mod:`ais5000.random_programs`: control flow, calls, byte mode, faults and all) on the fast
+``ais5000 verify`` (the ``executors`` row; ``--ops executors`` alone) runs programs drawn
+from the whole instruction table (:mod:`ais5000.random_programs`: control flow, calls,
+byte mode, faults and all) on the fast
 (numba) and the traced executor from the same random memory, and compares what each run
 did (stop reason, cycles and instructions per ``sync``, the fault's kind, pc, cycle and
 text) and the final machine states bit for bit. A mismatch is minimised (instructions
@@ -160,15 +161,16 @@ def reproducer(program: Program, pes: int, seed: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def check_executors(cases: int, seed: int, pes: int = 64, repros: list | None = None,
-                    progress=None) -> dict:
+def check_executors(cases: int, seed: int, pes: int | None = None,
+                    repros: list | None = None, progress=None) -> dict:
     """Run ``cases`` random programs on both executors; count the mismatches.
 
     Parameters
     ----------
     cases : how many programs.
     seed : the seed the programs and memories follow from.
-    pes : PEs of the machine (a multiple of 8).
+    pes : PEs of the machine (a multiple of 8); None draws one per program among
+        8, 16, ..., 256.
     repros : a list to append minimised reproducers to (at most 10 in all).
     progress : a callable given the number of cases done since its last call.
 
@@ -187,10 +189,11 @@ def check_executors(cases: int, seed: int, pes: int = 64, repros: list | None = 
     for _ in range(cases):
         program = build_machine_program(Pick(rng), MEM_BITS)
         mem_seed = rng.randrange(2**31)
-        if differs(program, pes, mem_seed) is not None:
+        width = pes if pes is not None else 8 * rng.randint(1, 32)
+        if differs(program, width, mem_seed) is not None:
             bad += 1
             if repros is not None and len(repros) < 10:
-                repros.append(reproducer(shrink(program, pes, mem_seed), pes, mem_seed))
+                repros.append(reproducer(shrink(program, width, mem_seed), width, mem_seed))
         if progress is not None:
             progress(1)
     return {"cases": cases, "mismatches": bad}
