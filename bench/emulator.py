@@ -211,10 +211,11 @@ def bound_table(quick: bool) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer repetitions")
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions (default: 300 "
+                    "per measurement, 10 with --quick)")
     ap.add_argument("--bound", action="store_true",
-                    help="the fast executor's rate beside the memory-traffic bound (and "
-                         "thin / skeletonize)")
+                    help="the fast executor's rate beside the memory-traffic bound, and "
+                         "thin / skeletonize (default: the rate table)")
     args = ap.parse_args()
     if args.bound:
         bound_table(args.quick)

@@ -344,24 +344,31 @@ def _cases(pes: int) -> list:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pes", type=int, default=512)
-    ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--quick", action="store_true", help="a few operations only")
+    ap.add_argument("--pes", type=int, default=512,
+                    help="PEs of the emulated machine (default %(default)s)")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="timed runs per operation, best taken (default %(default)s)")
+    ap.add_argument("--quick", action="store_true", help="a few operations only (default: "
+                    "all)")
     ap.add_argument("--cycles", action="store_true",
-                    help="print the cycle table of docs/programs.md instead (no timing)")
+                    help="print the cycle table of docs/programs.md instead (no timing; "
+                         "default: time)")
     ap.add_argument("--drop-in", action="store_true",
-                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md)")
+                    help="print the SciPy-named drop-in's cycles by option (docs/programs.md; "
+                         "default: time)")
     ap.add_argument("--strips", action="store_true",
                     help="wide images on --pes PEs beside one pass on a wide machine, and "
-                         "strips on 1 and 2 threads")
+                         "strips on 1 and 2 threads (default: the 512 x 512 table)")
     ap.add_argument("--vs-scipy", action="store_true",
                     help="distance, grey erosion 3x3 and skeletonize beside SciPy / "
-                         "scikit-image at --sizes")
+                         "scikit-image at --sizes (default: the 512 x 512 table)")
     ap.add_argument("--threads", action="store_true",
-                    help="local operations in strips on 1 and 2 threads (pes 256 512 1024)")
-    ap.add_argument("--size", type=int, default=2048, help="--strips: image side (2048)")
+                    help="local operations in strips on 1 and 2 threads, pes 256 512 1024 "
+                         "(default: the 512 x 512 table)")
+    ap.add_argument("--size", type=int, default=2048,
+                    help="--strips / --threads: image side (default %(default)s)")
     ap.add_argument("--sizes", type=int, nargs="+", default=[512, 2048],
-                    help="--vs-scipy: image sides (512 2048)")
+                    help="--vs-scipy: image sides (default 512 2048)")
     ap.add_argument("--seed", type=int, default=None,
                     help="seed of the random image (default: drawn at run time, printed)")
     args = ap.parse_args(argv)

@@ -86,11 +86,12 @@ def help_times(trees: list[Path], runs: int) -> int:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--before", metavar="DIR", help="another source tree to compare with")
+    ap.add_argument("--before", metavar="DIR", help="another source tree to compare with "
+                    "(default: none, this tree only)")
     ap.add_argument("--calls", type=int, default=50, help="calls to time (default 50)")
     ap.add_argument("--cli", type=int, metavar="RUNS", default=None,
                     help="instead: time 'python -m host.cli --help' RUNS times in this tree "
-                         "(and in --before)")
+                         "and in --before (default: time run_program)")
     ap.add_argument("--json", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.cli:

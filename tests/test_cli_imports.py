@@ -93,6 +93,7 @@ def test_copied_verify_examples_and_classify_values_equal_their_originals() -> N
     from host.cli import classify
 
     assert tuple(hv.OPS) == _help.VERIFY_OPS
+    assert hv.DEFAULT_PES == _help.VERIFY_DEFAULT_PES
     assert examples.describe() == _help.EXAMPLES_DESCRIPTION
     assert tuple(point_classes.SOURCES) == tuple(_help.CLASSIFY_SOURCES)
     assert tuple(ga.CROWDING_POOLS) == tuple(_help.CLASSIFY_CROWDING_POOLS)

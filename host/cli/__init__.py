@@ -21,7 +21,7 @@ import importlib
 import os
 import sys
 from collections.abc import Callable, Iterator, Mapping
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from host.errors import UserError
 
@@ -267,19 +267,14 @@ class _Parser(argparse.ArgumentParser):
         raise UserError(f"{command}: {message}" if command else message)
 
 
-class _VersionAction(argparse.Action):
+class _VersionAction(argparse._VersionAction):
     """``--version``: print ``ais5000 X.Y.Z`` and exit; looks the version up only then
     (importlib.metadata takes longer to load than the whole parser)."""
 
-    def __init__(self, option_strings: list[str], dest: str = argparse.SUPPRESS,
-                 default: str = argparse.SUPPRESS, help: str | None = None) -> None:
-        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0,
-                         help=help)
-
     def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
-                 values: object, option_string: str | None = None) -> None:
-        parser._print_message(f"ais5000 {version()}\n", sys.stdout)
-        parser.exit()
+                 values: Any, option_string: str | None = None) -> None:
+        self.version = f"ais5000 {version()}"
+        super().__call__(parser, namespace, values, option_string)
 
 
 def build_parser() -> argparse.ArgumentParser:

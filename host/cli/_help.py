@@ -43,7 +43,9 @@ POND_PRODUCTS = {
 #: :data:`host.verify.OPS`
 VERIFY_OPS = ("erode", "dilate", "hit_or_miss", "opening", "closing", "binary_erosion",
               "binary_dilation", "grey_erosion", "grey_dilation", "thin", "skeletonize",
-              "distance_transform_cdt")
+              "distance_transform_cdt", "executors")
+#: :data:`host.verify.DEFAULT_PES`
+VERIFY_DEFAULT_PES = 8192
 
 #: :func:`host.examples.describe`
 EXAMPLES_DESCRIPTION = "\n".join([

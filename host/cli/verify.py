@@ -10,7 +10,7 @@ import argparse
 import json
 import sys
 
-from host.cli._help import VERIFY_OPS
+from host.cli._help import VERIFY_DEFAULT_PES, VERIFY_OPS
 
 
 def register(sub) -> None:
@@ -26,16 +26,22 @@ def register(sub) -> None:
                                                           "printed)")
     p.add_argument("--ops", nargs="+", default=None, metavar="OP",
                    help="operations (default all: " + ", ".join(VERIFY_OPS) + ")")
-    p.add_argument("--pes", type=int, default=64, help="PEs of the machine (default 64)")
-    p.add_argument("--batch", type=int, default=16,
-                   help="cases per machine run for the batched operations (default 16)")
-    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--pes", type=int, default=VERIFY_DEFAULT_PES,
+                   help=f"PEs of the machine (default {VERIFY_DEFAULT_PES})")
+    p.add_argument("--batch", type=int, default=None,
+                   help="cases per group: one footprint and set of keywords, run as one "
+                        "stack packed across the PEs (default: cases / 50, from 16 to "
+                        "2048)")
+    p.add_argument("--json", action="store_true", help="print the report as JSON (default: "
+                   "a table)")
     p.add_argument("--upstream", action="store_true",
                    help="run SciPy's own scipy/ndimage/tests/test_morphology.py with every "
                         "2-D call the project can express also run on the array, and "
-                        "compare (routed, equal, different, refused, not 2-D)")
+                        "compare (routed, equal, different, refused, not 2-D; default: the "
+                        "differential check instead)")
     p.add_argument("--executors", action="store_true",
-                   help="not available: needs a program strategy usable without pytest")
+                   help="not available: needs a program strategy usable without pytest "
+                        "(default: not run)")
     p.set_defaults(func=handler)
 
 
@@ -59,7 +65,10 @@ def handler(args) -> int:
             for r in up["reproducers"]:
                 print("\n# mismatch:\n" + r)
         return 1 if up["different"] else 0
-    report = hv.verify(cases=args.cases, seed=args.seed, ops=args.ops, pes=args.pes,
+    seed = hv.draw_seed() if args.seed is None else args.seed
+    if not args.json:
+        print(f"verify: seed {seed}", file=sys.stderr, flush=True)
+    report = hv.verify(cases=args.cases, seed=seed, ops=args.ops, pes=args.pes,
                        progress=not args.json, batch=args.batch)
     if args.json:
         json.dump(report, sys.stdout, indent=1)

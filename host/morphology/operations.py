@@ -28,6 +28,9 @@ Images wider than the machine are processed in column strips with overlapping ha
 wide as the operation's reach, so the result is the same as one pass on a wide machine;
 the distance transform (like thinning) runs them in one machine session of subsections
 (:mod:`host.morphology.strips`).
+A stack (an ``(n, h, w)`` array, or a list of 2-D images) runs packed side by side across
+the PEs, with guards that make the result equal to one call per image
+(:mod:`host.morphology.stacks`); its stats add ``images`` and ``packed_runs``.
 
 Examples
 --------
@@ -36,6 +39,8 @@ Examples
 >>> img = np.zeros((7, 7), bool); img[1:6, 1:6] = True
 >>> int(morphology.erode(img, "square:3", pes=8).sum())
 9
+>>> morphology.erode(np.stack([img, ~img]), "square:3", pes=16).sum(axis=(1, 2)).tolist()
+[9, 0]
 """
 
 from __future__ import annotations
@@ -47,7 +52,9 @@ import numpy as np
 
 from host.errors import UserError
 from host.morphology import generator as morphgen
+from host.morphology import stacks_ops
 from host.morphology.footprints import STEPS, Footprint, as_footprint
+from host.morphology.stacks import is_stack as _is_stack
 from host.morphology.strips import SUM_STATS as _SUM_STATS
 from host.morphology.strips import (
     assembled,
@@ -128,6 +135,8 @@ def _footprint(footprint) -> Footprint:
 
 # --- binary operations -------------------------------------------------------------------
 def _binary(operation: str, image, footprint, pes, return_stats, miss=None):
+    if _is_stack(image):
+        return stacks_ops.binary(operation, image, footprint, pes, return_stats, miss)
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)
@@ -307,6 +316,8 @@ def reconstruct(marker, mask, footprint="square:3", *, pes: int = DEFAULT_PES,
     >>> int(reconstruct(marker, mask, pes=8).sum())
     6
     """
+    if _is_stack(marker):
+        return stacks_ops.reconstruct(marker, mask, footprint, pes, return_stats)
     t0 = time.perf_counter()
     marker = binary_image(marker, "marker")
     mask = binary_image(mask, "mask")
@@ -369,6 +380,8 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
     >>> int(distance(img, "taxicab", pes=8)[4, 4])
     8
     """
+    if _is_stack(image):
+        return stacks_ops.distance(image, metric, pes, return_stats)
     t0 = time.perf_counter()
     image = binary_image(image)
     pes = _pes(pes)
@@ -416,6 +429,8 @@ def distance(image, metric: str = "chessboard", *, pes: int = DEFAULT_PES,
 
 # --- grey erosion and dilation ------------------------------------------------------------
 def _grey(op: str, image, footprint, pes, return_stats):
+    if _is_stack(image):
+        return stacks_ops.grey(op, image, footprint, pes, return_stats)
     t0 = time.perf_counter()
     image = grey_image(image)
     pes = _pes(pes)
