@@ -4,9 +4,10 @@ Two ways, both exact:
 
 - **Column strips** (:func:`strip_bounds`, :func:`run_strips`): a local program runs once
   per strip, each strip with halos as wide as the operation's reach; the host keeps each
-  strip's core.  The strips are independent, so they run on up to :data:`WORKERS` threads
-  (the emulator's kernel releases the GIL); results are put together in strip order, so
-  they do not depend on the number of threads.
+  strip's core.  The strips are independent, so they can run on :data:`WORKERS` threads
+  (the emulator's kernel releases the GIL; 1 by default) for images of at least
+  :data:`PARALLEL_MIN_PIXELS` pixels; results are put together in strip order, so they do
+  not depend on the number of threads.
 - **One machine session** (:func:`session_subsections`, :func:`run_session`): the image
   runs in one :func:`host.runner.run_program` call on a machine of ``k`` subsections of
   ``pes`` PEs (model v2, docs/machine.md): the program sees the whole width, the machine
@@ -44,10 +45,11 @@ from host.runner import run_program
 #: Statistics summed over strips and runs.
 SUM_STATS = ("cycles", "instructions", "io_cycles", "wall_s", "hw_s", "io_hw_s")
 
-#: Threads that run independent strips (default: the cores, at most 2; set with
-#: :func:`set_workers` or the environment variable ``AIS5000_STRIP_WORKERS``).
-WORKERS = max(1, min(2, int(os.environ.get("AIS5000_STRIP_WORKERS", 0)) or
-                     (os.cpu_count() or 1)))
+#: Threads that run independent strips: 1 unless the environment variable
+#: ``AIS5000_STRIP_WORKERS`` or :func:`set_workers` says more (at most the cores).  Not 2
+#: by default: on the project's shared 2-core machine, 2 threads measured 0.44 to 1.55
+#: times the speed of 1 (docs/benchmarks.md, "Both cores"), slower in most runs.
+WORKERS = max(1, min(os.cpu_count() or 1, int(os.environ.get("AIS5000_STRIP_WORKERS") or 1)))
 #: Images smaller than this (pixels) run their strips in the calling thread: handing a
 #: strip to a thread costs more than it saves there (bench/morphology.py --strips).
 PARALLEL_MIN_PIXELS = 1 << 16
