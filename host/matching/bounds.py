@@ -88,7 +88,13 @@ class _Candidates:
         return not (self.scale is None and self.rotation is None and self.translation is None)
 
     def count(self) -> int:
+        """The number of candidates (restrictions applied)."""
         return int(sum(len(self.for_model_pair(k)[0]) for k in range(len(self.ii))))
+
+    def count_hint(self) -> int:
+        """The number of candidates before restrictions on T (kinds only)."""
+        key = self.p.mkind[self.ii] * self.n_kinds + self.p.mkind[self.jj]
+        return int((self.dp_ptr[key + 1] - self.dp_ptr[key]).sum())
 
 
 def _check_range(r: Any, name: str, positive: bool = False) -> tuple[float, float] | None:
@@ -382,13 +388,31 @@ def _scan_kernel(start, stop, pair_i, pair_j, mzx, mzy, mkind, n_kinds, dp_ptr, 
                  s_a, pair_constant, base, budget, out_k, out_a, out_b, out_lb):
     """Bound every candidate of the model pairs ``start:stop`` (in search order) and keep
     those whose bound does not exceed ``budget``; stops early when the output is full.
-    Returns (next model pair, survivors kept, candidates met)."""
+    Returns (next model pair, survivors kept, candidates met).
+
+    The bound is :func:`_candidate_bound`'s, written out for speed: per model pair the
+    features that can save anything are gathered in visiting order (contiguous), per
+    candidate the losses (max saving - bound on the saving) are summed until they exceed
+    the slack ``budget - (base - total max saving)``; the rotation is computed only when
+    an attribute bound needs it, the square root of the distance outside the box only for
+    points outside it.
+    """
     total_max = 0.0
     for k in range(len(order)):
         total_max += maxsav[order[k]]
+    slack = budget - base + total_max
     M = len(mzx)
     rr = np.empty(M)
     ri = np.empty(M)
+    orr = np.empty(M)
+    ori = np.empty(M)
+    oms = np.empty(M)
+    om = np.empty(M, dtype=np.int64)
+    need_theta = False
+    for en in range(len(e_w)):
+        need_theta |= e_w[en] > 0.0
+    ntab = len(table)
+    ih = 1.0 / h
     kept = 0
     met = 0
     cap = len(out_k)
@@ -412,18 +436,52 @@ def _scan_kernel(start, stop, pair_i, pair_j, mzx, mzy, mkind, n_kinds, dp_ptr, 
             for m in range(M):
                 reach[m] = -((rr[m] - 0.5) ** 2 + ri[m] ** 2)
             order = np.argsort(reach)
+        nv = 0
+        for k in range(len(order)):
+            m = order[k]
+            if maxsav[m] > 0.0:
+                orr[nv], ori[nv], oms[nv], om[nv] = rr[m], ri[m], maxsav[m], m
+                nv += 1
         met += q1 - q0
         for q in range(q0, q1):
             a, b = dp_a[q], dp_b[q]
             ax, ay = dx[a], dy[a]
             ex_, ey_ = dx[b] - ax, dy[b] - ay
-            s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
-            theta = model_angle - math.atan2(ey_, ex_)
-            lb = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
-                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
-                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
-                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
-            if lb <= budget:
+            sf = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_) * inv_step
+            theta = model_angle - math.atan2(ey_, ex_) if need_theta else 0.0
+            loss = 0.0
+            for k in range(nv):
+                px = ax + ex_ * orr[k] - ey_ * ori[k]
+                py = ay + ex_ * ori[k] + ey_ * orr[k]
+                cx = min(max(px, x0), x1)
+                cy = min(max(py, y0), y1)
+                e = 0.0
+                if cx != px or cy != py:
+                    e = math.sqrt((px - cx) ** 2 + (py - cy) ** 2)
+                ix = min(int((cx - x0) * ih), nx - 1)
+                iy = min(int((cy - y0) * ih), ny - 1)
+                m = om[k]
+                best = s_a
+                if not prefilter or int(max(e, kgrid[mkind[m], iy, ix] - e) * sf) < ntab:
+                    for en in range(ptr[m], ptr[m + 1]):
+                        t = int(max(e, grid[e_class[en], iy, ix] - e) * sf)
+                        if t >= ntab:
+                            continue
+                        cost = table[t] + e_fixed[en]
+                        if cost >= best:
+                            continue
+                        if e_w[en] > 0.0:
+                            cost += _attribute_bound(en, theta, e_lo, e_hi, e_period, e_w,
+                                                     e_ang)
+                        if cost < best:
+                            best = cost
+                ms = oms[k]
+                sv = min(s_a - best - pair_constant, ms)
+                loss += ms - max(sv, 0.0)
+                if loss > slack:
+                    break
+            lb = base - total_max + loss
+            if loss <= slack and lb <= budget:
                 out_k[kept], out_a[kept], out_b[kept], out_lb[kept] = pos, a, b, lb
                 kept += 1
     return stop, kept, met

@@ -217,6 +217,9 @@ class _Problem:
         self.no_match_bits = self.length + self.N * self.s_a
         self.attrs = (_Attributes(model, data, w, self.cols, self.groups)
                       if self.has_attributes else None)
+        self._mx, self._my = self.mz.real.copy(), self.mz.imag.copy()
+        self._dx, self._dy = self.dz.real.copy(), self.dz.imag.copy()
+        self._no_attrs: _Attributes | None = None
 
     def _set_columns(self, model: FeatureSet, w: np.ndarray) -> None:
         """Columns by role and angle sets (weight-0 columns dropped: they cost nothing)."""
@@ -252,17 +255,34 @@ class _Problem:
 
     def cost_matrix(self, z: complex, t: complex) -> np.ndarray:
         """Pair costs min(S_p, S_a) for the transform x' = z u + t (capped; kinds respected)."""
-        at = self.attrs
-        if at is None:
-            return self.cost_matrix_numpy(z, t)
-        out = np.empty((self.M, self.N))
-        _cost_kernel(self.mz.real.copy(), self.mz.imag.copy(), self.dz.real.copy(),
-                     self.dz.imag.copy(), z.real, z.imag, t.real, t.imag, self.same_kind,
-                     self.criterion == "mrm", self.s_a, self.d_cap, self.pair_constant,
-                     at.fixed, at.len_a, at.len_b, at.len_w, at.t_diff, at.t_ok, at.t_per,
-                     at.t_w, at.g_diff, at.g_ok, at.g_anan, at.g_bnan, at.g_lacks, at.g_w,
-                     out)
+        out = self.cost_matrix_within(z, t, math.inf)
+        assert out is not None
         return out
+
+    def cost_matrix_within(self, z: complex, t: complex, budget: float) -> np.ndarray | None:
+        """:meth:`cost_matrix`, or None as soon as the rows computed show that the size
+        under this transform exceeds ``budget`` (each row saves at most its best pair's
+        saving, the rest at most S_a each)."""
+        at = self.attrs
+        if at is None and budget == math.inf:
+            return self.cost_matrix_numpy(z, t)
+        if at is None:
+            at = self._empty_attributes()
+        out = np.empty((self.M, self.N))
+        kernel: Any = _cost_kernel
+        ok = kernel(self._mx, self._my, self._dx, self._dy, z.real, z.imag, t.real, t.imag,
+                    self.same_kind, self.criterion == "mrm", self.s_a, self.d_cap,
+                    self.pair_constant, at.fixed, at.len_a, at.len_b, at.len_w, at.t_diff,
+                    at.t_ok, at.t_per, at.t_w, at.g_diff, at.g_ok, at.g_anan, at.g_bnan,
+                    at.g_lacks, at.g_w, out, self.no_match_bits, float(budget))
+        return out if ok else None
+
+    def _empty_attributes(self) -> _Attributes:
+        """The attribute terms of a problem without attributes (all zero), for the kernel."""
+        if self._no_attrs is None:
+            self._no_attrs = _Attributes(self.model, self.data, self.weights,
+                                         {r: [] for r in ROLES}, [])
+        return self._no_attrs
 
     def cost_matrix_numpy(self, z: complex, t: complex) -> np.ndarray:
         """:meth:`cost_matrix` in NumPy (the reference for the numba kernel)."""
@@ -315,21 +335,37 @@ def _group_error(g, m, n, theta, g_diff, g_ok, g_anan, g_bnan):
 @numba.njit(cache=True, nogil=True)
 def _cost_kernel(mx, my, dx, dy, zr, zi, tr, ti, same_kind, mrm, s_a, d_cap, pair_constant,
                  fixed, len_a, len_b, len_w, t_diff, t_ok, t_per, t_w, g_diff, g_ok, g_anan,
-                 g_bnan, g_lacks, g_w, out):
-    """The capped pair costs of :meth:`_Problem.cost_matrix_numpy`, term for term."""
+                 g_bnan, g_lacks, g_w, out, base=0.0, budget=np.inf):
+    """The capped pair costs of :meth:`_Problem.cost_matrix_numpy`, term for term.
+
+    Every term is >= 0, so a pair whose position cost (plus the constant and the fixed
+    attribute cost) already reaches S_a is capped without computing the turning ones.
+    Rows are filled in order; once ``base`` minus the savings of the rows done and the
+    most the other rows could save exceeds ``budget`` the kernel stops and returns False
+    (the rest of ``out`` is undefined); otherwise it returns True.
+    """
     M, N = len(mx), len(dx)
     s = math.sqrt(zr * zr + zi * zi)
     theta = math.atan2(zi, zr)
+    px = np.empty(N)
+    py = np.empty(N)
     for n in range(N):
-        px = zr * dx[n] - zi * dy[n] + tr
-        py = zr * dy[n] + zi * dx[n] + ti
-        for m in range(M):
+        px[n] = zr * dx[n] - zi * dy[n] + tr
+        py[n] = zr * dy[n] + zi * dx[n] + ti
+    most = max(s_a - pair_constant, 0.0)
+    saved = 0.0
+    for m in range(M):
+        best = s_a
+        for n in range(N):
             if not same_kind[m, n]:
                 out[m, n] = s_a
                 continue
-            dist = math.hypot(px - mx[m], py - my[m])
+            dist = math.hypot(px[n] - mx[m], py[n] - my[m])
             c = math.log2(dist + 1.0) if mrm else s_a * (dist / d_cap) ** 2
             c += pair_constant + fixed[m, n]
+            if c >= s_a:
+                out[m, n] = s_a
+                continue
             for q in range(len(len_w)):
                 v = len_w[q] * abs(len_a[m, q] - s * len_b[n, q]) + 1.0
                 if v == v:
@@ -343,6 +379,11 @@ def _cost_kernel(mx, my, dx, dy, zr, zi, tr, ti, same_kind, mrm, s_a, d_cap, pai
                     c += math.log2(g_w[g] * _group_error(g, m, n, theta, g_diff, g_ok,
                                                          g_anan, g_bnan) + 1.0)
             out[m, n] = min(c, s_a)
+            best = min(best, out[m, n])
+        saved += s_a - best
+        if base - saved - (M - 1 - m) * most > budget:
+            return False
+    return True
 
 
 def _bits(problem: _Problem, costs: np.ndarray, rows: Any, cols: Any) -> float:

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from host.matching.bounds import _Bounder, _Candidates
+from host.matching.bounds import CLASS_SPLIT_MIN_PAIRS, _Bounder, _Candidates
 from host.matching.cost import _EPS, _bits, _Problem, padded_assignment
 from host.matching.transform import Transform
 
@@ -68,7 +68,9 @@ def _exact_evaluate(p: _Problem, z: complex, t: complex,
                     budget: float) -> tuple[float | None, bool]:
     """The exact size of one candidate, or None when a cheap exact bound shows it cannot
     beat ``budget``; also reports whether an assignment had to be solved."""
-    costs = p.cost_matrix(z, t)
+    costs = p.cost_matrix_within(z, t, budget + _EPS)
+    if costs is None:                   # the rows computed already exceed the budget
+        return None, False
     saving = p.s_a - costs                                   # >= 0
     row_best = saving.max(axis=1)
     col_best = saving.max(axis=0)
@@ -163,10 +165,32 @@ def _scan_restricted(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
 SCAN_CALL_S = 0.05
 
 
+#: Candidates scanned with each lookup when the search tries both (class split or not)
+#: before keeping the faster.
+TRIAL_CANDIDATES = 20_000
+
+
+def _trial(bounder: _Bounder, alt: _Bounder, cands: _Candidates,
+           budget: float) -> tuple[_Bounder, tuple]:
+    """Scan the first model pairs with both lookups; keep the faster per candidate (both
+    bounds are valid, so the survivors of either are correct)."""
+    per_pair = max(1.0, cands.count_hint() / max(len(cands.ii), 1))
+    stop = int(min(len(cands.ii), max(1, TRIAL_CANDIDATES // per_pair)))
+    t0 = time.process_time()
+    first = bounder.scan(0, stop, budget)
+    t1 = time.process_time()
+    second = alt.scan(0, first[0], budget)
+    t2 = time.process_time()
+    if t2 - t1 < t1 - t0:
+        return alt, second
+    return bounder, first
+
+
 def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
-              deadline: _Deadline) -> tuple[int, bool]:
+              deadline: _Deadline, alt: _Bounder | None = None) -> tuple[int, bool]:
     """Every model pair, longest first, in the numba scan kernel; survivors (bound within
-    the budget) are evaluated exactly, best bound first, after each chunk."""
+    the budget) are evaluated exactly, best bound first, after each chunk.  With ``alt``
+    the first chunk is scanned with both lookups and the faster is kept."""
     n_pairs = len(cands.ii)
     chunk = 1
     pos = n_cand = 0
@@ -175,8 +199,12 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
             return n_cand, False
         t0 = time.perf_counter()
         start = pos
-        pos, ks, aa, bb, lb, met = bounder.scan(pos, min(pos + chunk, n_pairs),
-                                                inc.budget + _EPS)
+        if alt is not None and pos == 0:
+            bounder, out = _trial(bounder, alt, cands, inc.budget + _EPS)
+            alt = None
+        else:
+            out = bounder.scan(pos, min(pos + chunk, n_pairs), inc.budget + _EPS)
+        pos, ks, aa, bb, lb, met = out
         n_cand += met
         took = time.perf_counter() - t0
         done = max(1, pos - start)
@@ -192,16 +220,28 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
 
 def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = None,
                   deadline: _Deadline = NO_DEADLINE) -> _Found:
-    """The best two-on-two transform, every candidate pruned only by a valid bound."""
+    """The best two-on-two transform, every candidate pruned only by a valid bound.
+
+    With ``class_bound=None`` and attributes, a problem of at least
+    ``CLASS_SPLIT_MIN_PAIRS`` model-data pairs scans its first candidates with both
+    lookups (plain and split by a key attribute) and keeps the faster; restricted
+    searches keep the rule of ``CLASS_SPLIT_MAX_DEMAND``.
+    """
     bounder = _Bounder(p, cands, bool(class_bound))
     inc = _Incumbent(p)
     _seed(inc, bounder, cands)
-    if class_bound is None and p.has_attributes:
-        demand = (p.no_match_bits - inc.budget) / max(float(bounder.maxsav.sum()), 1e-12)
-        if demand < CLASS_SPLIT_MAX_DEMAND:
-            bounder = _Bounder(p, cands, True)
-    scan = _scan_restricted if cands.restricted else _scan_all
-    n_cand, complete = scan(inc, bounder, cands, deadline)
+    if cands.restricted:
+        if class_bound is None and p.has_attributes:
+            demand = ((p.no_match_bits - inc.budget)
+                      / max(float(bounder.maxsav.sum()), 1e-12))
+            if demand < CLASS_SPLIT_MAX_DEMAND:
+                bounder = _Bounder(p, cands, True)
+        n_cand, complete = _scan_restricted(inc, bounder, cands, deadline)
+    else:
+        alt = None
+        if class_bound is None and p.has_attributes and p.M * p.N >= CLASS_SPLIT_MIN_PAIRS:
+            alt = _Bounder(p, cands, True)
+        n_cand, complete = _scan_all(inc, bounder, cands, deadline, alt)
     return _Found(inc.bits, inc.zt, n_cand, inc.assignments, complete=complete)
 
 
