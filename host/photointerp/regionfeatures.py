@@ -135,7 +135,7 @@ def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0) 
     Examples
     --------
     >>> from host.photointerp.segment import segment
-    >>> img = np.full((48, 64), 90, np.uint8); img[10:30, 10:50] = 220
+    >>> img = np.full((48, 64), 90, np.uint8); img[10:22, 10:34] = 220
     >>> len(region_features(segment(img), 1, "skeleton")) > 2
     True
     """

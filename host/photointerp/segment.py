@@ -61,8 +61,8 @@ def grey(image) -> np.ndarray:
 
     Examples
     --------
-    >>> grey(np.zeros((2, 3, 3), np.uint8)).shape
-    (2, 3)
+    >>> grey(np.zeros((8, 9, 3), np.uint8)).shape
+    (8, 9)
     """
     img = np.asarray(image)
     if img.ndim == 3:
@@ -130,7 +130,10 @@ def segment(image, *, level: float | None = None, smooth: float = 1.0,
 
     Examples
     --------
-    >>> img = np.full((48, 64), 90, np.uint8); img[10:30, 10:50] = 220
+    A bright block on a tenth of a flat image (the threshold sits between the ground and
+    its bright tail, so the block must be a small part of the scene):
+
+    >>> img = np.full((48, 64), 90, np.uint8); img[10:22, 10:34] = 220
     >>> seg = segment(img)
     >>> len(seg.regions), seg.stats["cycles"] > 0
     (1, True)

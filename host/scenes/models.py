@@ -199,6 +199,10 @@ class Model:
     def mask(self, scale: float = 1.0, margin: int = 4) -> tuple[np.ndarray, np.ndarray]:
         """The silhouette at ``scale`` as a bool image, and the model -> image offset.
 
+        A pixel is in the silhouette when its centre is inside a part (a centre on a left
+        or lower edge counts as inside, on a right or upper edge as outside), so the pixel
+        count is the area up to the pixels the boundary passes through.
+
         Parameters
         ----------
         scale : float
@@ -216,8 +220,8 @@ class Model:
         --------
         >>> m = Model("box", {"body": [[-5, -3], [5, -3], [5, 3], [-5, 3]]})
         >>> mask, off = m.mask()
-        >>> int(mask.sum()), off.tolist()
-        (74, [9.0, 7.0])
+        >>> int(mask.sum()), off.tolist()          # 10 x 6
+        (60, [9.0, 7.0])
         """
         from host.scenes.render import fill_polygons
 
@@ -227,7 +231,7 @@ class Model:
         shape = (int(hi[1] - lo[1]) + 1, int(hi[0] - lo[0]) + 1)
         offset = -lo
         polys = [p * scale + offset for p in self.parts.values()]
-        return fill_polygons(shape, polys) >= 0.5, offset
+        return fill_polygons(shape, polys, supersample=1) > 0, offset
 
     def area(self) -> float:
         """Area of the silhouette at scale 1 (pixels; rasterised at 4 pixels a unit).

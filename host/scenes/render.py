@@ -12,35 +12,78 @@ from host.scenes.models import Model, Pose, load_library
 from host.scenes.truth import DIFFICULTIES, Truth, TruthObject
 
 _SS = 4          # supersampling factor of the rasteriser
-_SHIFT = 4       # cv2 sub-pixel bits
+
+
+def _inside_samples(poly: np.ndarray, xs0: float, ys: np.ndarray, n_x: int,
+                    ss: int) -> np.ndarray:
+    """(len(ys), n_x) bool: which sample centres (xs0 + k / ss, ys[r]) lie inside ``poly``
+    (even-odd rule; a centre on a left or lower edge is inside, on a right or upper edge
+    outside, so polygons sharing an edge never both take a sample)."""
+    p, q = poly, np.roll(poly, -1, axis=0)
+    ya, yb = p[:, 1][None, :], q[:, 1][None, :]
+    y = ys[:, None]
+    cross = ((ya <= y) & (y < yb)) | ((yb <= y) & (y < ya))       # half-open in y
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xi = p[:, 0] + (y - ya) * (q[:, 0] - p[:, 0]) / (yb - ya)
+    xi = np.sort(np.where(cross, xi, np.inf), axis=1)
+    if xi.shape[1] % 2:
+        xi = np.hstack([xi, np.full((len(ys), 1), np.inf)])
+    left, right = xi[:, 0::2], xi[:, 1::2]
+    ok = np.isfinite(right)
+    # samples with left <= x < right: indices ceil((left - xs0) ss) .. ceil((right - xs0) ss)
+    k_lo = np.clip(np.ceil((left - xs0) * ss), 0, n_x)
+    k_hi = np.clip(np.ceil((right - xs0) * ss), 0, n_x)
+    rows = np.broadcast_to(np.arange(len(ys))[:, None], left.shape)
+    diff = np.zeros((len(ys), n_x + 1), np.int32)
+    np.add.at(diff, (rows[ok], k_lo[ok].astype(int)), 1)
+    np.add.at(diff, (rows[ok], k_hi[ok].astype(int)), -1)
+    return np.cumsum(diff[:, :n_x], axis=1) > 0
 
 
 def fill_polygons(shape, polygons, *, supersample: int = _SS) -> np.ndarray:
     """Coverage (0..1) of each pixel by the union of ``polygons`` (pixel centres at integers).
+
+    Each pixel is sampled at ``supersample`` x ``supersample`` sub-pixel centres, and a
+    sample is inside when its centre is inside a polygon (even-odd rule; a centre exactly
+    on a left or lower edge counts as inside, on a right or upper edge as outside).  So
+    the summed coverage is the polygon's area up to the samples near the boundary: it
+    differs from the area by less than ``(sqrt(2) P ss + 3 K) / ss^2`` for a polygon of
+    perimeter P and K edges, and with ``supersample=1`` a pixel is inside exactly when
+    its centre is.
 
     Parameters
     ----------
     shape : (rows, columns)
     polygons : sequence of (K, 2) arrays of (x, y) image coordinates
     supersample : int
-        Sub-samples per pixel side.
+        Sub-samples per pixel side (>= 1).
 
     Returns
     -------
     numpy.ndarray of float32, shape ``shape``
 
+    Raises
+    ------
+    UserError
+        ``supersample`` not a whole number >= 1.
+
     Examples
     --------
+    Columns 1-3 lie wholly inside x in [0.5, 3.5], rows 0-3 inside y in [-0.5, 4]:
+
     >>> cov = fill_polygons((4, 6), [np.array([[0.5, -0.5], [3.5, -0.5], [3.5, 4], [0.5, 4]])])
     >>> cov.sum(axis=0).round(2).tolist()
-    [2.0, 4.0, 4.0, 4.0, 0.0, 0.0]
+    [0.0, 4.0, 4.0, 4.0, 0.0, 0.0]
+    >>> float(fill_polygons((10, 10), [np.array([[1, 1], [7, 1], [1, 5]])]).sum())  # 6 x 4 / 2
+    12.0
     """
-    import cv2
-
+    if not (isinstance(supersample, (int, np.integer)) and supersample >= 1):
+        raise UserError(f"supersample must be a whole number >= 1, got {supersample!r}")
     h, w = int(shape[0]), int(shape[1])
     ss = int(supersample)
     out = np.zeros((h, w), np.float32)
     polys = [np.asarray(p, float).reshape(-1, 2) for p in polygons]
+    polys = [p for p in polys if len(p) >= 3]
     if not polys:
         return out
     allp = np.vstack(polys)
@@ -49,11 +92,14 @@ def fill_polygons(shape, polygons, *, supersample: int = _SS) -> np.ndarray:
     y1 = int(min(h, np.ceil(allp[:, 1].max()) + 2))
     if x1 <= x0 or y1 <= y0:
         return out
-    canvas = np.zeros(((y1 - y0) * ss, (x1 - x0) * ss), np.uint8)
-    pts = [np.round(((p - [x0, y0] + 0.5) * ss - 0.5) * (1 << _SHIFT)).astype(np.int32)
-           for p in polys]
-    cv2.fillPoly(canvas, pts, 1, lineType=cv2.LINE_8, shift=_SHIFT)
-    out[y0:y1, x0:x1] = canvas.reshape(y1 - y0, ss, x1 - x0, ss).mean(axis=(1, 3),
+    n_x = (x1 - x0) * ss
+    # sub-pixel centres: pixel c spans [c - 0.5, c + 0.5]
+    xs0 = x0 - 0.5 + 0.5 / ss
+    ys = y0 - 0.5 + (np.arange((y1 - y0) * ss) + 0.5) / ss
+    inside = np.zeros((len(ys), n_x), bool)
+    for p in polys:
+        inside |= _inside_samples(p, xs0, ys, n_x, ss)
+    out[y0:y1, x0:x1] = inside.reshape(y1 - y0, ss, x1 - x0, ss).mean(axis=(1, 3),
                                                                        dtype=np.float32)
     return out
 
