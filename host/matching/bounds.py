@@ -82,6 +82,47 @@ class _Candidates:
             keep &= (t.real >= a) & (t.real <= b) & (t.imag >= c) & (t.imag <= d)
         return sel[keep], z[keep], t[keep]
 
+    def every(self, block: int = 1 << 20) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                  np.ndarray]:
+        """(model pairs, data pair indices, z, t) of every candidate, restrictions applied,
+        in the order of :meth:`for_model_pair` over k = 0, 1, ... (vectorised over blocks
+        of model pairs of the same kinds, with the same arithmetic)."""
+        p, nk = self.p, self.n_kinds
+        key_m = p.mkind[self.ii] * nk + p.mkind[self.jj]
+        parts: list[tuple] = []
+        for key in np.unique(key_m):
+            sel = self.kind_pairs.get(divmod(int(key), nk))
+            if sel is None or len(sel) == 0:
+                continue
+            ks_all = np.flatnonzero(key_m == key)
+            step = max(1, block // len(sel))
+            for c0 in range(0, len(ks_all), step):
+                ks = ks_all[c0:c0 + step]
+                z = self.dm[ks][:, None] / self.du[sel][None, :]
+                t = p.mz[self.ii[ks]][:, None] - z * p.dz[self.aa[sel]][None, :]
+                r, c = np.nonzero(self._keep(z, t))
+                parts.append((ks[r], c, sel[c], z[r, c], t[r, c]))
+        if not parts:
+            return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, complex),
+                    np.zeros(0, complex))
+        ks, pos, sel, z, t = (np.concatenate([q[w] for q in parts]) for w in range(5))
+        order = np.lexsort((pos, ks))
+        return ks[order], sel[order], z[order], t[order]
+
+    def _keep(self, z: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Which candidates (z, t) lie within the bounds on T (as :meth:`for_model_pair`)."""
+        keep = np.ones(z.shape, dtype=bool)
+        if self.scale is not None:
+            s = np.abs(z)
+            keep &= (s >= self.scale[0]) & (s <= self.scale[1])
+        if self.rotation is not None:
+            lo, hi = self.rotation
+            keep &= np.mod(np.angle(z) - lo, 2 * np.pi) <= (hi - lo) + 1e-12
+        if self.translation is not None:
+            (a, b), (c, d) = self.translation
+            keep &= (t.real >= a) & (t.real <= b) & (t.imag >= c) & (t.imag <= d)
+        return keep
+
     @property
     def restricted(self) -> bool:
         """Whether bounds on scale, rotation or translation restrict the candidates."""
@@ -197,6 +238,24 @@ def _entry(A: np.ndarray, m: int, role: Any, val: Any, key: Any) -> tuple:
     return fixed, lo_, hi_, per, wk, ang
 
 
+#: Classes of at most this many features get their distance grid by brute force (numba),
+#: larger ones from a k-d tree.
+BRUTE_FORCE_POINTS = 400
+
+
+@numba.njit(cache=True, nogil=True)
+def _nearest_kernel(px, py, gx, gy, out):
+    """out[r, c]: the distance from (gx[c], gy[r]) to the nearest point (px, py)."""
+    for r in range(len(gy)):
+        for c in range(len(gx)):
+            best = np.inf
+            for q in range(len(px)):
+                d = (px[q] - gx[c]) ** 2 + (py[q] - gy[r]) ** 2
+                if d < best:
+                    best = d
+            out[r, c] = math.sqrt(best)
+
+
 class _NearestLookup:
     """The paper's precomputed lookup arrays (section 4.4, item 1), as lower bounds.
 
@@ -249,9 +308,13 @@ class _NearestLookup:
         for c, (idx, *_rest) in enumerate(classes):
             if len(idx) == 0:
                 continue            # a kind only the model has: infinitely far
-            d, _ = cKDTree(xy[idx]).query(centres)
-            grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
-                                      - 1e-12).reshape(ny, nx)
+            if len(idx) <= BRUTE_FORCE_POINTS:
+                d = np.empty((ny, nx))
+                _nearest_kernel(np.ascontiguousarray(xy[idx, 0]),
+                                np.ascontiguousarray(xy[idx, 1]), gx, gy, d)
+            else:
+                d = cKDTree(xy[idx]).query(centres)[0].reshape(ny, nx)
+            grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9) - 1e-12)
         return grid
 
     def _build_entries(self, p: _Problem, classes: list) -> None:
@@ -371,6 +434,44 @@ def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, m
     for k in range(len(order)):
         total_max += maxsav[order[k]]
     for q in range(len(a_idx)):
+        ax, ay = dx[a_idx[q]], dy[a_idx[q]]
+        ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
+        s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
+        theta = model_angle - math.atan2(ey_, ex_)
+        out[q] = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
+                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
+                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
+                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
+
+
+@numba.njit(cache=True, nogil=True)
+def _list_kernel(ks, a_idx, b_idx, ii, jj, mzx, mzy, dx, dy, order, maxsav, mkind, prefilter,
+                 kgrid, ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0,
+                 x1, y1, h, nx, ny, table, inv_step, s_a, pair_constant, base, budget, out):
+    """:func:`_bound_kernel` over a list of candidates (model pair ks[q], data pair
+    (a_idx[q], b_idx[q])), the model pair's ratios r_m recomputed when it changes (only
+    for the features in ``order``)."""
+    total_max = 0.0
+    for k in range(len(order)):
+        total_max += maxsav[order[k]]
+    M = len(mzx)
+    rr = np.zeros(M)
+    ri = np.zeros(M)
+    last = -1
+    model_len = model_angle = 0.0
+    for q in range(len(ks)):
+        if ks[q] != last:
+            last = ks[q]
+            i, j = ii[last], jj[last]
+            bx, by = mzx[j] - mzx[i], mzy[j] - mzy[i]
+            bb = bx * bx + by * by
+            for k in range(len(order)):
+                m = order[k]
+                cx, cy = mzx[m] - mzx[i], mzy[m] - mzy[i]
+                rr[m] = (cx * bx + cy * by) / bb
+                ri[m] = (cy * bx - cx * by) / bb
+            model_len = math.sqrt(bb)
+            model_angle = math.atan2(by, bx)
         ax, ay = dx[a_idx[q]], dy[a_idx[q]]
         ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
         s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
@@ -531,6 +632,19 @@ class _Bounder:
                       self.order if order is None else order, self.maxsav, p.mkind,
                       L.prefilter, L.kgrid, *self._lookup_args(), float(budget), out)
         return out
+
+    def bounds_list(self, ks: np.ndarray, sel: np.ndarray, budget: float,
+                    order: np.ndarray | None = None) -> np.ndarray:
+        """Bounds for the candidates (model pair ks[q], data pair index sel[q])."""
+        p, L, c = self.p, self.lookup, self.cands
+        out = np.empty(len(ks))
+        if len(ks) == 0:
+            return out
+        kernel: Any = _list_kernel
+        kernel(np.ascontiguousarray(ks), c.aa[sel], c.bb[sel], c.ii, c.jj, self.mzx,
+               self.mzy, self.dx, self.dy, self.order if order is None else order,
+               self.maxsav, p.mkind, L.prefilter, L.kgrid, *self._lookup_args(),
+               float(budget), out)
         return out
 
     def _lookup_args(self) -> tuple:

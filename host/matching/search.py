@@ -253,25 +253,16 @@ def _search_approximate(p: _Problem, cands: _Candidates, prescreen: int, feature
     may be."""
     bounder = _Bounder(p, cands, class_bound)
     order = bounder.order[:max(1, min(features, p.M))]
-    all_lb, all_z, all_t = [], [], []
+    if deadline.expired():
+        return _Found(math.inf, None, 0, 0, complete=False)
+    ks, sel, z, t = cands.every()
+    if len(z) == 0:
+        return _Found(math.inf, None, 0, 0, complete=True)
     complete = True
-    for k in range(len(cands.ii)):
-        if deadline.expired():
-            complete = False
-            break
-        sel, z, t = cands.for_model_pair(k)
-        if len(z):
-            all_lb.append(bounder.bounds(k, sel, math.inf, order=order))
-            all_z.append(z)
-            all_t.append(t)
-    if not all_lb:
-        return _Found(math.inf, None, 0, 0, complete=complete)
-    lb = np.concatenate(all_lb)
+    lb = bounder.bounds_list(ks, sel, math.inf, order=order)
     # the unprocessed features could each save at most maxsav
     rest = np.setdiff1d(np.arange(p.M), order)
     lb = lb - bounder.maxsav[rest].sum()
-    z = np.concatenate(all_z)
-    t = np.concatenate(all_t)
     ordr = np.argsort(lb, kind="stable")
     chosen, rest_idx = ordr[:prescreen], ordr[prescreen:]
     inc = _Incumbent(p)

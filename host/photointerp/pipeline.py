@@ -102,6 +102,8 @@ class _Library:
     models: dict
     features: dict = field(default_factory=dict)
     offsets: dict = field(default_factory=dict)
+    #: each model's silhouette area at scale 1 (computed once: it rasterises)
+    areas: dict = field(default_factory=dict)
 
 
 def _library(library, features: str) -> _Library:
@@ -112,7 +114,7 @@ def _library(library, features: str) -> _Library:
     else:
         raise UserError("library must be a library name, a folder or a mapping of names "
                         "to models, polygons or silhouettes")
-    lib = _Library(models)
+    lib = _Library(models, areas={name: m.area() for name, m in models.items()})
     for name, m in models.items():
         for g in SCALES:
             try:
@@ -243,7 +245,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
     region's features."""
     lo, hi = opts["scale"]
     keys = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW
-            and AREA_RANGE[0] * area <= lib.models[n].area() * g * g <= AREA_RANGE[1] * area]
+            and AREA_RANGE[0] * area <= lib.areas[n] * g * g <= AREA_RANGE[1] * area]
     name_bits = math.log2(len(lib.models)) if len(lib.models) > 1 else 0.0
     left = np.arange(len(fs))
     out: list[tuple] = []
