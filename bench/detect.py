@@ -9,6 +9,7 @@ pose (outline) error, false alarms on empty scenes and time per scene, per metho
 difficulty.
 
     PYTHONPATH=. python bench/detect.py --scenes 200
+    PYTHONPATH=. python bench/detect.py --scenes 20 --methods skeleton,edges,both --per-scene
 """
 
 from __future__ import annotations
@@ -163,6 +164,8 @@ def main(argv=None) -> int:
                     help="first seed (default: drawn at random from [10**6, 2**31))")
     ap.add_argument("--methods", default="skeleton,edges,both,orb,akaze,skimage-ransac,"
                     "template,chamfer", help="comma-separated methods")
+    ap.add_argument("--per-scene", action="store_true",
+                    help="print every scene's result per method (bad runs with the good)")
     args = ap.parse_args(argv)
     from tqdm import tqdm
 
@@ -194,6 +197,9 @@ def main(argv=None) -> int:
                 found = grid_baselines(img, lib, chamfer=meth == "chamfer")
             dt = time.perf_counter() - t0
             sc = score(found, truth, lib)
+            if args.per_scene:
+                tqdm.write(f"seed {seed} {truth.difficulty:11s} {meth:14s} right {sc['tp']} "
+                           f"missed {sc['fn']} false alarms {sc['fp']}  {dt:.2f} s")
             for key in ("all", truth.difficulty):
                 row = tab[meth][key]
                 row.append((sc["tp"], sc["fn"], sc["fp"], sc["errors"], dt,

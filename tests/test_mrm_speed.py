@@ -55,3 +55,25 @@ def test_every_scanned_bound_is_below_the_candidates_size(instance, split):
         z = cands.dm[k] / (p.dz[bb[q]] - p.dz[aa[q]])
         bits, _, _ = p.assignment(p.cost_matrix(z, p.mz[cands.ii[k]] - z * p.dz[aa[q]]))
         assert lb[q] <= bits + 1e-9
+
+
+@given(mrm_instances(attributes=True, kinds=True), st.floats(0.2, 2), st.floats(1.0, 3),
+       st.booleans(), st.booleans(), st.integers(1, 50))
+def test_every_candidate_at_once_is_for_model_pair_over_all_pairs(instance, lo, ratio, scale,
+                                                                  rotation, block):
+    """The vectorised candidates of the approximate search (with the scale window's binary
+    search) are, in order and bit for bit, those of the per-pair reference."""
+    model, data = instance
+    p = problem(model, data)
+    cands = _Candidates(p, scale=(lo, lo * ratio) if scale else None,
+                        rotation=(0.0, 2.0) if rotation else None)
+    ks, sel, z, t = cands.every(block=block)
+    ref_k, ref_sel, ref_z, ref_t = [], [], [], []
+    for k in range(len(cands.ii)):
+        s, zz, tt = cands.for_model_pair(k)
+        ref_k += [k] * len(s)
+        ref_sel += s.tolist()
+        ref_z += zz.tolist()
+        ref_t += tt.tolist()
+    assert ks.tolist() == ref_k and sel.tolist() == ref_sel
+    assert z.tolist() == ref_z and t.tolist() == ref_t

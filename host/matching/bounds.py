@@ -95,6 +95,9 @@ class _Candidates:
             if sel is None or len(sel) == 0:
                 continue
             ks_all = np.flatnonzero(key_m == key)
+            if self.scale is not None:
+                parts.extend(self._scale_window(ks_all, sel, block))
+                continue
             step = max(1, block // len(sel))
             for c0 in range(0, len(ks_all), step):
                 ks = ks_all[c0:c0 + step]
@@ -108,6 +111,36 @@ class _Candidates:
         ks, pos, sel, z, t = (np.concatenate([q[w] for q in parts]) for w in range(5))
         order = np.lexsort((pos, ks))
         return ks[order], sel[order], z[order], t[order]
+
+    def _scale_window(self, ks_all: np.ndarray, sel: np.ndarray, block: int) -> list[tuple]:
+        """:meth:`every` for one kind pair under a scale bound: per model pair only the
+        data pairs whose length puts the scale within the bound (found by binary search,
+        with a margin), then the exact test of :meth:`_keep`."""
+        assert self.scale is not None
+        p = self.p
+        lo, hi = self.scale
+        by_len = np.argsort(np.abs(self.du[sel]), kind="stable")
+        lengths = np.abs(self.du[sel])[by_len]
+        dm = np.abs(self.dm[ks_all])
+        first = np.searchsorted(lengths, dm / hi * (1 - 1e-9), side="left")
+        last = np.searchsorted(lengths, dm / lo * (1 + 1e-9), side="right")
+        counts = np.maximum(last - first, 0)
+        parts = []
+        ends = np.cumsum(counts)
+        c0 = 0
+        while c0 < len(ks_all):
+            c1 = int(np.searchsorted(ends, (ends[c0 - 1] if c0 else 0) + block, "right"))
+            c1 = max(c1, c0 + 1)
+            cnt = counts[c0:c1]
+            rows = np.repeat(ks_all[c0:c1], cnt)
+            start = np.repeat(np.cumsum(cnt) - cnt, cnt)
+            pos = by_len[np.repeat(first[c0:c1], cnt) + np.arange(int(cnt.sum())) - start]
+            z = self.dm[rows] / self.du[sel[pos]]
+            t = p.mz[self.ii[rows]] - z * p.dz[self.aa[sel[pos]]]
+            keep = self._keep(z, t)
+            parts.append((rows[keep], pos[keep], sel[pos[keep]], z[keep], t[keep]))
+            c0 = c1
+        return parts
 
     def _keep(self, z: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Which candidates (z, t) lie within the bounds on T (as :meth:`for_model_pair`)."""
@@ -447,10 +480,20 @@ def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, m
 @numba.njit(cache=True, nogil=True)
 def _list_kernel(ks, a_idx, b_idx, ii, jj, mzx, mzy, dx, dy, order, maxsav, mkind, prefilter,
                  kgrid, ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0,
-                 x1, y1, h, nx, ny, table, inv_step, s_a, pair_constant, base, budget, out):
+                 x1, y1, h, nx, ny, table, inv_step, s_a, pair_constant, base, budget, out,
+                 best_k=0):
     """:func:`_bound_kernel` over a list of candidates (model pair ks[q], data pair
     (a_idx[q], b_idx[q])), the model pair's ratios r_m recomputed when it changes (only
-    for the features in ``order``)."""
+    for the features in ``order``).
+
+    With ``best_k`` > 0 only the ``best_k`` smallest bounds need be exact: the budget of
+    the early exit is the largest of the ``best_k`` smallest so far (a max-heap), so a
+    candidate that stops early has a partial bound above the final ``best_k``-th
+    smallest, and every candidate among the ``best_k`` smallest (ties by position) has
+    its full bound.
+    """
+    heap = np.empty(max(best_k, 1))
+    n_heap = 0
     total_max = 0.0
     for k in range(len(order)):
         total_max += maxsav[order[k]]
@@ -476,10 +519,42 @@ def _list_kernel(ks, a_idx, b_idx, ii, jj, mzx, mzy, dx, dy, order, maxsav, mkin
         ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
         s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
         theta = model_angle - math.atan2(ey_, ex_)
-        out[q] = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
-                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
-                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
-                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
+        cut = budget
+        if best_k > 0 and n_heap == best_k:
+            cut = min(budget, heap[0])
+        v = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav, total_max,
+                             mkind, prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi,
+                             e_period, e_w, e_ang, grid, x0, y0, x1, y1, h, nx, ny, table,
+                             inv_step, s_a, pair_constant, base, cut)
+        out[q] = v
+        if best_k > 0:
+            n_heap = _heap_offer(heap, n_heap, best_k, v)
+
+
+@numba.njit(cache=True, nogil=True)
+def _heap_offer(heap, n, cap, v):
+    """Keep the ``cap`` smallest values offered in the max-heap ``heap[:n]``; returns n."""
+    if n < cap:
+        q = n
+        heap[q] = v
+        while q > 0 and heap[(q - 1) // 2] < heap[q]:
+            par = (q - 1) // 2
+            heap[q], heap[par] = heap[par], heap[q]
+            q = par
+        return n + 1
+    if v >= heap[0]:
+        return n
+    heap[0] = v
+    q = 0
+    while True:
+        big = q
+        for c in (2 * q + 1, 2 * q + 2):
+            if c < n and heap[c] > heap[big]:
+                big = c
+        if big == q:
+            return n
+        heap[q], heap[big] = heap[big], heap[q]
+        q = big
 
 
 @numba.njit(cache=True, nogil=True)
@@ -634,17 +709,26 @@ class _Bounder:
         return out
 
     def bounds_list(self, ks: np.ndarray, sel: np.ndarray, budget: float,
-                    order: np.ndarray | None = None) -> np.ndarray:
-        """Bounds for the candidates (model pair ks[q], data pair index sel[q])."""
+                    order: np.ndarray | None = None, best_k: int = 0) -> np.ndarray:
+        """Bounds for the candidates (model pair ks[q], data pair index sel[q]); with
+        ``best_k`` only the ``best_k`` smallest are sure to be full (see
+        :func:`_list_kernel`)."""
+        c = self.cands
+        return self.bounds_ab(ks, c.aa[sel], c.bb[sel], budget, order, best_k)
+
+    def bounds_ab(self, ks: np.ndarray, a: np.ndarray, b: np.ndarray, budget: float,
+                  order: np.ndarray | None = None, best_k: int = 0) -> np.ndarray:
+        """Bounds for the candidates (model pair ks[q], data features a[q] -> i, b[q] -> j);
+        each stops once it exceeds ``budget`` (still a valid bound)."""
         p, L, c = self.p, self.lookup, self.cands
         out = np.empty(len(ks))
         if len(ks) == 0:
             return out
         kernel: Any = _list_kernel
-        kernel(np.ascontiguousarray(ks), c.aa[sel], c.bb[sel], c.ii, c.jj, self.mzx,
-               self.mzy, self.dx, self.dy, self.order if order is None else order,
-               self.maxsav, p.mkind, L.prefilter, L.kgrid, *self._lookup_args(),
-               float(budget), out)
+        kernel(np.ascontiguousarray(ks), np.ascontiguousarray(a), np.ascontiguousarray(b),
+               c.ii, c.jj, self.mzx, self.mzy, self.dx, self.dy,
+               self.order if order is None else order, self.maxsav, p.mkind, L.prefilter,
+               L.kgrid, *self._lookup_args(), float(budget), out, int(best_k))
         return out
 
     def _lookup_args(self) -> tuple:

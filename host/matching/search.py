@@ -171,9 +171,11 @@ TRIAL_CANDIDATES = 20_000
 
 
 def _trial(bounder: _Bounder, alt: _Bounder, cands: _Candidates,
-           budget: float) -> tuple[_Bounder, tuple]:
+           budget: float) -> tuple[_Bounder, _Bounder | None, tuple]:
     """Scan the first model pairs with both lookups; keep the faster per candidate (both
-    bounds are valid, so the survivors of either are correct)."""
+    bounds are valid, so the survivors of either are correct).  Returns (the scanning
+    lookup, the split lookup as a second filter of the survivors when the plain one
+    scans, the first chunk's survivors)."""
     per_pair = max(1.0, cands.count_hint() / max(len(cands.ii), 1))
     stop = int(min(len(cands.ii), max(1, TRIAL_CANDIDATES // per_pair)))
     t0 = time.process_time()
@@ -182,29 +184,43 @@ def _trial(bounder: _Bounder, alt: _Bounder, cands: _Candidates,
     second = alt.scan(0, first[0], budget)
     t2 = time.process_time()
     if t2 - t1 < t1 - t0:
-        return alt, second
-    return bounder, first
+        return alt, None, second
+    return bounder, alt, first
+
+
+def _filter(second: _Bounder | None, cands: _Candidates, out: tuple, budget: float) -> tuple:
+    """The scan's survivors whose bound by the ``second`` lookup (tighter: attribute
+    classes) is also within ``budget``; each bound kept is the larger of the two."""
+    pos, ks, aa, bb, lb, met = out
+    if second is None or len(ks) == 0:
+        return out
+    lb2 = second.bounds_ab(cands.pair_order[ks], aa, bb, budget)
+    lb = np.maximum(lb, lb2)
+    keep = lb <= budget
+    return pos, ks[keep], aa[keep], bb[keep], lb[keep], met
 
 
 def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
               deadline: _Deadline, alt: _Bounder | None = None) -> tuple[int, bool]:
     """Every model pair, longest first, in the numba scan kernel; survivors (bound within
     the budget) are evaluated exactly, best bound first, after each chunk.  With ``alt``
-    the first chunk is scanned with both lookups and the faster is kept."""
+    the first chunk is scanned with both lookups and the faster is kept; when that is the
+    plain one, the split one bounds the survivors again before they are evaluated."""
     n_pairs = len(cands.ii)
     chunk = 1
     pos = n_cand = 0
+    second: _Bounder | None = None
     while pos < n_pairs:
         if deadline.expired():
             return n_cand, False
         t0 = time.perf_counter()
         start = pos
         if alt is not None and pos == 0:
-            bounder, out = _trial(bounder, alt, cands, inc.budget + _EPS)
+            bounder, second, out = _trial(bounder, alt, cands, inc.budget + _EPS)
             alt = None
         else:
             out = bounder.scan(pos, min(pos + chunk, n_pairs), inc.budget + _EPS)
-        pos, ks, aa, bb, lb, met = out
+        pos, ks, aa, bb, lb, met = _filter(second, cands, out, inc.budget + _EPS)
         n_cand += met
         took = time.perf_counter() - t0
         done = max(1, pos - start)
@@ -259,7 +275,9 @@ def _search_approximate(p: _Problem, cands: _Candidates, prescreen: int, feature
     if len(z) == 0:
         return _Found(math.inf, None, 0, 0, complete=True)
     complete = True
-    lb = bounder.bounds_list(ks, sel, math.inf, order=order)
+    # only the best ``prescreen`` bounds must be exact: the others may stop early (their
+    # partial bounds are still lower bounds, so ``skipped`` stays a valid bound)
+    lb = bounder.bounds_list(ks, sel, math.inf, order=order, best_k=prescreen)
     # the unprocessed features could each save at most maxsav
     rest = np.setdiff1d(np.arange(p.M), order)
     lb = lb - bounder.maxsav[rest].sum()
