@@ -1,6 +1,6 @@
 """Speed of the exact two-on-two search against naive, and its growth with M and N.
 
-    PYTHONPATH=. python bench/mrm_speed.py [--sizes 10 20 30] [--factors 1 2 4]
+    PYTHONPATH=. python bench/mrm_speed.py [--sizes 10 20 40 60 100] [--factors 1]
         [--naive-max 20] [--timeout 60] [--seed S] [--positions]
 
 Instances: a polygon model of M features (M/2 vertices and M/2 segments with their
@@ -65,10 +65,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog="\n".join(__doc__.splitlines()[2:]))
-    ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 30, 40],
-                    help="model sizes M (even; default 10 20 30 40)")
-    ap.add_argument("--factors", type=int, nargs="+", default=[1, 2, 4],
-                    help="N = factor * M (default 1 2 4)")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 40, 60, 100],
+                    help="model sizes M (even; default 10 20 40 60 100)")
+    ap.add_argument("--factors", type=int, nargs="+", default=[1],
+                    help="N = factor * M (default 1)")
     ap.add_argument("--naive-max", type=int, default=20,
                     help="run naive up to this M (default 20; naive is O(M^2 N^2) "
                          "assignments)")

@@ -8,6 +8,7 @@ import host.matching.bounds
 import host.matching.cost
 import host.matching.features
 import host.matching.featureset
+import host.matching.kernels
 import host.matching.mrm
 import host.matching.results
 import host.matching.search
@@ -16,7 +17,7 @@ import host.matching.transform
 MODULES = [host.matching.mrm, host.matching.featureset, host.matching.transform,
            host.matching.cost, host.matching.results, host.matching.features]
 #: Modules of private helpers only: their docstrings may hold no example.
-PRIVATE = [host.matching.bounds, host.matching.search]
+PRIVATE = [host.matching.bounds, host.matching.search, host.matching.kernels]
 
 
 @pytest.mark.parametrize("module", MODULES + PRIVATE, ids=lambda m: m.__name__)
