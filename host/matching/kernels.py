@@ -37,9 +37,8 @@ def _attribute_bound(en, theta, e_lo, e_hi, e_period, e_w, e_ang):
         a = e_ang[en, z]
         if a != a:          # NaN: no more model angles
             break
-        x = (a - theta) % per
-        if x < 0.0:
-            x += per
+        x = a - theta
+        x -= per * math.floor(x / per)     # in [0, per] (per only by rounding: wraps)
         if lo_ <= x <= hi_:
             dist = 0.0
         else:
