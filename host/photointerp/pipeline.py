@@ -244,12 +244,18 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
     """Successive (model, scale, Match, data indices, bits, no-model bits) explaining a
     region's features."""
     lo, hi = opts["scale"]
-    keys = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW
-            and AREA_RANGE[0] * area <= lib.areas[n] * g * g <= AREA_RANGE[1] * area]
+    scales = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW]
     name_bits = math.log2(len(lib.models)) if len(lib.models) > 1 else 0.0
     left = np.arange(len(fs))
     out: list[tuple] = []
-    while keys and len(out) < opts["max_instances"] and len(left) >= 3:
+    # after each object the area left for the next is the region's less what was
+    # explained: a small object merged with a large one is tried once the large is found
+    area_left = area
+    while len(out) < opts["max_instances"] and len(left) >= 3:
+        keys = [(n, g) for (n, g) in scales
+                if AREA_RANGE[0] * area_left <= lib.areas[n] * g * g <= AREA_RANGE[1] * area]
+        if not keys:
+            break
         sub = fs.subset(left)
         no_model = len(sub) * opts["s_a"]
         best = None
@@ -268,6 +274,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             break
         key, m, size = best
         out.append((key, m, left.copy(), size, no_model))
+        area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
     return out
