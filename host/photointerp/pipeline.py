@@ -93,7 +93,8 @@ class Detections(list):
 #: each rendering is matched within SCALE_WINDOW of its scale.
 SCALES = (0.6, 0.72, 0.86, 1.03, 1.24, 1.49, 1.79)
 SCALE_WINDOW = 1.12
-#: A rendering is tried on a region whose area is within these factors of its own.
+#: A rendering is tried on a region whose area is at most AREA_RANGE[1] times its own
+#: and whose area left unexplained (less the objects found in it) at least AREA_RANGE[0].
 AREA_RANGE = (0.45, 1.3)
 
 
