@@ -165,25 +165,26 @@ def _scan_restricted(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
 SCAN_CALL_S = 0.05
 
 
-#: Candidates scanned with each lookup when the search tries both (class split or not)
-#: before keeping the faster.
+#: Candidates scanned with each lookup when the search tries both (class split or not).
 TRIAL_CANDIDATES = 20_000
+#: The split lookup scans when it leaves fewer than this fraction of the plain lookup's
+#: survivors on the trial candidates (its lookups cost several times more; a count, not
+#: a timing, so that the search does the same work on every run).
+TRIAL_SPLIT_FRACTION = 0.5
 
 
 def _trial(bounder: _Bounder, alt: _Bounder, cands: _Candidates,
            budget: float) -> tuple[_Bounder, _Bounder | None, tuple]:
-    """Scan the first model pairs with both lookups; keep the faster per candidate (both
-    bounds are valid, so the survivors of either are correct).  Returns (the scanning
-    lookup, the split lookup as a second filter of the survivors when the plain one
-    scans, the first chunk's survivors)."""
+    """Scan the first model pairs with both lookups and keep the split one (``alt``) when
+    it prunes far better (``TRIAL_SPLIT_FRACTION``); both bounds are valid, so the
+    survivors of either are correct.  Returns (the scanning lookup, the split lookup as a
+    second filter of the survivors when the plain one scans, the first chunk's
+    survivors)."""
     per_pair = max(1.0, cands.count_hint() / max(len(cands.ii), 1))
     stop = int(min(len(cands.ii), max(1, TRIAL_CANDIDATES // per_pair)))
-    t0 = time.process_time()
     first = bounder.scan(0, stop, budget)
-    t1 = time.process_time()
     second = alt.scan(0, first[0], budget)
-    t2 = time.process_time()
-    if t2 - t1 < t1 - t0:
+    if len(second[1]) < TRIAL_SPLIT_FRACTION * len(first[1]):
         return alt, None, second
     return bounder, alt, first
 
@@ -204,8 +205,9 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
               deadline: _Deadline, alt: _Bounder | None = None) -> tuple[int, bool]:
     """Every model pair, longest first, in the numba scan kernel; survivors (bound within
     the budget) are evaluated exactly, best bound first, after each chunk.  With ``alt``
-    the first chunk is scanned with both lookups and the faster is kept; when that is the
-    plain one, the split one bounds the survivors again before they are evaluated."""
+    the first chunk is scanned with both lookups and one is kept (:func:`_trial`); when
+    that is the plain one, the split one bounds the survivors again before they are
+    evaluated."""
     n_pairs = len(cands.ii)
     chunk = 1
     pos = n_cand = 0
@@ -240,8 +242,8 @@ def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = No
 
     With ``class_bound=None`` and attributes, a problem of at least
     ``CLASS_SPLIT_MIN_PAIRS`` model-data pairs scans its first candidates with both
-    lookups (plain and split by a key attribute) and keeps the faster; restricted
-    searches keep the rule of ``CLASS_SPLIT_MAX_DEMAND``.
+    lookups (plain and split by a key attribute) and keeps one (:func:`_trial`);
+    restricted searches keep the rule of ``CLASS_SPLIT_MAX_DEMAND``.
     """
     bounder = _Bounder(p, cands, bool(class_bound))
     inc = _Incumbent(p)
