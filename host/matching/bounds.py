@@ -8,11 +8,23 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numba
 import numpy as np
 
 from host.errors import UserError
 from host.matching.cost import _Problem
+from host.matching.kernels import (
+    _attribute_bound,
+    _bound_kernel,
+    _candidate_bound,
+    _heap_offer,
+    _list_kernel,
+    _nearest_kernel,
+    _scan_kernel,
+)
+
+# the kernels' old home: tests and older code import them from here
+_KERNELS = (_attribute_bound, _bound_kernel, _candidate_bound, _heap_offer, _list_kernel,
+            _nearest_kernel, _scan_kernel)
 
 
 class _Candidates:
@@ -82,13 +94,93 @@ class _Candidates:
             keep &= (t.real >= a) & (t.real <= b) & (t.imag >= c) & (t.imag <= d)
         return sel[keep], z[keep], t[keep]
 
+    def every(self, block: int = 1 << 20) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                  np.ndarray]:
+        """(model pairs, data pair indices, z, t) of every candidate, restrictions applied,
+        in the order of :meth:`for_model_pair` over k = 0, 1, ... (vectorised over blocks
+        of model pairs of the same kinds, with the same arithmetic)."""
+        p, nk = self.p, self.n_kinds
+        key_m = p.mkind[self.ii] * nk + p.mkind[self.jj]
+        parts: list[tuple] = []
+        for key in np.unique(key_m):
+            sel = self.kind_pairs.get(divmod(int(key), nk))
+            if sel is None or len(sel) == 0:
+                continue
+            ks_all = np.flatnonzero(key_m == key)
+            if self.scale is not None:
+                parts.extend(self._scale_window(ks_all, sel, block))
+                continue
+            step = max(1, block // len(sel))
+            for c0 in range(0, len(ks_all), step):
+                ks = ks_all[c0:c0 + step]
+                z = self.dm[ks][:, None] / self.du[sel][None, :]
+                t = p.mz[self.ii[ks]][:, None] - z * p.dz[self.aa[sel]][None, :]
+                r, c = np.nonzero(self._keep(z, t))
+                parts.append((ks[r], c, sel[c], z[r, c], t[r, c]))
+        if not parts:
+            return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, complex),
+                    np.zeros(0, complex))
+        ks, pos, sel, z, t = (np.concatenate([q[w] for q in parts]) for w in range(5))
+        order = np.lexsort((pos, ks))
+        return ks[order], sel[order], z[order], t[order]
+
+    def _scale_window(self, ks_all: np.ndarray, sel: np.ndarray, block: int) -> list[tuple]:
+        """:meth:`every` for one kind pair under a scale bound: per model pair only the
+        data pairs whose length puts the scale within the bound (found by binary search,
+        with a margin), then the exact test of :meth:`_keep`."""
+        assert self.scale is not None
+        p = self.p
+        lo, hi = self.scale
+        by_len = np.argsort(np.abs(self.du[sel]), kind="stable")
+        lengths = np.abs(self.du[sel])[by_len]
+        dm = np.abs(self.dm[ks_all])
+        first = np.searchsorted(lengths, dm / hi * (1 - 1e-9), side="left")
+        last = np.searchsorted(lengths, dm / lo * (1 + 1e-9), side="right")
+        counts = np.maximum(last - first, 0)
+        parts = []
+        ends = np.cumsum(counts)
+        c0 = 0
+        while c0 < len(ks_all):
+            c1 = int(np.searchsorted(ends, (ends[c0 - 1] if c0 else 0) + block, "right"))
+            c1 = max(c1, c0 + 1)
+            cnt = counts[c0:c1]
+            rows = np.repeat(ks_all[c0:c1], cnt)
+            start = np.repeat(np.cumsum(cnt) - cnt, cnt)
+            pos = by_len[np.repeat(first[c0:c1], cnt) + np.arange(int(cnt.sum())) - start]
+            z = self.dm[rows] / self.du[sel[pos]]
+            t = p.mz[self.ii[rows]] - z * p.dz[self.aa[sel[pos]]]
+            keep = self._keep(z, t)
+            parts.append((rows[keep], pos[keep], sel[pos[keep]], z[keep], t[keep]))
+            c0 = c1
+        return parts
+
+    def _keep(self, z: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Which candidates (z, t) lie within the bounds on T (as :meth:`for_model_pair`)."""
+        keep = np.ones(z.shape, dtype=bool)
+        if self.scale is not None:
+            s = np.abs(z)
+            keep &= (s >= self.scale[0]) & (s <= self.scale[1])
+        if self.rotation is not None:
+            lo, hi = self.rotation
+            keep &= np.mod(np.angle(z) - lo, 2 * np.pi) <= (hi - lo) + 1e-12
+        if self.translation is not None:
+            (a, b), (c, d) = self.translation
+            keep &= (t.real >= a) & (t.real <= b) & (t.imag >= c) & (t.imag <= d)
+        return keep
+
     @property
     def restricted(self) -> bool:
         """Whether bounds on scale, rotation or translation restrict the candidates."""
         return not (self.scale is None and self.rotation is None and self.translation is None)
 
     def count(self) -> int:
+        """The number of candidates (restrictions applied)."""
         return int(sum(len(self.for_model_pair(k)[0]) for k in range(len(self.ii))))
+
+    def count_hint(self) -> int:
+        """The number of candidates before restrictions on T (kinds only)."""
+        key = self.p.mkind[self.ii] * self.n_kinds + self.p.mkind[self.jj]
+        return int((self.dp_ptr[key + 1] - self.dp_ptr[key]).sum())
 
 
 def _check_range(r: Any, name: str, positive: bool = False) -> tuple[float, float] | None:
@@ -191,6 +283,11 @@ def _entry(A: np.ndarray, m: int, role: Any, val: Any, key: Any) -> tuple:
     return fixed, lo_, hi_, per, wk, ang
 
 
+#: Classes of at most this many features get their distance grid by brute force (numba),
+#: larger ones from a k-d tree.
+BRUTE_FORCE_POINTS = 400
+
+
 class _NearestLookup:
     """The paper's precomputed lookup arrays (section 4.4, item 1), as lower bounds.
 
@@ -243,9 +340,13 @@ class _NearestLookup:
         for c, (idx, *_rest) in enumerate(classes):
             if len(idx) == 0:
                 continue            # a kind only the model has: infinitely far
-            d, _ = cKDTree(xy[idx]).query(centres)
-            grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9)
-                                      - 1e-12).reshape(ny, nx)
+            if len(idx) <= BRUTE_FORCE_POINTS:
+                d = np.empty((ny, nx))
+                _nearest_kernel(np.ascontiguousarray(xy[idx, 0]),
+                                np.ascontiguousarray(xy[idx, 1]), gx, gy, d)
+            else:
+                d = cKDTree(xy[idx]).query(centres)[0].reshape(ny, nx)
+            grid[c] = np.maximum(0.0, d - h * math.sqrt(0.5) * (1 + 1e-9) - 1e-12)
         return grid
 
     def _build_entries(self, p: _Problem, classes: list) -> None:
@@ -263,170 +364,6 @@ class _NearestLookup:
         self.e_fixed, self.e_lo, self.e_hi, self.e_period, self.e_w = (
             np.array(cols[q], dtype=float) for q in range(5))
         self.e_ang = np.array(cols[5], dtype=float).reshape(-1, 4)
-
-
-@numba.njit(cache=True, nogil=True)
-def _attribute_bound(en, theta, e_lo, e_hi, e_period, e_w, e_ang):
-    """A lower bound on the turning-key attribute cost of entry ``en`` at rotation theta:
-    the turned model angles' distance to the class's bin (the set error wraps at half the
-    period, as in the exact cost)."""
-    per = e_period[en]
-    lo_, hi_ = e_lo[en], e_hi[en]
-    dmin = per
-    for z in range(4):
-        a = e_ang[en, z]
-        if a != a:          # NaN: no more model angles
-            break
-        x = (a - theta) % per
-        if x < 0.0:
-            x += per
-        if lo_ <= x <= hi_:
-            dist = 0.0
-        else:
-            d1 = abs(x - lo_)
-            d1 = min(d1, per - d1)
-            d2 = abs(x - hi_)
-            d2 = min(d2, per - d2)
-            dist = min(d1, d2)
-        if dist < dmin:
-            dmin = dist
-    if dmin > per / 2:
-        dmin = per - dmin
-    return math.log2(e_w[en] * dmin * (1.0 - 1e-12) + 1.0)
-
-
-@numba.njit(cache=True, nogil=True)
-def _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav, total_max, mkind,
-                     prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w,
-                     e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a,
-                     pair_constant, base, budget):
-    """The lower bound of one candidate (see :func:`_bound_kernel`), with early exit."""
-    ntab = len(table)
-    sav = 0.0
-    remaining = total_max
-    lb = base - remaining
-    for k in range(len(order)):
-        m = order[k]
-        ms = maxsav[m]
-        if ms <= 0.0:
-            continue
-        remaining -= ms
-        px = ax + ex_ * rr[m] - ey_ * ri[m]
-        py = ay + ex_ * ri[m] + ey_ * rr[m]
-        ox = max(x0 - px, 0.0, px - x1)
-        oy = max(y0 - py, 0.0, py - y1)
-        e = math.sqrt(ox * ox + oy * oy)
-        ix = min(int((min(max(px, x0), x1) - x0) / h), nx - 1)
-        iy = min(int((min(max(py, y0), y1) - y0) / h), ny - 1)
-        best = s_a
-        # every class of the kind is at least as far as the kind's nearest feature
-        if not prefilter or int(max(e, kgrid[mkind[m], iy, ix] - e) * s * inv_step) < ntab:
-            for en in range(ptr[m], ptr[m + 1]):
-                t = int(max(e, grid[e_class[en], iy, ix] - e) * s * inv_step)
-                if t >= ntab:
-                    continue
-                cost = table[t] + e_fixed[en]
-                if cost >= best:
-                    continue
-                if e_w[en] > 0.0:
-                    cost += _attribute_bound(en, theta, e_lo, e_hi, e_period, e_w, e_ang)
-                if cost < best:
-                    best = cost
-        sv = min(s_a - best - pair_constant, ms)
-        if sv > 0.0:
-            sav += sv
-        lb = base - sav - remaining
-        if lb > budget:
-            break
-    return lb
-
-
-@numba.njit(cache=True, nogil=True)
-def _bound_kernel(a_idx, b_idx, dx, dy, rr, ri, model_len, model_angle, order, maxsav,
-                  mkind, prefilter, kgrid, ptr, e_class, e_fixed, e_lo, e_hi, e_period, e_w,
-                  e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step, s_a,
-                  pair_constant, base, budget, out):
-    """Lower bounds on the representation size of the candidates of one model pair (i, j).
-
-    Candidate q maps data pair (a, b) onto (i, j); model feature m then sits in the data
-    frame at u_a + (u_b - u_a) r_m with r_m = (x_m - x_i) / (x_j - x_i), the scale is
-    s = |x_j - x_i| / |u_b - u_a| and the rotation theta = arg(x_j - x_i) - arg(u_b - u_a).
-    The bound is base - sum over model features of min(max saving, S_a - the least, over
-    the data classes the feature may pair with, of cost(s * lower bound on the distance to
-    the class's nearest feature) + lower bound on the attribute cost), each feature's
-    saving taken at most once (the one-to-one constraint is relaxed, so the bound never
-    exceeds the assignment's size).  Features are visited in ``order``; the loop stops
-    once the bound exceeds ``budget`` (the partial bound is still valid).  ``table[k]`` is
-    the position cost at distance k / inv_step (monotone, so flooring gives a lower bound).
-    With ``prefilter`` the kind's own grid (``kgrid``, nearest feature of the kind) is read
-    first: when even it is beyond the cap, no class of the kind can save anything.
-    """
-    total_max = 0.0
-    for k in range(len(order)):
-        total_max += maxsav[order[k]]
-    for q in range(len(a_idx)):
-        ax, ay = dx[a_idx[q]], dy[a_idx[q]]
-        ex_, ey_ = dx[b_idx[q]] - ax, dy[b_idx[q]] - ay
-        s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
-        theta = model_angle - math.atan2(ey_, ex_)
-        out[q] = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
-                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
-                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
-                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
-
-
-@numba.njit(cache=True, nogil=True)
-def _scan_kernel(start, stop, pair_i, pair_j, mzx, mzy, mkind, n_kinds, dp_ptr, dp_a, dp_b,
-                 dx, dy, order, pair_order, maxsav, prefilter, kgrid, ptr, e_class, e_fixed,
-                 e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h, nx, ny, table, inv_step,
-                 s_a, pair_constant, base, budget, out_k, out_a, out_b, out_lb):
-    """Bound every candidate of the model pairs ``start:stop`` (in search order) and keep
-    those whose bound does not exceed ``budget``; stops early when the output is full.
-    Returns (next model pair, survivors kept, candidates met)."""
-    total_max = 0.0
-    for k in range(len(order)):
-        total_max += maxsav[order[k]]
-    M = len(mzx)
-    rr = np.empty(M)
-    ri = np.empty(M)
-    kept = 0
-    met = 0
-    cap = len(out_k)
-    for pos in range(start, stop):
-        i, j = pair_i[pos], pair_j[pos]
-        key = mkind[i] * n_kinds + mkind[j]
-        q0, q1 = dp_ptr[key], dp_ptr[key + 1]
-        if kept + (q1 - q0) > cap:
-            return pos, kept, met
-        bx, by = mzx[j] - mzx[i], mzy[j] - mzy[i]
-        bb = bx * bx + by * by
-        for m in range(M):          # r_m = (x_m - x_i) / (x_j - x_i), complex division
-            cx, cy = mzx[m] - mzx[i], mzy[m] - mzy[i]
-            rr[m] = (cx * bx + cy * by) / bb
-            ri[m] = (cy * bx - cx * by) / bb
-        model_len = math.sqrt(bb)
-        model_angle = math.atan2(by, bx)
-        if pair_order:
-            # features far from the pair (in baseline units) first: they move most
-            reach = np.empty(M)
-            for m in range(M):
-                reach[m] = -((rr[m] - 0.5) ** 2 + ri[m] ** 2)
-            order = np.argsort(reach)
-        met += q1 - q0
-        for q in range(q0, q1):
-            a, b = dp_a[q], dp_b[q]
-            ax, ay = dx[a], dy[a]
-            ex_, ey_ = dx[b] - ax, dy[b] - ay
-            s = model_len / math.sqrt(ex_ * ex_ + ey_ * ey_)
-            theta = model_angle - math.atan2(ey_, ex_)
-            lb = _candidate_bound(ax, ay, ex_, ey_, s, theta, rr, ri, order, maxsav,
-                                  total_max, mkind, prefilter, kgrid, ptr, e_class, e_fixed,
-                                  e_lo, e_hi, e_period, e_w, e_ang, grid, x0, y0, x1, y1, h,
-                                  nx, ny, table, inv_step, s_a, pair_constant, base, budget)
-            if lb <= budget:
-                out_k[kept], out_a[kept], out_b[kept], out_lb[kept] = pos, a, b, lb
-                kept += 1
-    return stop, kept, met
 
 
 class _Bounder:
@@ -473,6 +410,28 @@ class _Bounder:
                       self.order if order is None else order, self.maxsav, p.mkind,
                       L.prefilter, L.kgrid, *self._lookup_args(), float(budget), out)
         return out
+
+    def bounds_list(self, ks: np.ndarray, sel: np.ndarray, budget: float,
+                    order: np.ndarray | None = None, best_k: int = 0) -> np.ndarray:
+        """Bounds for the candidates (model pair ks[q], data pair index sel[q]); with
+        ``best_k`` only the ``best_k`` smallest are sure to be full (see
+        :func:`_list_kernel`)."""
+        c = self.cands
+        return self.bounds_ab(ks, c.aa[sel], c.bb[sel], budget, order, best_k)
+
+    def bounds_ab(self, ks: np.ndarray, a: np.ndarray, b: np.ndarray, budget: float,
+                  order: np.ndarray | None = None, best_k: int = 0) -> np.ndarray:
+        """Bounds for the candidates (model pair ks[q], data features a[q] -> i, b[q] -> j);
+        each stops once it exceeds ``budget`` (still a valid bound)."""
+        p, L, c = self.p, self.lookup, self.cands
+        out = np.empty(len(ks))
+        if len(ks) == 0:
+            return out
+        kernel: Any = _list_kernel
+        kernel(np.ascontiguousarray(ks), np.ascontiguousarray(a), np.ascontiguousarray(b),
+               c.ii, c.jj, self.mzx, self.mzy, self.dx, self.dy,
+               self.order if order is None else order, self.maxsav, p.mkind, L.prefilter,
+               L.kgrid, *self._lookup_args(), float(budget), out, int(best_k))
         return out
 
     def _lookup_args(self) -> tuple:

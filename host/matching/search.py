@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from host.matching.bounds import _Bounder, _Candidates
+from host.matching.bounds import CLASS_SPLIT_MIN_PAIRS, _Bounder, _Candidates
 from host.matching.cost import _EPS, _bits, _Problem, padded_assignment
 from host.matching.transform import Transform
 
@@ -68,7 +68,9 @@ def _exact_evaluate(p: _Problem, z: complex, t: complex,
                     budget: float) -> tuple[float | None, bool]:
     """The exact size of one candidate, or None when a cheap exact bound shows it cannot
     beat ``budget``; also reports whether an assignment had to be solved."""
-    costs = p.cost_matrix(z, t)
+    costs = p.cost_matrix_within(z, t, budget + _EPS)
+    if costs is None:                   # the rows computed already exceed the budget
+        return None, False
     saving = p.s_a - costs                                   # >= 0
     row_best = saving.max(axis=1)
     col_best = saving.max(axis=0)
@@ -163,20 +165,64 @@ def _scan_restricted(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
 SCAN_CALL_S = 0.05
 
 
+#: Candidates scanned with each lookup when the search tries both (class split or not).
+TRIAL_CANDIDATES = 20_000
+#: The split lookup scans when it leaves fewer than this fraction of the plain lookup's
+#: survivors on the trial candidates (its lookups cost several times more; a count, not
+#: a timing, so that the search does the same work on every run).
+TRIAL_SPLIT_FRACTION = 0.5
+
+
+def _trial(bounder: _Bounder, alt: _Bounder, cands: _Candidates,
+           budget: float) -> tuple[_Bounder, _Bounder | None, tuple]:
+    """Scan the first model pairs with both lookups and keep the split one (``alt``) when
+    it prunes far better (``TRIAL_SPLIT_FRACTION``); both bounds are valid, so the
+    survivors of either are correct.  Returns (the scanning lookup, the split lookup as a
+    second filter of the survivors when the plain one scans, the first chunk's
+    survivors)."""
+    per_pair = max(1.0, cands.count_hint() / max(len(cands.ii), 1))
+    stop = int(min(len(cands.ii), max(1, TRIAL_CANDIDATES // per_pair)))
+    first = bounder.scan(0, stop, budget)
+    second = alt.scan(0, first[0], budget)
+    if len(second[1]) < TRIAL_SPLIT_FRACTION * len(first[1]):
+        return alt, None, second
+    return bounder, alt, first
+
+
+def _filter(second: _Bounder | None, cands: _Candidates, out: tuple, budget: float) -> tuple:
+    """The scan's survivors whose bound by the ``second`` lookup (tighter: attribute
+    classes) is also within ``budget``; each bound kept is the larger of the two."""
+    pos, ks, aa, bb, lb, met = out
+    if second is None or len(ks) == 0:
+        return out
+    lb2 = second.bounds_ab(cands.pair_order[ks], aa, bb, budget)
+    lb = np.maximum(lb, lb2)
+    keep = lb <= budget
+    return pos, ks[keep], aa[keep], bb[keep], lb[keep], met
+
+
 def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
-              deadline: _Deadline) -> tuple[int, bool]:
+              deadline: _Deadline, alt: _Bounder | None = None) -> tuple[int, bool]:
     """Every model pair, longest first, in the numba scan kernel; survivors (bound within
-    the budget) are evaluated exactly, best bound first, after each chunk."""
+    the budget) are evaluated exactly, best bound first, after each chunk.  With ``alt``
+    the first chunk is scanned with both lookups and one is kept (:func:`_trial`); when
+    that is the plain one, the split one bounds the survivors again before they are
+    evaluated."""
     n_pairs = len(cands.ii)
     chunk = 1
     pos = n_cand = 0
+    second: _Bounder | None = None
     while pos < n_pairs:
         if deadline.expired():
             return n_cand, False
         t0 = time.perf_counter()
         start = pos
-        pos, ks, aa, bb, lb, met = bounder.scan(pos, min(pos + chunk, n_pairs),
-                                                inc.budget + _EPS)
+        if alt is not None and pos == 0:
+            bounder, second, out = _trial(bounder, alt, cands, inc.budget + _EPS)
+            alt = None
+        else:
+            out = bounder.scan(pos, min(pos + chunk, n_pairs), inc.budget + _EPS)
+        pos, ks, aa, bb, lb, met = _filter(second, cands, out, inc.budget + _EPS)
         n_cand += met
         took = time.perf_counter() - t0
         done = max(1, pos - start)
@@ -192,16 +238,28 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
 
 def _search_exact(p: _Problem, cands: _Candidates, class_bound: bool | None = None,
                   deadline: _Deadline = NO_DEADLINE) -> _Found:
-    """The best two-on-two transform, every candidate pruned only by a valid bound."""
+    """The best two-on-two transform, every candidate pruned only by a valid bound.
+
+    With ``class_bound=None`` and attributes, a problem of at least
+    ``CLASS_SPLIT_MIN_PAIRS`` model-data pairs scans its first candidates with both
+    lookups (plain and split by a key attribute) and keeps one (:func:`_trial`);
+    restricted searches keep the rule of ``CLASS_SPLIT_MAX_DEMAND``.
+    """
     bounder = _Bounder(p, cands, bool(class_bound))
     inc = _Incumbent(p)
     _seed(inc, bounder, cands)
-    if class_bound is None and p.has_attributes:
-        demand = (p.no_match_bits - inc.budget) / max(float(bounder.maxsav.sum()), 1e-12)
-        if demand < CLASS_SPLIT_MAX_DEMAND:
-            bounder = _Bounder(p, cands, True)
-    scan = _scan_restricted if cands.restricted else _scan_all
-    n_cand, complete = scan(inc, bounder, cands, deadline)
+    if cands.restricted:
+        if class_bound is None and p.has_attributes:
+            demand = ((p.no_match_bits - inc.budget)
+                      / max(float(bounder.maxsav.sum()), 1e-12))
+            if demand < CLASS_SPLIT_MAX_DEMAND:
+                bounder = _Bounder(p, cands, True)
+        n_cand, complete = _scan_restricted(inc, bounder, cands, deadline)
+    else:
+        alt = None
+        if class_bound is None and p.has_attributes and p.M * p.N >= CLASS_SPLIT_MIN_PAIRS:
+            alt = _Bounder(p, cands, True)
+        n_cand, complete = _scan_all(inc, bounder, cands, deadline, alt)
     return _Found(inc.bits, inc.zt, n_cand, inc.assignments, complete=complete)
 
 
@@ -213,25 +271,18 @@ def _search_approximate(p: _Problem, cands: _Candidates, prescreen: int, feature
     may be."""
     bounder = _Bounder(p, cands, class_bound)
     order = bounder.order[:max(1, min(features, p.M))]
-    all_lb, all_z, all_t = [], [], []
+    if deadline.expired():
+        return _Found(math.inf, None, 0, 0, complete=False)
+    ks, sel, z, t = cands.every()
+    if len(z) == 0:
+        return _Found(math.inf, None, 0, 0, complete=True)
     complete = True
-    for k in range(len(cands.ii)):
-        if deadline.expired():
-            complete = False
-            break
-        sel, z, t = cands.for_model_pair(k)
-        if len(z):
-            all_lb.append(bounder.bounds(k, sel, math.inf, order=order))
-            all_z.append(z)
-            all_t.append(t)
-    if not all_lb:
-        return _Found(math.inf, None, 0, 0, complete=complete)
-    lb = np.concatenate(all_lb)
+    # only the best ``prescreen`` bounds must be exact: the others may stop early (their
+    # partial bounds are still lower bounds, so ``skipped`` stays a valid bound)
+    lb = bounder.bounds_list(ks, sel, math.inf, order=order, best_k=prescreen)
     # the unprocessed features could each save at most maxsav
     rest = np.setdiff1d(np.arange(p.M), order)
     lb = lb - bounder.maxsav[rest].sum()
-    z = np.concatenate(all_z)
-    t = np.concatenate(all_t)
     ordr = np.argsort(lb, kind="stable")
     chosen, rest_idx = ordr[:prescreen], ordr[prescreen:]
     inc = _Incumbent(p)

@@ -93,7 +93,8 @@ class Detections(list):
 #: each rendering is matched within SCALE_WINDOW of its scale.
 SCALES = (0.6, 0.72, 0.86, 1.03, 1.24, 1.49, 1.79)
 SCALE_WINDOW = 1.12
-#: A rendering is tried on a region whose area is within these factors of its own.
+#: A rendering is tried on a region whose area is at most AREA_RANGE[1] times its own
+#: and whose area left unexplained (less the objects found in it) at least AREA_RANGE[0].
 AREA_RANGE = (0.45, 1.3)
 
 
@@ -102,6 +103,8 @@ class _Library:
     models: dict
     features: dict = field(default_factory=dict)
     offsets: dict = field(default_factory=dict)
+    #: each model's silhouette area at scale 1 (computed once: it rasterises)
+    areas: dict = field(default_factory=dict)
 
 
 def _library(library, features: str) -> _Library:
@@ -112,7 +115,7 @@ def _library(library, features: str) -> _Library:
     else:
         raise UserError("library must be a library name, a folder or a mapping of names "
                         "to models, polygons or silhouettes")
-    lib = _Library(models)
+    lib = _Library(models, areas={name: m.area() for name, m in models.items()})
     for name, m in models.items():
         for g in SCALES:
             try:
@@ -242,12 +245,18 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
     """Successive (model, scale, Match, data indices, bits, no-model bits) explaining a
     region's features."""
     lo, hi = opts["scale"]
-    keys = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW
-            and AREA_RANGE[0] * area <= lib.models[n].area() * g * g <= AREA_RANGE[1] * area]
+    scales = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW]
     name_bits = math.log2(len(lib.models)) if len(lib.models) > 1 else 0.0
     left = np.arange(len(fs))
     out: list[tuple] = []
-    while keys and len(out) < opts["max_instances"] and len(left) >= 3:
+    # after each object the area left for the next is the region's less what was
+    # explained: a small object merged with a large one is tried once the large is found
+    area_left = area
+    while len(out) < opts["max_instances"] and len(left) >= 3:
+        keys = [(n, g) for (n, g) in scales
+                if AREA_RANGE[0] * area_left <= lib.areas[n] * g * g <= AREA_RANGE[1] * area]
+        if not keys:
+            break
         sub = fs.subset(left)
         no_model = len(sub) * opts["s_a"]
         best = None
@@ -266,6 +275,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             break
         key, m, size = best
         out.append((key, m, left.copy(), size, no_model))
+        area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
     return out
