@@ -314,6 +314,38 @@ def draw_seed() -> int:
     return int(np.random.SeedSequence().entropy) % (2**31)  # type: ignore[arg-type]
 
 
+def _batched_cases(op: str, rng: np.random.Generator, n: int, pes: int,
+                   repros: list[str]) -> int:
+    """``n`` cases of a footprint operation sharing one footprint; the mismatches."""
+    fp = _footprint(rng)
+    miss = None
+    if op == "hit_or_miss" and rng.random() < 0.7:
+        miss = (rng.random(fp.shape) < 0.3) & ~fp
+    trios = [(_image(rng), fp, miss) for _ in range(n)]
+    bad = 0
+    for ok, (im, f, m) in zip(_batched(op, trios, pes), trios):
+        if not ok:
+            bad += 1
+            if len(repros) < 10:
+                repros.append(reproducer(op, *shrink(op, im, f, m, pes)))
+    return bad
+
+
+def _group_cases(op: str, rng: np.random.Generator, n: int, pes: int,
+                 repros: list[str]) -> int:
+    """``n`` cases of a keyword operation as one group; the mismatches."""
+    group = _draw_group(op, rng, n)
+    runner = (_whole_group if op in WHOLE else _grey_group
+              if op.startswith("grey") else _binary_group)
+    try:
+        oks = runner(op, group, pes)
+    except UserError as err:  # a refusal where SciPy answers is a mismatch
+        oks = [False] * n
+        if len(repros) < 10:
+            repros.append(f"# {op} refused a group of {n}: {err}")
+    return sum(not ok for ok in oks)
+
+
 def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAULT_PES,
            progress: bool = True, batch: int | None = None) -> dict:
     """Run ``cases`` random cases per operation; returns the report (rows, mismatches).
@@ -365,30 +397,8 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAU
                                   bar.update)["mismatches"]
             done = cases
         while done < cases:
-            if op in BATCHED:
-                fp = _footprint(rng)
-                miss = None
-                if op == "hit_or_miss" and rng.random() < 0.7:
-                    miss = (rng.random(fp.shape) < 0.3) & ~fp
-                n = min(batch, cases - done)
-                trios = [(_image(rng), fp, miss) for _ in range(n)]
-                for ok, (im, f, m) in zip(_batched(op, trios, pes), trios):
-                    if not ok:
-                        bad += 1
-                        if len(repros) < 10:
-                            repros.append(reproducer(op, *shrink(op, im, f, m, pes)))
-            else:
-                n = min(batch, cases - done)
-                group = _draw_group(op, rng, n)
-                runner = (_whole_group if op in WHOLE else _grey_group
-                          if op.startswith("grey") else _binary_group)
-                try:
-                    oks = runner(op, group, pes)
-                except UserError as err:  # a refusal where SciPy answers is a mismatch
-                    oks = [False] * n
-                    if len(repros) < 10:
-                        repros.append(f"# {op} refused a group of {n}: {err}")
-                bad += sum(not ok for ok in oks)
+            n = min(batch, cases - done)
+            bad += (_batched_cases if op in BATCHED else _group_cases)(op, rng, n, pes, repros)
             done += n
             bar.update(n)
         rows.append({"op": op, "cases": done, "mismatches": bad,

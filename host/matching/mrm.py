@@ -289,13 +289,8 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         for comparison.
     class_bound : bool or None
         Split the data features into classes by a key attribute for the exact search's
-        lower bound (tighter, more lookups per feature); None (default): an unrestricted
-        exact search of at least ``CLASS_SPLIT_MIN_PAIRS`` model-data pairs scans its
-        first candidates both ways and keeps the split lookup when it leaves fewer than
-        half the survivors (else it bounds the plain one's survivors again), a
-        restricted one decides by the budget
-        found first (``CLASS_SPLIT_MAX_DEMAND``), ``approximate`` by
-        M N >= ``CLASS_SPLIT_MIN_PAIRS``.  The result is the same either way.
+        lower bound; None (default): chosen per search (host.matching.search says how:
+        by counts of survivors, never timings).  The result is the same either way.
     max_features : int
         The most features either set may have.
     timeout : float or None

@@ -160,9 +160,9 @@ def _scan_restricted(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
     return n_cand, True
 
 
-#: Wall time aimed at per call of the scan kernel (between two deadline checks), seconds;
-#: the number of model pairs per call adapts to it.
-SCAN_CALL_S = 0.05
+#: Model pairs per scan call: a chunk grows by doubling up to this (counts, not timings,
+#: so the order of evaluation, and the transform kept among equal optima, repeat exactly)
+SCAN_CHUNK_MAX = 512
 
 
 #: Candidates scanned with each lookup when the search tries both (class split or not).
@@ -215,8 +215,6 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
     while pos < n_pairs:
         if deadline.expired():
             return n_cand, False
-        t0 = time.perf_counter()
-        start = pos
         if alt is not None and pos == 0:
             bounder, second, out = _trial(bounder, alt, cands, inc.budget + _EPS)
             alt = None
@@ -224,9 +222,7 @@ def _scan_all(inc: _Incumbent, bounder: _Bounder, cands: _Candidates,
             out = bounder.scan(pos, min(pos + chunk, n_pairs), inc.budget + _EPS)
         pos, ks, aa, bb, lb, met = _filter(second, cands, out, inc.budget + _EPS)
         n_cand += met
-        took = time.perf_counter() - t0
-        done = max(1, pos - start)
-        chunk = int(min(max(1, done * SCAN_CALL_S / max(took, 1e-6)), 4 * done))
+        chunk = min(2 * chunk, SCAN_CHUNK_MAX)
         for n, q in enumerate(np.argsort(lb, kind="stable")):
             if lb[q] > inc.budget + _EPS:
                 break
