@@ -162,13 +162,18 @@ def test_ctrl_c_stops_a_long_run_within_a_second_leaving_no_file(tmp_path, extra
     p = subprocess.Popen([sys.executable, "-c", _READY, "run", str(src), "--pes", "8192",
                           "--max-cycles", "1e12", *extra], cwd=tmp_path, env=ENV,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stderr.readline() == "ready\n"
-    time.sleep(1.0)
-    assert p.poll() is None, p.communicate()
-    t0 = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    _out, err = p.communicate(timeout=30)
-    waited = time.monotonic() - t0
+    try:
+        assert p.stderr.readline() == "ready\n"
+        time.sleep(1.0)
+        assert p.poll() is None, p.communicate()
+        t0 = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        _out, err = p.communicate(timeout=30)
+        waited = time.monotonic() - t0
+    finally:                  # a run the signal did not stop must not spin on after the test
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
     assert p.returncode == 130, err
     assert waited < 2.0, waited
     assert err == "ais5000: interrupted\n"
