@@ -15,7 +15,7 @@ import numpy as np
 
 from ais5000 import CLOCK_HZ, DEFAULT_MAX_CYCLES, Machine, MachineFault, Program, isa
 from ais5000.errors import pc_text
-from host.errors import UserError
+from host.errors import UserError, raise_if_interrupted
 from host.program_files import (
     MAX_PROGRAM_BYTES,
     SHAPE_PARAMS,
@@ -270,6 +270,7 @@ class _Totals:
 
 def _run_slice(machine: Machine, budget: int, totals: _Totals, **kw: Any) -> str | None:
     """One slice of at most ``budget`` cycles: "halt", "sync", or None (budget reached)."""
+    raise_if_interrupted()          # a Ctrl-C swallowed while starting still stops the run
     c0, i0, t0 = machine.cycles, machine.instructions, time.perf_counter()
     try:
         st = machine.run(max_cycles=budget, **kw)

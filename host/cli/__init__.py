@@ -395,6 +395,27 @@ def _handle_error(exc: Exception) -> int:
     raise exc
 
 
+def _catch_ctrl_c() -> None:
+    """On the real command line, a Ctrl-C also sets :data:`host.errors.interrupt_requested`
+    (checked before every slice of a run), so that it stops the run even when a library
+    swallowed the KeyboardInterrupt while the command was starting; a SIGINT the parent
+    ignores stays ignored."""
+    import signal
+    import threading
+
+    from host.errors import interrupt_requested
+
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        return
+
+    def on_sigint(signum, frame):
+        interrupt_requested.set()
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, on_sigint)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``ais5000`` command line.
 
@@ -419,6 +440,8 @@ def main(argv: list[str] | None = None) -> int:
     >>> main(["run", "--max-cycles", "-5", "invert"])
     2
     """
+    if argv is None:
+        _catch_ctrl_c()
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
