@@ -12,6 +12,7 @@ import pytest
 
 from host import errors
 from host.runner import run_program
+from tests.test_hostile_cli import default_sigint
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -45,6 +46,6 @@ def test_a_swallowed_ctrl_c_still_stops_the_command_line_run(tmp_path):
     src.write_text(".plane DST, 1\n.output DST\nspin: b spin\n")
     run = subprocess.run([sys.executable, "-c", _SWALLOWED, str(src)], cwd=tmp_path,
                          env={**os.environ, "PYTHONPATH": str(ROOT)}, capture_output=True,
-                         text=True, timeout=120)
+                         text=True, timeout=120, preexec_fn=default_sigint)
     assert run.returncode == 130, run.stderr[-2000:]
     assert run.stderr.strip().endswith("ais5000: interrupted")

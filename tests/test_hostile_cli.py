@@ -146,6 +146,14 @@ def test_slices_change_no_cycle_count(monkeypatch):
 
 # --- Ctrl-C --------------------------------------------------------------------------------
 
+def default_sigint() -> None:
+    """In the child: SIGINT's default action, whatever the test run inherited. A run
+    started in the background from a shell ignores SIGINT, its children inherit that,
+    and Python then installs no KeyboardInterrupt handler: a Ctrl-C is ignored, as the
+    parent asked, and these tests would see a run that does not stop."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 #: Starts the command line after its imports and says so, so that the signal below reaches
 #: the run and not the interpreter's start-up (importing the ``host`` package, numpy and
 #: numba takes over a second on a loaded machine, before ``main`` is entered).
@@ -161,7 +169,8 @@ def test_ctrl_c_stops_a_long_run_within_a_second_leaving_no_file(tmp_path, extra
     before = set(os.listdir(tmp_path))
     p = subprocess.Popen([sys.executable, "-c", _READY, "run", str(src), "--pes", "8192",
                           "--max-cycles", "1e12", *extra], cwd=tmp_path, env=ENV,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=default_sigint)
     try:
         assert p.stderr.readline() == "ready\n"
         time.sleep(1.0)
