@@ -81,3 +81,22 @@ def test_scipy_fixtures_load_whatever_the_working_directory():
     out = json.loads(run.stdout.strip().splitlines()[-1])
     assert out["tests"].get("passed", 0) > 0 and not out["tests"].get("failed", 0)
     assert out["routed"] > 0 and out["equal"] == out["routed"]
+
+
+def test_the_upstream_run_ignores_the_callers_pytest_options():
+    """Regression: in a fresh checkout with its virtual environment inside it, the run of
+    SciPy's tests found this project's ``pyproject.toml`` above the installed scipy and
+    took its ``-n auto``: SciPy's tests ran in xdist workers, where the proxy is not
+    installed, and no call was routed. The run now reads no configuration file; here the
+    same options come through ``PYTEST_ADDOPTS``, which the run also ignores."""
+    pytest.importorskip("xdist", reason="pytest-xdist (the [test] extra) is not installed")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    code = ("import json; from host.morphology import upstream; "
+            "print(json.dumps(upstream.run_upstream(pes=8, select='test_binary_erosion20')))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=dict(os.environ, PYTHONPATH=root, PYTEST_ADDOPTS="-n 2"),
+                         cwd=root, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    out = json.loads(run.stdout.strip().splitlines()[-1])
+    assert out["routed"] > 0 and out["equal"] == out["routed"]
+    assert upstream.upstream_argv("t.py", "/s")[1:3] == ["-c", os.devnull]

@@ -283,6 +283,41 @@ class _Plugin:
             mod.ndimage = real
 
 
+def upstream_argv(path: str, scipy_dir: str, quiet: bool = True,
+                  select: str | None = None) -> list[str]:
+    """The arguments of the in-process pytest run of SciPy's test file.
+
+    The run reads no configuration file (``-c`` the null device): a configuration found
+    above the installed scipy (a virtual environment inside a checkout of this project
+    finds its ``pyproject.toml``) would otherwise add its options, and ``-n auto`` would
+    run SciPy's tests in worker processes where the proxy is not installed, so no call
+    would be routed. xdist is blocked for the same reason, and ``PYTEST_ADDOPTS`` is
+    cleared while the run lasts (:func:`run_upstream`).
+
+    Parameters
+    ----------
+    path : SciPy's ``test_morphology.py``.
+    scipy_dir : the folder holding the scipy package: the run's rootdir and confcutdir.
+    quiet : pass ``-q -q``.
+    select : a ``-k`` expression, or None for every test.
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> argv = upstream_argv("t.py", "/site")
+    >>> argv[argv.index("-c") + 1] == os.devnull, "no:xdist" in argv
+    (True, True)
+    """
+    argv = [path, "-c", os.devnull, "-p", "no:cacheprovider", "-p", "no:randomly",
+            "-p", "no:xdist", "-W", "ignore", "--rootdir", scipy_dir, "--confcutdir", scipy_dir]
+    argv += ["-q", "-q"] if quiet else []
+    argv += ["-k", select] if select else []
+    return argv
+
+
 def run_upstream(pes: int = 64, select: str | None = None, quiet: bool = True) -> dict:
     """Run SciPy's morphology tests with the array substituted; the counts.
 
@@ -321,13 +356,15 @@ def run_upstream(pes: int = 64, select: str | None = None, quiet: bool = True) -
     # scipy package, or pytest's rootdir (from the working directory and the venv's place)
     # may sit below it and every test then errors with "fixture 'xp' not found"
     scipy_dir = os.path.dirname(os.path.dirname(os.path.dirname(path)))
-    argv = [path, "-p", "no:cacheprovider", "-p", "no:randomly", "-W", "ignore",
-            "--rootdir", scipy_dir, "--confcutdir", scipy_dir]
-    argv += ["-q", "-q"] if quiet else []
-    argv += ["-k", select] if select else []
+    argv = upstream_argv(path, scipy_dir, quiet, select)
     t0 = time.perf_counter()
-    with contextlib.redirect_stdout(sys.stderr):     # pytest's dots are the progress
-        pytest.main(argv, plugins=[plugin])
+    saved = os.environ.pop("PYTEST_ADDOPTS", None)
+    try:
+        with contextlib.redirect_stdout(sys.stderr):     # pytest's dots are the progress
+            pytest.main(argv, plugins=[plugin])
+    finally:
+        if saved is not None:
+            os.environ["PYTEST_ADDOPTS"] = saved
     out = proxy.record.counts()
     out.update(tests=dict(plugin.outcomes), reproducers=proxy.record.different,
                file=path, seconds=round(time.perf_counter() - t0, 1))
