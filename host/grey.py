@@ -5,9 +5,11 @@ PEs is one byte processor holding one image column, PE 8g+j holding bit j of gro
 byte; an image wider than the ``pes // 8`` groups is cut into slices of columns, slice s in
 bit plane s of the program's plane (so the runner's ordinary bit-plane I/O moves the bytes,
 one row address per I/O cycle, as the byte-wide host port does).  Neighbourhood operations
-give every slice a halo column at each end.  The programs are in ``programs/`` (``lut8``,
-``histogram8``, ``threshold8``, ``byte_add``, ``byte_min``, ``byte_max``,
-``grey_erode3_byte``, ``grey_dilate3_byte``) and run through :func:`host.runner.run_program`.
+give every slice a halo column at each end (``erode3`` and ``dilate3`` use by default the
+*blocked layout* of :mod:`host.grey_blocked`, which needs none).  The programs are in
+``programs/`` (``lut8``, ``histogram8``, ``threshold8``, ``byte_add``, ``byte_min``,
+``byte_max``, ``grey_erode3_byte``, ``grey_dilate3_byte``) and run through
+:func:`host.runner.run_program`.
 
 Every function takes ``pes`` (the machine's PE count) and ``return_stats``: with it, the
 result comes with the run's statistics (``stats["cycles"]`` the exact compute cycles), as
@@ -444,17 +446,29 @@ def _halo_slices(padded: np.ndarray, groups: int, fill: int) -> np.ndarray:
     return np.stack([wide[:, s * step: s * step + groups] for s in range(count)])
 
 
-def erode3(image: Any, *, pes: int = 1024, return_stats: bool = False) -> Any:
-    """Grey erosion by the 3x3 square in byte mode (``programs/grey_erode3_byte.asm``);
-    borders as ``scipy.ndimage.grey_erosion(image, size=3, mode="reflect")``.
+def _layout(layout: str) -> str:
+    if layout not in ("blocked", "slices"):
+        raise UserError(f"host.grey: layout must be 'blocked' or 'slices', not {layout!r}")
+    return layout
+
+
+def erode3(image: Any, *, pes: int = 1024, return_stats: bool = False,
+           layout: str = "blocked") -> Any:
+    """Grey erosion by the 3x3 square in byte mode; borders as
+    ``scipy.ndimage.grey_erosion(image, size=3, mode="reflect")``.
 
     Parameters
     ----------
     image : array_like
         8-bit image.
     pes : int
-        PEs of the machine (at least 24: a slice needs a halo group at each end).
+        PEs of the machine (with ``layout="slices"`` at least 24: a slice needs a halo
+        group at each end).
     return_stats : bool
+    layout : str
+        "blocked" (the default, fewer cycles for every image: ``host.grey_blocked``,
+        ``programs/grey_erode3_blocked.asm``) or "slices" (the slice layout with halo
+        columns, ``programs/grey_erode3_byte.asm``).
 
     Returns
     -------
@@ -466,21 +480,29 @@ def erode3(image: Any, *, pes: int = 1024, return_stats: bool = False) -> Any:
 
     Examples
     --------
-    >>> erode3(np.array([[5, 1, 7, 7]], np.uint8), pes=24).tolist()
+    >>> erode3(np.array([[5, 1, 7, 7]], np.uint8), pes=24, layout="slices").tolist()
     [[1, 1, 1, 7]]
     """
+    if _layout(layout) == "blocked":
+        from .grey_blocked import erode3_blocked
+
+        return erode3_blocked(image, pes=pes, return_stats=return_stats)
     return _grey3("grey_erode3_byte", image, 255, pes, return_stats)
 
 
-def dilate3(image: Any, *, pes: int = 1024, return_stats: bool = False) -> Any:
-    """Grey dilation by the 3x3 square in byte mode (``programs/grey_dilate3_byte.asm``);
-    borders as ``scipy.ndimage.grey_dilation(image, size=3, mode="reflect")``.
+def dilate3(image: Any, *, pes: int = 1024, return_stats: bool = False,
+            layout: str = "blocked") -> Any:
+    """Grey dilation by the 3x3 square in byte mode; borders as
+    ``scipy.ndimage.grey_dilation(image, size=3, mode="reflect")``.
 
     Parameters
     ----------
     image : array_like
     pes : int
     return_stats : bool
+    layout : str
+        "blocked" (default, ``programs/grey_dilate3_blocked.asm``) or "slices"
+        (``programs/grey_dilate3_byte.asm``), as in :func:`erode3`.
 
     Returns
     -------
@@ -495,6 +517,10 @@ def dilate3(image: Any, *, pes: int = 1024, return_stats: bool = False) -> Any:
     >>> dilate3(np.array([[5, 1, 7, 0]], np.uint8), pes=24).tolist()
     [[5, 7, 7, 7]]
     """
+    if _layout(layout) == "blocked":
+        from .grey_blocked import dilate3_blocked
+
+        return dilate3_blocked(image, pes=pes, return_stats=return_stats)
     return _grey3("grey_dilate3_byte", image, 0, pes, return_stats)
 
 

@@ -50,7 +50,7 @@ def test_the_cycle_counts_are_those_the_programs_state():
     rng = np.random.default_rng(seed)
     rows, cols = int(rng.integers(3, 40)), int(rng.integers(1, 300))
     image = rng.integers(0, 256, (rows, cols), dtype=np.uint8)
-    _, st_ = grey.erode3(image, pes=256, return_stats=True)
+    _, st_ = grey.erode3(image, pes=256, return_stats=True, layout="slices")
     slices = -(-cols // (256 // 8 - 2))
     inner = rows       # padded rows - 2
     assert st_["cycles"] == 3 + slices * (5 + 22 * (inner // 4) + 5 * (inner % 4)) + 1
@@ -65,8 +65,8 @@ def test_the_cycle_counts_are_those_the_programs_state():
     (lambda: grey.lut(np.zeros((2, 2), np.uint8), np.arange(10)), "256 entries"),
     (lambda: grey.lut(np.zeros((2, 2), np.uint8), np.arange(256) + 1), "0..255"),
     (lambda: grey.erode3(np.zeros((2, 2), float)), "8-bit integer image"),
-    (lambda: grey.erode3(np.zeros((2, 2), np.uint8), pes=16), "pes must be a multiple of 8 "
-                                                               "from 24"),
+    (lambda: grey.erode3(np.zeros((2, 2), np.uint8), pes=16, layout="slices"),
+     "pes must be a multiple of 8 from 24"),
     (lambda: grey.threshold(np.zeros((2, 2), np.uint8), 256), "t must be an int 0..255"),
     (lambda: grey.add(np.zeros((2, 2), np.uint8), np.zeros((2, 3), np.uint8)), "differ in "
                                                                                 "shape"),
