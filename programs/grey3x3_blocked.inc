@@ -14,13 +14,15 @@
 ; rows take the OP of two rows.  With scipy.ndimage's mode "reflect" and a 3x3 window a
 ; pixel outside the image repeats one the window already holds, so this is the same result.
 ;
-; Per output row y of a slice: H(y+1) = OP of the row's three horizontal neighbours (ld, OP,
-; OP: 3 cycles; 2 with a single slice, where both neighbours come through the group links),
+; Per output row y of a slice: H(y+1) = OP3 of the three horizontal neighbours (ld, OP3,
+; OP3: 3 cycles; 2 with a single slice, where both neighbours come through the group links),
 ; OP3 of H(y-1), H(y), H(y+1) (B, C, D rotate roles, nothing is copied) and st: 5 cycles.
-; The rows go 3 * UNROLL at a time, + 2 cycles of loop a block; the rest are written out.
-; Cycles, with R = ROWS, S = SLICES, NB = (R - 2) / (3 * UNROLL) blocks (0 if R = 1) and a
-; slice's body(h) = (h + 2) * R - [R = 1] + [NB >= 1] * (1 + 2 * NB):
-;   S = 1:  3 + body(2);   S >= 2:  4 + S * body(3) + [S >= 3] * 2 * (S - 1).
+; A byte minimum of two is OP3 with an operand repeated.  The rows go 3 * UNROLL a pass of
+; the block loop (2 cycles a pass); its first pass enters part way (a `b`, 1 cycle), so the
+; program holds one block and at most two rows after it whatever ROWS is.
+; Cycles, with R = ROWS, S = SLICES, Q = (R - 2) / 3 (0 if R = 1), NP = ceil(Q / UNROLL)
+; passes and a slice's body(h) = (h + 2) * R - [R = 1] + [NP >= 1] * (1 + 2 * NP +
+; [Q % UNROLL != 0]):  S = 1: 3 + body(2);  S >= 2: 4 + S * body(3) + [S >= 3] * 2 * (S - 1).
 
 .equ P, ROWS + 2                        ; address stride of the slices
 .equ MANY, 1 - 1 / ROWS                 ; 1 if ROWS >= 2
