@@ -118,3 +118,19 @@ def test_bad_input_is_one_user_error(call, message):
     with pytest.raises(UserError, match=message) as info:
         call()
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("program", ["grey_erode3_blocked", "grey_dilate3_blocked"])
+@given(rows=st.integers(1, 8), slices=st.integers(1, 4), unroll=st.integers(1, 2),
+       seed=st.integers(0, 2**32 - 1))
+def test_the_traced_executor_agrees_with_the_fast_one(program, rows, slices, unroll, seed):
+    from host.grey import planes_from_slices
+    from host.runner import run_program
+
+    lay = np.random.default_rng(seed).integers(0, 256, (slices, rows, 3), dtype=np.uint8)
+    params = {"ROWS": rows, "SLICES": slices, "UNROLL": unroll}
+    runs = [run_program(program, {"SRC": planes_from_slices(lay)}, params=params, pes=24,
+                        executor=ex) for ex in ("fast", "traced")]
+    assert (runs[0].outputs["DST"] == runs[1].outputs["DST"]).all()
+    assert runs[0].stats["cycles"] == runs[1].stats["cycles"] == blocked_cycles(rows, slices,
+                                                                                unroll)
