@@ -27,6 +27,7 @@ from host.morphology import generator as morphgen
 from host.morphology import stacks_ops
 from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
+from host.morphology.nonflat import grey_nonflat
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 from host.morphology.operations import distance as _distance
 from host.morphology.stacks import nd_stack
@@ -95,6 +96,35 @@ def _flat_footprint(size, footprint, structure) -> np.ndarray:
     return fp
 
 
+def _non_flat(structure) -> bool:
+    return structure is not None and bool(np.asarray(structure).size) and \
+        bool(np.asarray(structure).any())
+
+
+def _structure_footprint(footprint, structure) -> tuple[np.ndarray, np.ndarray]:
+    """SciPy's footprint (ones of the structure's shape unless given) and the structure
+    as float64, checked: 2-D, the same shape, at most MAX_SIZE a side, finite."""
+    s = np.asarray(structure)
+    if s.ndim != 2:
+        raise UserError(f"structure: a 2-D structure is needed, not {s.ndim}-D")
+    if not (np.issubdtype(s.dtype, np.number) or s.dtype == bool) or \
+            np.iscomplexobj(s):
+        raise UserError(f"structure: real values are needed, not {s.dtype}")
+    s = s.astype(np.float64)
+    if not np.all(np.isfinite(s)):
+        raise UserError("structure: NaN or infinity in the structure")
+    fp = np.ones(s.shape, bool) if footprint is None else np.asarray(footprint) != 0
+    if fp.shape != s.shape:
+        raise UserError(f"footprint: its shape {fp.shape} differs from the structure's "
+                        f"{s.shape}")
+    if max(fp.shape) > MAX_SIZE:
+        raise UserError(f"structure: {fp.shape} is larger than the supported "
+                        f"{MAX_SIZE}x{MAX_SIZE}")
+    if not fp.any():
+        raise UserError("footprint: the footprint has no set element")
+    return fp, s
+
+
 def _centred(offs: tuple) -> tuple[Footprint, int, int]:
     """A centred odd footprint holding the offsets, and its reach (rows, columns)."""
     ry = max(abs(dy) for dy, _ in offs)
@@ -112,10 +142,15 @@ def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes
                                      origin, pes)
         return _put(out, output), _stats(st, t0, 1)
     pes = _pes(pes)
-    fp = _flat_footprint(size, footprint, structure)
-    org = _origin(origin, fp.shape)
     if mode not in PAD_MODES:
         raise UserError(f"mode: {mode!r} is not one of {', '.join(PAD_MODES)}")
+    if _non_flat(structure):
+        fp, s = _structure_footprint(footprint, structure)
+        out, st = grey_nonflat(op, _input2d(input), fp, s, output, mode, cval,
+                               _origin(origin, fp.shape), pes)
+        return _put(out, output), _stats(_merge(None, st), t0, 1)
+    fp = _flat_footprint(size, footprint, structure)
+    org = _origin(origin, fp.shape)
     offs = offsets(fp, org, "and" if op == "min" else "or")
     # the min program reads the footprint's offsets, the max program their reflection
     cfp, ry, rx = _centred(offs if op == "min" else tuple((-a, -b) for a, b in offs))
@@ -191,10 +226,12 @@ def grey_dilation(input, size=None, footprint=None, structure=None, output=None,
     return (out, stats) if return_stats else out
 
 
-def _two(first, second, input, size, footprint, structure, mode, cval, origin, pes):
+def _two(first, second, input, size, footprint, structure, output, mode, cval, origin,
+         pes):
+    """SciPy's order: the first pass into the input's type, the second into ``output``."""
     a, s1 = first(input, size, footprint, structure, None, mode, cval, origin, pes=pes,
                   return_stats=True)
-    b, s2 = second(a, size, footprint, structure, None, mode, cval, origin, pes=pes,
+    b, s2 = second(a, size, footprint, structure, output, mode, cval, origin, pes=pes,
                    return_stats=True)
     return b, _merge(_merge(None, s1), s2)
 
@@ -216,9 +253,8 @@ def grey_opening(input, size=None, footprint=None, structure=None, output=None,
     [[0, 0, 0], [0, 0, 0]]
     """
     nd_stack(input, "grey_opening")          # a volume is refused by this name
-    out, stats = _two(grey_erosion, grey_dilation, input, size, footprint, structure, mode,
-                      cval, origin, pes)
-    out = _put(out, output)
+    out, stats = _two(grey_erosion, grey_dilation, input, size, footprint, structure, output,
+                      mode, cval, origin, pes)
     return (out, stats) if return_stats else out
 
 
@@ -239,9 +275,8 @@ def grey_closing(input, size=None, footprint=None, structure=None, output=None,
     [[9, 9, 9], [9, 9, 9]]
     """
     nd_stack(input, "grey_closing")          # a volume is refused by this name
-    out, stats = _two(grey_dilation, grey_erosion, input, size, footprint, structure, mode,
-                      cval, origin, pes)
-    out = _put(out, output)
+    out, stats = _two(grey_dilation, grey_erosion, input, size, footprint, structure, output,
+                      mode, cval, origin, pes)
     return (out, stats) if return_stats else out
 
 

@@ -22,6 +22,7 @@ Examples
 from __future__ import annotations
 
 import platform
+from typing import Any
 
 import numpy as np
 
@@ -76,15 +77,16 @@ def c_cast(x, dtype) -> np.ndarray:
     if dt.kind == "f":
         return x.astype(dt)
     t = np.trunc(x)
-    info = np.iinfo(np.uint8 if dt == bool else dt)
+    is_bool = dt.kind == "b"
+    info = np.iinfo(np.uint8 if is_bool else dt)
     if not _X86 and t.size and (t.min() < info.min or t.max() > info.max):
         raise UserError(f"output: a value outside {dt}'s range, whose C conversion SciPy "
                         "leaves to the machine (known here for x86 only)")
-    if dt == bool or dt.itemsize <= 2:
-        n = 8 if dt == bool else 8 * dt.itemsize
+    if is_bool or dt.itemsize <= 2:
+        n = 8 if is_bool else 8 * dt.itemsize
         low = _cvtt(t, 32) & ((1 << n) - 1)
         out = low.astype(f"uint{n}")
-        return out.view(bool) if dt == bool else out.view(dt)
+        return out.view(bool) if is_bool else out.view(dt)
     if dt == np.int32:
         return _cvtt(t, 32).astype(np.int32)
     if dt == np.uint32:
@@ -121,8 +123,8 @@ def image_type(arr: np.ndarray) -> np.dtype:
     dtype('uint8')
     """
     if arr.dtype not in C_TYPES:
-        raise UserError(f"input: grey morphology with a structure takes {', '.join(map(str, C_TYPES))} "
-                        f"images, not {arr.dtype}")
+        raise UserError("input: grey morphology with a structure takes "
+                        f"{', '.join(map(str, C_TYPES))} images, not {arr.dtype}")
     return np.dtype(np.uint8) if arr.dtype == bool else arr.dtype
 
 
@@ -212,7 +214,8 @@ def padded_values(arr: np.ndarray, reach: tuple[int, int], mode: str, cval) -> n
     if PAD_MODES[mode] == "constant":
         cv = c_cast([cval], t)[0]
         return np.pad(vals, pad, mode="constant", constant_values=cv)
-    return np.pad(vals, pad, mode=PAD_MODES[mode])
+    how: Any = PAD_MODES[mode]
+    return np.pad(vals, pad, mode=how)
 
 
 def reference_nonflat(op: str, input, footprint: np.ndarray, structure: np.ndarray,
@@ -237,7 +240,7 @@ def reference_nonflat(op: str, input, footprint: np.ndarray, structure: np.ndarr
     >>> a = np.array([[250, 1]], np.uint8)
     >>> reference_nonflat("max", a, np.ones((1, 2), bool), np.full((1, 2), 10.0),
     ...                   "nearest", 0, (0, 0), np.dtype(np.uint8)).tolist()
-    [[4, 4]]
+    [[4, 11]]
     """
     arr = np.asarray(input)
     t = image_type(arr)
