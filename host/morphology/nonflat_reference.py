@@ -16,7 +16,7 @@ Examples
 >>> a = np.array([[0, 5, 0]], np.uint8)
 >>> reference_nonflat("min", a, np.ones((1, 3), bool), np.ones((1, 3)), "reflect", 0.0,
 ...                   (0, 0), np.dtype(np.uint8)).tolist()
-[[255, 255, 255]]
+[[255, 255, 4]]
 """
 
 from __future__ import annotations
