@@ -148,7 +148,7 @@ def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes
         fp, s = _structure_footprint(footprint, structure)
         out, st = grey_nonflat(op, _input2d(input), fp, s, output, mode, cval,
                                _origin(origin, fp.shape), pes)
-        return _put(out, output), _stats(_merge(None, st), t0, 1)
+        return _put(out, output), _stats(st, t0, 1)
     fp = _flat_footprint(size, footprint, structure)
     org = _origin(origin, fp.shape)
     offs = offsets(fp, org, "and" if op == "min" else "or")

@@ -33,12 +33,13 @@ import numpy as np
 
 from host.errors import UserError
 from host.morphology.ndimage import PAD_MODES
-from host.morphology.nonflat_programs import Term, nonflat_program
+from host.morphology.nonflat_programs import Term, chunks, nonflat_program
 from host.morphology.nonflat_reference import c_cast, candidate, image_type, translates
-from host.morphology.strips import run_strips
+from host.morphology.strips import merge, run_strips
 
-#: the widest sums the array computes (bits of the result planes)
-MAX_BITS = 16
+#: the widest keys and sums the array computes (bits of the input and result planes;
+#: a 16-bit type whose sums wrap needs 17 and more)
+MAX_BITS = 24
 #: the finest fraction of the values accepted: multiples of 2**-MAX_SCALE
 MAX_SCALE = 16
 
@@ -202,11 +203,41 @@ def grey_nonflat(op: str, arr: np.ndarray, footprint: np.ndarray, structure: np.
     else:
         how: Any = PAD_MODES[mode]
         padded = np.pad(key, pad, mode=how)
-    dtype = np.uint8 if p.nk <= 8 else np.uint16
-    src = nonflat_program(p.terms, nk=p.nk, bits=p.bits, op=op, rows_reach=ry)
-    (res,), stats = run_strips(src.text(), {"SRC": padded.astype(dtype)}, ["DST"], pes, rx)
+    res, stats = _run_chunks(p, op, padded, ry, rx, pes)
     h, w = arr.shape
     a = res[ry:ry + h, rx:rx + w].astype(np.int64)
     value = (a + p.lo) / 2.0 ** p.scale
-    stats = dict(stats, cycles_formula=tuple(src.cost), bits=p.bits)
     return c_cast(value, _output_dtype(output, arr.dtype)), stats
+
+
+def _dtype(bits: int) -> type:
+    return np.uint8 if bits <= 8 else np.uint16 if bits <= 16 else np.uint32
+
+
+def _run_chunks(p: Plan, op: str, padded: np.ndarray, ry: int, rx: int,
+                pes: int) -> tuple[np.ndarray, dict]:
+    """Run the plan's program (several runs, the accumulator handed on, when it is too
+    long for one); returns the accumulator and the summed stats."""
+    inputs = {"SRC": padded.astype(_dtype(p.nk))}
+    total: dict | None = None
+    formula = [0, 0]
+    acc = None
+    for k, part in enumerate(chunks(p.terms, p.nk, p.bits)):
+        src = nonflat_program(part, nk=p.nk, bits=p.bits, op=op, rows_reach=ry,
+                              first=k == 0)
+        if acc is not None:
+            inputs["DST"] = acc
+        (acc,), stats = run_strips(src.text(), inputs, ["DST"], pes, rx)
+        acc = acc.astype(_dtype(p.bits))
+        if total is None:
+            total = dict(stats)
+        else:
+            total = merge(total, stats)
+            total["runs"] -= 1
+            total["runs"] += stats["runs"]
+        formula = [formula[0] + src.cost[0] + 1, formula[1] + src.cost[1]]
+    assert total is not None and acc is not None
+    # cycles_formula: (constant, per row) of the runs together, per strip (halt included
+    # in the constant of each run but the last, as the strips formula adds it once)
+    total.update(cycles_formula=(formula[0] - 1, formula[1]), bits=p.bits)
+    return acc, total

@@ -23,6 +23,11 @@ from dataclasses import dataclass
 from host.morphology.grey_programs import TT_GE, TT_SELECT, at_bit
 from host.morphology.source import Source
 
+#: assembly tokens a term costs per bit, at most (a bound to split long programs)
+TOKENS_PER_BIT = 60
+#: the token budget of one program (the assembler takes 25 000)
+TOKEN_BUDGET = 20_000
+
 _NEIGHBOUR = {-1: "left", 1: "right"}
 
 
@@ -102,8 +107,21 @@ def term_pass(src: Source, term: Term, plane: str, nk: int, bits: int, op: str,
     src.row_loop([body])
 
 
+def chunks(terms: list[Term], nk: int, bits: int) -> list[list[Term]]:
+    """The terms split into runs whose programs stay within :data:`TOKEN_BUDGET`.
+
+    Examples
+    --------
+    >>> len(chunks([Term(0, 0, 0)] * 100, 8, 16))
+    5
+    """
+    per = TOKENS_PER_BIT * (bits + nk) + 20
+    size = max(1, (TOKEN_BUDGET - 40 * nk * 8) // per)
+    return [terms[i:i + size] for i in range(0, len(terms), size)]
+
+
 def nonflat_program(terms: list[Term], *, nk: int, bits: int, op: str,
-                    rows_reach: int) -> Source:
+                    rows_reach: int, first: bool = True) -> Source:
     """The program of a grey erosion ("min") / dilation ("max") by ``terms``.
 
     Parameters
@@ -118,6 +136,9 @@ def nonflat_program(terms: list[Term], *, nk: int, bits: int, op: str,
     rows_reach : int
         The largest ``abs(dy)``: spare rows below and above the planes keep reads of the
         rows the host discards inside memory.
+    first : bool
+        Whether ``terms[0]`` starts the accumulator; else ``DST`` is an input too (the
+        accumulator of an earlier run) and every term is compared with it.
 
     Returns
     -------
@@ -145,7 +166,9 @@ def nonflat_program(terms: list[Term], *, nk: int, bits: int, op: str,
             planes[sign * k] = name
     src.plane("CAND", bits=max(bits, nk))
     src.output("DST", bits=bits)
+    if not first:
+        src.decls.append(".input DST")
     for k, term in enumerate(terms):
-        term_pass(src, term, planes[term.dx], nk, bits, op, k == 0)
+        term_pass(src, term, planes[term.dx], nk, bits, op, first and k == 0)
     src.decls.append(f".plane SPARE_ABOVE, {rows_reach + 2}")
     return src
