@@ -87,7 +87,7 @@ def test_wider_sums_run_in_wider_planes():
 
 
 @pytest.mark.parametrize("image, s, why", [
-    (np.array([[2**31 - 2, 0]], np.int32), [[0, 5]], "range"),
+    (np.array([[2**31 - 2, 0]], np.int32), [[5, 0]], "range"),
     (np.array([[1e8, 3.0]], np.float32), [[1.0, 3.0]], "round"),
     (np.array([[0, 2**24]], np.int64), [[0, 1]], "24-bit"),
     (np.array([[0.1, 0.2]]), [[1.0, 0.0]], "multiples"),

@@ -218,7 +218,7 @@ def _run_chunks(p: Plan, op: str, padded: np.ndarray, ry: int, rx: int,
                 pes: int) -> tuple[np.ndarray, dict]:
     """Run the plan's program (several runs, the accumulator handed on, when it is too
     long for one); returns the accumulator and the summed stats."""
-    inputs = {"SRC": padded.astype(_dtype(p.nk))}
+    inputs: dict[str, np.ndarray] = {"SRC": padded.astype(_dtype(p.nk))}
     total: dict | None = None
     formula = [0, 0]
     acc = None
