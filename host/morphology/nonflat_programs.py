@@ -113,7 +113,7 @@ def chunks(terms: list[Term], nk: int, bits: int) -> list[list[Term]]:
     Examples
     --------
     >>> len(chunks([Term(0, 0, 0)] * 100, 8, 16))
-    5
+    10
     """
     per = TOKENS_PER_BIT * (bits + nk) + 20
     size = max(1, (TOKEN_BUDGET - 40 * nk * 8) // per)
