@@ -178,7 +178,8 @@ def grey_erosion(input, size=None, footprint=None, structure=None, output=None,
     ----------
     input : 2-D uint8 (or bool, or integers 0..255) image.
     size, footprint : the flat footprint (a shape of ones, or a 2-D array), up to 99 x 99.
-    structure : only a flat (all-zero) structure is accepted; non-flat is refused.
+    structure : SciPy's additive structure; a non-flat one runs as the sums of
+        :mod:`host.morphology.nonflat` (refused where they are not exact).
     mode, cval : SciPy's boundary modes; the host extends the image by them.
     origin : as in SciPy.
 
@@ -189,7 +190,8 @@ def grey_erosion(input, size=None, footprint=None, structure=None, output=None,
     Raises
     ------
     UserError
-        for non-flat structures, images that are not 8-bit, unknown modes.
+        for non-flat structures whose sums are not exact on the array, more than 256
+        distinct values with a flat footprint, unknown modes.
 
     Examples
     --------
