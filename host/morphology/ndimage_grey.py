@@ -24,11 +24,12 @@ import numpy as np
 
 from host.errors import UserError
 from host.morphology import generator as morphgen
+from host.morphology import grey_modes
 from host.morphology import stacks_ops
 from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
 from host.morphology.nonflat import grey_nonflat
-from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
+from host.morphology.operations import DEFAULT_PES, _merge, _pes
 from host.morphology.operations import distance as _distance
 from host.morphology.stacks import nd_stack
 
@@ -157,16 +158,12 @@ def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes
     raw = _input2d(input)
     cv = _cast_cval(cval, raw.dtype) if PAD_MODES[mode] == "constant" else None
     img, values = _ranks(raw, cv)
-    h, w = img.shape
-    if cv is not None:
-        fill = int(np.searchsorted(values, cv))
-        padded = np.pad(img, ((ry, ry), (rx, rx)), mode="constant", constant_values=fill)
-    else:
-        padded = np.pad(img, ((ry, ry), (rx, rx)), mode=PAD_MODES[mode])
+    # cval's rank: its place among the image's distinct values (it is counted in them)
+    fill = int(np.searchsorted(values, cv)) if cv is not None else None
     src = morphgen.grey_program(cfp, op)
-    (out,), stats = _run_strips(src.text(), {"SRC": padded}, ["DST"], pes, rx)
-    result = values[out[ry:ry + h, rx:rx + w]]
-    return _put(result, output), _stats(_merge(None, stats), t0, 1)
+    # the host lays the ranks out in a zero plane; the program fills the guard region
+    out, stats = grey_modes.run_extended([src], img, ry, rx, mode, fill, 8, pes)
+    return _put(values[out], output), _stats(stats, t0, 1)
 
 
 def grey_erosion(input, size=None, footprint=None, structure=None, output=None,
