@@ -209,7 +209,7 @@ class Extension:
                     else:
                         lines.append(f"st   [{MASK_PLANE} + {k}], b")
                     started[k] = True
-        return lines + ["edge 0"]
+        return [*lines, "edge 0"]
 
     def _column_code(self, plane: str, stride: str, chains: list) -> None:
         """The guard columns of every image row and bit plane: a loop over planes and rows
@@ -227,7 +227,7 @@ class Extension:
                 at = d
         if chains and chains[0][0] == "fill":
             assert self.fill is not None
-            fills = [f"ld   e, [{MASK_PLANE} + 0]", "li   r1, {}".format(self.h)]
+            fills = [f"ld   e, [{MASK_PLANE} + 0]", f"li   r1, {self.h}"]
             lab = "gx_fill"
             fills.append(f"{lab}:")
             fills += [f"st   [{plane} + {j}*{stride} + {self.ry - 1} + r1], "
@@ -235,16 +235,16 @@ class Extension:
             fills.append(f"loop r1, {lab}")
             self.cost.add(_count(fills[:2]))
             self.cost.add(_count(fills[3:]), self.h)
-            self.lines += fills + ["ld   e, 1"]
+            self.lines += [*fills, "ld   e, 1"]
             self.cost.add(_Count(array=1))
         if not body:
             return
         lp, lr = "gx_plane", "gx_row"
         head = [f"li   r1, ({self.bits - 1})*{stride} + {self.ry + self.h - 1}",
                 f"li   r2, {self.bits}"]
-        inner = body + ["addi r1, r1, -1", f"loop r3, {lr}"]
+        inner = [*body, "addi r1, r1, -1", f"loop r3, {lr}"]
         tail = [f"addi r1, r1, -({stride} - {self.h})", f"loop r2, {lp}", "ld   e, 1"]
-        self.lines += head + [f"{lp}:", f"li   r3, {self.h}", f"{lr}:"] + inner + tail
+        self.lines += [*head, f"{lp}:", f"li   r3, {self.h}", f"{lr}:", *inner, *tail]
         self.cost.add(_count(head))
         self.cost.add(_Count(ctl=1), self.bits)
         self.cost.add(_count(inner), self.bits * self.h)
@@ -262,7 +262,7 @@ class Extension:
             for r, s in copies:
                 body += [f"ld   a, [{plane} + {s} + r1]", f"st   [{plane} + {r} + r1], a"]
             body += [f"addi r1, r1, -{stride}", f"loop r2, {lp}"]
-            self.lines += head + [f"{lp}:"] + body
+            self.lines += [*head, f"{lp}:", *body]
             self.cost.add(_count(head))
             self.cost.add(_count(body), self.bits)
         assert not consts or self.fill is not None

@@ -24,8 +24,7 @@ import numpy as np
 
 from host.errors import UserError
 from host.morphology import generator as morphgen
-from host.morphology import grey_modes
-from host.morphology import stacks_ops
+from host.morphology import grey_modes, stacks_ops
 from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
 from host.morphology.nonflat import grey_nonflat
