@@ -75,7 +75,9 @@ def test_cycles_are_the_programs_closed_form_once_per_strip(op):
     np.testing.assert_array_equal(out, getattr(ndi, op)(image, structure=s))
     constant, per_row = stats["cycles_formula"]
     assert stats["strips"] > 1
-    assert stats["cycles"] == stats["strips"] * (constant + 1 + per_row * (7 + 2))
+    # the extension of the image by the mode (in the first and last strips) apart
+    assert stats["cycles"] == stats["strips"] * (constant + 1 + per_row * (7 + 2)) + \
+        stats["extension_cycles"]
 
 
 def test_wider_sums_run_in_wider_planes():

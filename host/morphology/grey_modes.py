@@ -18,9 +18,10 @@ lines then fill that guard region from memory, per SciPy's rule for ``mode``:
   copy of the image row the rule names, 2 cycles a bit plane; ``constant``: cval's bits.
 
 Cycle counts are exact (:attr:`Extension.cycles`); the tests check them on the emulator.
-Images wider than the machine run as one session of subsections (:func:`run_extended`),
-or, beyond what one session holds, in strips whose first and last strips fill their own
-guard columns (``wrap`` then needs the far edge and is refused).
+Images wider than the machine run in column strips with halos (:func:`run_extended`):
+strip interiors keep real halos, the first and last strips fill their own guard columns.
+Where a guard column's source is not in its strip (``wrap``: the far edge) the image runs
+as one machine session of subsections instead, which sees the whole width.
 
 Examples
 --------
@@ -375,15 +376,26 @@ def lay_out(image: np.ndarray, ry: int, rx: int, dtype=None) -> np.ndarray:
     return out
 
 
-def _parts(width: int, pes: int, rx: int) -> list[tuple[int, int, int, int, int]]:
+def _parts(width: int, pes: int, rx: int, planner) -> list[tuple[int, int, int, int, int]]:
     """The runs of a plane ``width`` wide: (first, stop, core first, core stop,
-    subsections): one run, one session of subsections, or strips with halos ``rx``."""
+    subsections). One run where it fits; else column strips with halos ``rx`` (the first
+    and last strips fill their own guard columns) where every guard column's source lies in
+    its strip; else (``wrap``, or halos too wide) one session of subsections."""
     if width <= pes:
         return [(0, width, 0, width, 1)]
+    try:
+        strips = [(i0, i1, c0, c1, 1) for i0, i1, c0, c1 in strip_bounds(width, pes, rx)]
+        for i0, i1, *_ in strips:
+            planner(i0, i1)
+        return strips
+    except UserError:
+        pass
     k = session_subsections(width, pes)
-    if k is not None:
-        return [(0, width, 0, width, k)]
-    return [(i0, i1, c0, c1, 1) for i0, i1, c0, c1 in strip_bounds(width, pes, rx)]
+    if k is None:
+        planner(0, pes)                         # the reason: a source beyond the strip
+        raise UserError(f"an image {width} columns wide (with its guard columns) does not "
+                        f"fit one machine session of {pes} PEs")
+    return [(0, width, 0, width, k)]
 
 
 def run_extended(sources: list[Source], image: np.ndarray, ry: int, rx: int, mode: str,
@@ -427,7 +439,8 @@ def run_extended(sources: list[Source], image: np.ndarray, ry: int, rx: int, mod
     result: np.ndarray | None = None
     total: dict | None = None
     ext_cycles = 0
-    parts = _parts(width, pes, rx)
+    parts = _parts(width, pes, rx,
+                   lambda i0, i1: plan(h, w, ry, rx, mode, fill, bits, i0, i1))
     for i0, i1, c0, c1, k in parts:
         ext = plan(h, w, ry, rx, mode, fill, bits, i0, i1)
         inputs = {"SRC": np.ascontiguousarray(plane[:, i0:i1])}
@@ -440,10 +453,9 @@ def run_extended(sources: list[Source], image: np.ndarray, ry: int, rx: int, mod
             text = prog.text()
             if k > 1:
                 outs, stats = run_session(text, inputs, outputs, pes)
-                stats = dict(stats, runs=0)
             else:
                 outs, stats = run_once(text, inputs, outputs, pes)
-            total = merge(total, stats) if total is not None else dict(merge(None, stats))
+            total = merge(total, stats)
             inputs["DST"] = outs[0].astype(dtypes[1])
             if len(outs) > 1:
                 inputs["SRC"] = outs[1].astype(dtypes[0])

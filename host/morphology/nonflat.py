@@ -27,15 +27,13 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
-
 import numpy as np
 
 from host.errors import UserError
 from host.morphology.ndimage import PAD_MODES
 from host.morphology.nonflat_programs import Term, chunks, nonflat_program
 from host.morphology.nonflat_reference import c_cast, candidate, image_type, translates
-from host.morphology.strips import merge, run_strips
+from host.morphology.grey_modes import run_extended
 
 #: the widest keys and sums the array computes (bits of the input and result planes;
 #: a 16-bit type whose sums wrap needs 17 and more)
@@ -196,17 +194,10 @@ def grey_nonflat(op: str, arr: np.ndarray, footprint: np.ndarray, structure: np.
         distinct = np.unique(np.append(distinct, cv))
     p = plan(op, distinct, t, terms)
     key = (np.round(vals.astype(np.float64) * 2.0 ** p.scale).astype(np.int64) - p.k0)
-    pad = ((ry, ry), (rx, rx))
-    if cv is not None:
-        ckey = round(float(cv) * 2.0 ** p.scale) - p.k0
-        padded = np.pad(key, pad, mode="constant", constant_values=ckey)
-    else:
-        how: Any = PAD_MODES[mode]
-        padded = np.pad(key, pad, mode=how)
-    res, stats = _run_chunks(p, op, padded, ry, rx, pes)
-    h, w = arr.shape
-    a = res[ry:ry + h, rx:rx + w].astype(np.int64)
-    value = (a + p.lo) / 2.0 ** p.scale
+    # constant modes: cval's key, which the program stores in the guard region
+    fill = None if cv is None else round(float(cv) * 2.0 ** p.scale) - p.k0
+    a, stats = _run_chunks(p, op, key, ry, rx, mode, fill, pes)
+    value = (a.astype(np.int64) + p.lo) / 2.0 ** p.scale
     return c_cast(value, _output_dtype(output, arr.dtype)), stats
 
 
@@ -214,30 +205,20 @@ def _dtype(bits: int) -> type:
     return np.uint8 if bits <= 8 else np.uint16 if bits <= 16 else np.uint32
 
 
-def _run_chunks(p: Plan, op: str, padded: np.ndarray, ry: int, rx: int,
-                pes: int) -> tuple[np.ndarray, dict]:
-    """Run the plan's program (several runs, the accumulator handed on, when it is too
-    long for one); returns the accumulator and the summed stats."""
-    inputs: dict[str, np.ndarray] = {"SRC": padded.astype(_dtype(p.nk))}
-    total: dict | None = None
-    formula = [0, 0]
-    acc = None
-    for k, part in enumerate(chunks(p.terms, p.nk, p.bits)):
-        src = nonflat_program(part, nk=p.nk, bits=p.bits, op=op, rows_reach=ry,
-                              first=k == 0)
-        if acc is not None:
-            inputs["DST"] = acc
-        (acc,), stats = run_strips(src.text(), inputs, ["DST"], pes, rx)
-        acc = acc.astype(_dtype(p.bits))
-        if total is None:
-            total = dict(stats)
-        else:
-            total = merge(total, stats)
-            total["runs"] -= 1
-            total["runs"] += stats["runs"]
-        formula = [formula[0] + src.cost[0] + 1, formula[1] + src.cost[1]]
-    assert total is not None and acc is not None
+def _run_chunks(p: Plan, op: str, key: np.ndarray, ry: int, rx: int, mode: str,
+                fill: int | None, pes: int) -> tuple[np.ndarray, dict]:
+    """Run the plan's program on the keys (the first run extends the image by the mode,
+    :mod:`host.morphology.grey_modes`; a program too long for one run is several, the
+    extended image and the accumulator handed on); returns the accumulator's image part
+    and the summed stats."""
+    parts = chunks(p.terms, p.nk, p.bits)
+    sources = [nonflat_program(part, nk=p.nk, bits=p.bits, op=op, rows_reach=ry,
+                               first=k == 0) for k, part in enumerate(parts)]
+    acc, total = run_extended(sources, key.astype(_dtype(p.nk)), ry, rx, mode, fill, p.nk,
+                              pes, (_dtype(p.nk), _dtype(p.bits)))
+    formula = [sum(s.cost[0] + 1 for s in sources) - 1, sum(s.cost[1] for s in sources)]
     # cycles_formula: (constant, per row) of the runs together, per strip (halt included
-    # in the constant of each run but the last, as the strips formula adds it once)
-    total.update(cycles_formula=(formula[0] - 1, formula[1]), bits=p.bits)
+    # in the constant of each run but the last, as the strips formula adds it once), the
+    # extension's cycles (stats["extension_cycles"]) apart
+    total.update(cycles_formula=tuple(formula), bits=p.bits)
     return acc, total
