@@ -27,13 +27,14 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import numpy as np
 
 from host.errors import UserError
+from host.morphology.grey_modes import run_extended
 from host.morphology.ndimage import PAD_MODES
 from host.morphology.nonflat_programs import Term, chunks, nonflat_program
 from host.morphology.nonflat_reference import c_cast, candidate, image_type, translates
-from host.morphology.grey_modes import run_extended
 
 #: the widest keys and sums the array computes (bits of the input and result planes;
 #: a 16-bit type whose sums wrap needs 17 and more)
