@@ -354,9 +354,8 @@ def plan(h: int, w: int, ry: int, rx: int, mode: str, fill: int | None, bits: in
             continue
         s = None if constant else rx + source_index(c - rx, w, mode)
         if s is not None and not first <= s < stop:
-            raise UserError(f"mode: {mode!r} on an image {w} columns wide needs columns "
-                            "from the image's far edge, which one machine session of "
-                            "this many PEs does not hold; use more PEs")
+            raise UserError(f"mode: {mode!r} on an image {w} columns wide needs column {s} "
+                            f"in the run of columns {first} .. {stop - 1}; use more PEs")
         cols.append((c - first, None if s is None else s - first))
     return Extension(h, ry, rows, cols, fill, bits)
 
@@ -376,25 +375,32 @@ def lay_out(image: np.ndarray, ry: int, rx: int, dtype=None) -> np.ndarray:
     return out
 
 
-def _parts(width: int, pes: int, rx: int, planner) -> list[tuple[int, int, int, int, int]]:
+def _parts(width: int, pes: int, rx: int,
+           moves: list[tuple[int, int | None]]) -> list[tuple[int, int, int, int, int]]:
     """The runs of a plane ``width`` wide: (first, stop, core first, core stop,
-    subsections). One run where it fits; else column strips with halos ``rx`` (the first
-    and last strips fill their own guard columns) where every guard column's source lies in
-    its strip; else (``wrap``, or halos too wide) one session of subsections."""
+    subsections). One run where it fits; else column strips with halos ``rx``, the first
+    and last strips widened to hold the sources of their guard columns (``moves``: guard
+    column, source), where that fits the PEs; else (``wrap``: the far edge) one session of
+    subsections."""
     if width <= pes:
         return [(0, width, 0, width, 1)]
     try:
-        strips = [(i0, i1, c0, c1, 1) for i0, i1, c0, c1 in strip_bounds(width, pes, rx)]
-        for i0, i1, *_ in strips:
-            planner(i0, i1)
+        strips = []
+        for i0, i1, c0, c1 in strip_bounds(width, pes, rx):
+            srcs = [s for c, s in moves if i0 <= c < i1 and s is not None]
+            lo, hi = min([i0, *srcs]), max([i1, *(s + 1 for s in srcs)])
+            if hi - lo > pes:
+                raise UserError("the guard columns' sources are not in the strip")
+            strips.append((lo, hi, c0, c1, 1))
         return strips
     except UserError:
         pass
     k = session_subsections(width, pes)
     if k is None:
-        planner(0, pes)                         # the reason: a source beyond the strip
         raise UserError(f"an image {width} columns wide (with its guard columns) does not "
-                        f"fit one machine session of {pes} PEs")
+                        f"fit one machine session of {pes} PEs, and in strips its guard "
+                        "columns would need columns from outside their strip (mode 'wrap', "
+                        "or a reach too wide for the PEs); use more PEs")
     return [(0, width, 0, width, k)]
 
 
@@ -439,8 +445,7 @@ def run_extended(sources: list[Source], image: np.ndarray, ry: int, rx: int, mod
     result: np.ndarray | None = None
     total: dict | None = None
     ext_cycles = 0
-    parts = _parts(width, pes, rx,
-                   lambda i0, i1: plan(h, w, ry, rx, mode, fill, bits, i0, i1))
+    parts = _parts(width, pes, rx, plan(h, w, ry, rx, mode, fill, bits).cols)
     for i0, i1, c0, c1, k in parts:
         ext = plan(h, w, ry, rx, mode, fill, bits, i0, i1)
         inputs = {"SRC": np.ascontiguousarray(plane[:, i0:i1])}
@@ -465,5 +470,7 @@ def run_extended(sources: list[Source], image: np.ndarray, ry: int, rx: int, mod
         result[:, c0:c1] = inputs["DST"][:, c0 - i0:c1 - i0]
     assert result is not None and total is not None
     total["strips"] = parts[0][4] if len(parts) == 1 else len(parts)
+    if parts[0][4] > 1:
+        total["subsections"] = parts[0][4]
     total["extension_cycles"] = ext_cycles
     return np.ascontiguousarray(result[ry:ry + h, rx:rx + w]), total
