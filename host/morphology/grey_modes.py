@@ -10,10 +10,12 @@ lines then fill that guard region from memory, per SciPy's rule for ``mode``:
   ``ld a, left`` from the left for the right guards) with a masked store (``ld e, [mask]``,
   ``st``) at each distance a guard column needs; for ``reflect`` the left chain has
   ``2 * rx - 1`` shifts (guard column ``rx - 1 - j`` takes image column ``j``, ``2j + 1``
-  away).  The masks are built in the array once, from the edge value shifted in (``edge 1``,
-  ``ld a, left``: a prefix of ones grows by one column a cycle; a single column is one
-  prefix and not the one before).  ``constant``: cval's bits stored under the mask of all
-  guard columns.
+  away).  Distances of 8 or more go 8 columns a cycle through the links between groups of
+  8 PEs (``bleft`` / ``bright``, model v2): ``wrap`` moves columns the image's width.  The
+  masks are built in the array once, from the edge value shifted in (``edge 1``, then
+  ``ld a, left``: a prefix of ones grows by one column a cycle, by 8 with ``bleft``; a
+  single column is one prefix and not the one before).  ``constant``: cval's bits stored
+  under the mask of all guard columns.
 - **guard rows** then, full width (so the corners are SciPy's: it pads axis by axis): a
   copy of the image row the rule names, 2 cycles a bit plane; ``constant``: cval's bits.
 
@@ -122,19 +124,24 @@ def _count(lines: list[str]) -> _Count:
             continue
         elif word in ("li", "addi", "loop", "b", "mov", "bne", "beq"):
             c.ctl += reps[-1]
-        elif {"left", "right"} & set(ln.replace(",", " ").split()[1:]):
+        elif {"left", "right", "bleft", "bright"} & set(ln.replace(",", " ").split()[1:]):
             c.nb += reps[-1]
         else:
             c.array += reps[-1]
     return c
 
 
-def _shifts(k: int, link: str) -> list[str]:
+def _rept(k: int, line: str) -> list[str]:
     if k <= 0:
         return []
-    if k <= 2:
-        return [f"ld   a, {link}"] * k
-    return [f".rept {k}", f"ld   a, {link}", ".endr"]
+    return [line] * k if k <= 2 else [f".rept {k}", line, ".endr"]
+
+
+def _shifts(k: int, link: str) -> list[str]:
+    """A moved ``k`` columns through ``link`` ("left": A(c) <- A(c - 1), "right"): the
+    byte links between groups of 8 PEs (``bleft`` / ``bright``, model v2) 8 columns a
+    cycle, then the PE links one a cycle."""
+    return _rept(k // 8, f"ld   a, b{link}") + _rept(k % 8, f"ld   a, {link}")
 
 
 @dataclass
