@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -170,6 +171,16 @@ class Extension:
     def cycles(self, subsections: int = 1) -> int:
         """The cycles of the extension on a machine of ``subsections`` subsections.
 
+        Parameters
+        ----------
+        subsections : int
+            1 (no subsections) or the session's number.
+
+        Returns
+        -------
+        int
+            Exact, after :meth:`generate` (or :meth:`apply`); the halt not included.
+
         Examples
         --------
         >>> e = plan(2, 3, 0, 1, "reflect", None, 8); e.generate("SRC", "SRC_S")
@@ -284,6 +295,13 @@ class Extension:
     def generate(self, plane: str, stride: str) -> None:
         """Write the code (into :attr:`lines`) and its cost (:attr:`cost`).
 
+        Parameters
+        ----------
+        plane : str
+            The plane to extend.
+        stride : str
+            The expression of the distance between its bit planes.
+
         Examples
         --------
         >>> e = plan(1, 2, 1, 0, "nearest", None, 2); e.generate("SRC", "SRC_S")
@@ -302,6 +320,18 @@ class Extension:
 
     def apply(self, src: Source, plane: str = "SRC") -> Source:
         """A copy of ``src`` with the extension of ``plane`` at its start.
+
+        Parameters
+        ----------
+        src : Source
+            A program whose ``plane`` holds the laid-out image (:func:`lay_out`).
+        plane : str
+            The plane to extend.
+
+        Returns
+        -------
+        Source
+            The copy (``src`` itself is not changed), declaring the mask plane.
 
         Examples
         --------
@@ -367,9 +397,19 @@ def plan(h: int, w: int, ry: int, rx: int, mode: str, fill: int | None, bits: in
     return Extension(h, ry, rows, cols, fill, bits)
 
 
-def lay_out(image: np.ndarray, ry: int, rx: int, dtype=None) -> np.ndarray:
+def lay_out(image: np.ndarray, ry: int, rx: int, dtype: Any = None) -> np.ndarray:
     """The image in the interior of a zero plane ``ry`` rows and ``rx`` columns larger
     on each side (what the host writes; the program fills the rest).
+
+    Parameters
+    ----------
+    image : (h, w) array; ry, rx : the guard rows and columns each side;
+    dtype : the plane's type (default the image's).
+
+    Returns
+    -------
+    numpy.ndarray
+        (h + 2 ry, w + 2 rx), zero outside the image.
 
     Examples
     --------

@@ -162,7 +162,9 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     """Grey erosion (op "min") or dilation (op "max") of the 8-bit plane SRC by the flat
     footprint fp, into DST.
 
-    With ``border=False`` the host pads SRC (scipy's 'reflect') so borders never matter.
+    With ``border=False`` SRC holds the image extended by the footprint's reach (by the
+    program prologue of :mod:`host.morphology.grey_modes`, or padded by the caller), so
+    borders never matter.
     With ``border=True`` (only where :func:`ignores_reflected_border`) the outside is the
     neutral value instead: 255 for the minimum (guard rows of every plane set to 1s, edge
     value 1, the host fills the PEs beyond the image with 255), 0 for the maximum. The PEs

@@ -2,11 +2,13 @@
 flat grey erosion, dilation, opening, closing, gradient, top-hats, and the chamfer
 distance transform, on the emulated array.
 
-Boundary modes: the host extends the image by the footprint's reach with SciPy's rule for
-``mode`` ('reflect', 'mirror', 'nearest', 'wrap', 'constant' with ``cval``) and the array
-computes the minimum / maximum over the footprint by bit-serial compare-and-select passes;
-the host keeps the image's part. The differences of gradient and top-hats are taken on the
-host (uint8, as SciPy does for uint8 images, where they never wrap).
+Boundary modes: the host writes the image (as ranks) into the interior of a zero plane one
+reach larger on each side; the array program first fills that guard region with SciPy's
+rule for ``mode`` ('reflect', 'mirror', 'nearest', 'wrap', 'constant' with ``cval``, the
+'grid-' ones; :mod:`host.morphology.grey_modes`), then computes the minimum / maximum over
+the footprint by bit-serial compare-and-select passes; the host keeps the image's part.
+The differences of gradient and top-hats are taken on the host (uint8, as SciPy does for
+uint8 images, where they never wrap).
 
 Examples
 --------
@@ -176,7 +178,8 @@ def grey_erosion(input, size=None, footprint=None, structure=None, output=None,
     size, footprint : the flat footprint (a shape of ones, or a 2-D array), up to 99 x 99.
     structure : SciPy's additive structure; a non-flat one runs as the sums of
         :mod:`host.morphology.nonflat` (refused where they are not exact).
-    mode, cval : SciPy's boundary modes; the host extends the image by them.
+    mode, cval : SciPy's boundary modes, done by the array program (the guard rows and
+        columns it fills); ``cval`` is cast to the image's type and ranked among its values.
     origin : as in SciPy.
 
     Returns
