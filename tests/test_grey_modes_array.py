@@ -229,3 +229,16 @@ def test_wrap_wider_than_one_session_is_refused_in_one_line():
     # the other modes take the guard columns from the strip itself
     out = morphology.grey_erosion(img, size=3, mode="mirror", pes=8)
     assert out.shape == img.shape
+
+
+@pytest.mark.parametrize("mode, pes", [("mirror", 32), ("wrap", 32), ("nearest", 64)])
+def test_a_non_flat_program_in_several_runs_hands_the_extended_image_on(mode, pes):
+    rng = np.random.default_rng(8)
+    img = rng.integers(0, 256, (6, 40)).astype(np.uint8)
+    s = rng.integers(-3, 4, (5, 5)).astype(float)
+    out, st_ = morphology.grey_dilation(img, structure=s, mode=mode, pes=pes,
+                                        return_stats=True)
+    np.testing.assert_array_equal(out, ndi.grey_dilation(img, structure=s, mode=mode))
+    parts = 1 if "subsections" in st_ else st_["strips"]
+    # more than one program run in each strip (or the session): the chunks
+    assert st_["runs"] % parts == 0 and st_["runs"] // parts > 1
