@@ -52,11 +52,13 @@ def test_more_than_256_grey_values_are_refused():
         morphology.grey_erosion(img, size=3, pes=8)
 
 
-def test_a_float_metric_is_read_as_scipy_reads_it_and_refused():
+def test_a_float_metric_is_read_as_scipy_reads_it():
     img = np.ones((5, 5), bool)
     img[2, 2] = False
-    with pytest.raises(UserError, match="read by SciPy as"):
-        morphology.distance_transform_cdt(img, metric=np.ones((3, 3)), pes=8)
+    # SciPy reads the metric's raw bytes: a float 1.0 has four zero bytes first
+    np.testing.assert_array_equal(
+        morphology.distance_transform_cdt(img, metric=np.ones((3, 3)), pes=8),
+        ndi.distance_transform_cdt(img, metric=np.ones((3, 3))))
     # a byte-wide metric means what it says
     np.testing.assert_array_equal(
         morphology.distance_transform_cdt(img, metric=np.ones((3, 3), np.uint8), pes=8),

@@ -27,8 +27,8 @@ from host.morphology import generator as morphgen
 from host.morphology import stacks_ops
 from host.morphology.footprints import MAX_SIZE, Footprint
 from host.morphology.ndimage import PAD_MODES, _input2d, _origin, _put, _stats, offsets
+from host.morphology.ndimage_cdt import distance_transform_cdt  # noqa: F401  (re-exported)
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
-from host.morphology.operations import distance as _distance
 from host.morphology.stacks import nd_stack
 
 
@@ -339,71 +339,3 @@ def black_tophat(input, size=None, footprint=None, structure=None, output=None,
     """
     return _difference("black", input, size, footprint, structure, output, mode, cval,
                        origin, pes, return_stats)
-
-
-_METRICS = {"chessboard": "chessboard", "taxicab": "taxicab", "cityblock": "taxicab",
-            "manhattan": "taxicab"}
-
-
-def distance_transform_cdt(input, metric="chessboard", return_distances=True,
-                           return_indices=False, distances=None, indices=None, *,
-                           pes: int = DEFAULT_PES, return_stats: bool = False):
-    """``scipy.ndimage.distance_transform_cdt`` (2-D, chessboard or taxicab) on the array.
-
-    The array counts how many successive erosions with border value 1 keep each pixel
-    (:func:`host.morphology.distance`); ``metric`` may also be SciPy's 3x3 square or cross
-    structure. ``return_indices`` is refused: the nearest background pixel SciPy reports
-    depends on the scan order of its two-pass chamfer algorithm, which the array's
-    parallel erosions do not reproduce.
-
-    Returns
-    -------
-    dist : int32 array (or it is written into ``distances``), or ``(dist, stats)``.
-
-    Raises
-    ------
-    UserError
-        for ``return_indices=True``, other metrics, or images that are not 2-D.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> a = np.ones((3, 5), bool); a[1, 0] = False
-    >>> distance_transform_cdt(a, "taxicab", pes=8).tolist()
-    [[1, 2, 3, 4, 5], [0, 1, 2, 3, 4], [1, 2, 3, 4, 5]]
-    """
-    if return_indices or indices is not None:
-        raise UserError("distance_transform_cdt: return_indices is not supported on the "
-                        "array (SciPy's tie-breaking follows its scan order)")
-    if not return_distances:
-        raise UserError("distance_transform_cdt: at least one of return_distances / "
-                        "return_indices must be True")
-    if isinstance(metric, str):
-        if metric not in _METRICS:
-            raise UserError(f"metric: {metric!r} is not chessboard, taxicab, cityblock or "
-                            "manhattan")
-        name = _METRICS[metric]
-    else:
-        m = np.asarray(metric)
-        if m.dtype.itemsize != 1 and m.size:
-            # SciPy's C code reads the metric's bytes as booleans (a float 1.0 is 8 bytes,
-            # seven of them zero); those bytes are the structure it uses
-            m = np.frombuffer(np.ascontiguousarray(m).tobytes()[:m.size], np.uint8
-                              ).reshape(m.shape)
-        m = m != 0
-        if m.shape == (3, 3) and m.all():
-            name = "chessboard"
-        elif m.shape == (3, 3) and (m == np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]],
-                                                   bool)).all():
-            name = "taxicab"
-        else:
-            raise UserError("metric: only the 3x3 square and cross structures are supported"
-                            f" (this {np.asarray(metric).dtype} metric is read by SciPy as "
-                            f"{m.astype(int).tolist()})")
-    img = (stacks_ops.nonzero(input) if nd_stack(input, "distance_transform_cdt")
-           else _input2d(input) != 0)
-    out, stats = _distance(img, name, pes=pes, return_stats=True)
-    if isinstance(distances, np.ndarray):
-        distances[...] = out
-        out = distances
-    return (out, stats) if return_stats else out
