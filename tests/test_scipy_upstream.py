@@ -18,8 +18,7 @@ BINARY_GREY = {"binary_erosion", "binary_dilation", "binary_opening", "binary_cl
                "grey_opening", "grey_closing", "morphological_gradient", "white_tophat",
                "black_tophat"}
 #: what the array does not express, by design (docs/verification.md says why)
-KNOWN_REFUSALS = ("return_indices is not supported", "non-flat grey structures",
-                  "only the _x_ square and cross")
+KNOWN_REFUSALS = ("non-flat grey structures",)
 
 
 @pytest.fixture(scope="module")
