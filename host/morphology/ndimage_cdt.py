@@ -42,7 +42,8 @@ from host.morphology.stacks import add_stats, items, like, nd_stack
 _NAME = "distance_transform_cdt"
 _CROSS = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool)
 #: the erosion-counting programs of :func:`host.morphology.distance`, by elements
-_COUNTED = {(True, True, True, True): "chessboard", (False, True, False, True): "taxicab"}
+_COUNTED: dict[tuple[bool, ...], str] = {(True, True, True, True): "chessboard",
+                                         (False, True, False, True): "taxicab"}
 
 
 def _check_args(dt_inplace: bool, ft_inplace: bool, return_distances: bool,
@@ -150,12 +151,14 @@ def _stack(input, elements, indices, pes) -> tuple[Any, Any, dict]:
         out, stats = _distance(stacks_ops.nonzero(input), name, pes=pes, return_stats=True)
         return out, None, stats
     total: dict | None = None
-    dists, inds = [], []
+    dists: list[np.ndarray] = []
+    inds: list[np.ndarray] = []
     for img in items(stacks_ops.nonzero(input)):
         d, i, s = _one(np.asarray(img, bool), elements, indices, pes)
         total = add_stats(total, s)
         dists.append(d)
-        inds.append(i)
+        if i is not None:
+            inds.append(i)
     assert total is not None
     return like(input, dists), (like(input, inds) if indices else None), total
 
