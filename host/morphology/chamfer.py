@@ -54,6 +54,8 @@ ELEMENTS = ((-1, -1), (-1, 0), (-1, 1), (0, -1))
 #: far, least significant bit first).
 TT_LT = truth_table(lambda x, y, lt: (not x and y) or (x == y and lt))
 
+#: Bits a counted loop does per iteration (the loop costs 2 cycles an iteration).
+UNROLL = 4
 #: Longest run of ``ld a, bleft`` in the shift subroutines (the longer shifts loop on it).
 _CHAIN = 64
 
@@ -241,30 +243,51 @@ def _chains() -> _Code:
     return code
 
 
-def _bit_loop(code: _Code, n: int, body: _Code, stride: str) -> None:
-    """Run ``body`` ``n`` times, r3 stepping by ``stride`` (r3 set by the caller)."""
+def _bit_loop(code: _Code, n: int, make_body, stride: str, start: int = 0) -> int:
+    """Run the body for ``n`` bits, from the bit at ``r3 + start * stride`` (r3 set by the
+    caller): unrolled :data:`UNROLL` times in a counted loop that steps r3, the rest
+    straight; ``make_body(off)`` makes the body of the bit at ``r3 + off``.  Returns the
+    ``start`` of the bit after the last (r3 has moved past the looped bits)."""
     if n == 0:
-        return
-    loop = code.label("bits")
-    code.op(f"li   r4, {n}")
-    code.lines += [f"{loop}:", *body.lines, f"addi r3, r3, {stride}", f"loop r4, {loop}"]
-    code.cycles += n * (body.cycles + 2)
+        return start
+    reps, rest = divmod(n, UNROLL) if n > UNROLL else (0, n)
+    if reps:
+        loop = code.label("bits")
+        code.op(f"li   r4, {reps}")
+        copies = [make_body(_offset(start + j, stride)) for j in range(UNROLL)]
+        code.lines.append(f"{loop}:")
+        for c in copies:
+            code.lines += c.lines
+        code.lines += [f"addi r3, r3, {UNROLL} * {stride}", f"loop r4, {loop}"]
+        code.cycles += reps * (sum(c.cycles for c in copies) + 2)
+    for j in range(rest):
+        code.add(make_body(_offset(start + j, stride)))
+    return start + rest
+
+
+def _offset(j: int, stride: str) -> str:
+    return "" if j == 0 else f" + {j} * {stride}"
 
 
 def _candidate(code: _Code, p: dict, src: str, shift: int, from_left: bool, k: int) -> None:
     """The compare half of a step: T <- (value at ``src``, shifted, + 2**k), B <- T < the
     current value (strict, saturated at infinity), E <- B and VALID."""
     code.op("ld   b, 0", p["r3"])
+    start = 0
     for lo, hi, add in ((0, k, False), (k, p["bits"], True)):
-        body = _Code()
-        body.op(f"ld   a, [{src} + r3]")
-        _shift(body, shift, from_left)
-        if add:
-            body.op("fadd a, 0")
-        body.op(f"st   [{p['tmp']} + r3], a", f"lut  b, {TT_LT}, a, [{p['cur']} + r3], b")
+        def body(off: str, add: bool = add) -> _Code:
+            b = _Code()
+            b.op(f"ld   a, [{src}{off} + r3]")
+            _shift(b, shift, from_left)
+            if add:
+                b.op("fadd a, 0")
+            b.op(f"st   [{p['tmp']}{off} + r3], a",
+                 f"lut  b, {TT_LT}, a, [{p['cur']}{off} + r3], b")
+            return b
+
         if add:
             code.op("ld   c, 1")
-        _bit_loop(code, hi - lo, body, p["stride"])
+        start = _bit_loop(code, hi - lo, body, p["stride"], start)
     code.op("andn b, b, c", "and  e, b, [VALID]")
 
 
@@ -273,11 +296,15 @@ def _select(code: _Code, p: dict, feat_dy: int, shift: int, from_left: bool) -> 
     code.op(f"call {p['select']}")
     code.cycles += 2 * p["bits"] + 1
     if p.get("fbits"):
-        body = _Code()
-        off = f" + {feat_dy}" if feat_dy > 0 else (f" - {-feat_dy}" if feat_dy else "")
-        body.op(f"ld   a, [FR{off} + r3]")
-        _shift(body, shift, from_left)
-        body.op("st   [FR + r3], a")
+        dy = f" + {feat_dy}" if feat_dy > 0 else (f" - {-feat_dy}" if feat_dy else "")
+
+        def body(off: str) -> _Code:
+            b = _Code()
+            b.op(f"ld   a, [FR{dy}{off} + r3]")
+            _shift(b, shift, from_left)
+            b.op(f"st   [FR{off} + r3], a")
+            return b
+
         code.op(p["r3"])
         _bit_loop(code, p["fbits"], body, p["stride"])
     code.op("ld   e, 1")
