@@ -37,6 +37,7 @@ True
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass
 
@@ -54,8 +55,9 @@ ELEMENTS = ((-1, -1), (-1, 0), (-1, 1), (0, -1))
 #: far, least significant bit first).
 TT_LT = truth_table(lambda x, y, lt: (not x and y) or (x == y and lt))
 
-#: Bits a counted loop does per iteration (the loop costs 2 cycles an iteration).
-UNROLL = 4
+#: Bits a counted loop does per iteration (the loop costs 2 cycles an iteration), tried in
+#: this order: the first program under the assembler's token limit is used.
+UNROLLS = (4, 2, 1)
 #: Longest run of ``ld a, bleft`` in the shift subroutines (the longer shifts loop on it).
 _CHAIN = 64
 
@@ -191,6 +193,8 @@ class _Code:
 
     #: labels made so far in the program being generated (reset by chamfer_source)
     labels = 0
+    #: bits per iteration of the counted bit loops of that program
+    unroll = 1
 
     def __init__(self) -> None:
         self.lines: list[str] = []
@@ -245,20 +249,21 @@ def _chains() -> _Code:
 
 def _bit_loop(code: _Code, n: int, make_body, stride: str, start: int = 0) -> int:
     """Run the body for ``n`` bits, from the bit at ``r3 + start * stride`` (r3 set by the
-    caller): unrolled :data:`UNROLL` times in a counted loop that steps r3, the rest
+    caller): unrolled :attr:`_Code.unroll` times in a counted loop that steps r3, the rest
     straight; ``make_body(off)`` makes the body of the bit at ``r3 + off``.  Returns the
     ``start`` of the bit after the last (r3 has moved past the looped bits)."""
     if n == 0:
         return start
-    reps, rest = divmod(n, UNROLL) if n > UNROLL else (0, n)
+    unroll = _Code.unroll
+    reps, rest = divmod(n, unroll) if n > unroll else (0, n)
     if reps:
         loop = code.label("bits")
         code.op(f"li   r4, {reps}")
-        copies = [make_body(_offset(start + j, stride)) for j in range(UNROLL)]
+        copies = [make_body(_offset(start + j, stride)) for j in range(unroll)]
         code.lines.append(f"{loop}:")
         for c in copies:
             code.lines += c.lines
-        code.lines += [f"addi r3, r3, {UNROLL} * {stride}", f"loop r4, {loop}"]
+        code.lines += [f"addi r3, r3, {unroll} * {stride}", f"loop r4, {loop}"]
         code.cycles += reps * (sum(c.cycles for c in copies) + 2)
     for j in range(rest):
         code.add(make_body(_offset(start + j, stride)))
@@ -397,7 +402,45 @@ def chamfer_source(h: int, w: int, elements: tuple[bool, ...], indices: bool
     >>> text.count(".output"), const > 0 and per_row > 0
     (1, True)
     """
-    _Code.labels = 0
+    from asm.source_text import MAX_TOKENS
+
+    for unroll in UNROLLS:
+        text, cost = _generate(h, w, elements, indices, unroll)
+        if _tokens(text) < MAX_TOKENS - 500:
+            return text, cost
+    raise UserError(f"distance_transform_cdt: the program for a {h} x {w} image is larger "
+                    "than the assembler takes")
+
+
+_MEM = re.compile(r"\[([^\]]*?)(\s*\+\s*r\d+)?\]")
+_TOKEN = re.compile(r"0x[0-9a-fA-F]+|\d+|[A-Za-z_.][\w.]*|[^\s\w]")
+
+
+def _tokens(text: str) -> int:
+    """About the tokens the assembler counts: names, numbers, signs, one per line end."""
+    return sum(len(_TOKEN.findall(line.split(";")[0])) + 1 for line in text.splitlines())
+
+
+def _named(lines: list[str]) -> tuple[list[str], list[str]]:
+    """Memory addresses that are expressions become ``.equ`` names (fewer tokens)."""
+    names: dict[str, str] = {}
+
+    def sub(m: re.Match) -> str:
+        expr, reg = m.group(1).strip(), m.group(2) or ""
+        if re.fullmatch(r"[\w.]+", expr):
+            return m.group(0)
+        if expr not in names:
+            names[expr] = f"Q{len(names)}"
+        return f"[{names[expr]}{reg}]"
+
+    out = [_MEM.sub(sub, ln) for ln in lines]
+    return [f".equ {n}, {e}" for e, n in names.items()], out
+
+
+def _generate(h: int, w: int, elements: tuple[bool, ...], indices: bool, unroll: int
+              ) -> tuple[str, tuple[int, int]]:
+    """:func:`chamfer_source` with bit loops unrolled ``unroll`` times."""
+    _Code.labels, _Code.unroll = 0, unroll
     lay = Layout(h, w, indices)
     bits, cb = lay.bits, lay.count_bits
     decls = ["; SciPy's distance_transform_cdt (two chamfer passes) on the array",
@@ -431,8 +474,8 @@ def chamfer_source(h: int, w: int, elements: tuple[bool, ...], indices: bool
     subs = _select_routine("select_d", "DIST", "TMP", bits, "STRIDE", "r2")
     if indices:
         subs.add(_select_routine("select_col", "COL", "TC", cb, "3", ""))
-    text = "\n".join([*decls, *main.lines, *subs.lines, *_chains().lines, ""])
-    return text, (const, per_row)
+    equs, code = _named([*main.lines, *subs.lines, *_chains().lines])
+    return "\n".join([*decls, *equs, *code, ""]), (const, per_row)
 
 
 # --- running it --------------------------------------------------------------------------
