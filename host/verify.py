@@ -207,6 +207,11 @@ def _whole_group(op: str, cases: list[dict], pes: int) -> list[bool]:
         metric = cases[0]["metric"]
         outs = each(hm.distance_transform_cdt, images, metric, pes=pes)
         ref = [ndi.distance_transform_cdt(im, metric) for im in images]
+        # with the nearest background pixel too (SciPy's tie order): one call per image
+        both = [(hm.distance_transform_cdt(im, metric, return_indices=True, pes=pes),
+                 ndi.distance_transform_cdt(im, metric, return_indices=True)) for im in images]
+        return [bool((o == r).all()) and all(np.array_equal(x, y) for x, y in zip(g, w))
+                for o, r, (g, w) in zip(outs, ref, both)]
     return [bool((o == r).all()) for o, r in zip(outs, ref)]
 
 

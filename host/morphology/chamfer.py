@@ -58,6 +58,9 @@ TT_LT = truth_table(lambda x, y, lt: (not x and y) or (x == y and lt))
 #: Bits a counted loop does per iteration (the loop costs 2 cycles an iteration), tried in
 #: this order: the first program under the assembler's token limit is used.
 UNROLLS = (4, 2, 1)
+#: Images with fewer rows get loops of one bit an iteration (a smaller program, assembled
+#: about three times faster).
+UNROLL_MIN_ROWS = 32
 #: Longest run of ``ld a, bleft`` in the shift subroutines (the longer shifts loop on it).
 _CHAIN = 64
 
@@ -404,7 +407,8 @@ def chamfer_source(h: int, w: int, elements: tuple[bool, ...], indices: bool
     """
     from asm.source_text import MAX_TOKENS
 
-    for unroll in UNROLLS:
+    # below UNROLL_MIN_ROWS rows the loop cycles saved are fewer than the assembly time spent
+    for unroll in UNROLLS if h >= UNROLL_MIN_ROWS else (1,):
         text, cost = _generate(h, w, elements, indices, unroll)
         if _tokens(text) < MAX_TOKENS - 500:
             return text, cost
