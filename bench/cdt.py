@@ -1,7 +1,7 @@
 """Cycles of scipy.ndimage.distance_transform_cdt on the array: erosion counting beside the
 two chamfer passes.
 
-Run: ``python bench/cdt.py [--size N ...] [--pes P] [--seed S]``
+Run: ``python bench/cdt.py [--size N ...] [--pes P] [--seed S] [--camera]``
 
 For random N x N images (seed drawn at run time unless given, and printed) with background
 densities 0.5, 0.05 and 0.005 and with a single background pixel in a corner, runs
@@ -9,6 +9,8 @@ densities 0.5, 0.05 and 0.005 and with a single background pixel in a corner, ru
 value) and ``host.morphology.chamfer.run_chamfer`` without and with indices (fixed cost:
 log2(N) doubling steps a row), for the chessboard and taxicab metrics; prints modelled
 cycles side by side, the ratio erosions / chamfer, and whether each result equals SciPy's.
+``--camera`` adds scikit-image's camera (512 x 512, > 127), the image of docs/programs.md's
+cycle table.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ def main() -> int:
                     help="image rows and columns (default 64 256)")
     ap.add_argument("--pes", type=int, default=1024, help="PEs (default %(default)s)")
     ap.add_argument("--seed", type=int, default=None, help="image seed (default: random)")
+    ap.add_argument("--camera", action="store_true", help="also the 512 x 512 camera")
     args = ap.parse_args()
     import scipy.ndimage as ndi
     from tqdm import tqdm
@@ -49,6 +52,11 @@ def main() -> int:
                 img = rng.random((n, n)) >= bg
             for metric in ("chessboard", "taxicab"):
                 cases.append((n, bg, metric, img))
+    if args.camera:
+        from skimage import data
+
+        for metric in ("chessboard", "taxicab"):
+            cases.append((512, "camera", metric, data.camera() > 127))
     rows = []
     for n, bg, metric, img in tqdm(cases, desc="cases"):
         elements = chamfer.metric_elements(morph.ndimage_cdt.metric_structure(metric))
