@@ -37,6 +37,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import re
 import time
 from dataclasses import dataclass
@@ -315,22 +316,39 @@ def _select(code: _Code, p: dict, feat_dy: int, shift: int, from_left: bool) -> 
 
         code.op(p["r3"])
         _bit_loop(code, p["fbits"], body, p["stride"])
-    code.op("ld   e, 1")
 
 
-def _step(code: _Code, p: dict, dy: int, shift: int, from_left: bool, k: int) -> None:
-    """One compare-and-select step from the pixel ``dy`` rows away, ``shift`` PEs away."""
+def _step(code: _Code, p: dict, dy: int, shift: int, from_left: bool, k: int,
+          skip: str | None = None) -> tuple[int, int]:
+    """One compare-and-select step from the pixel ``dy`` rows away, ``shift`` PEs away;
+    with ``skip``, a step that selects no PE branches there instead of selecting.  Returns
+    the cycles of the compare (with the branch) and of the select."""
     off = f" + {dy}" if dy > 0 else (f" - {-dy}" if dy else "")
+    c0 = code.cycles
     _candidate(code, p, f"{p['cur']}{off}", shift, from_left, k)
+    if skip:
+        code.op("ld   a, e", "gor", f"bnf  {skip}")
+    c1 = code.cycles
     _select(code, p, dy, shift, from_left)
+    return c1 - c0, code.cycles - c1
 
 
-def _scan(code: _Code, p: dict, width: int, from_left: bool) -> None:
-    """The doubling scan along the row: s = 1, 2, 4, ... < width."""
+def _scan(code: _Code, p: dict, width: int, from_left: bool, plan: list | None = None
+          ) -> None:
+    """The doubling scan along the row: s = 1, 2, 4, ... < width.  With ``plan`` (a list
+    the steps' costs go into), a level that selects no PE ends the scan: no later level
+    can (if no d(c) beats d(c - s) + s anywhere, d(c - 2s) + 2s >= d(c - s) + s >= d(c))."""
+    end = code.label("scan_done") if plan is not None else None
     s, k = 1, 0
     while s < width:
-        _step(code, p, 0, s, from_left, k)
+        cmp_cycles, sel_cycles = _step(code, p, 0, s, from_left, k, end)
+        code.op("ld   e, 1")
+        if plan is not None:
+            plan.append(("scan", s, cmp_cycles, sel_cycles + 1))
         s, k = 2 * s, k + 1
+    if end is not None:
+        code.lines.append(f"{end}:")
+        code.op("ld   e, 1")
 
 
 def _select_routine(name: str, cur: str, tmp: str, bits: int, stride: str, reg: str) -> _Code:
@@ -345,9 +363,11 @@ def _select_routine(name: str, cur: str, tmp: str, bits: int, stride: str, reg: 
     return code
 
 
-def _row_body(lay: Layout, p: dict, elements: tuple[bool, ...], first: bool) -> _Code:
-    """One row of a pass (r2 = its row); pass 1 (``first``) also starts the row."""
-    code = _Code()
+def _row_body(lay: Layout, p: dict, elements: tuple[bool, ...], first: bool
+              ) -> tuple[_Code, list]:
+    """One row of a pass (r2 = its row; pass 1, ``first``, also starts the row) and its
+    steps' costs: ("up", (dy, dx), compare, select) or ("scan", s, compare, select)."""
+    code, plan = _Code(), []
     bits = lay.bits
     if first:
         code.op("ld   a, [SRC + r2]", *[f"st   [DIST + {j} * STRIDE + r2], a" for j in range(bits)])
@@ -364,21 +384,26 @@ def _row_body(lay: Layout, p: dict, elements: tuple[bool, ...], first: bool) -> 
     for (_, edx), on in zip(ELEMENTS[:3], elements[:3]):
         if on and lay.h > 1:
             dx = edx if first else -edx
-            _step(code, p, dy, abs(dx), dx < 0, 0)
+            skip = code.label("kept")
+            cmp_cycles, sel_cycles = _step(code, p, dy, abs(dx), dx < 0, 0, skip)
+            code.lines.append(f"{skip}:")
+            code.op("ld   e, 1")
+            plan.append(("up", (dy, dx), cmp_cycles, sel_cycles))
     if elements[3]:
-        _scan(code, p, lay.w, first)
-    return code
+        _scan(code, p, lay.w, first, plan)
+    return code, plan
 
 
 def _pass(main: _Code, lay: Layout, p: dict, elements: tuple[bool, ...], first: bool
-          ) -> tuple[int, int]:
-    """A pass over the rows; returns its (constant, per row) cycles."""
-    body = _row_body(lay, p, elements, first)
+          ) -> tuple[int, int, list]:
+    """A pass over the rows; returns its (constant, per row) cycles when every step
+    selects, and the row's steps."""
+    body, plan = _row_body(lay, p, elements, first)
     loop = main.label("row")
     main.lines += ["li   r1, ROWS", "li   r2, 0" if first else "li   r2, ROWS - 1",
                    f"{loop}:", *body.lines, f"addi r2, r2, {1 if first else -1}",
                    f"loop r1, {loop}"]
-    return 2, body.cycles + 2
+    return 2, body.cycles + 2, plan
 
 
 def chamfer_source(h: int, w: int, elements: tuple[bool, ...], indices: bool
@@ -397,7 +422,8 @@ def chamfer_source(h: int, w: int, elements: tuple[bool, ...], indices: bool
     Returns
     -------
     (str, (int, int))
-        The source and its cycles: ``constant + per_row * ROWS`` (the ``halt`` included).
+        The source and its most cycles, ``constant + per_row * ROWS`` (the ``halt``
+        included), taken when every step selects some PE (:func:`predicted_cycles`).
 
     Examples
     --------
@@ -405,15 +431,89 @@ def chamfer_source(h: int, w: int, elements: tuple[bool, ...], indices: bool
     >>> text.count(".output"), const > 0 and per_row > 0
     (1, True)
     """
+    text, cost, _ = _program(h, w, tuple(bool(e) for e in elements), bool(indices))
+    return text, cost
+
+
+@functools.lru_cache(maxsize=64)
+def _program(h: int, w: int, elements: tuple[bool, ...], indices: bool
+             ) -> tuple[str, tuple[int, int], list]:
+    """:func:`chamfer_source` and the steps of each pass: (per row, steps)."""
     from asm.source_text import MAX_TOKENS
 
     # below UNROLL_MIN_ROWS rows the loop cycles saved are fewer than the assembly time spent
     for unroll in UNROLLS if h >= UNROLL_MIN_ROWS else (1,):
-        text, cost = _generate(h, w, elements, indices, unroll)
+        text, cost, plans = _generate(h, w, elements, indices, unroll)
         if _tokens(text) < MAX_TOKENS - 500:
-            return text, cost
+            return text, cost, plans
     raise UserError(f"distance_transform_cdt: the program for a {h} x {w} image is larger "
                     "than the assembler takes")
+
+
+def predicted_cycles(image: np.ndarray, elements: tuple[bool, ...], indices: bool) -> int:
+    """The cycles :func:`run_chamfer` takes on one subsection, from a model of its steps.
+
+    A step costs its compare, plus its select when some PE selects; a scan ends at the
+    first level that selects no PE.  The model runs the same steps on the host (for the
+    tests; the program is not told).
+
+    Parameters
+    ----------
+    image : (H, W) bool array
+        Foreground True (W at most the PEs).
+    elements : tuple of 4 bool
+        :func:`metric_elements`.
+    indices : bool
+        As for :func:`run_chamfer`.
+
+    Returns
+    -------
+    int
+        The cycles.
+
+    Examples
+    --------
+    >>> img = np.array([[1, 0, 1, 1]], bool)
+    >>> predicted_cycles(img, (0, 0, 0, 1), False) == run_chamfer(
+    ...     img, (0, 0, 0, 1), pes=8, indices=False)[2]["cycles"]
+    True
+    """
+    h, w = image.shape
+    _, (total, _), plans = _program(h, w, tuple(bool(e) for e in elements), bool(indices))
+    inf = 1 << 62
+    d = np.where(np.asarray(image, bool), inf, 0).astype(np.int64)
+    for first, (per_row, plan) in zip((True, False), plans):
+        fixed = per_row - sum(c + s for _, _, c, s in plan)
+        for r in range(h) if first else range(h - 1, -1, -1):
+            cur, total = d[r].copy(), total + fixed
+            for kind, arg, cmp_cycles, sel_cycles in plan:
+                if kind == "up":
+                    (dy, dx), add = arg, 1
+                    src = _moved(d[r + dy], dx) if 0 <= r + dy < h else np.full(w, inf)
+                else:
+                    add = arg
+                    src = _moved(cur, -arg if first else arg)
+                cand = np.where(src >= inf, inf, src + add)
+                sel = cand < cur
+                total += cmp_cycles
+                if not sel.any():
+                    if kind == "scan":
+                        break
+                    continue
+                total += sel_cycles
+                cur = np.where(sel, cand, cur)
+            d[r] = cur
+    return int(total)
+
+
+def _moved(row: np.ndarray, dx: int) -> np.ndarray:
+    """``out[c] = row[c + dx]``, infinity outside."""
+    out = np.full_like(row, 1 << 62)
+    if dx >= 0:
+        out[:len(row) - dx] = row[dx:]
+    else:
+        out[-dx:] = row[:dx]
+    return out
 
 
 _MEM = re.compile(r"\[([^\]]*?)(\s*\+\s*r\d+)?\]")
@@ -442,7 +542,7 @@ def _named(lines: list[str]) -> tuple[list[str], list[str]]:
 
 
 def _generate(h: int, w: int, elements: tuple[bool, ...], indices: bool, unroll: int
-              ) -> tuple[str, tuple[int, int]]:
+              ) -> tuple[str, tuple[int, int], list]:
     """:func:`chamfer_source` with bit loops unrolled ``unroll`` times."""
     _Code.labels, _Code.unroll = 0, unroll
     lay = Layout(h, w, indices)
@@ -470,16 +570,18 @@ def _generate(h: int, w: int, elements: tuple[bool, ...], indices: bool, unroll:
              "select": "select_col"}
         _scan(main, q, w, True)
     const = main.cycles
+    plans = []
     for first in (True, False):
-        c, r = _pass(main, lay, p, elements, first)
+        c, r, plan = _pass(main, lay, p, elements, first)
         const, per_row = const + c, per_row + r
+        plans.append((r, plan))
     main.op("halt")
     const += 1
     subs = _select_routine("select_d", "DIST", "TMP", bits, "STRIDE", "r2")
     if indices:
         subs.add(_select_routine("select_col", "COL", "TC", cb, "3", ""))
     equs, code = _named([*main.lines, *subs.lines, *_chains().lines])
-    return "\n".join([*decls, *equs, *code, ""]), (const, per_row)
+    return "\n".join([*decls, *equs, *code, ""]), (const, per_row), plans
 
 
 # --- running it --------------------------------------------------------------------------
@@ -505,7 +607,8 @@ def run_chamfer(image: np.ndarray, elements: tuple[bool, ...], *, pes: int,
     -------
     (ndarray, (ndarray, ndarray) or None, dict)
         int32 distances (-1: unreached), the int32 rows and columns (or None), and the
-        run's statistics (``cycles``, ``cycles_formula`` = (constant, per row), ...).
+        run's statistics (``cycles``, ``cycles_formula`` = (constant, per row) of the
+        most cycles, ...).
 
     Raises
     ------
@@ -516,7 +619,7 @@ def run_chamfer(image: np.ndarray, elements: tuple[bool, ...], *, pes: int,
     --------
     >>> d, _, st = run_chamfer(np.array([[1, 0, 1, 1]], bool), (0, 0, 0, 1), pes=8,
     ...                        indices=False)
-    >>> d.tolist(), st["cycles"] == st["cycles_formula"][0] + st["cycles_formula"][1]
+    >>> d.tolist(), st["cycles"] <= st["cycles_formula"][0] + st["cycles_formula"][1]
     ([[1, 0, 1, 2]], True)
     """
     t0 = time.perf_counter()
