@@ -19,7 +19,9 @@ result is the prefix minimum ``d(c) = min over j <= c of v(j) + (c - j)``, ties 
 nearer ``j`` (SciPy's strict ``<``).  A doubling scan computes it: for s = 1, 2, 4, ... below
 the width, every PE compares its value with its neighbour's s columns away plus s and takes
 it only when strictly smaller, carrying the feature's row and column planes in the same
-select.  Pass 2 mirrors the links (shifts from the right).  The column of every PE is made
+select; a level that selects no PE (``gor``) ends the row's scan, and a vertical step that
+selects none skips its select, so the cycles depend on the image (:func:`predicted_cycles`
+models them).  Pass 2 mirrors the links (shifts from the right).  The column of every PE is made
 on the array by the same scan over a row that is 0 at PE 0 only; the row number comes from
 a counter the array increments.  The host writes the image and a ``VALID`` row (the image's
 columns) and reads the planes back; it computes no part of the result.
@@ -169,6 +171,19 @@ class Layout:
     1) + (w - 1))``, the longest chain two passes can build); ``row_bits`` and ``col_bits``
     for the feature's row and column (0 and 0 without indices); ``count_bits`` for the
     array's column scan (``2 ** count_bits - 1`` is its infinity, above ``w - 1``).
+
+    Parameters
+    ----------
+    h, w : int
+        The image's size.
+    indices : bool
+        Whether the program computes the nearest background pixel's row and column.
+
+    Examples
+    --------
+    >>> lay = Layout(512, 512, True)
+    >>> lay.bits, lay.row_bits, lay.col_bits, lay.count_bits
+    (13, 9, 9, 10)
     """
 
     h: int
