@@ -203,3 +203,11 @@ def test_the_public_names_are_the_same_function():
 
     assert morphology.distance_transform_cdt is distance_transform_cdt
     assert ndimage_grey.distance_transform_cdt is distance_transform_cdt
+
+
+def test_an_image_wider_than_one_machine_session_is_refused():
+    # 8 PEs: at most 64 subsections, 512 columns; the erosion program would use host strips
+    img = np.ones((2, 513), bool)
+    img[0, 0] = False
+    with pytest.raises(UserError, match="does not fit one machine session"):
+        distance_transform_cdt(img, return_indices=True, pes=8)
