@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import functools
 import re
+import threading
 import time
 from dataclasses import dataclass
 
@@ -66,6 +67,7 @@ UNROLLS = (4, 2, 1)
 #: Images with fewer rows get loops of one bit an iteration (a smaller program, assembled
 #: about three times faster).
 UNROLL_MIN_ROWS = 32
+_GENERATING = threading.Lock()
 #: Longest run of ``ld a, bleft`` in the shift subroutines (the longer shifts loop on it).
 _CHAIN = 64
 
@@ -366,7 +368,8 @@ def _program(h: int, w: int, elements: tuple[bool, ...], indices: bool
 
     # below UNROLL_MIN_ROWS rows the loop cycles saved are fewer than the assembly time spent
     for unroll in UNROLLS if h >= UNROLL_MIN_ROWS else (1,):
-        text, cost, plans = _generate(h, w, elements, indices, unroll)
+        with _GENERATING:   # _Code's label counter and unroll are per program
+            text, cost, plans = _generate(h, w, elements, indices, unroll)
         if _tokens(text) < MAX_TOKENS - 500:
             return text, cost, plans
     raise UserError(f"distance_transform_cdt: the program for a {h} x {w} image is larger "
