@@ -38,6 +38,9 @@ GROUPED = ("binary_erosion", "binary_dilation", "grey_erosion", "grey_dilation")
 WHOLE = ("thin", "skeletonize", "distance_transform_cdt")
 #: random programs on the fast and the traced executor (host.verify_executors)
 EXECUTORS = "executors"
+#: distance_transform_cdt cases of a group (its first ones) also checked with
+#: ``return_indices=True``: each is a chamfer run of its own
+INDEX_SAMPLE = 20
 OPS = (*BATCHED, *GROUPED, *WHOLE, EXECUTORS)
 
 
@@ -207,11 +210,14 @@ def _whole_group(op: str, cases: list[dict], pes: int) -> list[bool]:
         metric = cases[0]["metric"]
         outs = each(hm.distance_transform_cdt, images, metric, pes=pes)
         ref = [ndi.distance_transform_cdt(im, metric) for im in images]
-        # with the nearest background pixel too (SciPy's tie order): one call per image
-        both = [(hm.distance_transform_cdt(im, metric, return_indices=True, pes=pes),
-                 ndi.distance_transform_cdt(im, metric, return_indices=True)) for im in images]
-        return [bool((o == r).all()) and all(np.array_equal(x, y) for x, y in zip(g, w))
-                for o, r, (g, w) in zip(outs, ref, both)]
+        ok = [bool((o == r).all()) for o, r in zip(outs, ref)]
+        # with the nearest background pixel too (SciPy's tie order): one chamfer run per
+        # image, which cannot share a run with another, so on the group's first cases only
+        for k, im in enumerate(images[:INDEX_SAMPLE]):
+            mine = hm.distance_transform_cdt(im, metric, return_indices=True, pes=pes)
+            theirs = ndi.distance_transform_cdt(im, metric, return_indices=True)
+            ok[k] = ok[k] and all(np.array_equal(x, y) for x, y in zip(mine, theirs))
+        return ok
     return [bool((o == r).all()) for o, r in zip(outs, ref)]
 
 

@@ -16,7 +16,7 @@ from host.morphology import upstream
 BINARY_GREY = {"binary_erosion", "binary_dilation", "binary_opening", "binary_closing",
                "binary_hit_or_miss", "binary_propagation", "grey_erosion", "grey_dilation",
                "grey_opening", "grey_closing", "morphological_gradient", "white_tophat",
-               "black_tophat"}
+               "black_tophat", "binary_fill_holes", "morphological_laplace"}
 #: what the array does not express, by design (docs/verification.md says why)
 KNOWN_REFUSALS: tuple[str, ...] = ()
 

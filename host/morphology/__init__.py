@@ -30,6 +30,7 @@ from host.morphology.ndimage_grey import (
                                         morphological_gradient,
                                         white_tophat,
 )
+from host.morphology.ndimage_more import binary_fill_holes, morphological_laplace
 from host.morphology.operations import (
                                         DEFAULT_PES,
                                         binary_image,
@@ -48,15 +49,18 @@ from host.morphology.operations import (
 from host.morphology.thin_ops import skeletonize, thin
 
 #: SciPy's names (scipy.ndimage), run on the emulated array
-NDIMAGE = ["binary_closing", "binary_dilation", "binary_erosion", "binary_hit_or_miss",
+NDIMAGE = ["binary_closing", "binary_dilation", "binary_erosion", "binary_fill_holes",
+           "binary_hit_or_miss",
            "binary_opening", "binary_propagation", "black_tophat", "distance_transform_cdt",
            "grey_closing", "grey_dilation", "grey_erosion", "grey_opening",
-           "morphological_gradient", "white_tophat"]
+           "morphological_gradient", "morphological_laplace", "white_tophat"]
 
 __all__ = ["DEFAULT_PES", "binary_closing", "binary_dilation", "binary_erosion",
-           "binary_hit_or_miss", "binary_image", "binary_opening", "binary_propagation",
+           "binary_fill_holes", "binary_hit_or_miss", "binary_image", "binary_opening",
+           "binary_propagation",
            "black_tophat", "closing", "dilate", "distance", "distance_transform_cdt", "erode",
            "grey_closing", "grey_dilate", "grey_dilation", "grey_erode", "grey_erosion",
-           "grey_image", "grey_opening", "hit_or_miss", "morphological_gradient", "opening",
+           "grey_image", "grey_opening", "hit_or_miss", "morphological_gradient",
+           "morphological_laplace", "opening",
            "reconstruct", "skeletonize", "strip_bounds", "thin", "white_tophat"]
 assert set(NDIMAGE) <= set(__all__)

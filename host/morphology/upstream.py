@@ -40,7 +40,8 @@ from host.errors import UserError
 ROUTED = ("binary_erosion", "binary_dilation", "binary_opening", "binary_closing",
           "binary_hit_or_miss", "binary_propagation", "grey_erosion", "grey_dilation",
           "grey_opening", "grey_closing", "morphological_gradient", "white_tophat",
-          "black_tophat", "distance_transform_cdt")
+          "black_tophat", "distance_transform_cdt", "binary_fill_holes",
+          "morphological_laplace")
 #: keywords naming an array the function writes into
 OUT_KEYWORDS = ("output", "distances")
 
