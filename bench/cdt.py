@@ -1,5 +1,6 @@
-"""Cycles of scipy.ndimage.distance_transform_cdt on the array: erosion counting beside the
-two chamfer passes.
+"""Cycles of scipy.ndimage.distance_transform_cdt on the array: erosions counted vs chamfer.
+
+Erosion counting beside the two chamfer passes.
 
 Run: ``python bench/cdt.py [--size N ...] [--pes P] [--seed S] [--camera]``
 
