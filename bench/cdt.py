@@ -32,7 +32,8 @@ def main() -> int:
                     help="image rows and columns (default 64 256)")
     ap.add_argument("--pes", type=int, default=1024, help="PEs (default %(default)s)")
     ap.add_argument("--seed", type=int, default=None, help="image seed (default: random)")
-    ap.add_argument("--camera", action="store_true", help="also the 512 x 512 camera (default: random images only)")
+    ap.add_argument("--camera", action="store_true",
+                    help="also the 512 x 512 camera (default: random images only)")
     args = ap.parse_args()
     import scipy.ndimage as ndi
     from tqdm import tqdm
