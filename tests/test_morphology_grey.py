@@ -24,10 +24,12 @@ def test_grey_operation_equals_scipy_with_reflect_borders(op, pes, data, footpri
     constant, per_row = stats["cycles_formula"]
     fp = as_footprint(footprint)
     # footprints whose reflected border changes nothing run unpadded, the others on the
-    # image padded by the footprint's radius
+    # image extended by the footprint's radius, which the program does first
     padded = not morphgen.ignores_reflected_border(fp)
     rows = image.shape[0] + (2 * fp.radius[0] if padded else 0)
-    assert stats["cycles"] == stats["runs"] * (constant + 1 + per_row * rows)
+    assert stats["cycles"] == (stats["runs"] * (constant + 1 + per_row * rows)
+                               + stats.get("extension_cycles", 0))
+    assert padded == ("extension_cycles" in stats)
 
 
 @pytest.mark.parametrize("op", ["grey_erode", "grey_dilate"])

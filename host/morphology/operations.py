@@ -435,7 +435,6 @@ def _grey(op: str, image, footprint, pes, return_stats):
     image = grey_image(image)
     pes = _pes(pes)
     fp = _footprint(footprint)
-    h, w = image.shape
     if morphgen.ignores_reflected_border(fp):
         # symmetric, orthogonally convex footprints: 'reflect' equals leaving the outside
         # out, which the program does with a neutral border (255 for min, 0 for max)
@@ -445,14 +444,15 @@ def _grey(op: str, image, footprint, pes, return_stats):
                                     valid=False)
         stats["cycles_formula"] = tuple(src.cost)
         return _finish(out, stats, return_stats, t0)
+    from host.morphology.grey_modes import run_extended  # it builds on this module
+
     ry, rx = fp.radius
-    # scipy.ndimage's default mode 'reflect' (d c b a | a b c d | d c b a) is NumPy's
-    # 'symmetric'; the host pads by the footprint's radius and crops the result
-    padded = np.pad(image, ((ry, ry), (rx, rx)), mode="symmetric")
+    # scipy.ndimage's default mode 'reflect' (d c b a | a b c d | d c b a): the program
+    # fills the guard rows and columns itself before the minimum or maximum
     src = morphgen.grey_program(fp, op)
-    (out,), stats = _run_strips(src.text(), {"SRC": padded}, ["DST"], pes, rx)
+    out, stats = run_extended([src], image, ry, rx, "reflect", None, 8, pes)
     stats["cycles_formula"] = tuple(src.cost)
-    return _finish(np.ascontiguousarray(out[ry:ry + h, rx:rx + w]), stats, return_stats, t0)
+    return _finish(np.ascontiguousarray(out), stats, return_stats, t0)
 
 
 def grey_erode(image, footprint="square:3", *, pes: int = DEFAULT_PES,
@@ -460,9 +460,10 @@ def grey_erode(image, footprint="square:3", *, pes: int = DEFAULT_PES,
     """Grey-level erosion by a flat footprint, equal to
     ``scipy.ndimage.grey_erosion(image, footprint=fp)`` (mode 'reflect').
 
-    The host pads the image by the footprint's radius with SciPy's 'reflect' rule, the
-    array computes the minimum with bit-serial compare-and-select passes, and the host
-    crops. The padded image must fit the machine (else it runs in strips).
+    The array program extends the image by the footprint's radius with SciPy's 'reflect'
+    rule (or, for symmetric orthogonally convex footprints, uses a neutral border), then
+    computes the minimum with bit-serial compare-and-select passes; an image wider than
+    the machine runs in strips.
 
     Parameters
     ----------
