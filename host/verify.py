@@ -357,8 +357,33 @@ def _group_cases(op: str, rng: np.random.Generator, n: int, pes: int,
     return sum(not ok for ok in oks)
 
 
+def _run_op(op: str, cases: int, seed: int, pes: int, batch: int, update) -> tuple[dict, list]:
+    """One operation's ``cases`` cases, drawn from its own stream ``(seed, op's index)``:
+    its row and reproducers (so operations run in any order or in parallel, and ``--ops``
+    with a subset draws the same cases as the full run)."""
+    rng = np.random.default_rng([seed, OPS.index(op)])
+    repros: list[str] = []
+    t0, bad, done = time.perf_counter(), 0, 0
+    if op == EXECUTORS:
+        bad = check_executors(cases, int(rng.integers(2**31)), None, repros,
+                              update)["mismatches"]
+        done = cases
+    while done < cases:
+        n = min(batch, cases - done)
+        bad += (_batched_cases if op in BATCHED else _group_cases)(op, rng, n, pes, repros)
+        done += n
+        update(n)
+    return ({"op": op, "cases": done, "mismatches": bad,
+             "seconds": round(time.perf_counter() - t0, 2)}, repros)
+
+
+def _run_op_quiet(args: tuple) -> tuple[dict, list]:
+    """:func:`_run_op` in a worker process (no progress of its own)."""
+    return _run_op(*args, update=lambda n: None)
+
+
 def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAULT_PES,
-           progress: bool = True, batch: int | None = None) -> dict:
+           progress: bool = True, batch: int | None = None, jobs: int = 1) -> dict:
     """Run ``cases`` random cases per operation; returns the report (rows, mismatches).
 
     Parameters
@@ -369,6 +394,9 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAU
     pes : PEs of the emulated machine.
     progress : show a tqdm bar.
     batch : cases per group (one footprint, one stack); default :func:`default_batch`.
+    jobs : worker processes running operations side by side (1: in this process). Each
+        operation draws from its own stream, so the cases and the report's counts do not
+        depend on ``jobs``; with more than one, the bar moves as operations finish.
 
     Returns
     -------
@@ -397,24 +425,29 @@ def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAU
     batch = default_batch(cases) if batch is None else batch
     if batch < 1:
         raise UserError(f"verify: --batch must be at least 1, not {batch}")
-    rng = np.random.default_rng(seed)
-    rows: list[dict] = []
-    repros: list[str] = []
+    if jobs < 1:
+        raise UserError(f"verify: --jobs must be at least 1, not {jobs}")
     bar = tqdm(total=cases * len(ops), disable=not progress, unit="case")
-    for op in ops:
-        t0, bad, done = time.perf_counter(), 0, 0
-        if op == EXECUTORS:
-            bad = check_executors(cases, int(rng.integers(2**31)), None, repros,
-                                  bar.update)["mismatches"]
-            done = cases
-        while done < cases:
-            n = min(batch, cases - done)
-            bad += (_batched_cases if op in BATCHED else _group_cases)(op, rng, n, pes, repros)
-            done += n
-            bar.update(n)
-        rows.append({"op": op, "cases": done, "mismatches": bad,
-                     "seconds": round(time.perf_counter() - t0, 2)})
+    results: dict[str, tuple[dict, list]] = {}
+    if jobs == 1 or len(ops) == 1:
+        for op in ops:
+            results[op] = _run_op(op, cases, seed, pes, batch, bar.update)
+    else:
+        import concurrent.futures as cf
+        import multiprocessing
+
+        # the executors row is the longest: start it first
+        order = sorted(ops, key=lambda o: o != EXECUTORS)
+        ctx = multiprocessing.get_context("spawn")
+        with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            futures = {pool.submit(_run_op_quiet, (op, cases, seed, pes, batch)): op
+                       for op in order}
+            for fut in cf.as_completed(futures):
+                results[futures[fut]] = fut.result()
+                bar.update(cases)
     bar.close()
+    rows = [results[op][0] for op in ops]
+    repros = [r for op in ops for r in results[op][1]][:10]
     return {"seed": seed, "pes": pes, "rows": rows, "reproducers": repros}
 
 

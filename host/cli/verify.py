@@ -40,8 +40,11 @@ def register(sub) -> None:
                         "compare (routed, equal, different, refused, not 2-D; default: the "
                         "differential check instead)")
     p.add_argument("--executors", action="store_true",
-                   help="not available: needs a program strategy usable without pytest "
-                        "(default: not run)")
+                   help="only the fast and the traced executor on random programs, the same "
+                        "as --ops executors (default: every operation, the executors too)")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="worker processes running operations side by side; each operation "
+                        "draws its own cases, so the counts do not depend on it (default 1)")
     p.set_defaults(func=handler)
 
 
@@ -51,8 +54,10 @@ def handler(args) -> int:
     from host.errors import UserError
 
     if args.executors:
-        raise UserError("verify --executors: tests/strategies.py has no program strategy "
-                        "usable without pytest yet")
+        if args.ops not in (None, [hv.EXECUTORS]):
+            raise UserError("verify: --executors and --ops name different operations; "
+                            "give one of them")
+        args.ops = [hv.EXECUTORS]
     if args.upstream:
         from host.morphology import upstream
 
@@ -69,7 +74,7 @@ def handler(args) -> int:
     if not args.json:
         print(f"verify: seed {seed}", file=sys.stderr, flush=True)
     report = hv.verify(cases=args.cases, seed=seed, ops=args.ops, pes=args.pes,
-                       progress=not args.json, batch=args.batch)
+                       progress=not args.json, batch=args.batch, jobs=args.jobs)
     if args.json:
         json.dump(report, sys.stdout, indent=1)
         print()
