@@ -379,7 +379,8 @@ def _run_op(op: str, cases: int, seed: int, pes: int, batch: int, update) -> tup
 
 def _run_op_quiet(args: tuple) -> tuple[dict, list]:
     """:func:`_run_op` in a worker process (no progress of its own)."""
-    return _run_op(*args, update=lambda n: None)
+    op, cases, seed, pes, batch = args
+    return _run_op(op, cases, seed, pes, batch, lambda n: None)
 
 
 def verify(cases: int = 300, seed: int | None = None, ops=None, pes: int = DEFAULT_PES,
