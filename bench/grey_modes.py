@@ -51,7 +51,8 @@ def main() -> int:
     ap.add_argument("--pes", type=int, default=512, help="PEs (default %(default)s)")
     ap.add_argument("--footprint", nargs="+", default=["square:5", "line5-offcentre"],
                     help="footprint specs (host.morphology.footprints), or line5-offcentre "
-                    "(a 1 x 5 line one column off centre)")
+                    "(a 1 x 5 line one column off centre) (default: square:5 "
+                    "line5-offcentre)")
     ap.add_argument("--modes", nargs="+", default=None, help="modes (default: all)")
     ap.add_argument("--seed", type=int, default=None, help="image seed (default: random)")
     args = ap.parse_args()
