@@ -17,11 +17,17 @@ from host.scenes import Model, Pose, fill_polygons, model_coverage
 
 @st.composite
 def star_polygons(draw):
-    """A simple (star-shaped) polygon of 3-12 vertices somewhere in a 64 x 64 image."""
+    """A simple (star-shaped) polygon of 3-12 vertices somewhere in a 64 x 64 image.
+
+    Vertex k lies at an angle in the first half of the k-th of n equal sectors around the
+    centre, so consecutive angles are less than pi apart: each edge stays in its own wedge
+    and no two edges cross. (Sorted uniform angles could leave a gap of more than pi, and
+    the polygon then crossed itself: a random seed found one whose area was not the
+    shoelace area.)"""
     n = draw(st.integers(3, 12))
     seed = draw(st.integers(0, 2**32 - 1))
     rng = np.random.default_rng(seed)
-    angles = np.sort(rng.uniform(0, 2 * np.pi, n))
+    angles = 2 * np.pi * (np.arange(n) + 0.5 * rng.random(n)) / n
     radii = rng.uniform(0.5, draw(st.floats(1.0, 25.0)), n)
     centre = rng.uniform(20, 44, 2)
     return centre + np.column_stack([radii * np.cos(angles), radii * np.sin(angles)])
@@ -37,6 +43,30 @@ def boundary_bound(poly, ss):
     crosses at most sqrt(2) l ss + 3 cells of side 1 / ss."""
     perimeter = float(np.linalg.norm(np.roll(poly, -1, axis=0) - poly, axis=1).sum())
     return (math.sqrt(2) * perimeter * ss + 3 * len(poly)) / ss**2
+
+
+def _crossing(a, b, c, d) -> bool:
+    def side(p, q, r):
+        return np.sign((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
+    return side(a, b, c) != side(a, b, d) and side(c, d, a) != side(c, d, b)
+
+
+@given(star_polygons())
+def test_the_star_polygons_are_simple(poly):
+    n = len(poly)
+    for i in range(n):
+        for j in range(i + 2, n):
+            if (i, j) != (0, n - 1):
+                assert not _crossing(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n])
+
+
+def test_the_crossing_check_finds_the_polygon_a_random_seed_drew():
+    """Regression: the self-crossing pentagon the old strategy drew (its rendered area was
+    7.5, its shoelace area 3.0)."""
+    poly = np.array([[31.32629272, 32.08572633], [25.93002724, 24.58493914],
+                     [27.90779415, 25.37284041], [30.11323747, 26.30900022],
+                     [27.83632584, 28.78337104]])
+    assert _crossing(poly[0], poly[1], poly[3], poly[4])
 
 
 @given(star_polygons(), st.sampled_from([1, 2, 4, 8]))
