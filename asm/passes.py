@@ -7,7 +7,6 @@ gives every label its address; pass 2 encodes every instruction (:mod:`asm.opera
 from __future__ import annotations
 
 import difflib
-import itertools
 import os
 import re
 import stat
@@ -24,7 +23,6 @@ from .errors import AsmError
 from .operands import _OperandEncoder
 from .parser import INT_MAX, INT_MIN, parse_lines
 from .source_text import (
-    _TOKEN,
     KIND_PHRASES,
     MAX_EXPANDED_LINES,
     MAX_EXPANSION_DEPTH,
@@ -41,6 +39,7 @@ from .source_text import (
     _Unknown,
     bundled_programs_folder,
     check_text,
+    count_tokens,
     decode_source,
     display_name,
     error_at,
@@ -177,11 +176,8 @@ class Assembler:
         if self.parsed_chars > MAX_PARSED_CHARS:
             raise over(f"the program is too large: more than {MAX_PARSED_CHARS} characters "
                        "to parse (the source, included files and macro and .rept expansions)")
-        left = MAX_TOKENS - self.tokens
         text = "\n".join(line.text for line in lines)
-        tokens = (m for m in _TOKEN.finditer(text) if not m.group().startswith(";"))
-        counted = sum(1 for _ in itertools.islice(tokens, left + 1))
-        self.tokens += counted + 1
+        self.tokens += count_tokens(text, MAX_TOKENS - self.tokens)
         if self.tokens > MAX_TOKENS:
             raise over(f"the program is too large: more than {MAX_TOKENS} tokens to parse "
                        "(the source, included files and macro and .rept expansions)")

@@ -8,9 +8,11 @@ source file.  :mod:`asm.assembler` re-exports all of it.
 
 from __future__ import annotations
 
+import itertools
 import os
 import re
 import stat
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from ais5000 import isa
@@ -77,6 +79,24 @@ __all_limits__ = ("MAX_SOURCE_BYTES", "MAX_INCLUDE_BYTES", "MAX_TOTAL_INCLUDE_BY
 
 #: What the parser counts as one token (a comment is none; a line end is one).
 _TOKEN = re.compile(r';[^\n]*|"[^"\n]*"|[A-Za-z0-9_.]+|<<|>>|[^ \t\f\r;]')
+
+
+def count_tokens(text: str, limit: int | None = None) -> int:
+    """The tokens the parser would count for ``text`` (as a whole source: its line ends
+    and one for its end included); with ``limit``, counting stops past it.
+
+    Generators that split long programs use it to stay within :data:`MAX_TOKENS`.
+
+    Examples
+    --------
+    >>> count_tokens("ld a, 0 ; load")
+    5
+    """
+    tokens: Iterator[re.Match[str]] = (m for m in _TOKEN.finditer(text)
+                                       if not m.group().startswith(";"))
+    if limit is not None:
+        tokens = itertools.islice(tokens, limit + 1)
+    return sum(1 for _ in tokens) + 1
 
 
 def register_name(name: str) -> tuple[str, int] | None:

@@ -88,6 +88,32 @@ def test_wider_sums_run_in_wider_planes():
     assert stats["bits"] == 10               # sums span -40 .. 555
 
 
+def test_a_long_program_with_the_modes_extension_is_split_within_the_token_limit():
+    # found by a fresh run's random seed: 16 wrapping translates of 17-bit sums came to
+    # 24,924 tokens, under the estimate's split but over the assembler's 25,000 once the
+    # reflect extension was put in front
+    image = np.array([[3]], np.uint16)
+    s = np.array([[4, -4, -3, 2], [-4, 3, 0, -3], [1, -3, 1, -3], [4, -4, 1, -3]], float)
+    kw = dict(footprint=np.ones((4, 4), bool), structure=s, origin=(-1, -2), mode="reflect")
+    out, stats = morphology.grey_erosion(image, pes=16, return_stats=True, **kw)
+    np.testing.assert_array_equal(out, ndi.grey_erosion(image, **kw))
+    assert stats["bits"] == 17
+
+
+def test_the_token_count_is_the_assemblers():
+    from asm import AsmError, assemble
+    from asm.source_text import MAX_TOKENS, count_tokens
+    line = "        ld   a, 0\n"               # 5 tokens: ld, a, the comma, 0, the line end
+    n = (MAX_TOKENS - count_tokens("        halt\n")) // 5
+    fits = line * n + "        halt\n"
+    assert MAX_TOKENS - 5 < count_tokens(fits) <= MAX_TOKENS
+    assemble(fits)
+    over = line * (n + 1) + "        halt\n"
+    assert count_tokens(over) > MAX_TOKENS
+    with pytest.raises(AsmError, match="tokens"):
+        assemble(over)
+
+
 @pytest.mark.parametrize("image, s, why", [
     (np.array([[2**31 - 2, 0]], np.int32), [[5, 0]], "range"),
     (np.array([[1e8, 3.0]], np.float32), [[1.0, 3.0]], "round"),

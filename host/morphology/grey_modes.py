@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from asm.source_text import count_tokens
 from host.errors import UserError
 from host.morphology.ndimage import PAD_MODES
 from host.morphology.source import Source
@@ -449,6 +450,27 @@ def _parts(width: int, pes: int, rx: int,
                         "columns would need columns from outside their strip (mode 'wrap', "
                         "or a reach too wide for the PEs); use more PEs")
     return [(0, width, 0, width, k)]
+
+
+def extension_tokens(h: int, w: int, ry: int, rx: int, mode: str, fill: int | None,
+                     bits: int, pes: int) -> int:
+    """The most assembler tokens the extension adds to the first program of any run of
+    :func:`run_extended` (a generator splitting a long program keeps that much room).
+
+    Examples
+    --------
+    >>> extension_tokens(2, 2, 0, 1, "wrap", None, 2, 8) > 0
+    True
+    """
+    width = w + 2 * rx
+    bare = Source("extension")
+    base = count_tokens(bare.text())
+    most = 0
+    for i0, i1, _c0, _c1, _k in _parts(width, pes, rx, plan(h, w, ry, rx, mode, fill,
+                                                           bits).cols):
+        ext = plan(h, w, ry, rx, mode, fill, bits, i0, i1)
+        most = max(most, count_tokens(ext.apply(bare).text()) - base)
+    return most
 
 
 def run_extended(sources: list[Source], image: np.ndarray, ry: int, rx: int, mode: str,

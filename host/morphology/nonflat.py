@@ -30,11 +30,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from asm.source_text import MAX_TOKENS, count_tokens
 from host.errors import UserError
-from host.morphology.grey_modes import run_extended
+from host.morphology.grey_modes import extension_tokens, run_extended
 from host.morphology.ndimage import PAD_MODES
-from host.morphology.nonflat_programs import Term, chunks, nonflat_program
+from host.morphology.nonflat_programs import TOKEN_MARGIN, Term, chunks, nonflat_program
 from host.morphology.nonflat_reference import c_cast, candidate, image_type, translates
+from host.morphology.source import Source
 
 #: the widest keys and sums the array computes (bits of the input and result planes;
 #: a 16-bit type whose sums wrap needs 17 and more)
@@ -206,15 +208,34 @@ def _dtype(bits: int) -> type:
     return np.uint8 if bits <= 8 else np.uint16 if bits <= 16 else np.uint32
 
 
+def _programs(p: Plan, op: str, ry: int, reserve: int) -> list[Source]:
+    """The plan's terms as programs that each assemble within the token limit (the first
+    with ``reserve`` tokens to spare for the extension): split as :func:`chunks`
+    estimates, then measured and split finer while one is too long."""
+    budget = MAX_TOKENS - TOKEN_MARGIN
+    size = len(chunks(p.terms, p.nk, p.bits)[0])
+    while True:
+        parts = [p.terms[i:i + size] for i in range(0, len(p.terms), size)]
+        sources = [nonflat_program(part, nk=p.nk, bits=p.bits, op=op, rows_reach=ry,
+                                   first=k == 0) for k, part in enumerate(parts)]
+        worst = max(count_tokens(s.text()) + (reserve if k == 0 else 0)
+                    for k, s in enumerate(sources))
+        if worst <= budget:
+            return sources
+        if size == 1:
+            raise UserError(f"one translate of the structure needs a program of {worst} "
+                            f"assembler tokens, more than the {budget} one run may have")
+        size = max(1, min(size - 1, size * budget // worst))
+
+
 def _run_chunks(p: Plan, op: str, key: np.ndarray, ry: int, rx: int, mode: str,
                 fill: int | None, pes: int) -> tuple[np.ndarray, dict]:
     """Run the plan's program on the keys (the first run extends the image by the mode,
     :mod:`host.morphology.grey_modes`; a program too long for one run is several, the
     extended image and the accumulator handed on); returns the accumulator's image part
     and the summed stats."""
-    parts = chunks(p.terms, p.nk, p.bits)
-    sources = [nonflat_program(part, nk=p.nk, bits=p.bits, op=op, rows_reach=ry,
-                               first=k == 0) for k, part in enumerate(parts)]
+    reserve = extension_tokens(key.shape[0], key.shape[1], ry, rx, mode, fill, p.nk, pes)
+    sources = _programs(p, op, ry, reserve)
     acc, total = run_extended(sources, key.astype(_dtype(p.nk)), ry, rx, mode, fill, p.nk,
                               pes, (_dtype(p.nk), _dtype(p.bits)))
     formula = [sum(s.cost[0] + 1 for s in sources) - 1, sum(s.cost[1] for s in sources)]

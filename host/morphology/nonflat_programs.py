@@ -25,8 +25,11 @@ from host.morphology.source import Source
 
 #: assembly tokens a term costs per bit, at most (a bound to split long programs)
 TOKENS_PER_BIT = 60
-#: the token budget of one program (the assembler takes 25 000)
+#: the token budget of one program's first estimate (the assembler takes 25 000; the
+#: programs made are measured and split finer where the estimate was short)
 TOKEN_BUDGET = 20_000
+#: tokens kept spare below the assembler's limit when programs are measured
+TOKEN_MARGIN = 64
 
 _NEIGHBOUR = {-1: "left", 1: "right"}
 
