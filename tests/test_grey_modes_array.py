@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import ndimage as ndi
 
@@ -21,7 +21,7 @@ from host.morphology.generator import grey_program
 from host.morphology.ndimage import PAD_MODES
 from host.morphology.source import Source
 from host.morphology.strips import run_once, run_session
-from tests.strategies_morphology import origins_for, scipy_structures
+from tests.strategies_morphology import hard_footprints, origins_for, scipy_structures
 
 MODES = sorted(PAD_MODES)
 
@@ -115,6 +115,41 @@ def test_flat_grey_equals_scipy_in_every_mode(name, data):
     want = getattr(ndi, name)(img, **kw)
     assert got.dtype == want.dtype
     np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("name", ["grey_erosion", "grey_dilation"])
+@settings(max_examples=10)
+@given(data=st.data())
+def test_flat_grey_by_footprints_up_to_15x15_equals_scipy(name, data):
+    # random footprints this large make programs past the assembler's token limit; they
+    # run as several programs over bands of the footprint's rows
+    pes = data.draw(st.sampled_from([8, 16]))
+    rows = data.draw(st.sampled_from([1, 2, 5]))
+    cols = data.draw(st.sampled_from([1, pes - 1, pes + 1]))
+    fp = data.draw(hard_footprints(15, odd=False))
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    img = rng.integers(0, 256, (rows, cols)).astype(np.uint8)
+    kw = dict(footprint=fp, origin=data.draw(origins_for(fp.shape)),
+              mode=data.draw(st.sampled_from(MODES)), cval=7)
+    np.testing.assert_array_equal(getattr(morphology, name)(img, pes=pes, **kw),
+                                  getattr(ndi, name)(img, **kw))
+
+
+@pytest.mark.parametrize("name, ref", [("grey_erosion", "grey_erosion"),
+                                       ("grey_erode", "grey_erosion"),
+                                       ("grey_dilate", "grey_dilation")])
+def test_a_footprint_too_long_for_one_program_runs_as_several(name, ref):
+    # found by a random 15x15 footprint: 'the program is too large: more than 25000
+    # tokens' (the flat grey program was one program whatever its length)
+    rng = np.random.default_rng(5)
+    fp = rng.random((15, 15)) < 0.5
+    img = rng.integers(0, 256, (9, 20)).astype(np.uint8)
+    kw = {} if name.endswith("e") else dict(mode="wrap")
+    out, stats = getattr(morphology, name)(img, footprint=fp, pes=16, return_stats=True, **kw)
+    np.testing.assert_array_equal(out, getattr(ndi, ref)(img, footprint=fp, **kw))
+    # several programs on each strip (wrap: on the one session of subsections)
+    parts = 1 if "subsections" in stats else stats["strips"]
+    assert stats["runs"] >= 2 * parts
 
 
 @pytest.mark.parametrize("name", ["grey_opening", "morphological_gradient", "black_tophat"])

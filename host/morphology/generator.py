@@ -35,6 +35,7 @@ from host.morphology.grey_programs import (  # noqa: F401
     grey_copy,
     grey_pair,
     grey_program,
+    grey_programs,
     grey_shift,
     grey_step,
     ignores_reflected_border,

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from asm.source_text import count_tokens  # noqa: F401 - the examples use it
+from host.errors import UserError
 from host.morphology.footprints import Footprint, row_runs
-from host.morphology.source import Source, truth_table
+from host.morphology.source import TOKEN_LIMIT, Source, truth_table, worst_tokens
 
 # --- grey (8-bit) erosion and dilation -------------------------------------------------
 #: lut: the carry of p + not q + c (after 8 bits from c = 1: p >= q)
@@ -158,7 +160,8 @@ def _grey_decomposed(src: Source, dec: list[list[str]], op: str, tmp: _Planes) -
             acc = dst
 
 
-def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
+def grey_program(fp: Footprint, op: str, *, border: bool = False,
+                 accumulate: bool = False) -> Source:
     """Grey erosion (op "min") or dilation (op "max") of the 8-bit plane SRC by the flat
     footprint fp, into DST.
 
@@ -175,7 +178,13 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     Decomposed footprints run their 3x3 steps (2 to 4 compare-and-select passes each);
     others run as runs of rows: H_w (op over 2w + 1 horizontal neighbours) by repeated
     horizontal steps, then one compare-and-select pass per run.
+
+    With ``accumulate`` (a footprint that is not decomposed, no ``border``) ``DST`` is an
+    input too and the result is op(DST, the erosion or dilation): one program of several
+    over parts of a footprint (:func:`grey_programs`).
     """
+    if accumulate and (border or fp.decomposition is not None):
+        raise ValueError("accumulate runs a union of translates without a border")
     src = Source(f"grey {'erosion' if op == 'min' else 'dilation'} by {fp.name}")
     # rows read at |dy| > 1 near the top and bottom fall outside the planes; these spare
     # rows keep the addresses inside memory (the host discards those rows' results)
@@ -221,9 +230,13 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
         terms.append((plane, dy, dx))
     src.plane("SPARE_ABOVE", bits=1)
     src.decls[-1] = ".plane SPARE_ABOVE, 16"
-    first, rest = terms[0], terms[1:]
     acc = "DST"
-    grey_copy(src, acc, first[0], first[1], first[2])
+    if accumulate:
+        src.decls.append(f".input {acc}")
+        rest = terms
+    else:
+        first, rest = terms[0], terms[1:]
+        grey_copy(src, acc, first[0], first[1], first[2])
     for plane, dy, dx in rest:
         grey_pair(src, acc, plane, dy, dx, acc, 0, op)
     if border:
@@ -231,3 +244,36 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False) -> Source:
     return src
 
 
+
+
+def grey_programs(fp: Footprint, op: str, *, reserve: int = 0) -> list[Source]:
+    """:func:`grey_program` of ``fp`` as one program, or, where that one would pass the
+    assembler's token limit (``reserve`` tokens kept for a prologue in front of the
+    first), as several over bands of the footprint's rows, every one after the first
+    taking the running minimum (maximum) ``DST`` in: the union of the bands is the
+    footprint, so the last one's ``DST`` is the whole result.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(3)
+    >>> fp = Footprint(rng.random((15, 15)) < 0.5)
+    >>> parts = grey_programs(fp, "min")
+    >>> len(parts) > 1, all(count_tokens(p.text()) <= TOKEN_LIMIT for p in parts)
+    (True, True)
+    """
+    whole = grey_program(fp, op)
+    worst = worst_tokens([whole], reserve)
+    if fp.decomposition is not None or worst <= TOKEN_LIMIT:
+        return [whole]
+    rows = [y for y in range(fp.array.shape[0]) if fp.array[y].any()]
+    for k in range(2, len(rows) + 1):
+        parts = []
+        for i, band in enumerate(np.array_split(np.array(rows), k)):
+            arr = np.zeros_like(fp.array)
+            arr[band] = fp.array[band]
+            parts.append(grey_program(Footprint(arr, fp.name), op, accumulate=i > 0))
+        worst = worst_tokens(parts, reserve)
+        if worst <= TOKEN_LIMIT:
+            return parts
+    raise UserError(f"a row of footprint {fp.name!r} needs a program of {worst} assembler "
+                    f"tokens, more than the {TOKEN_LIMIT} one run may have")

@@ -161,9 +161,10 @@ def _grey(op, input, size, footprint, structure, output, mode, cval, origin, pes
     img, values = _ranks(raw, cv)
     # cval's rank: its place among the image's distinct values (it is counted in them)
     fill = int(np.searchsorted(values, cv)) if cv is not None else None
-    src = morphgen.grey_program(cfp, op)
+    reserve = grey_modes.extension_tokens(img.shape[0], img.shape[1], ry, rx, mode, fill, 8, pes)
+    sources = morphgen.grey_programs(cfp, op, reserve=reserve)
     # the host lays the ranks out in a zero plane; the program fills the guard region
-    out, stats = grey_modes.run_extended([src], img, ry, rx, mode, fill, 8, pes)
+    out, stats = grey_modes.run_extended(sources, img, ry, rx, mode, fill, 8, pes)
     return _put(values[out], output), _stats(stats, t0, 1)
 
 

@@ -30,13 +30,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asm.source_text import MAX_TOKENS, count_tokens
 from host.errors import UserError
 from host.morphology.grey_modes import extension_tokens, run_extended
 from host.morphology.ndimage import PAD_MODES
-from host.morphology.nonflat_programs import TOKEN_MARGIN, Term, chunks, nonflat_program
+from host.morphology.nonflat_programs import Term, chunks, nonflat_program
 from host.morphology.nonflat_reference import c_cast, candidate, image_type, translates
-from host.morphology.source import Source
+from host.morphology.source import TOKEN_LIMIT, Source, worst_tokens
 
 #: the widest keys and sums the array computes (bits of the input and result planes;
 #: a 16-bit type whose sums wrap needs 17 and more)
@@ -212,20 +211,18 @@ def _programs(p: Plan, op: str, ry: int, reserve: int) -> list[Source]:
     """The plan's terms as programs that each assemble within the token limit (the first
     with ``reserve`` tokens to spare for the extension): split as :func:`chunks`
     estimates, then measured and split finer while one is too long."""
-    budget = MAX_TOKENS - TOKEN_MARGIN
     size = len(chunks(p.terms, p.nk, p.bits)[0])
     while True:
         parts = [p.terms[i:i + size] for i in range(0, len(p.terms), size)]
         sources = [nonflat_program(part, nk=p.nk, bits=p.bits, op=op, rows_reach=ry,
                                    first=k == 0) for k, part in enumerate(parts)]
-        worst = max(count_tokens(s.text()) + (reserve if k == 0 else 0)
-                    for k, s in enumerate(sources))
-        if worst <= budget:
+        worst = worst_tokens(sources, reserve)
+        if worst <= TOKEN_LIMIT:
             return sources
         if size == 1:
             raise UserError(f"one translate of the structure needs a program of {worst} "
-                            f"assembler tokens, more than the {budget} one run may have")
-        size = max(1, min(size - 1, size * budget // worst))
+                            f"assembler tokens, more than the {TOKEN_LIMIT} one run may have")
+        size = max(1, min(size - 1, size * TOKEN_LIMIT // worst))
 
 
 def _run_chunks(p: Plan, op: str, key: np.ndarray, ry: int, rx: int, mode: str,

@@ -28,8 +28,6 @@ TOKENS_PER_BIT = 60
 #: the token budget of one program's first estimate (the assembler takes 25 000; the
 #: programs made are measured and split finer where the estimate was short)
 TOKEN_BUDGET = 20_000
-#: tokens kept spare below the assembler's limit when programs are measured
-TOKEN_MARGIN = 64
 
 _NEIGHBOUR = {-1: "left", 1: "right"}
 

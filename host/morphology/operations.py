@@ -444,14 +444,18 @@ def _grey(op: str, image, footprint, pes, return_stats):
                                     valid=False)
         stats["cycles_formula"] = tuple(src.cost)
         return _finish(out, stats, return_stats, t0)
-    from host.morphology.grey_modes import run_extended  # it builds on this module
+    from host.morphology.grey_modes import extension_tokens, run_extended  # it builds on this
 
     ry, rx = fp.radius
     # scipy.ndimage's default mode 'reflect' (d c b a | a b c d | d c b a): the program
-    # fills the guard rows and columns itself before the minimum or maximum
-    src = morphgen.grey_program(fp, op)
-    out, stats = run_extended([src], image, ry, rx, "reflect", None, 8, pes)
-    stats["cycles_formula"] = tuple(src.cost)
+    # fills the guard rows and columns itself before the minimum or maximum (a footprint
+    # whose program would be too long runs as several, over bands of its rows)
+    h, w = image.shape
+    sources = morphgen.grey_programs(
+        fp, op, reserve=extension_tokens(h, w, ry, rx, "reflect", None, 8, pes))
+    out, stats = run_extended(sources, image, ry, rx, "reflect", None, 8, pes)
+    stats["cycles_formula"] = (sum(s.cost[0] + 1 for s in sources) - 1,
+                               sum(s.cost[1] for s in sources))
     return _finish(np.ascontiguousarray(out), stats, return_stats, t0)
 
 

@@ -18,10 +18,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from asm.source_text import MAX_TOKENS, count_tokens
+
 TT_AND3 = 0x80
 TT_OR3 = 0xFE
 #: lut truth table of ``s1 ? s2 : s3``
 TT_MUX = 0xCA
+
+
+#: the most assembler tokens a generated program may have: the assembler's limit less a
+#: small margin (generators that split long programs measure against it)
+TOKEN_LIMIT = MAX_TOKENS - 64
+
+
+def worst_tokens(sources: list[Source], reserve: int = 0) -> int:
+    """The most tokens of any of ``sources``' texts, the first counted with ``reserve``
+    more (room for a prologue put in front of it, :mod:`host.morphology.grey_modes`)."""
+    return max(count_tokens(s.text()) + (reserve if k == 0 else 0)
+               for k, s in enumerate(sources))
 
 
 def truth_table(fn) -> int:
