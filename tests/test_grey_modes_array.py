@@ -21,6 +21,7 @@ from host.morphology.generator import grey_program
 from host.morphology.ndimage import PAD_MODES
 from host.morphology.source import Source
 from host.morphology.strips import run_once, run_session
+from tests.scipy_grey_reference import scipy_grey
 from tests.strategies_morphology import hard_footprints, origins_for, scipy_structures
 
 MODES = sorted(PAD_MODES)
@@ -132,7 +133,24 @@ def test_flat_grey_by_footprints_up_to_15x15_equals_scipy(name, data):
     kw = dict(footprint=fp, origin=data.draw(origins_for(fp.shape)),
               mode=data.draw(st.sampled_from(MODES)), cval=7)
     np.testing.assert_array_equal(getattr(morphology, name)(img, pes=pes, **kw),
-                                  getattr(ndi, name)(img, **kw))
+                                  scipy_grey(name, img, **kw))
+
+
+@pytest.mark.parametrize("name", ["grey_erosion", "grey_dilation"])
+@pytest.mark.parametrize("rows, height, dy", [(2, 17, -8), (2, 31, -12), (3, 31, -12),
+                                              (3, 25, -12)])
+def test_the_reflect_rule_far_outside_a_short_image(name, rows, height, dy):
+    # SciPy itself reads outside its input here (a footprint's reach at least four times
+    # the image's side, offsets a multiple of twice the side: tests/scipy_grey_reference.py);
+    # the array gives the reflect rule's value, which SciPy gives on the padded image
+    img = np.arange(10, 10 * rows + 10, 10, dtype=np.uint8).reshape(rows, 1)
+    fp = np.zeros((height, 1), bool)
+    fp[height // 2 + dy, 0] = True
+    got = getattr(morphology, name)(img, footprint=fp, pes=8)
+    pad = np.pad(img, ((height // 2, height // 2), (0, 0)), mode="symmetric")
+    want = getattr(ndi, name)(pad, footprint=fp)[height // 2:height // 2 + rows]
+    np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(got, scipy_grey(name, img, footprint=fp))
 
 
 @pytest.mark.parametrize("name, ref", [("grey_erosion", "grey_erosion"),
@@ -143,9 +161,9 @@ def test_a_footprint_too_long_for_one_program_runs_as_several(name, ref):
     # tokens' (the flat grey program was one program whatever its length)
     rng = np.random.default_rng(5)
     fp = rng.random((15, 15)) < 0.5
-    img = rng.integers(0, 256, (9, 20)).astype(np.uint8)
+    img = rng.integers(0, 256, (5, 10)).astype(np.uint8)
     kw = {} if name.endswith("e") else dict(mode="wrap")
-    out, stats = getattr(morphology, name)(img, footprint=fp, pes=16, return_stats=True, **kw)
+    out, stats = getattr(morphology, name)(img, footprint=fp, pes=32, return_stats=True, **kw)
     np.testing.assert_array_equal(out, getattr(ndi, ref)(img, footprint=fp, **kw))
     # several programs on each strip (wrap: on the one session of subsections)
     parts = 1 if "subsections" in stats else stats["strips"]
