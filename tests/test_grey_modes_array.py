@@ -295,3 +295,15 @@ def test_a_non_flat_program_in_several_runs_hands_the_extended_image_on(mode, pe
     parts = 1 if "subsections" in st_ else st_["strips"]
     # more than one program run in each strip (or the session): the chunks
     assert st_["runs"] % parts == 0 and st_["runs"] // parts > 1
+
+
+@pytest.mark.parametrize("name", ["grey_erosion", "grey_erode"])
+def test_a_footprint_reaching_more_rows_than_the_spare_ones(name):
+    # found with a random 63 x 63 footprint: 'address -1 out of range' (the programs kept
+    # 16 spare rows below the planes, whatever the footprint's reach)
+    rng = np.random.default_rng(2)
+    fp = np.zeros((41, 1), bool)
+    fp[0, 0] = fp[40, 0] = True
+    img = rng.integers(0, 256, (50, 3)).astype(np.uint8)
+    got = getattr(morphology, name)(img, footprint=fp, pes=8)
+    np.testing.assert_array_equal(got, ndi.grey_erosion(img, footprint=fp))

@@ -130,3 +130,31 @@ def test_distance_transform_cdt_equals_scipy(data):
     metric = data.draw(st.sampled_from(["chessboard", "taxicab", "cityblock", "manhattan"]))
     np.testing.assert_array_equal(morphology.distance_transform_cdt(img, metric, pes=4 * pes),
                                   ndi.distance_transform_cdt(img, metric))
+
+
+def test_a_structure_too_large_for_one_program_runs_as_several_per_step():
+    # found with a random 63 x 63 structure: 'the program is too large: more than 25000
+    # tokens' (one step was one program whatever the number of offsets)
+    from host.morphology.binary_programs import offsets_programs
+    rng = np.random.default_rng(8)
+    s = rng.random((51, 51)) < 0.5
+    img = rng.random((3, 5)) < 0.5
+    mask = rng.random((3, 5)) < 0.6
+    assert len(offsets_programs("or", offsets(s, (0, 0), "or"), masked=True)) > 1
+    got = morphology.binary_dilation(img, structure=s, mask=mask, iterations=2, pes=64)
+    np.testing.assert_array_equal(got, ndi.binary_dilation(img, structure=s, mask=mask,
+                                                           iterations=2, brute_force=True))
+    miss = (rng.random((51, 51)) < 0.02) & ~s
+    got = morphology.binary_hit_or_miss(img, s, miss, pes=64)
+    np.testing.assert_array_equal(got, ndi.binary_hit_or_miss(img, s, miss))
+
+
+@pytest.mark.parametrize("name, ref", [("erode", "binary_erosion"), ("closing", "binary_closing"),
+                                       ("hit_or_miss", "binary_hit_or_miss")])
+def test_the_skimage_style_names_take_a_structure_too_large_for_one_program(name, ref):
+    rng = np.random.default_rng(8)
+    s = rng.random((51, 51)) < 0.5
+    img = rng.random((3, 5)) < 0.5
+    args = (s, (rng.random((51, 51)) < 0.02) & ~s) if name == "hit_or_miss" else (s,)
+    np.testing.assert_array_equal(getattr(morphology, name)(img, *args, pes=64),
+                                  getattr(ndi, ref)(img, *args))

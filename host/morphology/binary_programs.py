@@ -3,8 +3,21 @@ distance transforms (the generators behind :mod:`host.morphology.operations`).""
 
 from __future__ import annotations
 
+import numpy as np
+
+from asm.source_text import count_tokens  # noqa: F401 - the examples use it
+from host.errors import UserError
 from host.morphology.footprints import Footprint
-from host.morphology.source import TT_AND3, TT_MUX, TT_OR3, Source, at, copy_pass
+from host.morphology.source import (
+    TOKEN_LIMIT,
+    TT_AND3,
+    TT_MUX,
+    TT_OR3,
+    Source,
+    at,
+    copy_pass,
+    worst_tokens,
+)
 
 
 # --- binary 3x3 steps -------------------------------------------------------------------
@@ -436,14 +449,16 @@ def distance_program(steps: list[str], bits: int) -> Source:
 
 
 def offsets_program(op: str, offsets: tuple, border: int = 0, *, masked: bool = False,
-                    miss: tuple | None = None) -> Source:
+                    miss: tuple | None = None, acc: bool = False) -> Source:
     """One step of SciPy's binary morphology on the array: DST = op ("and" erosion, "or"
     dilation) over the offsets d of SRC(p + d), the image extended by ``border``.
 
     With ``masked`` the one-plane input MASK selects the pixels that change: DST = MASK ?
     result : SRC (one more pass, 4 cycles a row). With ``miss`` (offsets, op "and") it is
     SciPy's hit-or-miss: DST = the erosion by the offsets (border 0) and not the OR over
-    the miss offsets (the outside counts as clear).
+    the miss offsets (the outside counts as clear). With ``acc`` the one-plane input ACC
+    (op over other offsets, from an earlier program) joins the result before the mask or
+    the miss: one step by many offsets as several programs (:func:`offsets_programs`).
 
     Examples
     --------
@@ -457,8 +472,14 @@ def offsets_program(op: str, offsets: tuple, border: int = 0, *, masked: bool = 
     src.input("SRC")
     src.output("DST")
     valid_columns(src)
-    target = src.plane("T") if (masked or miss) else "DST"
+    target = src.plane("T") if (masked or miss or acc) else "DST"
     stage(src, "SRC", target, op, offsets, None, border, "X")
+    if acc:
+        src.input("ACC")
+        joined = src.plane("T2") if (masked or miss) else "DST"
+        enable(src, "valid")
+        combine_pass(src, [(target, False), ("ACC", False)], joined, op)
+        target = joined
     if miss:
         grown = src.plane("MISS")
         stage(src, "SRC", grown, "or", miss, None, 0, "M")
@@ -470,3 +491,38 @@ def offsets_program(op: str, offsets: tuple, border: int = 0, *, masked: bool = 
         src.row_loop([[f"ld   b, {at(target)}", f"ld   c, {at('SRC')}",
                        f"lut  a, {TT_MUX:#04x}, {at('MASK')}, b, c", f"st   {at('DST')}, a"]])
     return src
+
+
+def offsets_programs(op: str, offsets: tuple, border: int = 0, *, masked: bool = False,
+                     miss: tuple | None = None) -> list[Source]:
+    """:func:`offsets_program` as one program, or, where that would pass the assembler's
+    token limit, as several over groups of the offsets: each after the first takes the
+    one before's ``DST`` as ``ACC`` (op is associative), the mask and the miss only in
+    the last.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(1)
+    >>> offs = tuple((int(y), int(x)) for y, x in np.argwhere(rng.random((63, 63)) < 0.5) - 31)
+    >>> parts = offsets_programs("or", offs)
+    >>> len(parts) > 1, all(count_tokens(p.text()) <= TOKEN_LIMIT for p in parts)
+    (True, True)
+    """
+    whole = offsets_program(op, offsets, border, masked=masked, miss=miss)
+    worst = worst_tokens([whole])
+    k = 1
+    while worst > TOKEN_LIMIT:
+        k = max(k + 1, -(-k * worst // TOKEN_LIMIT))
+        if k > len(offsets):
+            raise UserError(f"a structure of {len(offsets)} offsets needs programs of more "
+                            f"than {TOKEN_LIMIT} assembler tokens even one offset a program")
+        groups = [tuple((int(a), int(b)) for a, b in g)
+                  for g in np.array_split(np.array(offsets), k)]
+        parts = [offsets_program(op, g, border,
+                                 masked=masked and i == k - 1,
+                                 miss=miss if i == k - 1 else None, acc=i > 0)
+                 for i, g in enumerate(groups)]
+        worst = worst_tokens(parts)
+        if worst <= TOKEN_LIMIT:
+            return parts
+    return [whole]

@@ -160,6 +160,42 @@ def _grey_decomposed(src: Source, dec: list[list[str]], op: str, tmp: _Planes) -
             acc = dst
 
 
+def _run_terms(src: Source, fp: Footprint, op: str, tmp: _Planes,
+               border: bool) -> list[tuple[str, int, int]]:
+    """The footprint's runs of rows as terms (plane, dy, dx), |dx| <= 1: H_w planes (op
+    over 2w + 1 horizontal neighbours) by repeated horizontal steps, shifted where a run
+    is off centre."""
+    runs = row_runs(fp)
+    wmax = max(w for _, w, _ in runs)
+    # with a neutral border, planes read more than one row away get neutral margins
+    margin = fp.radius[0] if border and fp.radius[0] > 1 else 0
+    level = {0: "SRC"}
+    if margin:
+        level[0] = tmp.new(margin)
+        grey_copy(src, level[0], "SRC")
+    for w in range(1, wmax + 1):
+        level[w] = tmp.new(margin)
+        grey_step(src, "hline3", level[w - 1], level[w], op, tmp)
+    terms = []
+    shifted: dict[tuple[int, int], str] = {}
+    for dy, w, m in runs:
+        plane, dx = level[w], m
+        if abs(m) > 1:
+            sign = 1 if m > 0 else -1
+            key = (w, m - sign)
+            if key not in shifted:
+                cur = level[w]
+                for k in range(1, abs(m)):
+                    k_key = (w, sign * k)
+                    if k_key not in shifted:
+                        shifted[k_key] = tmp.new(margin)
+                        grey_shift(src, shifted[k_key], cur, sign)
+                    cur = shifted[k_key]
+            plane, dx = shifted[key], sign
+        terms.append((plane, dy, dx))
+    return terms
+
+
 def grey_program(fp: Footprint, op: str, *, border: bool = False,
                  accumulate: bool = False) -> Source:
     """Grey erosion (op "min") or dilation (op "max") of the 8-bit plane SRC by the flat
@@ -187,8 +223,10 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False,
         raise ValueError("accumulate runs a union of translates without a border")
     src = Source(f"grey {'erosion' if op == 'min' else 'dilation'} by {fp.name}")
     # rows read at |dy| > 1 near the top and bottom fall outside the planes; these spare
-    # rows keep the addresses inside memory (the host discards those rows' results)
-    src.decls.append(".plane SPARE_BELOW, 16")
+    # rows (as many as the footprint reaches, 16 at least) keep the addresses inside
+    # memory (the host discards those rows' results)
+    spare = max(16, fp.radius[0] + 2)
+    src.decls.append(f".plane SPARE_BELOW, {spare}")
     src.input("SRC", bits=8)
     src.output("DST", bits=8)
     tmp = _Planes(src, "G")
@@ -199,37 +237,9 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False,
         if border:
             _neutral_border(src, op)
         return src
-    runs = row_runs(fp)
-    wmax = max(w for _, w, _ in runs)
-    # with a neutral border, planes read more than one row away get neutral margins
-    margin = fp.radius[0] if border and fp.radius[0] > 1 else 0
-    level = {0: "SRC"}
-    if margin:
-        level[0] = tmp.new(margin)
-        grey_copy(src, level[0], "SRC")
-    for w in range(1, wmax + 1):
-        level[w] = tmp.new(margin)
-        grey_step(src, "hline3", level[w - 1], level[w], op, tmp)
-    # terms as (plane, dy, dx) with |dx| <= 1, shifting planes where a run is off centre
-    terms = []
-    shifted: dict[tuple[int, int], str] = {}
-    for dy, w, m in runs:
-        plane, dx = level[w], m
-        if abs(m) > 1:
-            sign = 1 if m > 0 else -1
-            key = (w, m - sign)
-            if key not in shifted:
-                cur = level[w]
-                for k in range(1, abs(m)):
-                    k_key = (w, sign * k)
-                    if k_key not in shifted:
-                        shifted[k_key] = tmp.new(margin)
-                        grey_shift(src, shifted[k_key], cur, sign)
-                    cur = shifted[k_key]
-            plane, dx = shifted[key], sign
-        terms.append((plane, dy, dx))
+    terms = _run_terms(src, fp, op, tmp, border)
     src.plane("SPARE_ABOVE", bits=1)
-    src.decls[-1] = ".plane SPARE_ABOVE, 16"
+    src.decls[-1] = f".plane SPARE_ABOVE, {spare}"
     acc = "DST"
     if accumulate:
         src.decls.append(f".input {acc}")
@@ -249,9 +259,10 @@ def grey_program(fp: Footprint, op: str, *, border: bool = False,
 def grey_programs(fp: Footprint, op: str, *, reserve: int = 0) -> list[Source]:
     """:func:`grey_program` of ``fp`` as one program, or, where that one would pass the
     assembler's token limit (``reserve`` tokens kept for a prologue in front of the
-    first), as several over bands of the footprint's rows, every one after the first
-    taking the running minimum (maximum) ``DST`` in: the union of the bands is the
-    footprint, so the last one's ``DST`` is the whole result.
+    first), as several over groups of the footprint's pixels (consecutive in raster
+    order: bands of rows, a long row cut in pieces), every one after the first taking the
+    running minimum (maximum) ``DST`` in: the union of the groups is the footprint, so
+    the last one's ``DST`` is the whole result.
 
     Examples
     --------
@@ -265,15 +276,17 @@ def grey_programs(fp: Footprint, op: str, *, reserve: int = 0) -> list[Source]:
     worst = worst_tokens([whole], reserve)
     if fp.decomposition is not None or worst <= TOKEN_LIMIT:
         return [whole]
-    rows = [y for y in range(fp.array.shape[0]) if fp.array[y].any()]
-    for k in range(2, len(rows) + 1):
+    pixels = np.argwhere(fp.array)
+    k = 1
+    while worst > TOKEN_LIMIT:
+        k = max(k + 1, -(-k * worst // TOKEN_LIMIT))
+        if k > len(pixels):
+            raise UserError(f"footprint {fp.name!r} needs programs of more than "
+                            f"{TOKEN_LIMIT} assembler tokens even one pixel a program")
         parts = []
-        for i, band in enumerate(np.array_split(np.array(rows), k)):
+        for i, group in enumerate(np.array_split(pixels, k)):
             arr = np.zeros_like(fp.array)
-            arr[band] = fp.array[band]
+            arr[group[:, 0], group[:, 1]] = True
             parts.append(grey_program(Footprint(arr, fp.name), op, accumulate=i > 0))
         worst = worst_tokens(parts, reserve)
-        if worst <= TOKEN_LIMIT:
-            return parts
-    raise UserError(f"a row of footprint {fp.name!r} needs a program of {worst} assembler "
-                    f"tokens, more than the {TOKEN_LIMIT} one run may have")
+    return parts

@@ -30,7 +30,7 @@ import numpy as np
 
 from host.errors import UserError
 from host.morphology import stacks_ops
-from host.morphology.binary_programs import offsets_program
+from host.morphology.binary_programs import offsets_programs
 from host.morphology.footprints import MAX_SIZE
 from host.morphology.operations import DEFAULT_PES, _merge, _pes, _run_strips
 from host.morphology.stacks import nd_stack
@@ -109,8 +109,27 @@ def offsets(struct: np.ndarray, origin: tuple[int, int], op: str) -> tuple:
 
 
 @functools.lru_cache(maxsize=256)
-def _program(op: str, offs: tuple, border: int, masked: bool, miss: tuple | None) -> str:
-    return offsets_program(op, offs, border, masked=masked, miss=miss).text()
+def _programs(op: str, offs: tuple, border: int, masked: bool,
+              miss: tuple | None) -> tuple[str, ...]:
+    """The step's programs: one, or several where one would be too long for the
+    assembler (each after the first takes the one before's result as ACC)."""
+    return tuple(s.text() for s in offsets_programs(op, offs, border, masked=masked,
+                                                     miss=miss))
+
+
+def _run_step(programs: tuple[str, ...], inputs: dict, pes: int,
+              reach: int) -> tuple[np.ndarray, dict]:
+    """One step: the programs in turn on the strips; (DST, summed stats)."""
+    total, out = None, None
+    for k, src in enumerate(programs):
+        ins = dict(inputs) if out is None else dict(inputs, ACC=out)
+        if k < len(programs) - 1:
+            ins.pop("MASK", None)
+        (out,), stats = _run_strips(src, ins, ["DST"], pes, reach)
+        total = _merge(total, stats)
+        total["strips"] = stats["strips"]
+    assert total is not None and out is not None
+    return out, total
 
 
 def _stats(total, t0: float, iterations: int) -> dict:
@@ -150,7 +169,7 @@ def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, p
         msk = _input2d(mask, "mask") != 0
         if msk.shape != img.shape:
             raise UserError(f"mask: shape {msk.shape} differs from the input's {img.shape}")
-    src = _program(op, offs, int(bool(border_value)), msk is not None, None)
+    src = _programs(op, offs, int(bool(border_value)), msk is not None, None)
     reach = max(abs(dx) for _, dx in offs)
     inputs = {"SRC": img} if msk is None else {"SRC": img, "MASK": msk}
     total, count = None, 0
@@ -160,7 +179,7 @@ def _binary_iterate(op, image, struct, iterations, mask, border_value, origin, p
     # loops forever); it may settle after more steps than the image has pixels
     seen: set[bytes] = set()
     while limit is None or count < limit:
-        (out,), stats = _run_strips(src, inputs, ["DST"], pes, reach)
+        out, stats = _run_step(src, inputs, pes, reach)
         total = _merge(total, stats)
         total["strips"] = stats["strips"]
         count += 1
@@ -359,8 +378,8 @@ def binary_hit_or_miss(input, structure1=None, structure2=None, output=None, ori
     miss = offsets(s2, o2, "and") or None
     if not hit:
         raise UserError("structure1: the structure has no set element")
-    src = _program("and", hit, 0, False, miss)
+    src = _programs("and", hit, 0, False, miss)
     reach = max(abs(dx) for _, dx in hit + (miss or ()))
-    (out,), stats = _run_strips(src, {"SRC": img}, ["DST"], pes, reach)
+    out, stats = _run_step(src, {"SRC": img}, pes, reach)
     out = _put(out, output)
     return (out, _stats(_merge(None, stats), t0, 1)) if return_stats else out

@@ -54,6 +54,7 @@ from host.errors import UserError
 from host.morphology import generator as morphgen
 from host.morphology import stacks_ops
 from host.morphology.footprints import STEPS, Footprint, as_footprint
+from host.morphology.source import TOKEN_LIMIT, worst_tokens
 from host.morphology.stacks import is_stack as _is_stack
 from host.morphology.strips import SUM_STATS as _SUM_STATS
 from host.morphology.strips import (
@@ -165,12 +166,31 @@ def _binary(operation: str, image, footprint, pes, return_stats, miss=None):
         stats["cycles_formula"] = None
         return _finish(out, stats, return_stats, t0)
     src = morphgen.binary_program(operation, fp, mfp)
+    if worst_tokens([src]) > TOKEN_LIMIT:
+        # too many translates for one program: the SciPy-named function of the same
+        # result runs each step as several programs
+        out, stats = _binary_in_parts(operation, image, fp, mfp, pes)
+        return _finish(out, stats, return_stats, t0)
     reach = fp.radius[1] * (2 if operation in ("opening", "closing") else 1)
     if mfp is not None:
         reach = max(reach, mfp.radius[1])
     (out,), stats = _run_strips(src.text(), {"SRC": image}, ["DST"], pes, reach)
     stats["cycles_formula"] = tuple(src.cost)
     return _finish(out, stats, return_stats, t0)
+
+
+def _binary_in_parts(operation: str, image: np.ndarray, fp: Footprint, mfp: Footprint | None,
+                     pes: int) -> tuple[np.ndarray, dict]:
+    """``operation`` by the SciPy-named function that gives the same result (centred odd
+    footprints, border 0), whose steps run as several programs where one is too long."""
+    from host.morphology import ndimage as nd  # it builds on this module
+
+    if operation == "hit_or_miss":
+        miss = np.zeros_like(fp.array) if mfp is None else mfp.array
+        return nd.binary_hit_or_miss(image, fp.array, miss, pes=pes, return_stats=True)
+    fn = {"erode": nd.binary_erosion, "dilate": nd.binary_dilation,
+          "opening": nd.binary_opening, "closing": nd.binary_closing}[operation]
+    return fn(image, fp.array, pes=pes, return_stats=True)
 
 
 def erode(image, footprint="square:3", *, pes: int = DEFAULT_PES, return_stats: bool = False):
