@@ -44,6 +44,12 @@
 .param MODE, 0           ; 0: meetings; 1: count only (a pass of the multi-pass run)
                          ; MODE 1 probes midpoints sorted by step (tables PT, PMY, PMX)
 .param TBITS, 1          ; MODE 1: bits of a step number
+.param PACKED, 0         ; 1: IMAGES images side by side (host.pebble_pond.packing): plane k
+                         ; holds source k of every image, each image in its own columns with
+                         ; a zero gap column between images; the pair table has one row per
+                         ; plane pair and one column per image; SRCY holds each plane's lowest
+                         ; source row, SRCY2 its highest
+.param IMAGES, 1         ; PACKED: images in the run
 
 .equ STRIDE, ROWS + 1    ; planes share one zero guard row
 .plane WAVES, NSRC * STRIDE - 1
@@ -56,6 +62,12 @@
 .plane PT, PROWS * TBITS * MODE + 1 - MODE
 .plane FROZEN, SROWS     ; 1 bit per source: its wave is no longer needed, skip its dilation
 .plane PAT, PATROWS      ; METRIC 4: the element of each step of the period
+.rept PACKED             ; planes of a packed run only (none otherwise)
+.plane SRCY2, SROWS * MYBITS ; each plane's highest source row
+.plane MASKS, IMAGES     ; row j: 1 in the columns of image j
+.plane MASKALL, 1        ; 1 in the columns of every image, 0 in the gaps (stores of dilations)
+.endr
+.equ PAIRCOLS, COLS + PACKED * (IMAGES - COLS) ; entries in a row of the pair tables
 
 ; DST <- the NB-bit number of table TABLE (row stride PR) at table row r10, in the column
 ; whose one-hot row D holds (ld d, [r11] first): and, gor, bnf (+ addi) = 3-4 cycles a bit
@@ -74,6 +86,15 @@ skip:
 .macro NEXT_ENTRY
         addi r11, r11, 1
         blt  r11, ONEHOT + COLS, same_row
+        li   r11, ONEHOT
+        addi r10, r10, 1
+same_row:
+.endm
+
+; advance r10 / r11 to the next entry of a pair table (PAIRCOLS entries a row)
+.macro NEXT_PAIR
+        addi r11, r11, 1
+        blt  r11, ONEHOT + PAIRCOLS, same_row
         li   r11, ONEHOT
         addi r10, r10, 1
 same_row:
@@ -232,11 +253,17 @@ look_cross:
         or   a, a, [r3 + 1]
 look_test:
         and  a, a, b
+.rept PACKED
+        and  a, a, [MASKS - ONEHOT + r11] ; only the columns of this entry's image
+.endr
         gor
         bnf  pair_next
         call meet
 pair_next:
-        NEXT_ENTRY
+        NEXT_PAIR
+.rept PACKED
+        bne  r11, ONEHOT, pair      ; the same two planes in the next image
+.endr
         addi r6, r6, STRIDE
         blt  r6, WAVES_END, pair
         addi r5, r5, STRIDE
@@ -288,17 +315,26 @@ dilate_all:
         li   r2, WAVES              ; (dilate keeps r2; r5 and r6 are left alone)
         li   r10, 0
         li   r11, ONEHOT
+.rept PACKED
+        ld   e, [MASKALL]           ; no store reaches a gap column: waves stay in their image
+.endr
 dilate_next:
         ld   d, [r11]
         and  a, d, [FROZEN + r10]
         gor
         bf   dilate_skip            ; the host froze this wave
         READBITS r1, SRCY, MYBITS, SROWS
+.rept PACKED
+        READBITS r4, SRCY2, MYBITS, SROWS ; the plane's highest source row
+.endr
         call dilate
 dilate_skip:
         NEXT_ENTRY
         addi r2, r2, STRIDE
         blt  r2, WAVES_END, dilate_next
+.rept PACKED
+        ld   e, 1
+.endr
         ret
 
 ; dilate the wave of a source at row r1 whose plane starts at r2, rows y-t .. y+t only
@@ -306,7 +342,13 @@ dilate_skip:
 dilate: sub  r3, r1, r12            ; lo = y - t, at least 0
         bge  r3, 0, lo_ok
         li   r3, 0
-lo_ok:  add  r4, r1, r12            ; hi = y + t, at most ROWS - 1
+lo_ok:
+.rept 1 - PACKED
+        add  r4, r1, r12            ; hi = y + t, at most ROWS - 1
+.endr
+.rept PACKED
+        add  r4, r4, r12            ; packed: hi = highest y + t
+.endr
         blt  r4, ROWS, hi_ok
         li   r4, ROWS - 1
 hi_ok:  add  r1, r2, r3             ; r1: address of row lo
