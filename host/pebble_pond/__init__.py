@@ -7,7 +7,8 @@ Conventions: ``docs/pebble_pond.md``.
 - :func:`reference_messages` computes the messages straight from the definitions;
 - :func:`encode` / :func:`decode` give the 1989 report's 42-bit message strings, or any
   :class:`MessageFormat`;
-- :func:`run` computes them on the emulated AIS-5000;
+- :func:`run` computes them on the emulated AIS-5000; :func:`run_many` many images of one
+  shape at once, packed side by side across the PEs (:mod:`host.pebble_pond.packing`);
 - the products: :func:`gabriel_graph`, :func:`higher_order_voronoi` (VT(k)),
   :func:`covariance_histogram`, :func:`collinear_sets`, :func:`coconvex_sets`,
   :func:`crossing_clusters`, :func:`triggers`.
@@ -16,6 +17,7 @@ Conventions: ``docs/pebble_pond.md``.
 from host.pebble_pond.array import PondResult, max_sources, memory_needed, program_for, run
 from host.pebble_pond.encoding import FIELDS, MESSAGE_BITS, decode, encode, field_range
 from host.pebble_pond.formats import REPORT_FORMAT, MessageFormat
+from host.pebble_pond.packing import run_many
 from host.pebble_pond.products import (
                         CocircularityEvent,
                         cocircularity_events,
@@ -86,6 +88,7 @@ __all__ = [
                         "program_for",
                         "reference_messages",
                         "run",
+                        "run_many",
                         "schedule",
                         "tau",
                         "theta_degrees",
