@@ -439,22 +439,40 @@ def messages_for_images(classes: ImageClasses, *, source: str = "auto",
     ----------
     classes : ImageClasses
     source : {"reference", "array", "auto"}
-        See :func:`image_messages`.
+        See :func:`image_messages`.  On the array every image is run by one call of
+        :func:`host.pebble_pond.run_many`: the images packed side by side across the PEs,
+        as many per machine run as fit (the messages are those of one run per image).
     metric : str
     progress : callable(done, total), optional
+        Called after every image (reference) or every packed machine run (array).
 
     Returns
     -------
     list of list of str
+
+    Raises
+    ------
+    UserError
+        For no images, or what :func:`image_messages` / ``run_many`` refuse.
 
     Examples
     --------
     >>> msgs = messages_for_images(vertical_horizontal(1, seed=0), source="reference")
     >>> [len(m[0]) for m in msgs]
     [42, 42]
+    >>> messages_for_images(vertical_horizontal(1, seed=0), source="array") == msgs
+    True
     """
     if len(classes) == 0:
         raise UserError("no images")
+    if resolve_source(source) == "array":
+        from host import pebble_pond
+
+        results = pebble_pond.run_many(classes.points, classes.shape, metric=metric,
+                                       horizon=classes.horizon, progress=progress)
+        h = classes.horizon
+        return [[pebble_pond.encode(m, int(c)) for m in r.messages if h is None or m.t <= h]
+                for r, c in zip(results, classes.labels)]
     out = []
     for k, (p, c) in enumerate(zip(classes.points, classes.labels)):
         out.append(image_messages(p, classes.shape, int(c), source=source, metric=metric,
