@@ -50,6 +50,11 @@
                          ; plane pair and one column per image; SRCY holds each plane's lowest
                          ; source row, SRCY2 its highest
 .param IMAGES, 1         ; PACKED: images in the run
+.param SIMD, 0           ; PACKED: 1 = test a pair of planes in every image at once: images
+                         ; start on 8-PE group boundaries, no two in a group; ACTIVE row p
+                         ; holds 1 in the columns of the images whose pair p is left, PMYX
+                         ; row p in each group the byte my of its image's pair p (ldx reads
+                         ; each image's row my); ROWS <= 256
 
 .equ STRIDE, ROWS + 1    ; planes share one zero guard row
 .plane WAVES, NSRC * STRIDE - 1
@@ -66,6 +71,10 @@
 .plane SRCY2, SROWS * MYBITS ; each plane's highest source row
 .plane MASKS, IMAGES     ; row j: 1 in the columns of image j
 .plane MASKALL, 1        ; 1 in the columns of every image, 0 in the gaps (stores of dilations)
+.endr
+.rept SIMD
+.plane PMYX, PROWS       ; SIMD: row p: in every group the row my of its image's pair p
+.plane SCRATCH, 1        ; SIMD: the images whose pair met in this test
 .endr
 .equ PAIRCOLS, COLS + PACKED * (IMAGES - COLS) ; entries in a row of the pair tables
 
@@ -216,7 +225,11 @@ kind_read:
         ret
 
 ; --- the pair tests of step t ---------------------------------------------------------
-detect: li   r5, WAVES
+detect:
+.rept SIMD
+        b    detect_simd
+.endr
+        li   r5, WAVES
         li   r6, WAVES + STRIDE
         li   r0, CROSS
         beq  r0, 0, detect_go
@@ -225,7 +238,16 @@ detect_go:
         li   r10, 0
         li   r11, ONEHOT
         bge  r6, WAVES_END, detect_done
-pair:   ld   d, [r11]               ; D: the one-hot row of this pair's table column
+pair:
+.rept PACKED
+        ld   a, [ACTIVE + r10]      ; a new pair of planes: has any image this pair left?
+        gor
+        bf   pair_entry
+        addi r10, r10, 1            ; no: the next pair of planes
+        b    pair_planes_next
+.endr
+pair_entry:
+        ld   d, [r11]               ; D: the one-hot row of this pair's table column
         and  a, d, [ACTIVE + r10]
         gor
         bnf  pair_next              ; met already
@@ -262,8 +284,9 @@ look_test:
 pair_next:
         NEXT_PAIR
 .rept PACKED
-        bne  r11, ONEHOT, pair      ; the same two planes in the next image
+        bne  r11, ONEHOT, pair_entry ; the same two planes in the next image
 .endr
+pair_planes_next:
         addi r6, r6, STRIDE
         blt  r6, WAVES_END, pair
         addi r5, r5, STRIDE
@@ -279,8 +302,15 @@ detect_done:
         ret
 
 ; --- a meeting: clear the pair's ACTIVE bit, count the waves at the midpoint, report -----
-meet:   ld   a, [ACTIVE + r10]
+meet:
+.rept 1 - SIMD
+        ld   a, [ACTIVE + r10]
         andn a, a, [r11]
+.endr
+.rept SIMD
+        ld   a, [ACTIVE + r10]      ; SIMD: the image's columns of the plane pair's row
+        andn a, a, [MASKS - ONEHOT + r11]
+.endr
         st   [ACTIVE + r10], a
         addi r13, r13, -1
         li   r0, NOCOUNT
@@ -309,6 +339,81 @@ not_i:  and  a, c, [r3]             ; nor j
         addi r9, r9, -1
 not_j:  sync                        ; the host reads r5, r6, r12, r9
         ret
+
+; --- SIMD (packed): the pair tests of a pair of planes in every image at once ----------
+detect_simd:                        ; (a label outside .rept: the label of its first word)
+.rept SIMD
+        li   r5, WAVES
+        li   r6, WAVES + STRIDE
+        li   r10, 0                 ; r10: the pair of planes (a row of ACTIVE, PMYX, PMY, PMX)
+        bge  r6, WAVES_END, simd_done
+simd_pair:
+        ld   a, [ACTIVE + r10]      ; any image with this pair still to meet?
+        gor
+        bnf  simd_next
+        ld   c, [PMYX + r10]        ; C: in every group, its image's row my
+        beq  r14, 0, simd_cross
+        ldx  a, [-1 + r5 + c]       ; square: rows my-1, my, my+1, then left and right
+        ldx  d, [0 + r5 + c]
+        or   a, a, d
+        ldx  d, [1 + r5 + c]
+        or   a, a, d
+        lut  b, 0xfe, left, a, right
+        ldx  a, [-1 + r6 + c]
+        ldx  d, [0 + r6 + c]
+        or   a, a, d
+        ldx  d, [1 + r6 + c]
+        or   a, a, d
+        lut  a, 0xfe, left, a, right
+        b    simd_test
+simd_cross:
+        ldx  a, [0 + r5 + c]        ; cross: row my with left and right, then rows my-1, my+1
+        lut  a, 0xfe, left, a, right
+        ldx  d, [-1 + r5 + c]
+        or   a, a, d
+        ldx  d, [1 + r5 + c]
+        or   b, a, d
+        ldx  a, [0 + r6 + c]
+        lut  a, 0xfe, left, a, right
+        ldx  d, [-1 + r6 + c]
+        or   a, a, d
+        ldx  d, [1 + r6 + c]
+        or   a, a, d
+simd_test:
+        and  a, a, b
+        and  a, a, [ACTIVE + r10]   ; the images still to meet, not the gaps
+        gor
+        bnf  simd_next
+        call simd_meets
+simd_next:
+        addi r10, r10, 1
+        addi r6, r6, STRIDE
+        blt  r6, WAVES_END, simd_pair
+        addi r5, r5, STRIDE
+        addi r6, r5, STRIDE
+        blt  r6, WAVES_END, simd_pair
+simd_done:
+        ret
+
+; A holds the columns where the pair met: a meeting for every image among them
+simd_meets:
+        st   [SCRATCH], a
+        li   r11, ONEHOT            ; r11 - ONEHOT: the image
+simd_image:
+        ld   a, [SCRATCH]
+        and  a, a, [MASKS - ONEHOT + r11]
+        gor
+        bnf  simd_image_next
+        ld   d, [r11]               ; D: the one-hot row of the image's table column
+        READBITS r8, PMY, MYBITS, PROWS
+        add  r2, r5, r8
+        add  r3, r6, r8
+        call meet
+simd_image_next:
+        addi r11, r11, 1
+        blt  r11, ONEHOT + IMAGES, simd_image
+        ret
+.endr
 
 ; --- dilate every wave by the element of step t ----------------------------------------
 dilate_all:

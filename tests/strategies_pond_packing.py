@@ -52,6 +52,6 @@ def image_batches(draw, max_rows: int = 14, max_cols: int = 14, max_images: int 
     images = draw(st.integers(1, max_images))
     sets = [draw(image_points((rows, cols), max_points)) for _ in range(images)]
     k = draw(st.integers(1, images + 1))
-    width = pack_width(k, cols) + draw(st.integers(-2, 2))
+    width = pack_width(k, (rows, cols)) + draw(st.integers(-2, 2))
     pes = max(8, -(-max(width, cols) // 8) * 8)
     return sets, (rows, cols), pes

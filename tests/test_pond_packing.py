@@ -11,7 +11,9 @@ from host.classifiers.point_classes import messages_for_images, triangles
 from host.errors import UserError
 from host.pebble_pond import max_sources, reference_messages, run, run_many
 from host.pebble_pond.packing import (
+    SIMD_MAX_ROWS,
     _run_pack,
+    is_simd,
     pack_memory_needed,
     pack_width,
     packed_program,
@@ -58,7 +60,7 @@ def test_every_schedule_the_array_runs_packs_exactly(seed):
         pts = {(0, int(ys[0])), (cols - 1, int(ys[1]))}
         pts |= {(int(rng.integers(cols)), int(rng.integers(rows))) for _ in range(3)}
         sets.append(np.array(sorted(pts), dtype=np.int64))
-    pes = -(-pack_width(5, cols) // 8) * 8
+    pes = -(-pack_width(5, shape) // 8) * 8
     for metric in ARRAY_METRICS:
         results = run_many(sets, shape, metric=metric, pes=pes)
         assert results[0].stats["images_in_pack"] == 5
@@ -75,11 +77,27 @@ def test_waves_do_not_cross_into_the_neighbour_image():
     b = [(0, 0), (0, 8), (1, 4)]
     lone_right, lone_left = [(0, 4)], [(5, 4)]
     sets = [a, b, lone_right, lone_left]
-    results = run_many(sets, shape, pes=-(-pack_width(4, 6) // 8) * 8)
+    results = run_many(sets, shape, pes=-(-pack_width(4, shape) // 8) * 8)
     assert results[0].stats["images_in_pack"] == 4
     for pts, r in zip(sets, results):
         assert r.messages == run(pts, shape, pes=8).messages
     assert results[2].messages == [] and results[3].messages == []
+
+
+@settings(max_examples=4)
+@given(st.integers(0, 2**32 - 1), array_metrics())
+def test_images_taller_than_the_simd_limit_pack_with_one_pair_test_per_image(seed, metric):
+    rng = np.random.default_rng(seed)
+    shape = (SIMD_MAX_ROWS + int(rng.integers(1, 6)), int(rng.integers(1, 7)))
+    assert not is_simd(shape)
+    sets = []
+    for _ in range(3):
+        flat = rng.choice(shape[0] * shape[1], size=int(rng.integers(0, 5)), replace=False)
+        sets.append(np.stack([flat % shape[1], flat // shape[1]], axis=1))
+    results = run_many(sets, shape, metric=metric, pes=64)
+    assert results[0].stats["images_in_pack"] == 3 and not results[0].stats["simd"]
+    for pts, r in zip(sets, results):
+        assert r.messages == reference_messages(pts, shape, metric=metric)
 
 
 def test_a_binary_image_stack_gives_the_same_messages_as_its_point_lists():
@@ -98,11 +116,11 @@ def test_packs_hold_every_image_once_and_fit_the_pes_and_the_memory(batch):
     packs = plan_packs(counts, shape, pes=pes)
     assert sorted(j for p in packs for j in p) == list(range(len(sets)))
     for p in packs:
-        assert pack_width(len(p), shape[1]) <= pes
+        assert pack_width(len(p), shape) <= pes
         assert pack_memory_needed(max(counts[j] for j in p), shape, len(p)) <= 32768
     # greedy: the next image (largest first) did not fit the pack before it
     for p in packs[:-1]:
-        assert pack_width(len(p) + 1, shape[1]) > pes or pack_memory_needed(
+        assert pack_width(len(p) + 1, shape) > pes or pack_memory_needed(
             counts[p[0]], shape, len(p) + 1) > 32768
 
 
@@ -113,16 +131,17 @@ def test_the_memory_formula_is_the_assembled_programs(nsrc, rows, cols, k, metri
     assert pack_memory_needed(nsrc, (rows, cols), k, metric=metric) == prog.mem_required
 
 
-def test_fifteen_64x64_images_fill_1024_pes_in_one_pack():
+def test_fourteen_64x64_images_fill_1024_pes_in_one_pack():
     rng = np.random.default_rng()
     sets = [np.stack([rng.choice(64, 4, replace=False), rng.choice(64, 4, replace=False)], 1)
             for _ in range(16)]
     results = run_many(sets, (64, 64), pes=1024)
     packs = {r.stats["pack"] for r in results}
-    assert len(packs) == 2 and sorted(r.stats["images_in_pack"] for r in results)[-1] == 15
-    full = next(r for r in results if r.stats["images_in_pack"] == 15).stats
-    assert full["pes_used"] == 15 * 64 and full["pes_idle"] == 1024 - 960
-    assert full["pes_gap"] == 14
+    # 64 columns and a gap, in whole 8-PE groups: 72 PEs a slot, 14 slots
+    assert len(packs) == 2 and sorted(r.stats["images_in_pack"] for r in results)[-1] == 14
+    full = next(r for r in results if r.stats["images_in_pack"] == 14).stats
+    assert full["pes_used"] == 14 * 64 and full["pes_idle"] == 1024 - 14 * 64
+    assert full["pes_gap"] == 13 * 8 and full["simd"]
 
 
 @pytest.mark.parametrize("k", [2, 3, 7])
@@ -131,7 +150,7 @@ def test_a_pack_without_pairs_costs_the_one_hot_rows_of_its_width(k):
     shape = (5, 9)
     sets = [[(j % 9, j % 5)] if j % 2 else [] for j in range(k)]
     r = run_many(sets, shape, pes=128)[0]
-    assert r.stats["images_in_pack"] == k and r.stats["cycles"] == 14 + 4 * pack_width(k, 9)
+    assert r.stats["images_in_pack"] == k and r.stats["cycles"] == 14 + 4 * pack_width(k, shape)
 
 
 @settings(max_examples=5)
@@ -139,7 +158,7 @@ def test_a_pack_without_pairs_costs_the_one_hot_rows_of_its_width(k):
 def test_the_cycle_count_is_the_traced_executors(batch):
     sets, shape, _ = batch
     xys = [as_points(s, shape)[0] for s in sets]
-    pes = -(-pack_width(len(xys), shape[1]) // 8) * 8
+    pes = -(-pack_width(len(xys), shape) // 8) * 8
     fast = _run_pack(xys, shape, "octagonal", None, pes, 32768, None, "fast")
     traced = _run_pack(xys, shape, "octagonal", None, pes, 32768, None, "traced")
     assert fast[0].stats["cycles"] == traced[0].stats["cycles"]
@@ -151,7 +170,7 @@ def test_cycles_do_not_depend_on_the_machine_width_and_totals_count_packs_once()
     rng = np.random.default_rng()
     sets = [np.stack([rng.choice(12, 5, replace=False), rng.choice(10, 5, replace=False)], 1)
             for _ in range(4)]
-    a = run_many(sets, (10, 12), pes=56)
+    a = run_many(sets, (10, 12), pes=64)
     b = run_many(sets, (10, 12), pes=256)
     assert {r.stats["pack"] for r in a} == {0}
     assert a[0].stats["cycles"] == b[0].stats["cycles"]
@@ -178,7 +197,7 @@ def test_progress_is_called_once_per_pack_with_the_images_done():
     calls = []
     sets = [[(0, 0), (3, 3)]] * 5
     run_many(sets, (4, 4), pes=16, progress=lambda d, t: calls.append((d, t)))
-    assert calls == [(3, 5), (5, 5)]    # 3 images of 4 columns (+ 2 gaps) in 16 PEs
+    assert calls == [(2, 5), (4, 5), (5, 5)]    # slots of 8 PEs: 2 images in 16 PEs
 
 
 # --- bad input ----------------------------------------------------------------------------
@@ -234,7 +253,7 @@ def test_messages_for_images_on_the_array_equal_the_reference(seed, n):
                                 progress=lambda d, t: calls.append((d, t)))
     assert array == messages_for_images(classes, source="reference")
     assert calls[-1] == (len(classes), len(classes))
-    assert len(calls) == -(-len(classes) // 15)   # 64x64 images: 15 per run on 1024 PEs
+    assert len(calls) == -(-len(classes) // 14)   # 64x64 images: 14 per run on 1024 PEs
 
 
 @given(st.data())

@@ -1,20 +1,27 @@
 """Pebble_Pond on many small images in one array run: images packed side by side.
 
 A 64x64 image on 1024 PEs leaves 94 % of the PEs idle.  :func:`run_many` lays k images
-of the same shape side by side across the PEs (image s of a pack in columns
-``s * (cols + 1)`` .. ``s * (cols + 1) + cols - 1``, one zero *gap* column between two
-images) and runs ``programs/pebble_pond.asm`` with ``PACKED=1`` once per pack:
+of the same shape side by side across the PEs (image s of a pack from PE
+``s * slot_stride(shape)`` on, at least one zero *gap* column after each image) and runs
+``programs/pebble_pond.asm`` with ``PACKED=1`` once per pack:
 
 - wave plane k holds source k (line-scan order) of *every* image of the pack, so one
-  dilation grows the k-th wave of all the images at once;
+  dilation grows the k-th wave of all the images at once (its band of rows spans the
+  plane's lowest and highest source, tables ``SRCY`` and ``SRCY2``);
 - during the dilations the enable register E holds the images' columns (``MASKALL``), so no
   store reaches a gap column: a wave never leaves its image, and it is clipped at the image
   border exactly as the unpacked run clips it at PE 0 (the clipped iterated dilation is the
   ball cut to the image, docs/pebble_pond.md), so every t is the unpacked run's;
-- the pair tables have one row per pair of planes and one column per image, ``ACTIVE``
-  holding only the pairs an image has; the lookahead test ANDs the two dilated rows with
-  the image's column mask (row s of ``MASKS``) before the global OR, so a pair test sees
-  its own image only;
+- images at most :data:`SIMD_MAX_ROWS` rows tall (``SIMD=1``) start on 8-PE group
+  boundaries, and one pair test serves a pair of planes in every image: ``ldx`` reads in
+  each group the row my of its own image's pair (table ``PMYX``: one byte per group), the
+  two one-row lookahead dilations are ANDed with the ``ACTIVE`` row of the pair (1 in the
+  columns of the images whose pair is still to meet, 0 in the gaps) and a ``gor`` asks
+  whether any image's pair met; only then does the program look at the images one by one
+  (row s of ``MASKS``: image s's columns);
+- taller images (``SIMD=0``) keep one pair test per image: the pair tables have one row per
+  pair of planes and one column per image, and the lookahead test ANDs the two dilated rows
+  with the image's column mask before the global OR;
 - the waves count at a meeting probes pixel (mx, my) of every plane: mx lies in the
   pair's image, whose columns hold only that image's waves.
 
@@ -48,17 +55,38 @@ from host.pebble_pond.array import (
 )
 from host.pebble_pond.reference import arrival_order, as_points
 
-#: Zero columns between two packed images.
-GAP = 1
+#: The tallest image whose pair tests run in every image at once (SIMD: ``ldx`` adds a
+#: byte, the row my, to the plane's address).
+SIMD_MAX_ROWS = 256
 
 
-def pack_width(k: int, cols: int) -> int:
-    """PEs spanned by ``k`` images ``cols`` wide side by side (with the gap columns).
+def is_simd(shape) -> bool:
+    """True when images of ``shape`` pack with the pair tests of all images at once.
 
-    >>> pack_width(15, 64)
-    974
+    >>> is_simd((64, 64)), is_simd((300, 8))
+    (True, False)
     """
-    return k * cols + (k - 1) * GAP
+    return int(shape[0]) <= SIMD_MAX_ROWS
+
+
+def slot_stride(shape) -> int:
+    """PEs from one packed image's first column to the next's: the width and at least one
+    zero gap column, rounded up to whole 8-PE groups when :func:`is_simd`.
+
+    >>> slot_stride((64, 64)), slot_stride((64, 63)), slot_stride((300, 64))
+    (72, 64, 65)
+    """
+    cols = int(shape[1])
+    return -(-(cols + 1) // 8) * 8 if is_simd(shape) else cols + 1
+
+
+def pack_width(k: int, shape) -> int:
+    """PEs spanned by ``k`` images of ``shape`` side by side (the gaps included).
+
+    >>> pack_width(14, (64, 64)), pack_width(16, (64, 63))
+    (1000, 1023)
+    """
+    return (k - 1) * slot_stride(shape) + int(shape[1])
 
 
 def pack_memory_needed(nsrc: int, shape, k: int, *, metric: str = "octagonal") -> int:
@@ -82,16 +110,16 @@ def pack_memory_needed(nsrc: int, shape, k: int, *, metric: str = "octagonal") -
     Examples
     --------
     >>> pack_memory_needed(5, (16, 16), 5)
-    329
+    372
     """
-    rows, cols = shape
-    w = pack_width(k, cols)
+    rows = shape[0]
+    w = pack_width(k, shape)
     n = max(int(nsrc), 1)
     p = max(1, n * (n - 1) // 2)
     s = -(-n // w)
     my, mx = _bits(rows - 1), _bits(w - 1)
     planes = [n * (rows + 1) - 1, w, p, p * my, p * mx, s * my, 1, s,
-              _pattern_rows(metric, w), s * my, k, 1]
+              _pattern_rows(metric, w), s * my, k, 1] + ([p, 1] if is_simd(shape) else [])
     return sum(planes) + 2 * len(planes)
 
 
@@ -115,18 +143,18 @@ def packed_program(nsrc: int, shape, k: int, *, metric: str = "octagonal",
     Examples
     --------
     >>> prog = packed_program(5, (16, 16), 5)
-    >>> prog.params["PACKED"], prog.params["COLS"], prog.mem_required
-    (1, 84, 329)
+    >>> prog.params["PACKED"], prog.params["SIMD"], prog.params["COLS"], prog.mem_required
+    (1, 1, 112, 372)
     """
-    rows, cols = shape
-    w = pack_width(k, cols)
+    rows = shape[0]
+    w = pack_width(k, shape)
     n = max(int(nsrc), 1)
     npairs = n * (n - 1) // 2
     p = {"ROWS": rows, "COLS": w, "NSRC": n, "NPAIRS": npairs, "MYBITS": _bits(rows - 1),
          "MXBITS": _bits(w - 1), "PROWS": max(1, npairs), "SROWS": -(-n // w),
          "CROSS": 0, "NOCOUNT": 0, "METRIC": METRIC_CODES[metric],
          "HORIZON": -1 if horizon is None else int(horizon), "STEPSYNC": 0, "RUNOUT": 0,
-         "PACKED": 1, "IMAGES": int(k)}
+         "PACKED": 1, "IMAGES": int(k), "SIMD": int(is_simd(shape))}
     if p["METRIC"] == 4:
         from host.pebble_pond.schedules import PATTERNS
 
@@ -155,17 +183,16 @@ def plan_packs(counts: Sequence[int], shape, *, pes: int = 1024, mem_bits: int =
 
     Examples
     --------
-    >>> plan_packs([2, 5, 0, 3], (16, 16), pes=50)
+    >>> plan_packs([2, 5, 0, 3], (16, 16), pes=64)
     [[1, 3, 0], [2]]
     """
-    cols = shape[1]
     order = sorted(range(len(counts)), key=lambda j: (-int(counts[j]), j))
     packs: list[list[int]] = []
     for j in order:
         if packs:
             cur = packs[-1]
             k = len(cur) + 1
-            if pack_width(k, cols) <= pes and pack_memory_needed(
+            if pack_width(k, shape) <= pes and pack_memory_needed(
                     counts[cur[0]], shape, k, metric=metric) <= mem_bits:
                 cur.append(j)
                 continue
@@ -287,8 +314,9 @@ def _pack_stats(k: int, shape, pes: int, number: int, packs: int, slot: int,
                 sources: int) -> dict:
     cols = shape[1]
     return {"pack": number, "packs": packs, "images_in_pack": k, "slot": slot,
-            "column": slot * (cols + GAP), "pes_used": k * cols, "pes_gap": k - 1,
-            "pes_idle": pes - k * cols, "sources": sources}
+            "column": slot * slot_stride(shape), "pes_used": k * cols,
+            "pes_gap": pack_width(k, shape) - k * cols, "pes_idle": pes - k * cols,
+            "sources": sources, "simd": is_simd(shape) and k > 1}
 
 
 def _run_pack(xys: list[np.ndarray], shape, metric: str, horizon, pes: int, mem_bits: int,
@@ -338,9 +366,9 @@ class _PackedPass(_Pass):
         except ValueError as exc:
             raise UserError(str(exc)) from None
         self.machine = m
-        offs = [s * (cols + GAP) for s in range(k)]
+        offs = [s * slot_stride(self.shape) for s in range(k)]
         ii, jj = np.triu_indices(nsrc, k=1)
-        act, pmy, pmx = (np.zeros((max(1, len(ii)), w), np.int64) for _ in range(3))
+        act, pmy, pmx, pmyx = (np.zeros((max(1, len(ii)), w), np.int64) for _ in range(4))
         lo = np.full(nsrc, rows, np.int64)
         hi = np.zeros(nsrc, np.int64)
         masks = np.zeros((k, w), bool)
@@ -353,11 +381,14 @@ class _PackedPass(_Pass):
                 lo[src], hi[src] = min(lo[src], y), max(hi[src], y)
             mine = jj < n
             act[:len(ii)][mine, s] = 1
+            pmyx[:len(ii)][mine, s] = (xy[ii[mine], 1] + xy[jj[mine], 1]) // 2
             pmy[:len(ii)][mine, s] = (xy[ii[mine], 1] + xy[jj[mine], 1]) // 2
             pmx[:len(ii)][mine, s] = off + (xy[ii[mine], 0] + xy[jj[mine], 0]) // 2
         for (src, y), row in sorted(pixels.items()):  # one I/O cycle per row written
             m.write_plane(waves0 + src * self.stride + y, row)
         self._tables(m, prog, act, pmy, pmx, lo, hi, masks)
+        if prog.params["SIMD"]:
+            self._simd_tables(m, prog, act, pmyx, masks)
         m.set_register(13, int(act.sum()))
         events: list[list[tuple]] = [[] for _ in range(k)]
         onehot = prog.planes["ONEHOT"].address
@@ -372,10 +403,30 @@ class _PackedPass(_Pass):
         self._finish()
         return events
 
+    def _simd_tables(self, m, prog, act, pmyx, masks) -> None:
+        """ACTIVE row p: the columns of the images with pair p; PMYX row p: in every
+        8-PE group of image s the byte my of its pair p (bit b in the group's PE b)."""
+        k, w = masks.shape
+        w = -(-w // 8) * 8              # whole groups (the machine's PEs are)
+        pr = prog.params["PROWS"]
+        rows_act = np.zeros((pr, w), bool)
+        rows_my = np.zeros((pr, w), bool)
+        for s in range(k):
+            cols = np.nonzero(masks[s])[0]
+            group = np.arange(cols[0], -(-(cols[-1] + 1) // 8) * 8)
+            rows_act[:, cols] = act[:pr, s:s + 1] > 0      # not the gaps
+            bit = group % 8
+            rows_my[:, group] = ((pmyx[:pr, s:s + 1] >> bit[None, :]) & 1) > 0
+        m.write_plane(prog.planes["ACTIVE"].address, rows_act)
+        m.write_plane(prog.planes["PMYX"].address, rows_my)
+
     def _tables(self, m, prog, act, pmy, pmx, lo, hi, masks) -> None:
         w = prog.params["COLS"]
         pr, my, mx = prog.params["PROWS"], prog.params["MYBITS"], prog.params["MXBITS"]
-        for name, grid, bits in (("ACTIVE", act, 1), ("PMY", pmy, my), ("PMX", pmx, mx)):
+        tables = [("PMY", pmy, my), ("PMX", pmx, mx)]
+        if not prog.params["SIMD"]:
+            tables.append(("ACTIVE", act, 1))
+        for name, grid, bits in tables:
             for b in range(bits):
                 m.write_plane(prog.planes[name].address + b * pr, ((grid >> b) & 1) > 0)
         if prog.params["METRIC"] == 4:
