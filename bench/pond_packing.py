@@ -10,8 +10,10 @@ Prints markdown tables (for docs/benchmarks_pond.md):
    messages agree (and equal the brute-force reference);
 2. ``messages_for_images`` on ``host.point_classes.triangles(PER_CLASS, seed=...)``: the
    array path (one ``run_many`` call) against one ``image_messages`` array run per image.
-The seed is drawn at run time unless given, and printed.  Each case runs warm (the numba
-executor compiled and the programs assembled by a first run).  Progress goes to stderr.
+The seed is drawn at run time unless given, and printed.  The numba executor is compiled by
+a small run first; wall times are printed "cold" (the first call: the programs of the packs,
+or of the single runs, assembled inside the timing) and "warm" (the same call again, the
+programs cached).  Cycles do not vary.  Progress goes to stderr.
 """
 
 from __future__ import annotations
@@ -44,15 +46,17 @@ def random_sets(k: int, n: int, size: int, seed: int) -> list[np.ndarray]:
 def compare(k: int, n: int, size: int, pes: int, metric: str, seed: int) -> dict:
     shape = (size, size)
     sets = random_sets(k, n, size, seed)
-    run_many(sets[:2], shape, metric=metric, pes=pes)      # warm: compile, assemble
-    run(sets[0], shape, metric=metric, pes=pes)
-    t0 = time.perf_counter()
-    packed = run_many(sets, shape, metric=metric, pes=pes)
-    wall_p = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    alone = [run(s, shape, metric=metric, pes=pes)
-             for s in tqdm(sets, desc=f"{k} images one by one", file=sys.stderr, leave=False)]
-    wall_a = time.perf_counter() - t0
+    run_many(random_sets(2, n, size, seed - 1), shape, metric=metric, pes=pes)  # numba
+    walls = {}
+    for key in ("cold", "warm"):     # cold: the pack's program assembled in the timing
+        t0 = time.perf_counter()
+        packed = run_many(sets, shape, metric=metric, pes=pes)
+        walls["p_" + key] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        alone = [run(s, shape, metric=metric, pes=pes)
+                 for s in tqdm(sets, desc=f"{k} images one by one ({key})", file=sys.stderr,
+                               leave=False)]
+        walls["a_" + key] = time.perf_counter() - t0
     tot = stats_total(packed)
     seen = {r.stats["pack"]: r.stats for r in packed}
     equal = all(p.messages == a.messages for p, a in zip(packed, alone))
@@ -63,24 +67,24 @@ def compare(k: int, n: int, size: int, pes: int, metric: str, seed: int) -> dict
             "idle": "/".join(f"{s['pes_idle'] / pes:.0%}" for s in seen.values()),
             "cyc_p": tot["cycles"], "cyc_a": sum(a.stats["cycles"] for a in alone),
             "io_p": tot["io_cycles"], "io_a": sum(a.stats["io_cycles"] for a in alone),
-            "wall_p": wall_p, "wall_a": wall_a, "equal": equal and ref}
+            **walls, "equal": equal and ref}
 
 
 def classes_compare(per_class: int, metric: str, seed: int) -> dict:
     classes = triangles(per_class, seed=seed)
-    messages_for_images(classes.subset([0, 1]), source="array", metric=metric)   # warm
-    t0 = time.perf_counter()
-    packed = messages_for_images(classes, source="array", metric=metric)
-    wall_p = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    alone = [image_messages(p, classes.shape, int(c), source="array", metric=metric,
-                            horizon=classes.horizon)
-             for p, c in tqdm(list(zip(classes.points, classes.labels)), file=sys.stderr,
-                              desc="image_messages one by one", leave=False)]
-    wall_a = time.perf_counter() - t0
+    walls = {}
+    for key in ("cold", "warm"):
+        t0 = time.perf_counter()
+        packed = messages_for_images(classes, source="array", metric=metric)
+        walls["p_" + key] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        alone = [image_messages(p, classes.shape, int(c), source="array", metric=metric,
+                                horizon=classes.horizon)
+                 for p, c in tqdm(list(zip(classes.points, classes.labels)), file=sys.stderr,
+                                  desc=f"image_messages one by one ({key})", leave=False)]
+        walls["a_" + key] = time.perf_counter() - t0
     ref = messages_for_images(classes, source="reference", metric=metric)
-    return {"images": len(classes), "wall_p": wall_p, "wall_a": wall_a,
-            "equal": packed == alone == ref}
+    return {"images": len(classes), **walls, "equal": packed == alone == ref}
 
 
 def main(argv=None) -> int:
@@ -105,23 +109,26 @@ def main(argv=None) -> int:
           f"{args.pes} PEs, {args.metric}; hardware seconds at {CLOCK_HZ / 1e6:g} MHz\n")
     print("| images | packs (images each) | idle PEs | cycles packed | cycles one by one "
           "| cycle ratio | hw s packed | hw s one by one | I/O cycles packed / one by one "
-          "| wall s packed | wall s one by one | wall ratio | messages equal |")
+          "| wall s packed cold / warm | wall s one by one cold / warm | wall ratio warm "
+          "| messages equal |")
     print("|" + "---|" * 13)
     for k in (int(v) for v in args.images.split(",")):
         r = compare(k, args.points, args.size, args.pes, args.metric, seed + k)
         print(f"| {k} | {r['packs']} ({r['per_pack']}) | {r['idle']} | {r['cyc_p']} "
               f"| {r['cyc_a']} | {r['cyc_a'] / r['cyc_p']:.2f} | {r['cyc_p'] / CLOCK_HZ:.4f} "
               f"| {r['cyc_a'] / CLOCK_HZ:.4f} | {r['io_p']} / {r['io_a']} "
-              f"| {r['wall_p']:.2f} | {r['wall_a']:.2f} | {r['wall_a'] / r['wall_p']:.2f} "
+              f"| {r['p_cold']:.3f} / {r['p_warm']:.3f} | {r['a_cold']:.3f} / {r['a_warm']:.3f} "
+              f"| {r['a_warm'] / r['p_warm']:.2f} "
               f"| {'yes' if r['equal'] else 'NO'} |", flush=True)
     if args.per_class > 0:
         c = classes_compare(args.per_class, args.metric, seed)
         print(f"\nmessages_for_images(triangles({args.per_class}, seed={seed}), "
               f"source='array'): {c['images']} images\n")
-        print("| wall s packed (run_many) | wall s one run per image | wall ratio "
-              "| equal (packed, one by one, reference) |")
+        print("| wall s packed (run_many) cold / warm | wall s one run per image cold / warm "
+              "| wall ratio warm | equal (packed, one by one, reference) |")
         print("|---|---|---|---|")
-        print(f"| {c['wall_p']:.2f} | {c['wall_a']:.2f} | {c['wall_a'] / c['wall_p']:.2f} "
+        print(f"| {c['p_cold']:.3f} / {c['p_warm']:.3f} | {c['a_cold']:.3f} / "
+              f"{c['a_warm']:.3f} | {c['a_warm'] / c['p_warm']:.2f} "
               f"| {'yes' if c['equal'] else 'NO'} |")
     return 0
 
