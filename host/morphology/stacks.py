@@ -27,7 +27,9 @@ one call per image, exactly:
   diameter, where packing is exact by construction;
 - :func:`host.pebble_pond.run` runs a stack one image at a time: its meetings are found
   by a global OR over every PE and its waves count covers every source on the array, so
-  the sources of two packed images would meet each other and count each other's waves.
+  the sources of two packed images would meet each other and count each other's waves;
+  :func:`host.pebble_pond.run_many` packs them with a program variant whose tests are cut
+  to one image's columns.
 
 The SciPy-named drop-ins (:mod:`host.morphology.ndimage`, :mod:`host.morphology.ndimage_grey`)
 take stacks only through :func:`each`: to SciPy a 3-D array (or a list of equal images) is
