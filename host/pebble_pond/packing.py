@@ -230,7 +230,8 @@ def run_many(point_sets: Sequence, shape=None, *, metric: str = "octagonal",
         ``run(point_sets[j], shape, ...)`` field by field and in order.  ``.stats`` is the
         cost of the image's pack (``cycles``, ``hw_s``, ``io_cycles``, ``wall_s``, ...) with
         ``pack`` (its index), ``packs``, ``images_in_pack``, ``slot``, ``column`` (the
-        image's first PE), ``pes_used`` (image columns), ``pes_gap``, ``pes_idle``,
+        image's first PE), ``pes_used`` (image columns), ``pes_gap`` (gap columns within the
+        pack's span), ``pes_idle`` (every PE not in an image, the gaps included), ``simd``,
         ``sources`` (this image's), ``pack_sources`` and ``packed`` (False for an image that
         ran alone, through :func:`host.pebble_pond.run`).
 
