@@ -30,8 +30,12 @@ def register(sub) -> None:
                         "(default: darker)")
     p.add_argument("--s-a", type=float, default=5.5, metavar="BITS",
                    help="size of an unmodelled feature, S_a (default 5.5)")
-    p.add_argument("--method", choices=("exact", "naive", "approximate"), default="exact",
-                   help="MRM search (default %(default)s)")
+    p.add_argument("--method", choices=("exact", "naive", "approximate", "global"),
+                   default="exact",
+                   help="MRM search (default %(default)s; global: minimise over every "
+                        "similarity from the exact result, docs/mrm.md)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="global: seed of the random adaptive search (default 0)")
     p.add_argument("--prescreen", type=int, default=200,
                    help="approximate: candidates to evaluate (default 200)")
     p.add_argument("--scale", type=float, nargs=2, metavar=("LOW", "HIGH"),
@@ -113,6 +117,8 @@ def cmd_match(args) -> int:
                 timeout=args.timeout or None)
     if args.method == "approximate":
         opts["prescreen"] = args.prescreen
+    if args.method == "global":
+        opts["seed"] = args.seed
     if args.instances == 1:
         found = [match(model, scene, **opts)]
     else:

@@ -69,6 +69,13 @@ from host.matching.cost import (
     representation_size,
 )
 from host.matching.featureset import FORMAT_NAME, FORMAT_VERSION, ROLES, Attribute, FeatureSet
+from host.matching.global_search import (
+    DEFAULT_MAX_BOXES,
+    DEFAULT_TOLERANCE,
+    GlobalMatch,
+    check_global_options,
+    global_result,
+)
 from host.matching.results import Match, Recognition
 from host.matching.search import (
     CLASS_SPLIT_MAX_DEMAND,
@@ -88,6 +95,7 @@ __all__ = [
     "ROLES",
     "Attribute",
     "FeatureSet",
+    "GlobalMatch",
     "Match",
     "Recognition",
     "Transform",
@@ -204,14 +212,15 @@ def _run_search(p: _Problem, cands: _Candidates, method: str, prescreen: Any,
                 deadline: _Deadline) -> _Found:
     if method == "naive":
         return _search_naive(p, cands, deadline)
-    if method == "exact":
+    if method in ("exact", "global"):      # global starts from the best two-on-two
         return _search_exact(p, cands, class_bound, deadline)
     if method == "approximate":
         if not (isinstance(prescreen, int) and prescreen >= 1):
             raise UserError(f"prescreen must be a whole number >= 1, got {prescreen!r}")
         return _search_approximate(p, cands, prescreen, prescreen_features, class_bound,
                                    deadline)
-    raise UserError(f"method must be 'exact', 'naive' or 'approximate', got {method!r}")
+    raise UserError(f"method must be 'exact', 'naive', 'approximate' or 'global', got "
+                    f"{method!r}")
 
 
 def _result(p: _Problem, found: _Found, method: str, restricted: bool) -> Match:
@@ -256,7 +265,8 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
           translation: Any = None, length: float = 0.0, model_term: bool = False,
           refine: bool = False, prescreen: int = 200, prescreen_features: int = 6,
           criterion: str = "mrm", class_bound: bool | None = None,
-          max_features: int = MAX_FEATURES, timeout: float | None = None) -> Match:
+          max_features: int = MAX_FEATURES, timeout: float | None = None, seed: int = 0,
+          max_boxes: int = DEFAULT_MAX_BOXES, tolerance: float = DEFAULT_TOLERANCE) -> Match:
     """The minimum representation match of ``model`` to ``data``.
 
     Parameters
@@ -268,12 +278,14 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         S_a, the size in bits of an unmodelled data feature (the 1989 report uses 5.5).
     weights : mapping name -> float or sequence, optional
         Attribute weights w_j (default: each column's own weight); 0 ignores a column.
-    method : {"exact", "naive", "approximate"}
+    method : {"exact", "naive", "approximate", "global"}
         ``exact`` (default): the best two-on-two transform, found with exact pruning;
         ``naive``: every two-on-two transform with the 1989 report's padded assignment each
         (the reference, slow); ``approximate``: the ``prescreen`` most promising candidates
         by a partial bound over ``prescreen_features`` model features (``gap_bits`` bounds
-        the shortfall).
+        the shortfall); ``global``: s(p) minimised over all similarities in the window,
+        from the exact result (:mod:`host.matching.global_search`; returns a
+        :class:`GlobalMatch`, never larger than ``exact``'s, refinement included).
     scale, rotation, translation : (low, high), (low, high), ((tu...), (tv...)), optional
         Bounds on s, on theta (radians, modulo 2 pi from low) and on (tu, tv).
     length : float
@@ -297,6 +309,10 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         Seconds of wall time for the search (None: no limit).  When it runs out the best
         match found so far is returned with ``complete=False`` and ``gap_bits=inf``: its
         ``bits`` are an upper bound on the optimum, not necessarily the optimum.
+    seed, max_boxes, tolerance : int, int, float
+        ``global``: the random search's seed (the result repeats for a seed), the most
+        boxes of transform space bounded, and the bits within which it stops (the
+        optimum proved within ``tolerance`` when ``GlobalMatch.proved``).
 
     Returns
     -------
@@ -318,6 +334,7 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     ([(0, 0), (1, 1), (2, 2), (3, 3)], 2.0, 11.0, True)
     """
     deadline = _deadline(timeout, t0 := time.perf_counter())    # limits before allocating
+    check_global_options(seed, max_boxes, tolerance)
     _check_limits(model, data, max_features, method)
     p = _Problem(model, data, s_a=s_a, weights=weights, length=length,
                  model_term=model_term, criterion=criterion)
@@ -326,7 +343,11 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
                         deadline)
     result = _result(p, found, method, any(b is not None for b in (scale, rotation,
                                                                       translation)))
-    if refine and result.pairs and result.complete:
+    if method == "global" and result.complete:
+        result = global_result(p, result, cands.scale, cands.rotation, cands.translation,
+                               seed=seed, max_boxes=max_boxes, tolerance=tolerance,
+                               deadline=deadline)
+    elif refine and result.pairs and result.complete:
         result = _refined(p, result, deadline)
     result.wall_s = time.perf_counter() - t0
     return result
