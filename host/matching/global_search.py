@@ -9,18 +9,20 @@ two-on-two transforms:
   c the centre of the data's bounding box, so that t' and z are nearly independent; c = 0
   when bounds on the translation are given, so that the box is exactly the window).
 - **Branch and bound.**  A box of x maps data feature n into the disc of centre
-  z_c (u_n - c) + t'_c and radius R_n = |u_n - c| r_z + r_t, where r_z bounds |z - z_c|
-  over the box (|s - s_c| + 2 s_c sin(h_theta / 2)) and r_t is the half diagonal of the
-  translation interval.  Every pair's position error is at least its model feature's
-  distance to that disc; attribute errors are bounded likewise from the box's scale and
-  rotation intervals (a length against the interval s l_n, a turning angle by its error at
-  the centre less the half width).  The capped lower-bound costs give a lower bound of s(p)
-  over the box: the cheap one (each model row's or data column's best saving counted once)
-  and, when that does not prune, the optimal assignment of the lower-bound costs (the one-
-  to-one constraint kept: each T's correspondence is one of those assignments).  Boxes
-  whose bound is not below the incumbent less ``tolerance`` are pruned; the rest are split
-  in half along the dimension that moves the data most (log s and theta weighted by
-  s R_max, translations by 1), best bound first.
+  z_c (u_n - c) + t'_c and radius |u_n - c| r_z moved by the box's translation rectangle,
+  where r_z = max over s in {s_lo, s_hi} of |s e^{i h_theta} - s_c| is the largest
+  |z - z_c| over the box's annular sector of z (at a corner).  Every pair's position
+  error is at least its model feature's distance to that region (the distance to the
+  rectangle centred on the disc's centre, less the radius); attribute errors are bounded
+  likewise from the box's scale and rotation intervals (a length against the interval
+  s l_n, a turning angle by its error at the centre less the half width).  The capped
+  lower-bound costs give a lower bound of s(p) over the box: the cheap one (each model
+  row's or data column's best saving counted once) and, when that does not prune, the
+  optimal assignment of the lower-bound costs (the one-to-one constraint kept: each T's
+  correspondence is one of those assignments).  Boxes whose bound is not below the
+  incumbent less ``tolerance`` are pruned; the rest are split in half along the dimension
+  that moves the data most (log s and theta weighted by s R_max, translations by 1), best
+  bound first.
 - **Random adaptive search.**  The first incumbent is the best two-on-two transform
   (``method="exact"``) polished by Nelder-Mead; every box's centre is evaluated; every
   ``LOCAL_EVERY``-th box, and every box whose centre beats the incumbent, starts a random
@@ -196,20 +198,23 @@ def _group_lb(g, m, n, theta_c, h, g_diff, g_ok, g_anan, g_bnan):
 
 
 @numba.njit(cache=True, nogil=True)
-def _box_cost_kernel(mx, my, px, py, radius, s0, s1, theta_c, h_theta, same_kind, mrm, s_a,
-                     d_cap, pair_constant, fixed, len_a, len_b, len_w, t_diff, t_ok, t_per,
-                     t_w, g_diff, g_ok, g_anan, g_bnan, g_lacks, g_w, out):
+def _box_cost_kernel(mx, my, px, py, radius, htx, hty, s0, s1, theta_c, h_theta, same_kind,
+                     mrm, s_a, d_cap, pair_constant, fixed, len_a, len_b, len_w, t_diff,
+                     t_ok, t_per, t_w, g_diff, g_ok, g_anan, g_bnan, g_lacks, g_w, out):
     """Lower bounds of the capped pair costs over a box: data feature n maps into the
-    disc (px[n], py[n]) of radius ``radius[n]``, the scale lies in [s0, s1] and the
-    rotation within ``h_theta`` of ``theta_c``; term for term :func:`_cost_kernel` with
-    every error replaced by its least value over the box."""
+    disc (px[n], py[n]) of radius ``radius[n]`` moved by the translation rectangle of half
+    sides (htx, hty), the scale lies in [s0, s1] and the rotation within ``h_theta`` of
+    ``theta_c``; term for term :func:`_cost_kernel` with every error replaced by its
+    least value over the box."""
     M, N = len(mx), len(px)
     for m in range(M):
         for n in range(N):
             if not same_kind[m, n]:
                 out[m, n] = s_a
                 continue
-            dist = max(0.0, math.hypot(px[n] - mx[m], py[n] - my[m]) - radius[n])
+            ex = max(0.0, abs(px[n] - mx[m]) - htx)        # to the rectangle, then
+            ey = max(0.0, abs(py[n] - my[m]) - hty)        # less the disc's radius
+            dist = max(0.0, math.hypot(ex, ey) - radius[n])
             c = math.log2(dist + 1.0) if mrm else s_a * (dist / d_cap) ** 2
             c += pair_constant + fixed[m, n]
             if c >= s_a:
@@ -314,15 +319,20 @@ class _Space:
         mid = (lo + hi) / 2
         s0, s1, s_c = math.exp(lo[0]), math.exp(hi[0]), math.exp(mid[0])
         h_th = (hi[1] - lo[1]) / 2
-        r_z = max(s_c - s0, s1 - s_c) + 2 * s_c * math.sin(min(h_th, math.pi) / 2)
-        r_t = math.hypot((hi[2] - lo[2]) / 2, (hi[3] - lo[3]) / 2)
+        # |z - z_c| over the annular sector is largest at a corner (convex in s, growing
+        # with |theta - theta_c| up to pi)
+        cos_h = math.cos(min(h_th, math.pi))
+        r_z = max(math.sqrt(max(0.0, s * s + s_c * s_c - 2 * s * s_c * cos_h))
+                  for s in (s0, s1))
         zc = s_c * complex(math.cos(mid[1]), math.sin(mid[1]))
         q = zc * self.du + complex(mid[2], mid[3])
-        radius = (self._r * r_z + r_t) * (1 + 1e-12) + 1e-12    # rounding cannot shrink it
+        radius = self._r * r_z * (1 + 1e-12) + 1e-12    # rounding cannot shrink it
+        htx = (hi[2] - lo[2]) / 2 * (1 + 1e-12) + 1e-12
+        hty = (hi[3] - lo[3]) / 2 * (1 + 1e-12) + 1e-12
         out = np.empty((p.M, p.N))
         kernel: Any = _box_cost_kernel
         kernel(self._mx, self._my, np.ascontiguousarray(q.real),
-               np.ascontiguousarray(q.imag), radius, s0, s1, float(mid[1]), h_th,
+               np.ascontiguousarray(q.imag), radius, htx, hty, s0, s1, float(mid[1]), h_th,
                p.same_kind, p.criterion == "mrm", p.s_a, p.d_cap, p.pair_constant,
                *self.attr_args, out)
         return out
