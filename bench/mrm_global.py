@@ -22,8 +22,9 @@ global optimum is **not two-on-two** when global's size is below exact's by more
 Wilson interval, the distribution of the size difference exact - global and of the pose
 difference between the two (the largest displacement of a model point, in model pixels,
 between the exact and the global transform), how often global proved its optimum within
---tolerance, and the time per trial of each method, side by side; every odd trial (not
-two-on-two, global above refine, not proved) is printed too.
+--tolerance (and within 0.1 bit) with the proven gaps, and the time per trial of each
+method, side by side; every odd trial (not two-on-two, global above refine, not proved)
+is printed too.
 """
 
 from __future__ import annotations
@@ -146,7 +147,11 @@ def summary(rows: list[dict], mode: str) -> None:
     print(f"  refine below exact by > {TIE:g} bits: {int((refine_gain > TIE).sum())}/{n}; "
           f"global below refine by > {TIE:g}: "
           f"{sum(r['refine'] - r['global'] > TIE for r in rows)}/{n}")
-    print(f"  global proved optimal within --tolerance: {proved}/{n}; median boxes "
+    near = sum(r["gap"] <= MINOR for r in rows)
+    gaps = np.array([r["gap"] for r in rows])
+    print(f"  global proved optimal within --tolerance: {proved}/{n}; within {MINOR:g} bit: "
+          f"{near}/{n}; proven gap median {np.median(gaps):.3g}, 90th percentile "
+          f"{np.percentile(gaps, 90):.3g}, max {gaps.max():.3g} bits; median boxes "
           f"{np.median([r['boxes'] for r in rows]):.0f}")
     te, tr, tg = (np.mean([r[k] for r in rows]) for k in ("t_exact", "t_refine", "t_global"))
     print(f"  CPU s per trial: exact {te:.3f} | refine {tr:.3f} ({tr / te:.1f}x) | "
