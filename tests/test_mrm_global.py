@@ -56,14 +56,16 @@ def test_the_box_bound_is_below_the_size_at_every_point_of_the_box(inst, data):
 
 
 @given(mrm_instances(attributes=True), st.booleans())
-def test_global_is_never_larger_than_exact_and_equals_the_size_at_its_transform(inst, attrs):
+def test_global_is_at_most_exact_and_refine_and_equals_the_size_at_its_transform(inst, attrs):
     model, scene = inst
     if not attrs:
         model, scene = model.without_attributes(), scene.without_attributes()
     exact = match(model, scene)
+    refined = match(model, scene, refine=True)
     g = match(model, scene, method="global", max_boxes=SMALL_BUDGET)
     assert isinstance(g, GlobalMatch) and g.method == "global"
     assert g.bits <= exact.bits + 1e-12
+    assert g.bits <= refined.bits + 1e-12
     assert g.two_on_two_bits == pytest.approx(exact.bits, abs=1e-12)
     again = representation_size(model, scene, g.transform)
     assert g.bits == pytest.approx(again.bits, abs=1e-9)

@@ -24,7 +24,8 @@ two-on-two transforms:
   that moves the data most (log s and theta weighted by s R_max, translations by 1), best
   bound first.
 - **Random adaptive search.**  The first incumbent is the best two-on-two transform
-  (``method="exact"``) polished by Nelder-Mead; every box's centre is evaluated; every
+  (``method="exact"``) improved by ``refine=True``'s Nelder-Mead (when that stays in the
+  window) and by Nelder-Mead in x; every box's centre is evaluated; every
   ``LOCAL_EVERY``-th box, and every box whose centre beats the incumbent, starts a random
   adaptive search (Gaussian steps, grown by 1.5 after a success, shrunk by 0.6 after
   ``FAILS_TO_SHRINK`` failures) from its centre and a seeded random point of the box,
@@ -516,13 +517,20 @@ def global_result(p: _Problem, first: Match, scale: tuple | None, rotation: tupl
     """The global search from ``first`` (the exact two-on-two match) as a
     :class:`GlobalMatch` whose ``bits`` are recomputed at its transform.
 
-    ``bits`` never exceed ``first.bits``; ``gap_bits`` is ``bits - lower_bound_bits``
+    The first incumbent is ``refine=True``'s result, so ``bits`` never exceed it (nor
+    ``first.bits``); ``gap_bits`` is ``bits - lower_bound_bits``
     (``inf`` when the time limit cut either search short).
     """
     from host.matching.cost import _match_at
+    from host.matching.search import _refine
 
     space = _Space(p, scale, rotation, translation)
-    T, _bits, info = search_global(p, space, first.transform, first.bits, seed=seed,
+    T0, bits0 = first.transform, first.bits
+    if first.pairs:
+        T_r, bits_r = _refine(p, T0, bits0, deadline)     # refine=True's result, first
+        if space.inside(space.x_of(T_r)):
+            T0, bits0 = T_r, bits_r
+    T, _bits, info = search_global(p, space, T0, bits0, seed=seed,
                                    max_boxes=max_boxes, tolerance=tolerance,
                                    deadline=deadline)
     complete = bool(first.complete and info.pop("complete"))
