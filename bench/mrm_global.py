@@ -182,7 +182,7 @@ def main() -> None:
     ap.add_argument("--tolerance", type=float, default=mrm.DEFAULT_TOLERANCE,
                     help=f"global: bits of the proof (default {mrm.DEFAULT_TOLERANCE})")
     args = ap.parse_args()
-    start = (int(np.random.SeedSequence().entropy % 10**6) if args.seed_start is None
+    start = (int(np.random.default_rng().integers(10**6)) if args.seed_start is None
              else args.seed_start)
     print(f"seeds {start}..{start + args.trials - 1} (--seed-start {start}); modes "
           f"{' '.join(args.modes)}; noise {args.noise} px; M {args.model_size}; missing "
