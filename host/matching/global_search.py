@@ -132,13 +132,17 @@ class GlobalMatch(Match):
         return out
 
 
-def check_global_options(seed: Any, max_boxes: Any, tolerance: Any) -> None:
-    """Raise :class:`UserError` unless the global search's options are usable.
+def check_global_options(seed: Any, max_boxes: Any, tolerance: Any) -> dict:
+    """The global search's options as keywords, or :class:`UserError` when unusable.
 
     Parameters
     ----------
     seed, max_boxes, tolerance
         As for :func:`host.matching.mrm.match`.
+
+    Returns
+    -------
+    dict
 
     Raises
     ------
@@ -149,6 +153,7 @@ def check_global_options(seed: Any, max_boxes: Any, tolerance: Any) -> None:
     Examples
     --------
     >>> check_global_options(0, 100, 0.01)
+    {'seed': 0, 'max_boxes': 100, 'tolerance': 0.01}
     >>> check_global_options(-1, 100, 0.01)
     Traceback (most recent call last):
     ...
@@ -162,6 +167,7 @@ def check_global_options(seed: Any, max_boxes: Any, tolerance: Any) -> None:
     if isinstance(tolerance, bool) or not (isinstance(tolerance, (int, float))
                                            and math.isfinite(tolerance) and tolerance >= 0):
         raise UserError(f"tolerance must be a finite number of bits >= 0, got {tolerance!r}")
+    return {"seed": int(seed), "max_boxes": int(max_boxes), "tolerance": float(tolerance)}
 
 
 # ----------------------------------------------------------------------------------------

@@ -260,6 +260,19 @@ def _refined(p: _Problem, result: Match, deadline: _Deadline) -> Match:
     return refined
 
 
+def _finish(p: _Problem, cands: _Candidates, result: Match, method: str, refine: bool,
+            deadline: _Deadline, global_options: dict, t0: float) -> Match:
+    """The search's result, refined (``refine``) or searched globally (``global``), with
+    the wall time since ``t0``."""
+    if method == "global" and result.complete:
+        result = global_result(p, result, cands.scale, cands.rotation, cands.translation,
+                               deadline=deadline, **global_options)
+    elif refine and result.pairs and result.complete:
+        result = _refined(p, result, deadline)
+    result.wall_s = time.perf_counter() - t0
+    return result
+
+
 def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any = None,
           method: str = "exact", scale: Any = None, rotation: Any = None,
           translation: Any = None, length: float = 0.0, model_term: bool = False,
@@ -283,9 +296,7 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         ``naive``: every two-on-two transform with the 1989 report's padded assignment each
         (the reference, slow); ``approximate``: the ``prescreen`` most promising candidates
         by a partial bound over ``prescreen_features`` model features (``gap_bits`` bounds
-        the shortfall); ``global``: s(p) minimised over all similarities in the window,
-        from the exact result (:mod:`host.matching.global_search`; returns a
-        :class:`GlobalMatch`, never larger than ``exact``'s, refinement included).
+        the shortfall); ``global``: every similarity, a :class:`GlobalMatch`.
     scale, rotation, translation : (low, high), (low, high), ((tu...), (tv...)), optional
         Bounds on s, on theta (radians, modulo 2 pi from low) and on (tu, tv).
     length : float
@@ -310,9 +321,7 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         match found so far is returned with ``complete=False`` and ``gap_bits=inf``: its
         ``bits`` are an upper bound on the optimum, not necessarily the optimum.
     seed, max_boxes, tolerance : int, int, float
-        ``global``: the random search's seed (the result repeats for a seed), the most
-        boxes of transform space bounded, and the bits within which it stops (the
-        optimum proved within ``tolerance`` when ``GlobalMatch.proved``).
+        ``global``: seed, box budget, bits of the proof (:mod:`host.matching.global_search`).
 
     Returns
     -------
@@ -334,23 +343,15 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     ([(0, 0), (1, 1), (2, 2), (3, 3)], 2.0, 11.0, True)
     """
     deadline = _deadline(timeout, t0 := time.perf_counter())    # limits before allocating
-    check_global_options(seed, max_boxes, tolerance)
+    glob = check_global_options(seed, max_boxes, tolerance)
     _check_limits(model, data, max_features, method)
     p = _Problem(model, data, s_a=s_a, weights=weights, length=length,
                  model_term=model_term, criterion=criterion)
     cands = _Candidates(p, scale=scale, rotation=rotation, translation=translation)
     found = _run_search(p, cands, method, prescreen, prescreen_features, class_bound,
                         deadline)
-    result = _result(p, found, method, any(b is not None for b in (scale, rotation,
-                                                                      translation)))
-    if method == "global" and result.complete:
-        result = global_result(p, result, cands.scale, cands.rotation, cands.translation,
-                               seed=seed, max_boxes=max_boxes, tolerance=tolerance,
-                               deadline=deadline)
-    elif refine and result.pairs and result.complete:
-        result = _refined(p, result, deadline)
-    result.wall_s = time.perf_counter() - t0
-    return result
+    result = _result(p, found, method, cands.restricted)
+    return _finish(p, cands, result, method, refine, deadline, glob, t0)
 
 
 def match_all(model: FeatureSet, data: FeatureSet, k: int, *, timeout: float | None = None,
