@@ -30,9 +30,9 @@ from tests.strategies_mrm_global import boxes_and_points
 SMALL_BUDGET = 300
 
 
-def _problem(model, data):
-    return _Problem(model, data, s_a=5.5, weights=None, length=0.0, model_term=False,
-                    criterion="mrm")
+def _problem(model, data, criterion="mrm", model_term=False):
+    return _Problem(model, data, s_a=5.5, weights=None, length=0.0, model_term=model_term,
+                    criterion=criterion)
 
 
 def _size(p, space, x):
@@ -40,10 +40,12 @@ def _size(p, space, x):
     return p.assignment(p.cost_matrix(z, t))[0]
 
 
-@given(mrm_instances(attributes=True, kinds=True), st.data())
-def test_the_box_bound_is_below_the_size_at_every_point_of_the_box(inst, data):
+@given(mrm_instances(attributes=True, kinds=True), st.sampled_from(["mrm", "mse"]),
+       st.booleans(), st.data())
+def test_the_box_bound_is_below_the_size_at_every_point_of_the_box(inst, criterion,
+                                                                   model_term, data):
     model, scene = inst
-    p = _problem(model, scene)
+    p = _problem(model, scene, criterion, model_term)
     space = gs._Space(p, None, None, None)
     lo, hi, points = data.draw(boxes_and_points(space))
     bound = gs.box_bound(p, space, lo, hi, math.inf)
