@@ -149,6 +149,17 @@ def test_bounds_on_scale_and_rotation_hold_for_the_result():
     assert g.bits <= match(model, scene, scale=(1.3, 1.5), rotation=(0.6, 0.8)).bits
 
 
+def test_a_timeout_stops_the_search_with_a_consistent_best_so_far():
+    rng = np.random.default_rng(8)
+    model = FeatureSet(rng.uniform(0, 60, (10, 2)))
+    T = Transform(4.0, -3.0, 0.7, 1.4)
+    scene = FeatureSet(np.vstack([T.inverse().apply(model.xy) + rng.normal(0, 1.0, (10, 2)),
+                                  rng.uniform(-40, 90, (4, 2))]))
+    g = match(model, scene, method="global", max_boxes=10**7, tolerance=0.0, timeout=0.5)
+    assert not g.complete and g.gap_bits == math.inf and g.wall_s < 5
+    assert g.bits == pytest.approx(representation_size(model, scene, g.transform).bits)
+
+
 def test_match_all_and_recognize_take_the_global_method():
     model = FeatureSet([[0, 0], [10, 0], [10, 5], [0, 5]])
     scene = FeatureSet(np.vstack([model.xy, model.xy + 100]))
@@ -193,7 +204,8 @@ def test_the_command_line_runs_the_global_search(tmp_path, capsys):
     assert inst["bits"] <= exact.bits + 1e-12
     assert inst["transform"]["s"] == pytest.approx(T.s, rel=0.05)
     assert main(["match", str(mp), str(sp), "--method", "global"]) == 0
-    assert "method global" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    assert "method global" in text and "global search:" in text and "boxes" in text
 
 
 def test_a_bad_seed_on_the_command_line_exits_2(tmp_path, capsys):

@@ -146,6 +146,11 @@ def cmd_match(args) -> int:
               + (", incomplete (time limit)" if not m.complete else
                  f", may be up to {m.gap_bits:.2f} bits above the optimum" if m.gap_bits
                  else ""))
+        if hasattr(m, "boxes"):                    # method global: what the search did
+            print(f"  global search: {m.boxes} boxes, {m.evaluations} evaluations, best "
+                  f"two-on-two {m.two_on_two_bits:.2f} bits, "
+                  + (f"optimal within {m.tolerance:g} bits" if m.proved else
+                     f"lower bound {m.lower_bound_bits:.2f} bits (not proved)"))
         print(f"  transform scene -> model: tu={T.tu:.3f} tv={T.tv:.3f} "
               f"theta={math.degrees(T.theta):.3f} deg s={T.s:.5f}")
         print("  pairs (model, scene, bits): " + ", ".join(
