@@ -104,7 +104,7 @@ def _check_flags(args) -> None:
 
 def cmd_match(args) -> int:
     """``ais5000 match``: find the model in the scene, print the match, draw it."""
-    from host.matching.mrm import MAX_FEATURES, match, match_all
+    from host.matching.mrm import MAX_FEATURES, GlobalMatch, match, match_all
 
     _check_flags(args)
     model, _ = _load(args.model, args, "MODEL")
@@ -146,7 +146,7 @@ def cmd_match(args) -> int:
               + (", incomplete (time limit)" if not m.complete else
                  f", may be up to {m.gap_bits:.2f} bits above the optimum" if m.gap_bits
                  else ""))
-        if hasattr(m, "boxes"):                    # method global: what the search did
+        if isinstance(m, GlobalMatch):             # what the global search did
             print(f"  global search: {m.boxes} boxes, {m.evaluations} evaluations, best "
                   f"two-on-two {m.two_on_two_bits:.2f} bits, "
                   + (f"optimal within {m.tolerance:g} bits" if m.proved else
