@@ -30,8 +30,12 @@ def register(sub) -> None:
                         "(default: darker)")
     p.add_argument("--s-a", type=float, default=5.5, metavar="BITS",
                    help="size of an unmodelled feature, S_a (default 5.5)")
-    p.add_argument("--method", choices=("exact", "naive", "approximate"), default="exact",
-                   help="MRM search (default %(default)s)")
+    p.add_argument("--method", choices=("exact", "naive", "approximate", "global"),
+                   default="exact",
+                   help="MRM search (default %(default)s; global: minimise over every "
+                        "similarity from the exact result, docs/mrm.md)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="global: seed of the random adaptive search (default 0)")
     p.add_argument("--prescreen", type=int, default=200,
                    help="approximate: candidates to evaluate (default 200)")
     p.add_argument("--scale", type=float, nargs=2, metavar=("LOW", "HIGH"),
@@ -100,7 +104,7 @@ def _check_flags(args) -> None:
 
 def cmd_match(args) -> int:
     """``ais5000 match``: find the model in the scene, print the match, draw it."""
-    from host.matching.mrm import MAX_FEATURES, match, match_all
+    from host.matching.mrm import MAX_FEATURES, GlobalMatch, match, match_all
 
     _check_flags(args)
     model, _ = _load(args.model, args, "MODEL")
@@ -113,6 +117,8 @@ def cmd_match(args) -> int:
                 timeout=args.timeout or None)
     if args.method == "approximate":
         opts["prescreen"] = args.prescreen
+    if args.method == "global":
+        opts["seed"] = args.seed
     if args.instances == 1:
         found = [match(model, scene, **opts)]
     else:
@@ -140,6 +146,11 @@ def cmd_match(args) -> int:
               + (", incomplete (time limit)" if not m.complete else
                  f", may be up to {m.gap_bits:.2f} bits above the optimum" if m.gap_bits
                  else ""))
+        if isinstance(m, GlobalMatch):             # what the global search did
+            print(f"  global search: {m.boxes} boxes, {m.evaluations} evaluations, best "
+                  f"two-on-two {m.two_on_two_bits:.2f} bits, "
+                  + (f"optimal within {m.tolerance:g} bits" if m.proved else
+                     f"lower bound {m.lower_bound_bits:.2f} bits (not proved)"))
         print(f"  transform scene -> model: tu={T.tu:.3f} tv={T.tv:.3f} "
               f"theta={math.degrees(T.theta):.3f} deg s={T.s:.5f}")
         print("  pairs (model, scene, bits): " + ", ".join(

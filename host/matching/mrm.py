@@ -69,6 +69,13 @@ from host.matching.cost import (
     representation_size,
 )
 from host.matching.featureset import FORMAT_NAME, FORMAT_VERSION, ROLES, Attribute, FeatureSet
+from host.matching.global_search import (
+    DEFAULT_MAX_BOXES,
+    DEFAULT_TOLERANCE,
+    GlobalMatch,
+    check_global_options,
+    global_result,
+)
 from host.matching.results import Match, Recognition
 from host.matching.search import (
     CLASS_SPLIT_MAX_DEMAND,
@@ -88,6 +95,7 @@ __all__ = [
     "ROLES",
     "Attribute",
     "FeatureSet",
+    "GlobalMatch",
     "Match",
     "Recognition",
     "Transform",
@@ -204,14 +212,15 @@ def _run_search(p: _Problem, cands: _Candidates, method: str, prescreen: Any,
                 deadline: _Deadline) -> _Found:
     if method == "naive":
         return _search_naive(p, cands, deadline)
-    if method == "exact":
+    if method in ("exact", "global"):      # global starts from the best two-on-two
         return _search_exact(p, cands, class_bound, deadline)
     if method == "approximate":
         if not (isinstance(prescreen, int) and prescreen >= 1):
             raise UserError(f"prescreen must be a whole number >= 1, got {prescreen!r}")
         return _search_approximate(p, cands, prescreen, prescreen_features, class_bound,
                                    deadline)
-    raise UserError(f"method must be 'exact', 'naive' or 'approximate', got {method!r}")
+    raise UserError(f"method must be 'exact', 'naive', 'approximate' or 'global', got "
+                    f"{method!r}")
 
 
 def _result(p: _Problem, found: _Found, method: str, restricted: bool) -> Match:
@@ -251,12 +260,26 @@ def _refined(p: _Problem, result: Match, deadline: _Deadline) -> Match:
     return refined
 
 
+def _finish(p: _Problem, cands: _Candidates, result: Match, method: str, refine: bool,
+            deadline: _Deadline, global_options: dict, t0: float) -> Match:
+    """The search's result, refined (``refine``) or searched globally (``global``), with
+    the wall time since ``t0``."""
+    if method == "global" and result.complete:
+        result = global_result(p, result, cands.scale, cands.rotation, cands.translation,
+                               deadline=deadline, **global_options)
+    elif refine and result.pairs and result.complete:
+        result = _refined(p, result, deadline)
+    result.wall_s = time.perf_counter() - t0
+    return result
+
+
 def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any = None,
           method: str = "exact", scale: Any = None, rotation: Any = None,
           translation: Any = None, length: float = 0.0, model_term: bool = False,
           refine: bool = False, prescreen: int = 200, prescreen_features: int = 6,
           criterion: str = "mrm", class_bound: bool | None = None,
-          max_features: int = MAX_FEATURES, timeout: float | None = None) -> Match:
+          max_features: int = MAX_FEATURES, timeout: float | None = None, seed: int = 0,
+          max_boxes: int = DEFAULT_MAX_BOXES, tolerance: float = DEFAULT_TOLERANCE) -> Match:
     """The minimum representation match of ``model`` to ``data``.
 
     Parameters
@@ -268,12 +291,12 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         S_a, the size in bits of an unmodelled data feature (the 1989 report uses 5.5).
     weights : mapping name -> float or sequence, optional
         Attribute weights w_j (default: each column's own weight); 0 ignores a column.
-    method : {"exact", "naive", "approximate"}
+    method : {"exact", "naive", "approximate", "global"}
         ``exact`` (default): the best two-on-two transform, found with exact pruning;
         ``naive``: every two-on-two transform with the 1989 report's padded assignment each
         (the reference, slow); ``approximate``: the ``prescreen`` most promising candidates
         by a partial bound over ``prescreen_features`` model features (``gap_bits`` bounds
-        the shortfall).
+        the shortfall); ``global``: every similarity, a :class:`GlobalMatch`.
     scale, rotation, translation : (low, high), (low, high), ((tu...), (tv...)), optional
         Bounds on s, on theta (radians, modulo 2 pi from low) and on (tu, tv).
     length : float
@@ -297,6 +320,8 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
         Seconds of wall time for the search (None: no limit).  When it runs out the best
         match found so far is returned with ``complete=False`` and ``gap_bits=inf``: its
         ``bits`` are an upper bound on the optimum, not necessarily the optimum.
+    seed, max_boxes, tolerance : int, int, float
+        ``global``: seed, box budget, bits of the proof (:mod:`host.matching.global_search`).
 
     Returns
     -------
@@ -318,18 +343,15 @@ def match(model: FeatureSet, data: FeatureSet, *, s_a: float = 5.5, weights: Any
     ([(0, 0), (1, 1), (2, 2), (3, 3)], 2.0, 11.0, True)
     """
     deadline = _deadline(timeout, t0 := time.perf_counter())    # limits before allocating
+    glob = check_global_options(seed, max_boxes, tolerance)
     _check_limits(model, data, max_features, method)
     p = _Problem(model, data, s_a=s_a, weights=weights, length=length,
                  model_term=model_term, criterion=criterion)
     cands = _Candidates(p, scale=scale, rotation=rotation, translation=translation)
     found = _run_search(p, cands, method, prescreen, prescreen_features, class_bound,
                         deadline)
-    result = _result(p, found, method, any(b is not None for b in (scale, rotation,
-                                                                      translation)))
-    if refine and result.pairs and result.complete:
-        result = _refined(p, result, deadline)
-    result.wall_s = time.perf_counter() - t0
-    return result
+    result = _result(p, found, method, cands.restricted)
+    return _finish(p, cands, result, method, refine, deadline, glob, t0)
 
 
 def match_all(model: FeatureSet, data: FeatureSet, k: int, *, timeout: float | None = None,
