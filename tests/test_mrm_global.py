@@ -14,6 +14,7 @@ import host.matching.global_search as gs
 from host.cli import main
 from host.errors import UserError
 from host.matching.cost import _Problem
+from host.matching.global_search import MAX_BOXES
 from host.matching.mrm import (
     FeatureSet,
     GlobalMatch,
@@ -155,7 +156,7 @@ def test_a_timeout_stops_the_search_with_a_consistent_best_so_far():
     T = Transform(4.0, -3.0, 0.7, 1.4)
     scene = FeatureSet(np.vstack([T.inverse().apply(model.xy) + rng.normal(0, 1.0, (10, 2)),
                                   rng.uniform(-40, 90, (4, 2))]))
-    g = match(model, scene, method="global", max_boxes=10**7, tolerance=0.0, timeout=0.5)
+    g = match(model, scene, method="global", max_boxes=MAX_BOXES, tolerance=0.0, timeout=0.5)
     assert not g.complete and g.gap_bits == math.inf and g.wall_s < 5
     assert g.bits == pytest.approx(representation_size(model, scene, g.transform).bits)
 
@@ -175,7 +176,8 @@ def test_match_all_and_recognize_take_the_global_method():
 @pytest.mark.parametrize("kwargs, text", [
     ({"seed": -1}, "seed must be a whole number >= 0"),
     ({"seed": 1.5}, "seed must be a whole number >= 0"),
-    ({"max_boxes": 0}, "max_boxes must be a whole number >= 1"),
+    ({"max_boxes": 0}, "max_boxes must be a whole number from 1 to 5000000"),
+    ({"max_boxes": 5_000_001}, "max_boxes must be a whole number from 1 to 5000000"),
     ({"tolerance": math.nan}, "tolerance must be a finite number"),
     ({"tolerance": -0.1}, "tolerance must be a finite number"),
     ({"method": "globl"}, "method must be 'exact', 'naive', 'approximate' or 'global'"),

@@ -51,8 +51,11 @@ from host.matching.results import Match
 from host.matching.search import NO_DEADLINE, _Deadline
 from host.matching.transform import Transform
 
-__all__ = ["DEFAULT_MAX_BOXES", "DEFAULT_TOLERANCE", "GlobalMatch"]
+__all__ = ["DEFAULT_MAX_BOXES", "DEFAULT_TOLERANCE", "MAX_BOXES", "GlobalMatch"]
 
+#: the most boxes one search may open (each open box is kept until it is split or
+#: pruned: this bounds the search's memory, about 0.1 KB a box, as its time)
+MAX_BOXES = 5_000_000
 #: Boxes the branch and bound may bound by default (a count, so a seed repeats the result).
 DEFAULT_MAX_BOXES = 20_000
 #: Bits within which the search stops once every open box's bound is this close.
@@ -162,8 +165,9 @@ def check_global_options(seed: Any, max_boxes: Any, tolerance: Any) -> dict:
     if isinstance(seed, bool) or not (isinstance(seed, (int, np.integer)) and seed >= 0):
         raise UserError(f"seed must be a whole number >= 0, got {seed!r}")
     if isinstance(max_boxes, bool) or not (isinstance(max_boxes, (int, np.integer))
-                                           and max_boxes >= 1):
-        raise UserError(f"max_boxes must be a whole number >= 1, got {max_boxes!r}")
+                                           and 1 <= max_boxes <= MAX_BOXES):
+        raise UserError(f"max_boxes must be a whole number from 1 to {MAX_BOXES}, "
+                        f"got {max_boxes!r}")
     if isinstance(tolerance, bool) or not (isinstance(tolerance, (int, float))
                                            and math.isfinite(tolerance) and tolerance >= 0):
         raise UserError(f"tolerance must be a finite number of bits >= 0, got {tolerance!r}")
