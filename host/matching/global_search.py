@@ -9,9 +9,9 @@ two-on-two transforms:
   c the centre of the data's bounding box, so that t' and z are nearly independent; c = 0
   when bounds on the translation are given, so that the box is exactly the window).
 - **Branch and bound.**  A box of x maps data feature n into the disc of centre
-  z_c (u_n - c) + t'_c and radius |u_n - c| r_z moved by the box's translation rectangle,
-  where r_z = max over s in {s_lo, s_hi} of |s e^{i h_theta} - s_c| is the largest
-  |z - z_c| over the box's annular sector of z (at a corner).  Every pair's position
+  z_c (u_n - c) + t'_c and radius ``|u_n - c| r_z`` moved by the box's translation rectangle,
+  where r_z = max over s in {s_lo, s_hi} of ``|s e^{i h_theta} - s_c|`` is the largest
+  ``|z - z_c|`` over the box's annular sector of z (at a corner).  Every pair's position
   error is at least its model feature's distance to that region (the distance to the
   rectangle centred on the disc's centre, less the radius); attribute errors are bounded
   likewise from the box's scale and rotation intervals (a length against the interval
