@@ -48,7 +48,9 @@ def _cases(images: int, size: int, pes: int, seed: int) -> list[tuple]:
     def pond_run(x):
         results = pebble_pond.run(x, pes=pes)
         if isinstance(results, list):
-            return [r.messages for r in results], sum(r.stats["cycles"] for r in results)
+            # a packed image's stats are its pack's: count each pack once (its slot 0)
+            return [r.messages for r in results], sum(r.stats["cycles"] for r in results
+                                                       if r.stats.get("slot", 0) == 0)
         return [results.messages], results.stats["cycles"]
 
     def pond_loop():

@@ -163,7 +163,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed-start", type=int, default=None,
                     help="first seed (default: drawn at random from [10**6, 2**31))")
     ap.add_argument("--methods", default="skeleton,edges,both,orb,akaze,skimage-ransac,"
-                    "template,chamfer", help="comma-separated methods (default "
+                    "template,chamfer", help="comma-separated methods; a pipeline row "
+                    "FEATURES-global or FEATURES-exact uses that MRM search (default "
                     "%(default)s)")
     ap.add_argument("--per-scene", action="store_true",
                     help="print every scene's result per method, the bad runs with the "
@@ -176,8 +177,10 @@ def main(argv=None) -> int:
     print(f"seeds {start} .. {start + args.scenes - 1}", flush=True)
     lib = load_library()
     methods = args.methods.split(",")
-    preps = {k: prepare_library("default", k) for k in ("skeleton", "edges", "both")
-             if k in methods}
+    # a pipeline row is FEATURES or FEATURES-METHOD (the MRM search, default approximate)
+    pipelines = {m: tuple(m.split("-", 1)) if "-" in m else (m, "approximate")
+                 for m in methods if m.split("-", 1)[0] in ("skeleton", "edges", "both")}
+    preps = {k: prepare_library("default", k) for k in {f for f, _ in pipelines.values()}}
     import cv2
 
     if not hasattr(cv2, "AKAZE_create"):
@@ -189,8 +192,9 @@ def main(argv=None) -> int:
         img, truth = generate(seed)
         for meth in methods:
             t0 = time.perf_counter()
-            if meth in preps:
-                found = detect(img, preps[meth], features=meth)
+            if meth in pipelines:
+                feats, search = pipelines[meth]
+                found = detect(img, preps[feats], features=feats, method=search)
             elif meth in runners:
                 found = runners[meth](img, lib)
             elif meth == "skimage-ransac":

@@ -7,6 +7,7 @@ import sys
 import numpy as np
 import pytest
 
+from host.errors import UserError
 from host.photointerp import detect, outline_error, similarity_lsq
 from host.scenes import Pose, generate, load_library
 
@@ -40,6 +41,22 @@ def test_detect_single_unoccluded_object():
         hits += bool(right)
         assert found.stats["cycles"] > 0
     assert hits >= 2
+
+
+@pytest.mark.slow      # the global search, tens of seconds on one small scene
+def test_detect_with_the_global_search_finds_the_object():
+    lib = {n: m for n, m in _small_library().items() if n != "fuel-tanks"}
+    img, truth = generate(22, size=(160, 160), objects=1, clutter=0, difficulty="easy",
+                          library=lib)
+    obj = truth.objects[0]
+    found = detect(img, lib, method="global", max_instances=1)
+    assert [d.model for d in found] == [obj.model]
+    assert outline_error(lib[obj.model], found[0].pose, obj.pose) < 3.0
+
+
+def test_detect_refuses_an_unknown_method():
+    with pytest.raises(UserError, match="'exact', 'approximate' or 'global'"):
+        detect(np.zeros((32, 32), np.uint8), method="anneal")
 
 
 def test_empty_scene_gives_no_detection():

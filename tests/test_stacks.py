@@ -214,15 +214,39 @@ def test_a_stack_of_one_and_of_wide_images():
     assert stats["strips"] > stats["packed_runs"]
 
 
-def test_pebble_pond_stack_runs_each_image():
+def test_pebble_pond_stack_runs_each_image_where_it_cannot_pack():
     from host.pebble_pond import run
 
     imgs = np.zeros((2, 8, 8), bool)
     imgs[0, 1, 1] = imgs[0, 6, 5] = imgs[0, 3, 7] = True
     imgs[1, 0, 0] = imgs[1, 7, 7] = True
-    results = run(imgs, pes=8)
+    results = run(imgs, pes=8)          # two 8-wide images do not fit 8 PEs side by side
     assert [r.messages for r in results] == [run(a, pes=8).messages for a in imgs]
-    assert results[0].stats["images"] == 2
+    assert results[0].stats["images"] == 2 and results[0].stats["packed_runs"] == 0
+    framed = run(imgs, pes=64, frames=True)      # frames come from single-image runs
+    assert framed[0].stats["packed_runs"] == 0 and framed[1].frames is not None
+    assert [r.messages for r in framed] == [r.messages for r in results]
+
+
+def test_pebble_pond_stack_packs_across_the_pes():
+    from host.pebble_pond import run
+
+    rng = np.random.default_rng()
+    imgs = rng.random((7, 9, 11)) < 0.08
+    progress: list[str] = []
+    for order in (None, 0, 1):
+        results = run(imgs, pes=64, max_order=order, progress=progress.append)
+        alone = [run(a, pes=64, max_order=order) for a in imgs]
+        assert [r.messages for r in results] == [r.messages for r in alone]
+        assert all(r.stats["images"] == 7 and r.stats["packed_runs"] >= 1 for r in results)
+    assert progress and progress[-1] == "images 7/7 done"
+    # seven copies of one image with a pair or more (with 0 or 1 sources there is no pair
+    # to test and a pack's setup costs more than the runs): two packs cost less than 7 runs
+    same = np.repeat(imgs[:1], 7, axis=0)
+    same[:, 0, 0] = same[:, 8, 10] = True
+    packed = run(same, pes=64)
+    once = run(same[0], pes=64).stats["cycles"]
+    assert sum(r.stats["cycles"] for r in packed if r.stats["slot"] == 0) < 7 * once
 
 
 def test_bad_stacks_are_refused_with_a_message():

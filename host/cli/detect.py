@@ -29,8 +29,9 @@ def register(sub) -> None:
                    "(default: not written)")
     p.add_argument("--json", action="store_true", help="print the result as JSON (default: "
                    "text)")
-    p.add_argument("--method", choices=("exact", "approximate"), default="approximate",
-                   help="MRM search (default %(default)s)")
+    p.add_argument("--method", choices=("exact", "approximate", "global"),
+                   default="approximate", help="MRM search; global is the report's search "
+                   "over every similarity, tens of seconds a scene (default %(default)s)")
     p.set_defaults(func=cmd_detect)
 
 

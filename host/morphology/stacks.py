@@ -25,11 +25,13 @@ one call per image, exactly:
   only where its largest distance is at most ``g`` (another image's background is more
   than ``g`` columns away); the others run again with wider guards, up to the image's
   diameter, where packing is exact by construction;
-- :func:`host.pebble_pond.run` runs a stack one image at a time: its meetings are found
-  by a global OR over every PE and its waves count covers every source on the array, so
-  the sources of two packed images would meet each other and count each other's waves;
-  :func:`host.pebble_pond.run_many` packs them with a program variant whose tests are cut
-  to one image's columns.
+- Pebble_Pond cannot pack with the single-image program: its meetings are found by a
+  global OR over every PE and its waves count covers every source on the array, so the
+  sources of two packed images would meet each other and count each other's waves.
+  :func:`host.pebble_pond.run` on a stack packs the images with
+  :func:`host.pebble_pond.run_many`, whose program variant cuts those tests to one image's
+  columns, and runs them one at a time (:func:`pond`) where that variant cannot (frames,
+  arrival, multi-pass, other metrics).
 
 The SciPy-named drop-ins (:mod:`host.morphology.ndimage`, :mod:`host.morphology.ndimage_grey`)
 take stacks only through :func:`each`: to SciPy a 3-D array (or a list of equal images) is
@@ -454,8 +456,9 @@ def is_image_stack(points: Any) -> bool:
 
 
 def pond(run: Callable, stack: Stack, **kwargs: Any) -> Any:
-    """Pebble_Pond on a stack of binary images, one image at a time (see the module
-    docstring for why it cannot be packed).
+    """Pebble_Pond on a stack of binary images, one image at a time (what
+    :func:`host.pebble_pond.run` does with a stack it cannot pack, see the module
+    docstring).
 
     Parameters
     ----------

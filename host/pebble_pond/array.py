@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -174,7 +175,8 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     Parameters
     ----------
     points : array_like
-        (n, 2) integer (x, y) sources, or a binary image; a stack of images: PondResult list.
+        (n, 2) integer (x, y) sources, or a binary image; a stack of images: a PondResult
+        list, packed across the PEs where it can be (``packing.run_stack``).
     shape : (rows, cols)
         The image shape (optional for an image).
     metric : str
@@ -226,8 +228,24 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     >>> [(m.t, m.i, m.j, m.waves, m.theta) for m in r.messages]
     [(1, 0, 2, 0, 45), (2, 0, 1, 0, 108), (2, 1, 2, 1, 90)]
     """
-    if stacks.is_image_stack(points):      # one image at a time (host.morphology.stacks)
-        return stacks.pond(run, points, **{k: v for k, v in locals().items() if k != "points"})
+    if stacks.is_image_stack(points):      # packed across the PEs where run_many can
+        options = {k: v for k, v in locals().items() if k != "points"}
+        from host.pebble_pond.packing import run_stack
+
+        stacked: Any = run_stack(points, options)     # a list, one PondResult an image
+        return stacked
+    _check_options(metric, algorithm, max_order)
+    out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                      multipass, progress, arrival)
+    if max_order is not None:
+        out.messages = [m for m in out.messages if m.waves <= max_order]
+        out.stats["max_order"] = int(max_order)
+    out.stats["algorithm"] = "planes"
+    return out
+
+
+def _check_options(metric: str, algorithm: str, max_order: int | None) -> None:
+    """UserError for a metric, algorithm or max_order that :func:`run` does not take."""
     check_metric(metric)
     if algorithm not in ("auto", "planes", "labels"):
         raise UserError(f"unknown algorithm {algorithm!r}; choose auto, planes or labels")
@@ -237,13 +255,6 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
                         "'planes' (with multipass=True for many sources)")
     if max_order is not None and max_order < 0:
         raise UserError(f"max_order must be 0 or more, not {max_order}")
-    out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
-                      multipass, progress, arrival)
-    if max_order is not None:
-        out.messages = [m for m in out.messages if m.waves <= max_order]
-        out.stats["max_order"] = int(max_order)
-    out.stats["algorithm"] = "planes"
-    return out
 
 
 def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,

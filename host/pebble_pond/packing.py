@@ -473,3 +473,78 @@ def stats_total(results: Sequence[PondResult]) -> dict:
     tot["hw_s"] = tot["cycles"] / CLOCK_HZ
     tot.update(packs=len(seen), images=len(results))
     return tot
+
+
+def run_stack(stack, options: dict) -> list[PondResult]:
+    """:func:`host.pebble_pond.run` on a stack of binary images: packed with
+    :func:`run_many` where the options allow it, else one image at a time.
+
+    Packing needs what :func:`run_many` runs: an array metric, no ``frames`` or
+    ``arrival`` (wave planes are read from single-image runs), the planes algorithm, and
+    binary images of one shape (bool), every image in one pass (no wider than the array,
+    its sources within PE memory).
+    Otherwise :func:`host.morphology.stacks.pond` runs the images one by one (and
+    ``run``'s own checks name what is wrong).
+
+    Parameters
+    ----------
+    stack : (n, h, w) binary images or a list of them
+    options : dict
+        ``run``'s keyword arguments (``shape``, ``metric``, ``horizon``, ``pes``, ...).
+
+    Returns
+    -------
+    list of PondResult
+        One per image, in order, with exactly ``run``'s messages for that image;
+        ``.stats`` are those of :func:`run_many` (a packed image's cycles are its pack's:
+        the stack's cost counts each pack once, at ``slot`` 0) or of ``run``, with
+        ``images``, ``packed_runs`` (packs of two or more images in the whole stack) and
+        ``max_order`` when it was given.
+
+    Examples
+    --------
+    >>> imgs = np.zeros((3, 8, 8), bool); imgs[:, 2, 2] = imgs[:, 5, 6] = True
+    >>> rs = run_stack(imgs, dict(pes=32))
+    >>> [len(r.messages) for r in rs], rs[0].stats["packed_runs"]
+    ([1, 1, 1], 1)
+    """
+    from host.morphology import stacks
+
+    images = [np.asarray(a) for a in stack]
+    if not _packable(images, options):
+        return stacks.pond(run, stack, **options)
+    prog = options.get("progress")
+    results = run_many(images, None, metric=options.get("metric", "octagonal"),
+                       horizon=options.get("horizon"), pes=options.get("pes", 1024),
+                       mem_bits=options.get("mem_bits", 32768),
+                       max_cycles=options.get("max_cycles"),
+                       progress=None if prog is None else
+                       (lambda done, total: prog(f"images {done}/{total} done")))
+    packs = len({r.stats["pack"] for r in results if r.stats.get("packed")})
+    order = options.get("max_order")
+    for r in results:
+        r.stats.update(images=len(images), packed_runs=packs, algorithm="planes")
+        if order is not None:
+            r.messages = [m for m in r.messages if m.waves <= order]
+            r.stats["max_order"] = int(order)
+    return results
+
+
+def _packable(images: list[np.ndarray], options: dict) -> bool:
+    """Whether :func:`run_many` computes ``run(images, **options)`` (see run_stack)."""
+    if options.get("frames") or options.get("arrival"):
+        return False
+    if options.get("algorithm", "auto") not in ("auto", "planes"):
+        return False
+    metric = options.get("metric", "octagonal")
+    order = options.get("max_order")
+    if metric not in METRIC_CODES or (order is not None and order < 0):
+        return False
+    if len(images) < 2 or any(a.dtype != bool or a.ndim != 2 or a.shape != images[0].shape
+                              for a in images):
+        return False
+    shape = options.get("shape") or images[0].shape
+    if tuple(shape) != images[0].shape or shape[1] > options.get("pes", 1024):
+        return False
+    fit = max_sources(shape, options.get("mem_bits", 32768), metric=metric)
+    return all(int(np.count_nonzero(a)) <= fit for a in images)

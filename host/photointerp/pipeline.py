@@ -263,9 +263,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
         for key in keys:
             try:
                 m = match(lib.features[key], sub, s_a=opts["s_a"], method=opts["method"],
-                          scale=(1.0 / SCALE_WINDOW, SCALE_WINDOW),
-                          **({"prescreen": opts["prescreen"]}
-                             if opts["method"] == "approximate" else {}))
+                          scale=(1.0 / SCALE_WINDOW, SCALE_WINDOW), **_method_options(opts))
             except UserError:       # no two-on-two transform within the scale bounds
                 continue
             size = m.bits + opts["transform_bits"] + name_bits
@@ -279,6 +277,15 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
     return out
+
+
+def _method_options(opts: dict) -> dict:
+    """The options of ``match`` that only its ``method`` takes."""
+    if opts["method"] == "approximate":
+        return {"prescreen": opts["prescreen"]}
+    if opts["method"] == "global":
+        return {"seed": opts["seed"]}
+    return {}
 
 
 def detect(image, library="default", *, features: str = "skeleton", s_a: float = 5.5,
@@ -318,12 +325,12 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
         Smallest region (pixels).
     level : float, optional
         Threshold on the enhanced image (default: automatic).
-    method : {"exact", "approximate"}
-        The MRM search (``host.matching.mrm.match``); ``approximate`` (default) evaluates
-        the ``prescreen`` most promising two-on-two transforms of each model rendering.
+    method : {"exact", "approximate", "global"}
+        The MRM search (``host.matching.mrm.match``): ``approximate`` (default) tries the
+        ``prescreen`` most promising two-on-two transforms, ``global`` every similarity.
     prescreen : int
     seed : int
-        Seed of the edge extractor's Hough transform.
+        Seed of the edge extractor's Hough transform and of the global search.
 
     Returns
     -------
@@ -354,7 +361,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     t3 = time.perf_counter()
     found = _match_regions(lib, seg, region_sets, dict(
         scale=scale, max_instances=max_instances, transform_bits=transform_bits, s_a=s_a,
-        method=method, prescreen=prescreen))
+        method=method, prescreen=prescreen, seed=seed))
     t4 = time.perf_counter()
     found.scene_features = scene
     found.stats = dict(seg.stats, regions=len(seg.regions), features=len(scene),
@@ -368,9 +375,8 @@ def _check_options(features: str, scale, method: str) -> None:
     check_kind(features)
     if not (0 < scale[0] < scale[1]):
         raise UserError(f"scale range {scale!r} must satisfy 0 < low < high")
-    if method not in ("exact", "approximate"):
-        raise UserError(f"method must be 'exact' or 'approximate', got {method!r} "
-                        "(the report's global optimisation is not implemented)")
+    if method not in ("exact", "approximate", "global"):
+        raise UserError(f"method must be 'exact', 'approximate' or 'global', got {method!r}")
 
 
 def _region_sets(seg, features: str, seed: int, max_features: int) -> list:
