@@ -54,9 +54,35 @@ def test_detect_with_the_global_search_finds_the_object():
     assert outline_error(lib[obj.model], found[0].pose, obj.pose) < 3.0
 
 
-def test_detect_refuses_an_unknown_method():
+def test_detect_refuses_an_unknown_method_or_fit():
     with pytest.raises(UserError, match="'exact', 'approximate' or 'global'"):
         detect(np.zeros((32, 32), np.uint8), method="anneal")
+    with pytest.raises(UserError, match="min_fit"):
+        detect(np.zeros((32, 32), np.uint8), min_fit=1.5)
+
+
+@pytest.mark.slow
+def test_the_silhouette_check_keeps_only_fitting_detections():
+    lib = _small_library()
+    seeds = np.random.default_rng().integers(10**6, 2**31, 4)
+    found = 0
+    for seed in seeds:
+        img, _ = generate(int(seed), size=(256, 256), objects=2, clutter=1,
+                              difficulty="easy", library=lib)
+        checked = detect(img, lib)
+        assert all(d.fit >= 0.7 for d in checked), seed
+        plain = detect(img, lib, min_fit=None)
+        assert all(np.isnan(d.fit) for d in plain), seed
+        strict = detect(img, lib, min_fit=0.85)
+        assert all(d.fit >= 0.85 for d in strict), seed
+        found += len(checked)
+        # both take the best fitting hypothesis, so in every region the stricter check
+        # finds what the looser one finds there first, and stops where it stops or sooner
+        for region in {d.region for d in strict}:
+            a = [(d.model, d.bits) for d in strict if d.region == region]
+            b = [(d.model, d.bits) for d in checked if d.region == region]
+            assert a == b[:len(a)], seed
+    assert found > 0, seeds          # eight objects on four easy scenes: some are found
 
 
 def test_empty_scene_gives_no_detection():
@@ -96,7 +122,8 @@ def test_cli_detect_writes_files(tmp_path):
 @pytest.mark.parametrize("args", [["detect", "/nonexistent.png"],
                                   ["detect", "IMG", "--features", "corners"],
                                   ["detect", "IMG", "--library", "/nonexistent"],
-                                  ["detect", "IMG", "--truth", "/nonexistent.json"]])
+                                  ["detect", "IMG", "--truth", "/nonexistent.json"],
+                                  ["detect", "IMG", "--min-fit", "2"]])
 def test_cli_detect_bad_input_is_one_line(tmp_path, args):
     img = tmp_path / "s.png"
     _cli("scene", "--seed", "1", "--size", "64", "64", "-o", str(img))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from pathlib import Path
@@ -32,7 +33,23 @@ def register(sub) -> None:
     p.add_argument("--method", choices=("exact", "approximate", "global"),
                    default="approximate", help="MRM search; global is the report's search "
                    "over every similarity, tens of seconds a scene (default %(default)s)")
+    p.add_argument("--min-fit", type=_fit, default=0.7, metavar="IOU|none",
+                   help="least IoU of a detection's silhouette with its region; none: the "
+                   "representation size alone (default %(default)s)")
     p.set_defaults(func=cmd_detect)
+
+
+def _fit(text: str) -> float | None:
+    """``--min-fit``: an IoU in 0..1, or ``none``."""
+    if text.lower() == "none":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number or 'none': {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"an IoU is 0..1, not {text}")
+    return value
 
 
 def cmd_detect(args) -> int:
@@ -50,7 +67,8 @@ def cmd_detect(args) -> int:
         raise UserError(f"IMAGE {args.image}: expected a grey image, got shape {image.shape}")
     truth = load_truth(args.truth) if args.truth else None
     models = load_library(args.library)
-    found = detect(image, models, features=args.features, method=args.method)
+    found = detect(image, models, features=args.features, method=args.method,
+                   min_fit=args.min_fit)
     sc = score(found, truth, models) if truth is not None else None
     result = {"image": args.image, "features": args.features,
               "detections": [d.as_dict() for d in found],
@@ -70,7 +88,8 @@ def cmd_detect(args) -> int:
     for d in found:
         print(f"  {d.model}: x={d.pose.x:.1f} y={d.pose.y:.1f} "
               f"theta={math.degrees(d.pose.theta):.1f} deg scale={d.pose.scale:.3f}, "
-              f"{d.bits:.1f} bits (no model {d.no_model_bits:.1f}), {len(d.pairs)} pairs")
+              f"{d.bits:.1f} bits (no model {d.no_model_bits:.1f}), {len(d.pairs)} pairs"
+              + ("" if math.isnan(d.fit) else f", silhouette IoU {d.fit:.2f}"))
     if sc:
         print(f"against the truth: {sc['tp']} right, {sc['fp']} false alarm(s), "
               f"{sc['fn']} missed")

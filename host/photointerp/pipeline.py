@@ -5,6 +5,14 @@ representation size (the rule of :func:`host.matching.mrm.recognize`: the match'
 the bits of a transform and of the model's name); the "no model" hypothesis (every
 feature unmodelled, N S_a bits) wins when no model pays for its transform and name, and the
 modelled features are removed before the next object in the region is sought.
+
+A silhouette check follows the 1989 report's size rule: of the hypotheses within
+:data:`VERIFY_BITS` of the least size, only those whose model silhouette, placed at the
+match's pose, covers the region's pixels around it with an IoU of at least ``min_fit``
+(:data:`MIN_FIT`) are kept, and the best fitting of them wins; when none fits, the region
+holds no further object.  Without it (``min_fit=None``) a wrong model that explains more
+of a region's features than the right one (a hangar's rectangle has 5 to 7 skeleton
+features, an aircraft 13) wins and is a false alarm.
 """
 
 from __future__ import annotations
@@ -42,6 +50,9 @@ class Detection:
         The size of the same features with no model.
     region : int
         The region (1-based label) it was found in.
+    fit : float
+        IoU of the model's silhouette at ``pose`` with the region's pixels near it (the
+        silhouette check of :func:`detect`; NaN when it was not made).
 
     Examples
     --------
@@ -56,6 +67,7 @@ class Detection:
     pairs: list
     no_model_bits: float = math.nan
     region: int = 0
+    fit: float = math.nan
 
     @property
     def saving(self) -> float:
@@ -76,7 +88,7 @@ class Detection:
         """
         return {"model": self.model, "pose": self.pose.as_dict(), "bits": self.bits,
                 "no_model_bits": self.no_model_bits, "pairs": [list(p) for p in self.pairs],
-                "region": self.region}
+                "region": self.region, "fit": None if math.isnan(self.fit) else self.fit}
 
 
 class Detections(list):
@@ -96,6 +108,11 @@ SCALE_WINDOW = 1.12
 #: A rendering is tried on a region whose area is at most AREA_RANGE[1] times its own
 #: and whose area left unexplained (less the objects found in it) at least AREA_RANGE[0].
 AREA_RANGE = (0.45, 1.3)
+#: The silhouette check: of the hypotheses within VERIFY_BITS of the least size, those
+#: whose silhouette at their pose fits the region with an IoU of at least MIN_FIT are
+#: kept and the best fitting wins (none kept: the region holds no further object).
+VERIFY_BITS = 8.0
+MIN_FIT = 0.7
 
 
 @dataclass
@@ -242,7 +259,7 @@ def _cap(fs: FeatureSet, n: int) -> FeatureSet:
 
 
 def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
-    """Successive (model, scale, Match, data indices, bits, no-model bits) explaining a
+    """Successive (model, scale, Match, data indices, bits, no-model bits, fit) explaining a
     region's features."""
     lo, hi = opts["scale"]
     scales = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW]
@@ -259,7 +276,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             break
         sub = fs.subset(left)
         no_model = len(sub) * opts["s_a"]
-        best = None
+        cands = []
         for key in keys:
             try:
                 m = match(lib.features[key], sub, s_a=opts["s_a"], method=opts["method"],
@@ -267,16 +284,58 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             except UserError:       # no two-on-two transform within the scale bounds
                 continue
             size = m.bits + opts["transform_bits"] + name_bits
-            if best is None or size < best[2]:
-                best = (key, m, size)
-        if best is None or best[2] >= no_model or best[1].n_matched < 3:
+            if size < no_model and m.n_matched >= 3:
+                cands.append((key, m, size))
+        if not cands:
             break
-        key, m, size = best
-        out.append((key, m, left.copy(), size, no_model))
+        chosen = _choose(lib, sub, cands, opts)
+        if chosen is None:
+            break
+        key, m, size, fit = chosen
+        out.append((key, m, left.copy(), size, no_model, fit))
         area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
     return out
+
+
+def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
+    """The hypothesis of least size; with ``min_fit``, of those within :data:`VERIFY_BITS`
+    of the least whose silhouette at its pose fits the region with an IoU of at least
+    ``min_fit``, the best fitting (None when none fits)."""
+    cands.sort(key=lambda c: c[2])
+    if opts["min_fit"] is None:
+        return (*cands[0], math.nan)
+    near = [c for c in cands if c[2] <= cands[0][2] + VERIFY_BITS]
+    fits = [_silhouette_fit(lib, sub, c, opts["region"]) for c in near]
+    ok = [(f, -k) for k, f in enumerate(fits) if f >= opts["min_fit"]]
+    if not ok:
+        return None
+    fit, k = max(ok)
+    return (*near[-k], fit)
+
+
+def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region) -> float:
+    """IoU of a hypothesis's silhouette at its pose with the region's pixels near it
+    (within 4 px of it, so that other objects merged into the region do not count)."""
+    from scipy import ndimage
+
+    from host.scenes import fill_polygons
+
+    (name, g), m, _ = cand
+    mxy = lib.features[name, g].xy[[i for i, _ in m.pairs]]
+    sxy = sub.xy[[d for _, d in m.pairs]]
+    pose = pose_of(m, lib.offsets[name, g], (mxy, sxy), scale=g)
+    mask, (r0, c0) = region
+    pad = 12
+    shape = (mask.shape[0] + 2 * pad, mask.shape[1] + 2 * pad)
+    shift = np.array([c0 - pad, r0 - pad], float)
+    polys = [pose.apply(np.asarray(q, float)) - shift for q in lib.models[name].parts.values()]
+    model = fill_polygons(shape, polys) > 0.5
+    reg = np.pad(mask, pad)
+    near = reg & ndimage.binary_dilation(model, iterations=4)
+    union = np.count_nonzero(model | near)
+    return float(np.count_nonzero(model & reg) / union) if union else 0.0
 
 
 def _method_options(opts: dict) -> dict:
@@ -291,15 +350,16 @@ def _method_options(opts: dict) -> dict:
 def detect(image, library="default", *, features: str = "skeleton", s_a: float = 5.5,
            transform_bits: float = 12.0, scale=(0.55, 1.75), max_instances: int = 3,
            max_features: int = 60, min_area: int = 40, level: float | None = None,
-           method: str = "approximate", prescreen: int = 40, seed: int = 0) -> Detections:
+           method: str = "approximate", prescreen: int = 40, seed: int = 0,
+           min_fit: float | None = MIN_FIT) -> Detections:
     """Find the library's objects in a grey-level aerial image.
 
     Steps: contrast enhancement and a grey-level threshold, the opening and the skeleton on
     the emulated array (:func:`host.photointerp.segment.segment`), per region the skeleton
     graph and/or edge features (:func:`host.photointerp.regionfeatures.region_features`,
     at most ``max_features`` per region), then minimum representation matching of every
-    model against the region, one object at a time (see the module docstring), and each
-    match's pairs turned into a pose.
+    model against the region, one object at a time (see the module docstring), each
+    hypothesis checked against the region's silhouette, and its pairs turned into a pose.
 
     Parameters
     ----------
@@ -331,17 +391,16 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     prescreen : int
     seed : int
         Seed of the edge extractor's Hough transform and of the global search.
+    min_fit : float or None
+        Least IoU of a detection's silhouette with its region (:data:`MIN_FIT`); None
+        takes the least size alone, without the check.
 
     Returns
     -------
     Detections
         A list of :class:`Detection`; ``.stats`` has ``cycles`` (array compute cycles),
         ``regions``, ``features``, ``segment_s``, ``features_s``, ``match_s``, ``total_s``.
-
-    Raises
-    ------
-    UserError
-        Bad image, library or option.
+        Raises UserError for a bad image, library or option.
 
     Examples
     --------
@@ -351,7 +410,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     True
     """
     t0 = time.perf_counter()
-    _check_options(features, scale, method)
+    _check_options(features, scale, method, min_fit)
     lib = prepare_library(library, features) if not isinstance(library, _Library) else library
     t1 = time.perf_counter()
     seg = segment(image, level=level, min_area=min_area)
@@ -361,7 +420,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     t3 = time.perf_counter()
     found = _match_regions(lib, seg, region_sets, dict(
         scale=scale, max_instances=max_instances, transform_bits=transform_bits, s_a=s_a,
-        method=method, prescreen=prescreen, seed=seed))
+        method=method, prescreen=prescreen, seed=seed, min_fit=min_fit))
     t4 = time.perf_counter()
     found.scene_features = scene
     found.stats = dict(seg.stats, regions=len(seg.regions), features=len(scene),
@@ -370,9 +429,12 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     return found
 
 
-def _check_options(features: str, scale, method: str) -> None:
-    """UserError for a bad feature kind, scale range or matching method of :func:`detect`."""
+def _check_options(features: str, scale, method: str, min_fit) -> None:
+    """UserError for a bad feature kind, scale range, matching method or least fit of
+    :func:`detect`."""
     check_kind(features)
+    if min_fit is not None and not 0.0 <= min_fit <= 1.0:
+        raise UserError(f"min_fit must be None or 0..1 (an IoU), got {min_fit!r}")
     if not (0 < scale[0] < scale[1]):
         raise UserError(f"scale range {scale!r} must satisfy 0 < low < high")
     if method not in ("exact", "approximate", "global"):
@@ -392,7 +454,10 @@ def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
     for k, fs in enumerate(region_sets, start=1):
         area = float((seg.labels[seg.regions[k - 1]] == k).sum())
         if len(fs) >= 3:
-            found.extend(_region_detections(lib, fs, area, opts, k, int(starts[k - 1])))
+            box = seg.regions[k - 1]
+            region = (seg.labels[box] == k, (box[0].start, box[1].start))
+            found.extend(_region_detections(lib, fs, area, dict(opts, region=region), k,
+                                            int(starts[k - 1])))
     return found
 
 
@@ -400,12 +465,12 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                        ) -> list[Detection]:
     """The objects found in region ``k`` (features ``fs``, the scene's from ``start``)."""
     out = []
-    for key, m, left, bits, nobits in _explain_region(lib, fs, area, opts):
+    for key, m, left, bits, nobits, fit in _explain_region(lib, fs, area, opts):
         name, g = key
         pairs = [(i, int(left[d])) for i, d in m.pairs]
         mxy = lib.features[key].xy[[i for i, _ in pairs]]
         sxy = fs.xy[[d for _, d in pairs]]
         pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g)
         out.append(Detection(name, pose, float(bits), [(i, int(start + d)) for i, d in pairs],
-                             float(nobits), k))
+                             float(nobits), k, fit))
     return out
