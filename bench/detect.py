@@ -22,6 +22,7 @@ from collections import defaultdict
 import numpy as np
 
 from host.photointerp import detect, prepare_library, score
+from host.photointerp.pipeline import MIN_FIT
 from host.scenes import Pose, generate, load_library
 
 ANGLES = np.arange(0, 360, 20)
@@ -157,6 +158,21 @@ def _rotated_template(model, pose0):
     return _ROT[key]
 
 
+def _pipeline(name: str) -> tuple:
+    """(features, MRM search, min_fit) of a pipeline row FEATURES[-SEARCH][-sizeonly]:
+    the search defaults to approximate, ``sizeonly`` drops the silhouette check."""
+    feats, *rest = name.split("-")
+    search, fit = "approximate", MIN_FIT
+    for tok in rest:
+        if tok in ("exact", "approximate", "global"):
+            search = tok
+        elif tok == "sizeonly":
+            fit = None
+        else:
+            raise SystemExit(f"unknown pipeline row {name!r}")
+    return feats, search, fit
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=20, help="scenes (default 20)")
@@ -164,8 +180,8 @@ def main(argv=None) -> int:
                     help="first seed (default: drawn at random from [10**6, 2**31))")
     ap.add_argument("--methods", default="skeleton,edges,both,orb,akaze,skimage-ransac,"
                     "template,chamfer", help="comma-separated methods; a pipeline row "
-                    "FEATURES-global or FEATURES-exact uses that MRM search (default "
-                    "%(default)s)")
+                    "FEATURES[-global|-exact][-sizeonly] uses that MRM search and, with "
+                    "sizeonly, no silhouette check (default %(default)s)")
     ap.add_argument("--per-scene", action="store_true",
                     help="print every scene's result per method, the bad runs with the "
                     "good (default: the summary table only)")
@@ -177,10 +193,9 @@ def main(argv=None) -> int:
     print(f"seeds {start} .. {start + args.scenes - 1}", flush=True)
     lib = load_library()
     methods = args.methods.split(",")
-    # a pipeline row is FEATURES or FEATURES-METHOD (the MRM search, default approximate)
-    pipelines = {m: tuple(m.split("-", 1)) if "-" in m else (m, "approximate")
-                 for m in methods if m.split("-", 1)[0] in ("skeleton", "edges", "both")}
-    preps = {k: prepare_library("default", k) for k in {f for f, _ in pipelines.values()}}
+    pipelines = {m: _pipeline(m) for m in methods
+                 if m.split("-", 1)[0] in ("skeleton", "edges", "both")}
+    preps = {k: prepare_library("default", k) for k in {p[0] for p in pipelines.values()}}
     import cv2
 
     if not hasattr(cv2, "AKAZE_create"):
@@ -193,8 +208,8 @@ def main(argv=None) -> int:
         for meth in methods:
             t0 = time.perf_counter()
             if meth in pipelines:
-                feats, search = pipelines[meth]
-                found = detect(img, preps[feats], features=feats, method=search)
+                feats, search, fit = pipelines[meth]
+                found = detect(img, preps[feats], features=feats, method=search, min_fit=fit)
             elif meth in runners:
                 found = runners[meth](img, lib)
             elif meth == "skimage-ransac":
