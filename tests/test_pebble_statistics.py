@@ -165,13 +165,13 @@ def test_bad_formats_are_refused_with_the_reason(text, message):
         MessageFormat.parse(text)
 
 
-def test_max_order_keeps_the_messages_of_pairs_of_that_order_and_labels_is_refused():
+def test_max_order_keeps_the_messages_of_pairs_of_that_order_and_octagonal_labels_is_refused():
     pts, shape = [(1, 1), (6, 2), (3, 7), (9, 9), (12, 4), (4, 4)], (14, 14)
     ref = reference_messages(pts, shape)
     for k in (0, 1, 2):
         r = run(pts, shape, pes=16, max_order=k)
         assert r.messages == [m for m in ref if m.waves <= k] and r.stats["max_order"] == k
-    with pytest.raises(UserError, match="algorithm 'labels'"):
+    with pytest.raises(UserError, match="algorithm 'labels' runs the fixed"):
         run(pts, shape, pes=16, algorithm="labels")
     with pytest.raises(UserError, match="unknown algorithm"):
         run(pts, shape, pes=16, algorithm="fast")

@@ -163,6 +163,7 @@ class PondResult:
     stats: dict
     frames: np.ndarray | None = field(default=None, repr=False)
     arrival: np.ndarray | None = field(default=None, repr=False)
+    labels: Any = field(default=None, repr=False)    # labels.LabelLists (algorithm "labels")
 
 
 def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = None,
@@ -180,16 +181,14 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
     shape : (rows, cols)
         The image shape (optional for an image).
     metric : str
-        ``"octagonal"`` (square first, default), ``"octagonal-cross-first"``,
-        ``"chessboard"`` or ``"city-block"``.
+        One of ``METRICS``; ``"octagonal"`` (square first) by default.
     horizon : int, optional
         The last step to run; default: until every pair has met.
     pes, mem_bits : int
         The machine: PEs (one per image column) and bits of memory per PE.
     frames : bool
-        Also read every wave plane after every step through the host port (costs I/O
-        cycles; for pictures).  With a horizon, the waves then spread up to the horizon
-        even after every pair has met.
+        Also read every wave plane after every step through the host port (I/O cycles;
+        for pictures); with a horizon the waves spread up to it.
     max_cycles : int, optional
         Cycle budget of each run between two host handshakes.
     multipass : bool
@@ -197,18 +196,18 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         several passes (meetings of two groups at a time, then count-only passes for the
         waves field).  Without it, too many sources is a UserError.
     progress : callable, optional
-        Called with a one-line string before each pass of a multi-pass run.
+        Called with a one-line string before each pass (labels: after each step).
     arrival : bool
         Read the wave planes after every step like ``frames`` but keep only the step at
         which each wave first covers each pixel (``.arrival``, 4 bytes a pixel per source
         instead of one a step).
     max_order : int, optional
-        Keep only the messages of pairs of order <= max_order (``waves <= max_order``: the
-        edges of GG(max_order)).  Default: every pair.
+        Only the messages of pairs of order <= max_order (GG(max_order)); default: all.
     algorithm : str
-        ``"auto"`` or ``"planes"``: one wave plane per source (``programs/pebble_pond.asm``),
-        the only array algorithm there is.  ``"labels"`` (order-K label propagation) is
-        refused: docs/pebble_pond.md, "Scale", says why it is not built.
+        ``"planes"``: a wave plane per source, every message; ``"labels"``: order-K label
+        propagation in one pass (:func:`host.pebble_pond.labels.run_labels`: pairs of order
+        <= ``max_order``, default 2; chessboard and city-block; ``.labels``);
+        ``"auto"`` (default) takes labels where they run and fit, else planes.
 
     Returns
     -------
@@ -235,6 +234,11 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
         stacked: Any = run_stack(points, options)     # a list, one PondResult an image
         return stacked
     _check_options(metric, algorithm, max_order)
+    from host.pebble_pond import labels
+    if labels.takes_labels(points, shape, metric, algorithm, max_order, horizon, mem_bits,
+                           frames or arrival or multipass):
+        return labels.run_labels(points, shape, metric, 2 if max_order is None else max_order,
+                                 horizon, pes, mem_bits, max_cycles, progress)
     out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
                       multipass, progress, arrival)
     if max_order is not None:
@@ -249,10 +253,6 @@ def _check_options(metric: str, algorithm: str, max_order: int | None) -> None:
     check_metric(metric)
     if algorithm not in ("auto", "planes", "labels"):
         raise UserError(f"unknown algorithm {algorithm!r}; choose auto, planes or labels")
-    if algorithm == "labels":
-        raise UserError("algorithm 'labels' (order-K label propagation) is not available: no "
-                        "array program for it exists (docs/pebble_pond.md, \"Scale\"); use "
-                        "'planes' (with multipass=True for many sources)")
     if max_order is not None and max_order < 0:
         raise UserError(f"max_order must be 0 or more, not {max_order}")
 
