@@ -15,7 +15,11 @@ from host.pebble_pond.labels import (
     memory_needed,
     program_text,
     propagate,
+)
+from host.pebble_pond.labels_reference import (
     reference_lists,
+    reference_lists_kdtree,
+    reference_low_order,
 )
 from host.pebble_pond.reference import as_points
 from host.pebble_pond.structures import arrival_closed_form
@@ -140,3 +144,17 @@ def test_propagate_reads_every_list_of_a_larger_run():
     ids, steps = reference_lists(xy, shape, metric="chessboard", k=5, last=lists.last)
     assert np.array_equal(lists.ids, ids) and np.array_equal(lists.steps, steps)
     assert stats["steps"] == lists.last and stats["hw_s"] == stats["cycles"] / 10_000_000
+
+
+@given(st.one_of(pond_point_sets(max_rows=20, max_cols=28, max_points=14), lattice_sets()),
+       st.sampled_from(LABEL_METRICS), st.integers(0, 2))
+def test_the_kdtree_references_equal_the_plain_definitions(case, metric, max_order):
+    points, shape = case
+    xy, _ = as_points(points, shape)
+    k = max_order + 3
+    a = reference_lists(xy, shape, metric=metric, k=k)
+    b = reference_lists_kdtree(xy, shape, metric=metric, k=k)
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    ref = reference_messages(xy, shape, metric=metric)
+    assert reference_low_order(xy, shape, metric=metric, max_order=max_order) == \
+        [m for m in ref if m.waves <= max_order]

@@ -447,35 +447,6 @@ def messages(xy: np.ndarray, lists: LabelLists, metric: str, max_order: int,
     return arrival_order(out)
 
 
-def reference_lists(points, shape=None, *, metric: str = "chessboard", k: int = 5,
-                    last: int | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """The lists by brute force from the closed form: at every pixel the first ``k`` waves
-    by (tau, id) that arrive by step ``last`` (default: all), and their steps; -1 padded.
-    Rows are taken in blocks, so memory stays near 16 M entries."""
-    from host.pebble_pond.reference import tau
-
-    xy, (rows, cols) = as_points(points, shape)
-    n = len(xy)
-    ids = np.full((rows, cols, k), -1, dtype=np.int64)
-    steps = np.full((rows, cols, k), -1, dtype=np.int64)
-    if n == 0:
-        return ids, steps
-    m = min(k, n)
-    xs = np.arange(cols)
-    block = max(1, (1 << 24) // max(1, n * cols))
-    for y0 in range(0, rows, block):
-        ys = np.arange(y0, min(rows, y0 + block))
-        a = np.asarray(tau(xs[None, None, :] - xy[:, 0, None, None],
-                           ys[None, :, None] - xy[:, 1, None, None], metric), dtype=np.int64)
-        key = a * n + np.arange(n)[:, None, None]
-        order = np.argsort(key, axis=0, kind="stable")[:m]
-        got = np.take_along_axis(a, order, axis=0)
-        keep = np.ones_like(got, bool) if last is None else got <= last
-        ids[ys, :, :m] = np.moveaxis(np.where(keep, order, -1), 0, -1)
-        steps[ys, :, :m] = np.moveaxis(np.where(keep, got, -1), 0, -1)
-    return ids, steps
-
-
 def takes_labels(points, shape, metric, algorithm, max_order, horizon, mem_bits,
                  planes_only) -> bool:
     """Whether :func:`host.pebble_pond.run` takes the label algorithm: when asked for
