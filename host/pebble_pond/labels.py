@@ -80,24 +80,28 @@ class Layout:
         return self.rows + 4
 
     def ident(self, slot: int, bit: int) -> int:
-        """Bit ``bit`` of the id in list slot ``slot``: a slot's w id planes and its valid
-        plane are consecutive."""
-        return (slot * (self.w + 1) + bit) * self.stride
+        """Bit ``bit`` of the id in list slot ``slot``: a slot's w id planes, its valid
+        plane and its fresh plane (filled in the last step the row was rebuilt) are
+        consecutive."""
+        return (slot * (self.w + 2) + bit) * self.stride
 
     def valid(self, slot: int) -> int:
         return self.ident(slot, self.w)
 
+    def fresh(self, slot: int) -> int:
+        return self.ident(slot, self.w + 1)
+
     def step(self, slot: int, bit: int) -> int:
-        return (self.k * (self.w + 1) + slot * self.s + bit) * self.stride
+        return (self.k * (self.w + 2) + slot * self.s + bit) * self.stride
 
     @property
     def scratch(self) -> int:
-        return self.k * (self.w + 1 + self.s) * self.stride
+        return self.k * (self.w + 2 + self.s) * self.stride
 
     @property
     def blocks(self) -> list[tuple[int, int]]:
-        """The neighbourhood's pixels whose lists are candidates, the pixel itself last."""
-        return NEIGHBOURS[self.metric] + [(0, 0)]
+        """The neighbours whose fresh entries are the candidates."""
+        return NEIGHBOURS[self.metric]
 
     @property
     def candidates(self) -> int:
@@ -134,30 +138,33 @@ class _Emitter:
 
 
 def _gather(e: _Emitter) -> None:
-    """Copy the row's old lists to the free buffer (r3), gather every candidate list (the
-    neighbours', through a shift where they are left or right, and the pixel's own, last)
-    into CAND, and set AVAIL to every candidate's valid bit."""
+    """Copy the row's old lists to the free buffer (r3); gather the neighbours' lists
+    (through a shift where they are left or right) into CAND, each entry's fresh bit as its
+    flag; AVAIL = those flags; clear the row's fresh bits (they now mark this step's)."""
     lay, cand = e.lay, e.sc["CAND"]
     e(f"li   r3, {lay.rows + 2}", f"bne  r2, {lay.rows + 2}, buf_ok", f"li   r3, {lay.rows + 3}")
     e.lines.append("buf_ok:")
     for q in range(lay.k):
-        for b in range(lay.w + 1):
+        for b in range(lay.w + 2):
             p = lay.ident(q, b)
             e(f"ld   a, [{p} + r1]", f"st   [{p} + r3], a")
-    slot = (lay.w + 1) * lay.stride
+    slot = (lay.w + 2) * lay.stride
     for nb, (dr, dc) in enumerate(lay.blocks):
         reg = {-1: "r2", 0: "r1", 1: "r4"}[dr]
         e(f"mov  r13, {reg}", f"li   r14, {nb * lay.k * (lay.w + 1)}", f"li   r12, {lay.k}")
         e.lines.append(f"gather_{nb}:")
-        for b in range(lay.w + 1):
+        for b in list(range(lay.w)) + [lay.w + 1]:      # the id bits, then the fresh bit
+            dst = f"[{cand + min(b, lay.w)} + r14]"
             if dc == 0:
-                e(f"ld   a, [{b * lay.stride} + r13]", f"st   [{cand + b} + r14], a")
+                e(f"ld   a, [{b * lay.stride} + r13]", f"st   {dst}, a")
             else:
                 e(f"ld   a, [{b * lay.stride} + r13]", f"ld   b, {'left' if dc < 0 else 'right'}",
-                  f"st   [{cand + b} + r14], b")
+                  f"st   {dst}, b")
         e(f"addi r13, r13, {slot}", f"addi r14, r14, {lay.w + 1}", f"loop r12, gather_{nb}")
     for c in range(lay.candidates):
         e(f"ld   a, [{cand + c * (lay.w + 1) + lay.w}]", f"st   [{e.sc['AVAIL'] + c}], a")
+    for q in range(lay.k):
+        e(f"st   [{lay.fresh(q)} + r1], 0")
 
 
 def _over_candidates(e: _Emitter, label: str, body) -> None:
@@ -206,11 +213,14 @@ def _insert(e: _Emitter) -> None:
     """INS = NEED and the least id is not the pixel's own; consume the extracted
     candidates; write the id and the step into the first free slot where INS."""
     lay, alive, avail = e.lay, e.sc["ALIVE"], e.sc["AVAIL"]
-    own = range(lay.candidates - lay.k, lay.candidates)
-    e(f"ld   a, [{alive + own[0]}]")
-    for c in own[1:]:
-        e(f"or   a, a, [{alive + c}]")
-    e(f"andn a, [{e.sc['NEED']}], a", f"st   [{e.sc['INS']}], a")
+    e("ld   d, 0")
+    for j in range(lay.k):              # d = the least id is in the row's old list
+        e(f"ld   c, [{lay.valid(j)} + r3]")
+        for b in range(lay.w):
+            e(f"ld   b, [{e.sc['MINB'] + b}]", f"xnor b, b, [{lay.ident(j, b)} + r3]",
+              "and  c, c, b")
+        e("or   d, d, c")
+    e(f"andn a, [{e.sc['NEED']}], d", f"st   [{e.sc['INS']}], a")
     _over_candidates(e, "consume", lambda q: e(
         f"ld   a, [{avail + q} + r10]", f"andn a, a, [{alive + q} + r10]",
         f"st   [{avail + q} + r10], a"))
@@ -223,7 +233,7 @@ def _insert(e: _Emitter) -> None:
             e(f"ld   b, [{e.sc['MINB'] + b}]", f"st   [{lay.ident(slot, b)} + r1], b")
         for b in range(lay.s):
             e(f"ld   b, [{e.sc['TB'] + b}]", f"st   [{lay.step(slot, b)} + r1], b")
-        e(f"st   [{lay.valid(slot)} + r1], 1", "ld   e, 1")
+        e(f"st   [{lay.valid(slot)} + r1], 1", f"st   [{lay.fresh(slot)} + r1], 1", "ld   e, 1")
 
 
 def program_text(k: int, w: int, s: int, rows: int, metric: str) -> str:
@@ -345,6 +355,7 @@ def _load(m: Machine, lay: Layout, xy: np.ndarray, cols: int) -> None:
         for b in range(lay.w):
             m.write_plane(lay.ident(0, b) + 1 + int(y), (((ids[y] >> b) & 1) > 0)[None, :])
         m.write_plane(lay.valid(0) + 1 + int(y), valid[y][None, :])
+        m.write_plane(lay.fresh(0) + 1 + int(y), valid[y][None, :])
     m.write_plane(lay.named()["INIMG"], np.ones((1, cols), dtype=bool))
 
 
