@@ -28,8 +28,7 @@ import numpy as np
 
 sys.path.insert(0, __file__.rsplit("/bench/", 1)[0])
 
-from host.pebble_pond import gabriel_graph, graph_agreement, reference_messages, run
-from host.pebble_pond import labels
+from host.pebble_pond import gabriel_graph, graph_agreement, labels, reference_messages, run
 from host.pebble_pond.labels import memory_needed
 from host.pebble_pond.labels_reference import reference_lists_kdtree, reference_low_order
 
