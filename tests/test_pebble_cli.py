@@ -233,3 +233,33 @@ def test_huge_machines_and_images_are_refused_before_they_are_allocated(tmp_path
     junk.write_bytes(b"not a png")
     assert main(["pond", str(junk)]) == 2
     _one_line_error(capsys, "cannot read it as an image")
+
+
+def test_pond_labels_gives_the_low_order_messages_and_vt_from_the_lists(tmp_path, capsys):
+    rng = np.random.default_rng(77)
+    flat = rng.choice(40 * 40, 30, replace=False)
+    pts = np.stack([flat % 40, flat // 40], axis=1)
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps({"points": pts.tolist(), "shape": [40, 40]}))
+    png = tmp_path / "vt2.png"
+    assert main(["pond", str(src), "--metric", "city-block", "--max-order", "1",
+                 "--algorithm", "labels", "--products", "vt2", "--json", "--pes", "40",
+                 "--mem-bits", "65536", "--png", str(png)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    ref = reference_messages(pts, (40, 40), metric="city-block")
+    assert doc["messages"] == [m.as_dict() for m in ref if m.waves <= 1]
+    assert doc["stats"]["algorithm"] == "labels" and doc["products"]["vt2"]["k"] == 2
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert (tmp_path / "vt2-vt2.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_pond_labels_refusals_are_one_line_errors(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps({"points": [[1, 1], [5, 6], [7, 2]], "shape": [10, 10]}))
+    assert main(["pond", str(src), "--algorithm", "labels"]) == 2
+    assert "fixed neighbourhoods" in capsys.readouterr().err
+    assert main(["pond", str(src), "--algorithm", "labels", "--metric", "chessboard",
+                 "--mem-bits", "100"]) == 2
+    assert "mem_bits=" in capsys.readouterr().err
+    assert main(["pond", str(src), "--mem-bits", "0"]) == 2
+    assert "--mem-bits must be" in capsys.readouterr().err

@@ -66,8 +66,14 @@ def register(sub) -> None:
                    help="keep only the messages of pairs of order <= K (GG(K) edges; default: "
                         "every pair)")
     p.add_argument("--algorithm", default="auto", choices=("auto", "planes", "labels"),
-                   help="array algorithm: planes (one wave plane per source, the only one "
-                        "built; auto picks it) or labels (refused: not built) (default: auto)")
+                   help="array algorithm: planes (one wave plane per source, every pair) or "
+                        "labels (the first max-order + 3 waves of every pixel in one pass: "
+                        "pairs of order <= --max-order, default 2, and vtK for K <= "
+                        "max-order + 3; chessboard and city-block only); auto takes labels "
+                        "with --max-order where they run and fit in --mem-bits, else planes "
+                        "(default: auto)")
+    p.add_argument("--mem-bits", type=int, default=32768, metavar="N",
+                   help="bits of memory per PE, 1..8388608 (default: 32768)")
     p.add_argument("--multipass", action="store_true",
                    help="when the sources' wave planes do not fit in PE memory at once, run "
                         "several passes over groups of sources (default: refuse)")
@@ -139,7 +145,9 @@ def _check(args, n: int, shape, products) -> None:
     if args.horizon is not None and not 1 <= args.horizon <= rows + cols:
         raise UserError(f"--horizon must be 1..{rows + cols} on a {rows}x{cols} image (by "
                         f"then every wave covers it), not {args.horizon}")
-    if n > LIMITS["pair_points"]:
+    if not 1 <= args.mem_bits <= 1 << 23:
+        raise UserError(f"--mem-bits must be 1..{1 << 23}, not {args.mem_bits}")
+    if args.max_order is None and n > LIMITS["pair_points"]:
         raise UserError(f"{args.input}: {n} points; every pair's message is asked for, so at "
                         f"most {LIMITS['pair_points']} are accepted")
     for out in (args.png, args.frames):
@@ -155,7 +163,7 @@ def _check(args, n: int, shape, products) -> None:
                             f"steps need {need / 2**30:.1f} GiB; the limit is "
                             f"{LIMITS['frame_bytes'] / 2**30:.1f} GiB (use fewer points, a "
                             f"smaller image or a --horizon)")
-    if needs_waves(products):
+    if needs_waves(products, labels=args.algorithm == "labels"):
         need = 4 * n * rows * cols
         if need > LIMITS["frame_bytes"]:
             raise UserError(f"--products {','.join(products)}: the arrival array of {n} "
@@ -188,8 +196,8 @@ def cmd_pond(args) -> int:
     products = parse_products(args.products) if args.products else []
     _check(args, n, shape, products)
     fmt = _message_format(args.format, n, shape, args.horizon)
-    waves = needs_waves(products)
-    result = run(points, shape, metric=args.metric, pes=args.pes,
+    waves = needs_waves(products, labels=args.algorithm == "labels")
+    result = run(points, shape, metric=args.metric, pes=args.pes, mem_bits=args.mem_bits,
                  horizon=args.horizon if args.horizon or not waves else sum(shape),
                  frames=args.frames is not None and not waves, arrival=waves,
                  multipass=args.multipass, max_order=args.max_order,

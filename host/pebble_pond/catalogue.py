@@ -46,13 +46,25 @@ def parse_products(text: str) -> list[str]:
     return out
 
 
-def needs_waves(names) -> bool:
-    """True when a product of ``names`` is read off the wave planes.
+def needs_waves(names, *, labels: bool = False) -> bool:
+    """True when a product of ``names`` is read off the wave planes (with ``labels``, a run
+    of the label algorithm: VT(k) then comes from its lists).
 
-    >>> needs_waves(["gabriel"]), needs_waves(["vt2"])
-    (False, True)
+    >>> needs_waves(["gabriel"]), needs_waves(["vt2"]), needs_waves(["vt2"], labels=True)
+    (False, True, False)
     """
-    return any(n.startswith(WAVE_PRODUCTS) for n in names)
+    waves = ("coconvex", "crossings") if labels else WAVE_PRODUCTS
+    return any(n.startswith(waves) for n in names)
+
+
+def voronoi_sets(result: Any, order: int):
+    """VT(order) of a PondResult: from the label lists when it has them, else from its
+    arrival array (:func:`host.pebble_pond.higher_order_voronoi`)."""
+    from host.pebble_pond.structures import higher_order_voronoi
+
+    if result.labels is not None:
+        return result.labels.voronoi(order)
+    return higher_order_voronoi(result.arrival, order, cut=result.stats.get("frames"))
 
 
 def compute(name: str, result: Any, *, k: int = 0) -> tuple[Any, str]:
@@ -83,7 +95,6 @@ def compute(name: str, result: Any, *, k: int = 0) -> tuple[Any, str]:
     from host.pebble_pond.structures import (
         coconvex_sets,
         crossing_clusters,
-        higher_order_voronoi,
         voronoi_regions,
     )
 
@@ -95,7 +106,7 @@ def compute(name: str, result: Any, *, k: int = 0) -> tuple[Any, str]:
                 f"# GG({k}): {len(gg)} edges: " + " ".join(f"{i}-{j}" for i, j in gg))
     if name.startswith("vt"):
         order = int(name[2:])
-        sets = higher_order_voronoi(result.arrival, order, cut=cut)
+        sets = voronoi_sets(result, order)
         idx, names = voronoi_regions(sets)
         return ({"k": order, "regions": [list(s) for s in names], "labels": idx.tolist()},
                 f"# VT({order}): {len(names)} regions")
@@ -147,14 +158,13 @@ def picture(name: str, result: Any, value: Any, path: str | os.PathLike) -> None
 
     from host.pebble_pond import plots
     from host.pebble_pond.statistics import triggers
-    from host.pebble_pond.structures import CrossingCluster, Enclosure, higher_order_voronoi
+    from host.pebble_pond.structures import CrossingCluster, Enclosure
     from host.plots import gabriel_picture
 
     if name == "gabriel":
         gabriel_picture(path, result, [tuple(e) for e in value["edges"]], value["k"])
     elif name.startswith("vt"):
-        plots.voronoi_picture(path, result, higher_order_voronoi(
-            result.arrival, value["k"], cut=result.stats.get("frames")))
+        plots.voronoi_picture(path, result, voronoi_sets(result, value["k"]))
     elif name == "covariance":
         plots.covariance_picture(path, np.array(value["r_theta"]), np.array(value["r"]),
                                  result.metric)

@@ -153,7 +153,7 @@ def _gather(e: _Emitter) -> None:
         reg = {-1: "r2", 0: "r1", 1: "r4"}[dr]
         e(f"mov  r13, {reg}", f"li   r14, {nb * lay.k * (lay.w + 1)}", f"li   r12, {lay.k}")
         e.lines.append(f"gather_{nb}:")
-        for b in list(range(lay.w)) + [lay.w + 1]:      # the id bits, then the fresh bit
+        for b in [*range(lay.w), lay.w + 1]:      # the id bits, then the fresh bit
             dst = f"[{cand + min(b, lay.w)} + r14]"
             if dc == 0:
                 e(f"ld   a, [{b * lay.stride} + r13]", f"st   {dst}, a")
@@ -339,7 +339,7 @@ def memory_needed(n: int, shape, *, max_order: int = 2, horizon: int | None = No
     """Bits of PE memory the label program needs (it grows as log2 n, not n).
 
     >>> memory_needed(1000, (1024, 1024))
-    118830
+    123905
     """
     return plan(n, shape, max_order=max_order, horizon=horizon, metric=metric)[0].mem_bits
 
