@@ -25,9 +25,10 @@ import numpy as np
 
 from host.errors import UserError
 from host.matching.mrm import FeatureSet, Match, match
+from host.photointerp.fit import outline_misfit, refine_pose, silhouette_iou
 from host.photointerp.regionfeatures import check_kind, concat, model_features, region_features
 from host.photointerp.segment import segment
-from host.scenes.models import Pose, load_library
+from host.scenes.models import Model, Pose, load_library
 
 
 @dataclass
@@ -53,6 +54,9 @@ class Detection:
     fit : float
         IoU of the model's silhouette at ``pose`` with the region's pixels near it (the
         silhouette check of :func:`detect`; NaN when it was not made).
+    misfit : float
+        Fraction of the outline at ``pose`` off the region's edge (the outline check of
+        :func:`detect`, :func:`outline_misfit`; NaN when it was not made).
 
     Examples
     --------
@@ -68,6 +72,7 @@ class Detection:
     no_model_bits: float = math.nan
     region: int = 0
     fit: float = math.nan
+    misfit: float = math.nan
 
     @property
     def saving(self) -> float:
@@ -88,7 +93,8 @@ class Detection:
         """
         return {"model": self.model, "pose": self.pose.as_dict(), "bits": self.bits,
                 "no_model_bits": self.no_model_bits, "pairs": [list(p) for p in self.pairs],
-                "region": self.region, "fit": None if math.isnan(self.fit) else self.fit}
+                "region": self.region, "fit": None if math.isnan(self.fit) else self.fit,
+                "misfit": None if math.isnan(self.misfit) else self.misfit}
 
 
 class Detections(list):
@@ -105,6 +111,11 @@ class Detections(list):
 #: each rendering is matched within SCALE_WINDOW of its scale.
 SCALES = (0.6, 0.72, 0.86, 1.03, 1.24, 1.49, 1.79)
 SCALE_WINDOW = 1.12
+#: Angles (radians) at which the models are rendered too.  The array's skeleton (Zhang
+#: and Suen's thinning) is not rotation invariant: an axis-aligned rectangle thins to a
+#: bare axis, one turned by 10-60 degrees (but 45) keeps a branch to each corner, so a
+#: hangar's skeleton has 3 to 7 features at 0 degrees and 27 at 20.
+ROTATIONS = (0.0, math.radians(20.0))
 #: A rendering is tried on a region whose area is at most AREA_RANGE[1] times its own
 #: and whose area left unexplained (less the objects found in it) at least AREA_RANGE[0].
 AREA_RANGE = (0.45, 1.3)
@@ -113,18 +124,33 @@ AREA_RANGE = (0.45, 1.3)
 #: kept and the best fitting wins (none kept: the region holds no further object).
 VERIFY_BITS = 8.0
 MIN_FIT = 0.7
+#: The outline check (with the silhouette check): a detection is dropped when more than
+#: MAX_MISFIT of its outline lies more than MISFIT_PX off its region's edge (outside it,
+#: or inside it where no other detection of the region is; :func:`outline_misfit`).
+MAX_MISFIT = 0.18
 
 
 @dataclass
 class _Library:
     models: dict
+    #: features and offsets of each rendering, keyed by (model name, scale, rotation)
     features: dict = field(default_factory=dict)
     offsets: dict = field(default_factory=dict)
     #: each model's silhouette area at scale 1 (computed once: it rasterises)
     areas: dict = field(default_factory=dict)
 
 
-def _library(library, features: str) -> _Library:
+def _rotated(model: Model, angle: float) -> Model:
+    """The model turned by ``angle`` radians about its origin."""
+    if angle == 0.0:
+        return model
+    c, s = math.cos(angle), math.sin(angle)
+    rot = np.array([[c, -s], [s, c]])
+    return Model(model.name, {k: np.asarray(v) @ rot.T for k, v in model.parts.items()},
+                 category=model.category, description=model.description)
+
+
+def _library(library, features: str, rotations=ROTATIONS) -> _Library:
     if isinstance(library, _Library):
         return library
     if isinstance(library, str) or hasattr(library, "__fspath__") or isinstance(library, dict):
@@ -134,22 +160,25 @@ def _library(library, features: str) -> _Library:
                         "to models, polygons or silhouettes")
     lib = _Library(models, areas={name: m.area() for name, m in models.items()})
     for name, m in models.items():
-        for g in SCALES:
-            try:
-                fs, off = model_features(m, features, scale=g)
-            except UserError:
-                continue
-            lib.features[name, g], lib.offsets[name, g] = fs, off
+        for r in rotations:
+            turned = _rotated(m, r)
+            for g in SCALES:
+                try:
+                    fs, off = model_features(turned, features, scale=g)
+                except UserError:
+                    continue
+                lib.features[name, g, r], lib.offsets[name, g, r] = fs, off
     return lib
 
 
-def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0) -> Pose:
+def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0,
+            rotation: float = 0.0) -> Pose:
     """The model -> image pose of a match of a model rendering to scene features.
 
     ``m.transform`` maps scene pixels into the rendering's pixels, which are
-    ``scale * model_xy + offset``; with ``pairs_xy`` (model rendering positions, scene positions of
-    the matched pairs, three or more) the pose is refined by least squares over the pairs,
-    dropping pairs more than 2.5 times the median residual away.
+    ``scale * R(rotation) model_xy + offset``; with ``pairs_xy`` (model rendering positions,
+    scene positions of the matched pairs, three or more) the pose is refined by least
+    squares over the pairs, dropping pairs more than 2.5 times the median residual away.
 
     Parameters
     ----------
@@ -158,6 +187,8 @@ def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0) -> Pose:
     pairs_xy : (P, 2) array, (P, 2) array, optional
     scale : float
         The rendering's pixels per model unit.
+    rotation : float
+        The angle (radians) the model was turned by in the rendering.
 
     Returns
     -------
@@ -171,12 +202,15 @@ def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0) -> Pose:
     {'x': 12.0, 'y': 3.0, 'theta': 0.0, 'scale': 1.0}
     """
     inv = m.transform.inverse()
-    z = inv.z
-    t = z * complex(offset[0], offset[1]) + complex(inv.tu, inv.tv)
+    z = inv.z * complex(math.cos(rotation), math.sin(rotation))
+    t = inv.z * complex(offset[0], offset[1]) + complex(inv.tu, inv.tv)
     pose = Pose(t.real, t.imag, math.atan2(z.imag, z.real), abs(z) * scale)
     if pairs_xy is None or len(pairs_xy[0]) < 3:
         return pose
     src = (np.asarray(pairs_xy[0], float) - np.asarray(offset, float)) / scale
+    if rotation:
+        c, s = math.cos(rotation), math.sin(rotation)
+        src = src @ np.array([[c, -s], [s, c]])     # R(-rotation) applied to each row
     dst = np.asarray(pairs_xy[1], float)
     keep = np.ones(len(src), bool)
     for _ in range(2):
@@ -259,10 +293,10 @@ def _cap(fs: FeatureSet, n: int) -> FeatureSet:
 
 
 def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
-    """Successive (model, scale, Match, data indices, bits, no-model bits, fit) explaining a
-    region's features."""
+    """Successive ((model, scale, rotation), Match, data indices, bits, no-model bits,
+    fit, pose or None) explaining a region's features."""
     lo, hi = opts["scale"]
-    scales = [(n, g) for (n, g) in lib.features if lo / SCALE_WINDOW <= g <= hi * SCALE_WINDOW]
+    scales = [key for key in lib.features if lo / SCALE_WINDOW <= key[1] <= hi * SCALE_WINDOW]
     name_bits = math.log2(len(lib.models)) if len(lib.models) > 1 else 0.0
     left = np.arange(len(fs))
     out: list[tuple] = []
@@ -270,7 +304,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
     # explained: a small object merged with a large one is tried once the large is found
     area_left = area
     while len(out) < opts["max_instances"] and len(left) >= 3:
-        keys = [(n, g) for (n, g) in scales
+        keys = [(n, g, r) for (n, g, r) in scales
                 if AREA_RANGE[0] * area_left <= lib.areas[n] * g * g <= AREA_RANGE[1] * area]
         if not keys:
             break
@@ -291,8 +325,8 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
         chosen = _choose(lib, sub, cands, opts)
         if chosen is None:
             break
-        key, m, size, fit = chosen
-        out.append((key, m, left.copy(), size, no_model, fit))
+        key, m, size, fit, pose = chosen
+        out.append((key, m, left.copy(), size, no_model, fit, pose))
         area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
@@ -301,41 +335,38 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
 
 def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     """The hypothesis of least size; with ``min_fit``, of those within :data:`VERIFY_BITS`
-    of the least whose silhouette at its pose fits the region with an IoU of at least
-    ``min_fit``, the best fitting (None when none fits)."""
+    of the least whose silhouette at its (refined) pose fits the region with an IoU of at
+    least ``min_fit``, the best fitting (None when none fits).  Returns the candidate
+    with its fit and its pose (None: the pose of its pairs)."""
     cands.sort(key=lambda c: c[2])
     if opts["min_fit"] is None:
-        return (*cands[0], math.nan)
+        return (*cands[0], math.nan, None)
     near = [c for c in cands if c[2] <= cands[0][2] + VERIFY_BITS]
-    fits = [_silhouette_fit(lib, sub, c, opts["region"]) for c in near]
-    ok = [(f, -k) for k, f in enumerate(fits) if f >= opts["min_fit"]]
+    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"]) for c in near]
+    ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= opts["min_fit"]]
     if not ok:
         return None
-    fit, k = max(ok)
-    return (*near[-k], fit)
+    _, k = max(ok)
+    return (*near[-k], *fits[-k])
 
 
-def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region) -> float:
-    """IoU of a hypothesis's silhouette at its pose with the region's pixels near it
-    (within 4 px of it, so that other objects merged into the region do not count)."""
-    from scipy import ndimage
-
-    from host.scenes import fill_polygons
-
-    (name, g), m, _ = cand
-    mxy = lib.features[name, g].xy[[i for i, _ in m.pairs]]
+def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool
+                    ) -> tuple[float, Pose]:
+    """(IoU, pose) of a hypothesis: the pose of its pairs or, with ``refine``, that pose
+    fitted to the region's outline (:func:`refine_pose`) when the fit is better."""
+    key, m, _ = cand
+    name, g, r = key
+    mxy = lib.features[key].xy[[i for i, _ in m.pairs]]
     sxy = sub.xy[[d for _, d in m.pairs]]
-    pose = pose_of(m, lib.offsets[name, g], (mxy, sxy), scale=g)
-    mask, (r0, c0) = region
-    pad = 12
-    shape = (mask.shape[0] + 2 * pad, mask.shape[1] + 2 * pad)
-    shift = np.array([c0 - pad, r0 - pad], float)
-    polys = [pose.apply(np.asarray(q, float)) - shift for q in lib.models[name].parts.values()]
-    model = fill_polygons(shape, polys) > 0.5
-    reg = np.pad(mask, pad)
-    near = reg & ndimage.binary_dilation(model, iterations=4)
-    union = np.count_nonzero(model | near)
-    return float(np.count_nonzero(model & reg) / union) if union else 0.0
+    pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g, rotation=r)
+    model = lib.models[name]
+    fit = silhouette_iou(model, pose, region)
+    if refine:
+        better = refine_pose(model, pose, region)
+        fit2 = silhouette_iou(model, better, region)
+        if fit2 > fit:
+            return fit2, better
+    return fit, pose
 
 
 def _method_options(opts: dict) -> dict:
@@ -351,15 +382,15 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
            transform_bits: float = 12.0, scale=(0.55, 1.75), max_instances: int = 3,
            max_features: int = 60, min_area: int = 40, level: float | None = None,
            method: str = "approximate", prescreen: int = 40, seed: int = 0,
-           min_fit: float | None = MIN_FIT) -> Detections:
+           min_fit: float | None = MIN_FIT, refine: bool = True,
+           max_misfit: float | None = MAX_MISFIT) -> Detections:
     """Find the library's objects in a grey-level aerial image.
 
-    Steps: contrast enhancement and a grey-level threshold, the opening and the skeleton on
-    the emulated array (:func:`host.photointerp.segment.segment`), per region the skeleton
-    graph and/or edge features (:func:`host.photointerp.regionfeatures.region_features`,
-    at most ``max_features`` per region), then minimum representation matching of every
-    model against the region, one object at a time (see the module docstring), each
-    hypothesis checked against the region's silhouette, and its pairs turned into a pose.
+    Steps: contrast enhancement, a threshold, the opening and the skeleton on the array
+    (:func:`host.photointerp.segment.segment`), per region skeleton graph and/or edge
+    features (:func:`host.photointerp.regionfeatures.region_features`), minimum
+    representation matching of every model rendering, one object at a time (see the
+    module docstring), the silhouette and outline checks (:mod:`host.photointerp.fit`).
 
     Parameters
     ----------
@@ -377,23 +408,22 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
         ``SCALE_WINDOW`` from the rendering that matched.
     scale : (low, high)
         Range of object scales searched.
-    max_instances : int
-        Objects sought per region.
-    max_features : int
-        Feature cap per region.
-    min_area : int
-        Smallest region (pixels).
+    max_instances, max_features, min_area : int
+        Objects sought and features kept per region; the smallest region (pixels).
     level : float, optional
         Threshold on the enhanced image (default: automatic).
     method : {"exact", "approximate", "global"}
-        The MRM search (``host.matching.mrm.match``): ``approximate`` (default) tries the
-        ``prescreen`` most promising two-on-two transforms, ``global`` every similarity.
-    prescreen : int
-    seed : int
+        The MRM search (``host.matching.mrm.match``; ``prescreen`` for approximate).
+    prescreen, seed : int
         Seed of the edge extractor's Hough transform and of the global search.
     min_fit : float or None
         Least IoU of a detection's silhouette with its region (:data:`MIN_FIT`); None
         takes the least size alone, without the check.
+    refine : bool
+        With the check, fit poses to the region's edge (:func:`refine_pose`).
+    max_misfit : float or None
+        With the check, the largest fraction of a detection's outline off its region's
+        edge (:func:`outline_misfit`, :data:`MAX_MISFIT`); None: no outline check.
 
     Returns
     -------
@@ -410,7 +440,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     True
     """
     t0 = time.perf_counter()
-    _check_options(features, scale, method, min_fit)
+    _check_options(features, scale, method, min_fit, max_misfit)
     lib = prepare_library(library, features) if not isinstance(library, _Library) else library
     t1 = time.perf_counter()
     seg = segment(image, level=level, min_area=min_area)
@@ -420,7 +450,8 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     t3 = time.perf_counter()
     found = _match_regions(lib, seg, region_sets, dict(
         scale=scale, max_instances=max_instances, transform_bits=transform_bits, s_a=s_a,
-        method=method, prescreen=prescreen, seed=seed, min_fit=min_fit))
+        method=method, prescreen=prescreen, seed=seed, min_fit=min_fit, refine=refine,
+        max_misfit=max_misfit))
     t4 = time.perf_counter()
     found.scene_features = scene
     found.stats = dict(seg.stats, regions=len(seg.regions), features=len(scene),
@@ -429,10 +460,12 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     return found
 
 
-def _check_options(features: str, scale, method: str, min_fit) -> None:
-    """UserError for a bad feature kind, scale range, matching method or least fit of
-    :func:`detect`."""
+def _check_options(features: str, scale, method: str, min_fit, max_misfit) -> None:
+    """UserError for a bad feature kind, scale range, matching method, least fit or most
+    misfit of :func:`detect`."""
     check_kind(features)
+    if max_misfit is not None and not 0.0 <= max_misfit <= 1.0:
+        raise UserError(f"max_misfit must be None or 0..1 (a fraction), got {max_misfit!r}")
     if min_fit is not None and not 0.0 <= min_fit <= 1.0:
         raise UserError(f"min_fit must be None or 0..1 (an IoU), got {min_fit!r}")
     if not (0 < scale[0] < scale[1]):
@@ -456,8 +489,9 @@ def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
         if len(fs) >= 3:
             box = seg.regions[k - 1]
             region = (seg.labels[box] == k, (box[0].start, box[1].start))
-            found.extend(_region_detections(lib, fs, area, dict(opts, region=region), k,
-                                            int(starts[k - 1])))
+            found.extend(_region_detections(
+                lib, fs, area, dict(opts, region=region, image_shape=seg.labels.shape), k,
+                int(starts[k - 1])))
     return found
 
 
@@ -465,12 +499,19 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                        ) -> list[Detection]:
     """The objects found in region ``k`` (features ``fs``, the scene's from ``start``)."""
     out = []
-    for key, m, left, bits, nobits, fit in _explain_region(lib, fs, area, opts):
-        name, g = key
+    for key, m, left, bits, nobits, fit, pose in _explain_region(lib, fs, area, opts):
+        name, g, r = key
         pairs = [(i, int(left[d])) for i, d in m.pairs]
-        mxy = lib.features[key].xy[[i for i, _ in pairs]]
-        sxy = fs.xy[[d for _, d in pairs]]
-        pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g)
+        if pose is None:
+            mxy = lib.features[key].xy[[i for i, _ in pairs]]
+            sxy = fs.xy[[d for _, d in pairs]]
+            pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g, rotation=r)
         out.append(Detection(name, pose, float(bits), [(i, int(start + d)) for i, d in pairs],
                              float(nobits), k, fit))
+    if out and opts["min_fit"] is not None and opts["max_misfit"] is not None:
+        misfit = outline_misfit([lib.models[d.model] for d in out], [d.pose for d in out],
+                                opts["region"], opts["image_shape"])
+        for d, f in zip(out, misfit):
+            d.misfit = f
+        out = [d for d in out if d.misfit <= opts["max_misfit"]]
     return out

@@ -1,0 +1,224 @@
+"""Fitting a model's silhouette and outline to a segmented region.
+
+Used by the pipeline's checks (:func:`host.photointerp.detect`): the IoU of a hypothesis's
+silhouette with its region, the pose refined onto the region's edge, and the fraction of
+the outline off that edge.  A region is ``(mask, (row, column))``: its pixels in its
+bounding box and the box's image position.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from host.scenes.models import Model, Pose
+
+#: Outline points farther than this (pixels) from the region's edge are off it.
+MISFIT_PX = 1.5
+
+
+def _padded(region, pad: int = 12):
+    """A region's mask padded by ``pad`` and the image position of its pixel (0, 0)."""
+    mask, (r0, c0) = region
+    return np.pad(mask, pad), np.array([c0 - pad, r0 - pad], float)
+
+
+def _signed_distance(reg: np.ndarray) -> np.ndarray:
+    """Signed distance (pixels) from a mask's edge: negative inside, zero on the borders
+    of its edge pixels."""
+    from scipy import ndimage
+
+    return np.where(reg, 0.5 - ndimage.distance_transform_edt(reg),
+                    ndimage.distance_transform_edt(~reg) - 0.5)
+
+
+def _silhouette(model: Model, pose: Pose, shape, shift) -> np.ndarray:
+    """A model's silhouette at ``pose`` in a frame whose pixel (0, 0) is at ``shift``."""
+    from host.scenes import fill_polygons
+
+    polys = [pose.apply(np.asarray(q, float)) - shift for q in model.parts.values()]
+    return fill_polygons(shape, polys) > 0.5
+
+
+def outline_misfit(models: list, poses: list, region, image_shape) -> list[float]:
+    """For each of a region's detections, the fraction of its outline off the region's
+    edge: outline points more than :data:`MISFIT_PX` outside the region, plus those as
+    far inside it and not within 3 px of another of the region's detections (points
+    outside the image are not counted).  A right pose of a visible object has its outline
+    on the edge, except where the object is merged with another that is found too.
+
+    Parameters
+    ----------
+    models, poses : list of Model, list of Pose
+        The detections of one region.
+    region : (mask, (row, column))
+        As for :func:`silhouette_iou`.
+    image_shape : (rows, columns)
+
+    Returns
+    -------
+    list of float
+
+    Examples
+    --------
+    >>> m = Model("sq", {"a": [[-5, -5], [5, -5], [5, 5], [-5, 5]]})
+    >>> mask = np.zeros((30, 40), bool); mask[10:20, 10:30] = True     # twice as long
+    >>> f = outline_misfit([m], [Pose(14.5, 14.5, 0.0, 1.0)], (mask, (0, 0)), (30, 40))
+    >>> [round(x, 2) for x in f]
+    [0.17]
+    """
+    from scipy import ndimage
+
+    reg, shift = _padded(region)
+    sdf = _signed_distance(reg)
+    sils = [_silhouette(m, p, reg.shape, shift) for m, p in zip(models, poses)]
+    out = []
+    for j, (m, p) in enumerate(zip(models, poses)):
+        q = p.apply(outline_points(m))
+        seen = ((q >= 1) & (q <= np.array(image_shape[::-1], float) - 2)).all(axis=1)
+        at = [q[seen, 1] - shift[1], q[seen, 0] - shift[0]]
+        r = ndimage.map_coordinates(sdf, at, order=1, mode="nearest")
+        others = np.zeros(reg.shape, bool)
+        for k, sil in enumerate(sils):
+            if k != j:
+                others |= sil
+        others = ndimage.binary_dilation(others, iterations=3) if len(sils) > 1 else others
+        near = ndimage.map_coordinates(others.astype(float), at, order=0, mode="constant") > 0.5
+        bad = (r > MISFIT_PX) | ((r < -MISFIT_PX) & ~near)
+        out.append(float(bad.sum() / max(len(r), 1)))
+    return out
+
+
+def silhouette_iou(model: Model, pose: Pose, region) -> float:
+    """IoU of a model's silhouette at ``pose`` with a region's pixels near it (within
+    4 px of it, so that other objects merged into the region do not count).
+
+    Parameters
+    ----------
+    model : Model
+    pose : Pose
+    region : (mask, (row, column))
+        The region's pixels in its bounding box and the box's image position.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> m = Model("sq", {"a": [[-5, -5], [5, -5], [5, 5], [-5, 5]]})
+    >>> mask = np.zeros((30, 30), bool); mask[10:20, 10:20] = True
+    >>> [round(silhouette_iou(m, Pose(c, c, 0.0, 1.0), (mask, (0, 0))), 2) for c in (14.5, 15)]
+    [1.0, 0.81]
+    """
+    from scipy import ndimage
+
+    reg, shift = _padded(region)
+    sil = _silhouette(model, pose, reg.shape, shift)
+    near = reg & ndimage.binary_dilation(sil, iterations=4)
+    union = np.count_nonzero(sil | near)
+    return float(np.count_nonzero(sil & reg) / union) if union else 0.0
+
+
+_OUTLINES: dict = {}
+
+
+def _inside(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Whether each point is strictly inside a polygon (even-odd rule)."""
+    x, y = pts[:, 0:1], pts[:, 1:2]
+    x0, y0 = poly[:, 0], poly[:, 1]
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    crosses = (y0 > y) != (y1 > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xc = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+    return ((crosses & (x < xc)).sum(axis=1) % 2) == 1
+
+
+def outline_points(model: Model, step: float = 0.5) -> np.ndarray:
+    """Points about every ``step`` model units along the exact outer outline of a
+    model's parts (their edges where just outside is outside every part).
+
+    Examples
+    --------
+    >>> m = Model("two", {"a": [[0, 0], [4, 0], [4, 2], [0, 2]],
+    ...                   "b": [[4, 0], [6, 0], [6, 2], [4, 2]]})
+    >>> pts = outline_points(m, 1.0); bool((np.abs(pts[:, 0] - 4) < 1e-9).any())
+    False
+    """
+    key = (model.name, step, tuple((k, v.tobytes()) for k, v in model.parts.items()))
+    if key in _OUTLINES:
+        return _OUTLINES[key]
+    polys = [np.asarray(v, float) for v in model.parts.values()]
+    out = []
+    for poly in polys:
+        area2 = float(np.sum(poly[:, 0] * np.roll(poly[:, 1], -1)
+                             - np.roll(poly[:, 0], -1) * poly[:, 1]))
+        for p0, p1 in zip(poly, np.roll(poly, -1, axis=0)):
+            n = max(1, math.ceil(float(np.linalg.norm(p1 - p0)) / step))
+            t = (np.arange(n) + 0.5)[:, None] / n
+            pts = p0 + t * (p1 - p0)
+            d = (p1 - p0) / np.linalg.norm(p1 - p0)
+            normal = np.array([d[1], -d[0]]) * (1.0 if area2 > 0 else -1.0)
+            probe = pts + 1e-6 * normal
+            outside = ~np.any([_inside(probe, q) for q in polys], axis=0)
+            out.append(pts[outside])
+    _OUTLINES[key] = np.vstack(out)
+    return _OUTLINES[key]
+
+
+def refine_pose(model: Model, pose: Pose, region, *, iterations: int = 15) -> Pose:
+    """A pose fitted to a region's outline.
+
+    Gauss-Newton on the signed distance from the region's edge (bilinear, zero on the
+    pixels' borders) at the model's outline points: each step moves the pose (translation,
+    angle, log scale) to bring the points onto the edge, counting only the points within
+    2.5 times the median distance (at least 1.5 px), so parts of the outline that are
+    hidden or merged with other objects do not pull.
+
+    Parameters
+    ----------
+    model : Model
+    pose : Pose
+        The starting pose (within a few pixels).
+    region : (mask, (row, column))
+        As for :func:`silhouette_iou`.
+    iterations : int
+
+    Returns
+    -------
+    Pose
+
+    Examples
+    --------
+    >>> m = Model("box", {"a": [[-12, -6], [12, -6], [12, 6], [-12, 6]]})
+    >>> mask = np.zeros((40, 50), bool); mask[14:26, 13:37] = True
+    >>> p = refine_pose(m, Pose(26.5, 21.0, 0.05, 0.9), (mask, (0, 0)))
+    >>> abs(p.x - 24.5) < 0.1, abs(p.y - 19.5) < 0.1, abs(p.scale - 1) < 0.01
+    (True, True, True)
+    """
+    from scipy import ndimage
+
+    reg, shift = _padded(region)
+    if not reg.any():
+        return pose
+    sdf = _signed_distance(reg)
+    grads = np.gradient(sdf)                        # d/drow, d/dcol
+    src = outline_points(model)
+    x, y, theta, logs = pose.x, pose.y, pose.theta, math.log(pose.scale)
+    for _ in range(iterations):
+        q = Pose(x, y, theta, math.exp(logs)).apply(src)
+        at = [q[:, 1] - shift[1], q[:, 0] - shift[0]]
+        r = ndimage.map_coordinates(sdf, at, order=1, mode="nearest")
+        gy, gx = (ndimage.map_coordinates(g, at, order=1, mode="nearest") for g in grads)
+        keep = np.abs(r) <= max(2.5 * float(np.median(np.abs(r))), 1.5)
+        if keep.sum() < max(4, len(src) // 3):
+            break
+        d = q - [x, y]
+        jac = np.column_stack([gx, gy, gy * d[:, 0] - gx * d[:, 1], gx * d[:, 0] + gy * d[:, 1]])
+        jk, rk = jac[keep], r[keep]
+        step = np.linalg.solve(jk.T @ jk + 1e-6 * np.eye(4), -jk.T @ rk)
+        x, y, theta, logs = x + step[0], y + step[1], theta + step[2], logs + step[3]
+        if np.abs(step[:2]).max() < 0.01 and np.abs(step[2:]).max() < 1e-4:
+            break
+    return Pose(float(x), float(y), float(theta), float(math.exp(logs)))
