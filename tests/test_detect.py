@@ -126,7 +126,9 @@ def test_cli_detect_writes_files(tmp_path):
                                   ["detect", "IMG", "--features", "corners"],
                                   ["detect", "IMG", "--library", "/nonexistent"],
                                   ["detect", "IMG", "--truth", "/nonexistent.json"],
-                                  ["detect", "IMG", "--min-fit", "2"]])
+                                  ["detect", "IMG", "--min-fit", "2"],
+                                  ["detect", "IMG", "--max-misfit", "1.5"],
+                                  ["detect", "IMG", "--max-misfit", "some"]])
 def test_cli_detect_bad_input_is_one_line(tmp_path, args):
     img = tmp_path / "s.png"
     _cli("scene", "--seed", "1", "--size", "64", "64", "-o", str(img))
@@ -136,3 +138,24 @@ def test_cli_detect_bad_input_is_one_line(tmp_path, args):
     assert r.returncode == 2
     assert r.stderr.startswith("ais5000: error:") and len(r.stderr.strip().splitlines()) == 1
     assert not plot.exists()
+
+
+def test_cli_detect_passes_the_outline_options_through(tmp_path, capsys):
+    from host.cli import main
+    from host.images import load_array
+
+    lib = _small_library()
+    folder = tmp_path / "lib"
+    folder.mkdir()
+    for n, m in lib.items():
+        m.save(folder / f"{n}.json")
+    img, _ = generate(21, size=(160, 160), objects=1, clutter=0, difficulty="easy",
+                      library=lib)
+    path = tmp_path / "s.npy"
+    np.save(path, img)
+    for extra, kw in [([], {}), (["--no-refine", "--max-misfit", "none"],
+                                 {"refine": False, "max_misfit": None})]:
+        assert main(["detect", str(path), "--library", str(folder), "--json", *extra]) == 0
+        got = json.loads(capsys.readouterr().out)["detections"]
+        want = detect(load_array(str(path)), load_library(str(folder)), **kw)
+        assert got == [d.as_dict() for d in want]

@@ -36,11 +36,17 @@ def register(sub) -> None:
     p.add_argument("--min-fit", type=_fit, default=0.7, metavar="IOU|none",
                    help="least IoU of a detection's silhouette with its region; none: the "
                    "representation size alone (default %(default)s)")
+    p.add_argument("--max-misfit", type=_misfit, default=0.18, metavar="FRACTION|none",
+                   help="most of a detection's outline that may lie off its region's edge; "
+                   "none: no outline check (default %(default)s)")
+    p.add_argument("--no-refine", action="store_true",
+                   help="keep the pose of the matched features, not fitted to the region's "
+                   "edge (default: fitted where the fit is better)")
     p.set_defaults(func=cmd_detect)
 
 
-def _fit(text: str) -> float | None:
-    """``--min-fit``: an IoU in 0..1, or ``none``."""
+def _unit(text: str, what: str) -> float | None:
+    """A number in 0..1, or ``none``."""
     if text.lower() == "none":
         return None
     try:
@@ -48,8 +54,18 @@ def _fit(text: str) -> float | None:
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number or 'none': {text!r}") from None
     if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"an IoU is 0..1, not {text}")
+        raise argparse.ArgumentTypeError(f"{what} is 0..1, not {text}")
     return value
+
+
+def _fit(text: str) -> float | None:
+    """``--min-fit``: an IoU in 0..1, or ``none``."""
+    return _unit(text, "an IoU")
+
+
+def _misfit(text: str) -> float | None:
+    """``--max-misfit``: a fraction in 0..1, or ``none``."""
+    return _unit(text, "a fraction of the outline")
 
 
 def cmd_detect(args) -> int:
@@ -68,7 +84,8 @@ def cmd_detect(args) -> int:
     truth = load_truth(args.truth) if args.truth else None
     models = load_library(args.library)
     found = detect(image, models, features=args.features, method=args.method,
-                   min_fit=args.min_fit)
+                   min_fit=args.min_fit, refine=not args.no_refine,
+                   max_misfit=args.max_misfit)
     sc = score(found, truth, models) if truth is not None else None
     result = {"image": args.image, "features": args.features,
               "detections": [d.as_dict() for d in found],
