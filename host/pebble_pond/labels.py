@@ -329,7 +329,8 @@ def plan(n: int, shape, *, max_order: int = 2, horizon: int | None = None,
          metric: str = "chessboard") -> tuple[Layout, int]:
     """The layout and the step limit of a run: lists of ``max_order + 3`` waves."""
     rows, cols = shape
-    steps_max = rows + cols if horizon is None else max(0, int(horizon) - 1)
+    # every wave has reached every pixel by step rows + cols - 2 (the farthest offset)
+    steps_max = rows + cols - 2 if horizon is None else max(0, int(horizon) - 1)
     return Layout(rows, int(max_order) + 3, _bits(max(n - 1, 1)), _bits(steps_max),
                   metric), steps_max
 
@@ -339,7 +340,7 @@ def memory_needed(n: int, shape, *, max_order: int = 2, horizon: int | None = No
     """Bits of PE memory the label program needs (it grows as log2 n, not n).
 
     >>> memory_needed(1000, (1024, 1024))
-    123905
+    118764
     """
     return plan(n, shape, max_order=max_order, horizon=horizon, metric=metric)[0].mem_bits
 
@@ -383,9 +384,9 @@ def propagate(xy: np.ndarray, shape, *, metric: str = "chessboard", max_order: i
     lay, steps_max = plan(n, shape, max_order=max_order, horizon=horizon, metric=metric)
     if lay.mem_bits > mem_bits:
         raise UserError(f"algorithm 'labels': {n} sources on a {rows}x{cols} image need "
-                        f"{lay.mem_bits} bits of PE memory ({lay.k} waves of {lay.w + lay.s + 1}"
-                        f" bits a pixel) but a PE has {mem_bits}; give mem_bits={lay.mem_bits}"
-                        f" or more")
+                        f"{lay.mem_bits} bits of PE memory ({lay.k} waves of {lay.w + lay.s + 2}"
+                        f" bits a pixel) but a PE has {mem_bits}: give mem_bits={lay.mem_bits}"
+                        f" (--mem-bits {lay.mem_bits}) or more")
     prog = _program(lay.k, lay.w, lay.s, rows, metric)
     try:
         m = Machine(pes=pes, mem_bits=mem_bits)
