@@ -12,7 +12,10 @@ Prints markdown tables (for docs/benchmarks_pond.md):
    exact emptiness tests, the brute-force reference and the array: wall times, ratios and
    agreement;
 5. (``--only schedules``) every schedule (and the host-only hexadecagonal ones): mean
-   Jaccard of GG(0..2) against the Euclidean ones and the cycles per step on the array.
+   Jaccard of GG(0..2) against the Euclidean ones and the cycles per step on the array;
+6. (``--only fine``) schedules on a lattice 1, 2 and 4 times finer than the image's (waves
+   growing a half or a quarter pixel a step, the midpoint exact): mean Jaccard of GG(0..2)
+   against the Euclidean ones (host closed forms).
 Evaluation seeds are drawn at run time (or given with --seed) and printed.
 Each case is run once warm (the numba executor is compiled and the program assembled by a
 small run first).  Progress goes to stderr.
@@ -150,6 +153,36 @@ def schedules_section(seed: int, quick: bool) -> None:
               f"{min(per_set):.4f} | {cost} |")
 
 
+def fine_section(seed: int, quick: bool) -> None:
+    """Mean Jaccard of GG(0..2) against the Euclidean ones on finer lattices."""
+    from host.pebble_pond.euclidean import euclidean_gabriel_graphs
+    from host.pebble_pond.schedules import fine_lattice_gabriel_graphs
+
+    sets = 4 if quick else 12
+    print(f"\n## Finer lattices against the Euclidean GG(0..2): {sets} random sets of 50-100 "
+          f"points on 256x256, seeds {seed}..{seed + sets - 1}\n")
+    print("| schedule | lattice | a step grows | on the array | mean Jaccard GG(0..2) | "
+          "worst set | PEs and pixels for 256x256 |")
+    print("|---|---|---|---|---|---|---|")
+    cases = []
+    for k in range(sets):
+        rng = np.random.default_rng(seed + k)
+        cases.append(random_points(int(rng.integers(50, 101)), (256, 256), seed + k))
+    eus = [euclidean_gabriel_graphs(c, (256, 256)) for c in cases]
+    for metric in ("octagonal", "octagonal-5of12", "hexadecagonal"):
+        for scale in (1, 2, 4):
+            print(f"  {metric} x{scale} ...", file=sys.stderr)
+            per_set = []
+            for c, eu in zip(cases, eus):
+                dig = fine_lattice_gabriel_graphs(c, (256, 256), metric=metric, scale=scale)
+                per_set.append(np.mean([graph_agreement(dig[k], eu[k])["jaccard"]
+                                        for k in range(3)]))
+            where = "yes" if scale == 1 and metric in METRICS else "no (host closed forms)"
+            side = 256 * scale - scale + 1
+            print(f"| {metric} | x{scale} | about 1/{scale} px | {where} | {np.mean(per_set):.4f} | "
+                  f"{min(per_set):.4f} | {side} PEs, {side * side:,} pixels |")
+
+
 def _host_only_jaccards(xy, eu, metric, tau_fn, meet_fn) -> list[float]:
     from host.pebble_pond import as_points
 
@@ -177,7 +210,8 @@ def main(argv=None) -> int:
                     "(default: all)")
     ap.add_argument("--no-quality", action="store_true", help="skip the GG(k) comparison "
                     "(default: run it)")
-    ap.add_argument("--only", choices=("all", "speed", "euclid", "schedules"), default="all",
+    ap.add_argument("--only", choices=("all", "speed", "euclid", "schedules", "fine"),
+                    default="all",
                     help="run one section (default: all)")
     ap.add_argument("--seed", type=int, default=None,
                     help="first evaluation seed (default: drawn at random and printed)")
@@ -191,6 +225,8 @@ def main(argv=None) -> int:
         euclid_section(seed, args.quick)
     if args.only in ("all", "schedules"):
         schedules_section(seed + 100, args.quick)
+    if args.only in ("all", "fine"):
+        fine_section(seed + 200, args.quick)
     if args.only in ("all", "speed"):
         speed_section(args)
     return 0

@@ -89,3 +89,25 @@ def test_the_array_gives_the_reference_messages_for_the_new_schedules(case, metr
     points, shape = case
     assert run(points, shape, metric=metric, pes=32, horizon=horizon).messages == \
         reference_messages(points, shape, metric=metric, horizon=horizon)
+
+
+@given(pond_point_sets(max_rows=9, max_cols=11, max_points=7),
+       st.sampled_from(list(METRICS)), st.sampled_from([1, 2, 3, 4]))
+def test_a_fine_lattice_is_the_reference_on_the_scaled_image(case, metric, scale):
+    from host.pebble_pond import gabriel_graph
+    from host.pebble_pond.reference import as_points
+    from host.pebble_pond.schedules import fine_lattice_gabriel_graphs
+
+    points, (rows, cols) = case
+    xy, _ = as_points(points, (rows, cols))
+    got = fine_lattice_gabriel_graphs(xy, (rows, cols), metric=metric, scale=scale)
+    ref = reference_messages(xy * scale, (rows * scale, cols * scale), metric=metric)
+    assert got == {k: gabriel_graph(ref, k) for k in range(3)}
+
+
+def test_a_fine_lattice_needs_a_positive_scale():
+    from host.errors import UserError
+    from host.pebble_pond.schedules import fine_lattice_gabriel_graphs
+
+    with pytest.raises(UserError, match="scale"):
+        fine_lattice_gabriel_graphs([(0, 0), (1, 1)], (2, 2), scale=0)

@@ -20,6 +20,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from host.errors import UserError
+
 #: Element name -> its offsets (dx, dy), the centre first.
 ELEMENTS: dict[str, tuple[tuple[int, int], ...]] = {
     "square": tuple((x, y) for y in (-1, 0, 1) for x in (-1, 0, 1)),
@@ -115,3 +117,41 @@ def schedule_meeting_step(dx, dy, metric: str):
     9
     """
     return _steps_for(dx, dy, metric, 2)
+
+
+def fine_lattice_gabriel_graphs(points, shape=None, *, metric: str = "hexadecagonal",
+                                scale: int = 4, k_max: int = 2) -> dict[int, set]:
+    """GG(0..k_max) of waves spreading on a lattice ``scale`` times finer than the image's.
+
+    The sources sit at ``scale * (x, y)``; a step of ``metric`` then grows a wave by about
+    1 / scale of an image pixel, and for an even scale the midpoint of two sources is a
+    lattice point, so the #-wave count is taken at the exact midpoint.  The same as
+    :func:`host.pebble_pond.gabriel_graph` of
+    ``reference_messages(scale * points, (scale * rows, scale * cols), metric=metric)``
+    (tested); host closed forms only (the array runs the image's own lattice).
+
+    >>> sorted(fine_lattice_gabriel_graphs([(0, 0), (4, 0), (2, 1)], (3, 5))[0])
+    [(0, 2), (1, 2)]
+    """
+    from host.pebble_pond.reference import as_points
+
+    if int(scale) < 1:
+        raise UserError(f"the lattice scale must be 1 or more, not {scale}")
+    xy, _ = as_points(points, shape)
+    big = xy * int(scale)
+    ii, jj = np.triu_indices(len(xy), 1)
+    t = schedule_meeting_step(big[jj, 0] - big[ii, 0], big[jj, 1] - big[ii, 1], metric)
+    mid = (big[ii] + big[jj]) // 2
+    waves = np.zeros(len(ii), dtype=np.int64)
+    chunk = max(1, 2_000_000 // max(len(xy), 1))
+    for lo in range(0, len(ii), chunk):
+        sl = slice(lo, lo + chunk)
+        reach = schedule_tau(mid[sl, None, 0] - big[None, :, 0],
+                             mid[sl, None, 1] - big[None, :, 1], metric)
+        cov = reach <= (t[sl, None] - 1)
+        rows = np.arange(len(cov))
+        cov[rows, ii[sl]] = False
+        cov[rows, jj[sl]] = False
+        waves[sl] = cov.sum(axis=1)
+    return {k: {(int(a), int(b)) for a, b, w in zip(ii, jj, waves) if w <= k}
+            for k in range(k_max + 1)}
