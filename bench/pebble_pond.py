@@ -179,8 +179,9 @@ def fine_section(seed: int, quick: bool) -> None:
                                         for k in range(3)]))
             where = "yes" if scale == 1 and metric in METRICS else "no (host closed forms)"
             side = 256 * scale - scale + 1
-            print(f"| {metric} | x{scale} | about 1/{scale} px | {where} | {np.mean(per_set):.4f} | "
-                  f"{min(per_set):.4f} | {side} PEs, {side * side:,} pixels |")
+            print(f"| {metric} | x{scale} | about 1/{scale} px | {where} | "
+                  f"{np.mean(per_set):.4f} | {min(per_set):.4f} | {side} PEs, "
+                  f"{side * side:,} pixels |")
 
 
 def _host_only_jaccards(xy, eu, metric, tau_fn, meet_fn) -> list[float]:
