@@ -263,3 +263,5 @@ def test_pond_labels_refusals_are_one_line_errors(tmp_path, capsys):
     assert "mem_bits=" in capsys.readouterr().err
     assert main(["pond", str(src), "--mem-bits", "0"]) == 2
     assert "--mem-bits must be" in capsys.readouterr().err
+    assert main(["pond", str(src), "--pes", "8192", "--mem-bits", str(1 << 23)]) == 2
+    assert "bytes of host memory" in capsys.readouterr().err

@@ -147,6 +147,9 @@ def _check(args, n: int, shape, products) -> None:
                         f"then every wave covers it), not {args.horizon}")
     if not 1 <= args.mem_bits <= 1 << 23:
         raise UserError(f"--mem-bits must be 1..{1 << 23}, not {args.mem_bits}")
+    from host.cli import check_machine_size
+
+    check_machine_size(args.pes, args.mem_bits)
     if args.max_order is None and n > LIMITS["pair_points"]:
         raise UserError(f"{args.input}: {n} points; every pair's message is asked for, so at "
                         f"most {LIMITS['pair_points']} are accepted")
