@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -265,3 +266,15 @@ def test_pond_labels_refusals_are_one_line_errors(tmp_path, capsys):
     assert "--mem-bits must be" in capsys.readouterr().err
     assert main(["pond", str(src), "--pes", "8192", "--mem-bits", str(1 << 23)]) == 2
     assert "bytes of host memory" in capsys.readouterr().err
+
+
+def test_pond_shows_progress_on_a_terminal_only(tmp_path, capsys, monkeypatch):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps({"points": [[1, 1], [5, 6], [7, 2]], "shape": [10, 10]}))
+    args = ["pond", str(src), "--metric", "chessboard", "--max-order", "1", "--pes", "16"]
+    assert main(args) == 0
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert "labels: step 1," in err and err.endswith("\n")

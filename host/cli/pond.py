@@ -200,11 +200,13 @@ def cmd_pond(args) -> int:
     _check(args, n, shape, products)
     fmt = _message_format(args.format, n, shape, args.horizon)
     waves = needs_waves(products, labels=args.algorithm == "labels")
+    progress = _Progress()
     result = run(points, shape, metric=args.metric, pes=args.pes, mem_bits=args.mem_bits,
                  horizon=args.horizon if args.horizon or not waves else sum(shape),
                  frames=args.frames is not None and not waves, arrival=waves,
                  multipass=args.multipass, max_order=args.max_order,
-                 algorithm=args.algorithm)
+                 algorithm=args.algorithm, progress=progress)
+    progress.done()
     if waves and args.frames is not None:
         frames_result = run(points, shape, metric=args.metric, pes=args.pes,
                             horizon=args.horizon, frames=True)
@@ -260,6 +262,25 @@ def _encoded(args, msgs: list, fmt) -> list:
         head = str(exc).split(";")[0]
         raise UserError(f"{head} of --format {args.format}; use --format auto for wider "
                         f"fields, or --saturate to clamp") from None
+
+
+class _Progress:
+    """One updated line of progress on a terminal's stderr (nothing when stderr is not a
+    terminal, so that logs and pipes stay clean); ``done`` ends the line."""
+
+    def __init__(self) -> None:
+        self.on = sys.stderr.isatty()
+        self.used = False
+
+    def __call__(self, line: str) -> None:
+        if self.on:
+            sys.stderr.write(f"\r{line[:120]:<120}")
+            sys.stderr.flush()
+            self.used = True
+
+    def done(self) -> None:
+        if self.used:
+            sys.stderr.write("\n")
 
 
 def _pictures(args, result, frames_result, values: dict, products: list) -> None:
