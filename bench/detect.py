@@ -185,48 +185,83 @@ def main(argv=None) -> int:
     ap.add_argument("--per-scene", action="store_true",
                     help="print every scene's result per method, the bad runs with the "
                     "good (default: the summary table only)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="worker processes, each taking whole scenes; every method of a "
+                    "scene runs in one process, single-threaded (default 1)")
     args = ap.parse_args(argv)
     from tqdm import tqdm
 
     start = args.seed_start if args.seed_start is not None else int(
         np.random.default_rng().integers(10**6, 2**31 - args.scenes))
     print(f"seeds {start} .. {start + args.scenes - 1}", flush=True)
-    lib = load_library()
     methods = args.methods.split(",")
-    pipelines = {m: _pipeline(m) for m in methods
-                 if m.split("-", 1)[0] in ("skeleton", "edges", "both")}
-    preps = {k: prepare_library("default", k) for k in {p[0] for p in pipelines.values()}}
+    for m in methods:
+        if m.split("-", 1)[0] in ("skeleton", "edges", "both"):
+            _pipeline(m)                                    # unknown rows fail here
     import cv2
 
     if not hasattr(cv2, "AKAZE_create"):
         print(f"OpenCV {cv2.__version__} has no AKAZE: the 'akaze' rows use SIFT")
-    runners = {"orb": keypoint_baseline("orb"), "akaze": keypoint_baseline("akaze")}
-    orb_sk = keypoint_baseline("orb")
+    seeds = range(start, start + args.scenes)
     tab = defaultdict(lambda: defaultdict(list))
-    for seed in tqdm(range(start, start + args.scenes)):
-        img, truth = generate(seed)
-        for meth in methods:
-            t0 = time.perf_counter()
-            if meth in pipelines:
-                feats, search, fit = pipelines[meth]
-                found = detect(img, preps[feats], features=feats, method=search, min_fit=fit)
-            elif meth in runners:
-                found = runners[meth](img, lib)
-            elif meth == "skimage-ransac":
-                found = orb_sk(img, lib, use_skimage=True)
-            else:
-                found = grid_baselines(img, lib, chamfer=meth == "chamfer")
-            dt = time.perf_counter() - t0
-            sc = score(found, truth, lib)
+    if args.jobs > 1:
+        import multiprocessing as mp
+
+        pool = mp.get_context("fork").Pool(args.jobs, _init_worker, (methods,))
+        scenes = pool.imap(_scene_worker, seeds)
+    else:
+        _init_worker(methods)
+        scenes = map(_scene_worker, seeds)
+    for seed, rows in tqdm(zip(seeds, scenes), total=len(seeds)):
+        for meth, tp, fn, fp, errors, dt, difficulty in rows:
             if args.per_scene:
-                tqdm.write(f"seed {seed} {truth.difficulty:11s} {meth:14s} right {sc['tp']} "
-                           f"missed {sc['fn']} false alarms {sc['fp']}  {dt:.2f} s")
-            for key in ("all", truth.difficulty):
-                row = tab[meth][key]
-                row.append((sc["tp"], sc["fn"], sc["fp"], sc["errors"], dt,
-                            truth.difficulty == "empty"))
+                tqdm.write(f"seed {seed} {difficulty:11s} {meth:14s} right {tp} "
+                           f"missed {fn} false alarms {fp}  {dt:.2f} s")
+            for key in ("all", difficulty):
+                tab[meth][key].append((tp, fn, fp, errors, dt, difficulty == "empty"))
     _report(tab, methods)
     return 0
+
+
+_CTX: dict = {}
+
+
+def _init_worker(methods: list[str]) -> None:
+    """Build the library, the pipeline's model renderings and the baselines once a process;
+    OpenCV single-threaded so that every method's time is one core's."""
+    import cv2
+
+    cv2.setNumThreads(1)
+    pipelines = {m: _pipeline(m) for m in methods
+                 if m.split("-", 1)[0] in ("skeleton", "edges", "both")}
+    _CTX.update(methods=methods, lib=load_library(), pipelines=pipelines,
+                preps={k: prepare_library("default", k) for k in
+                       {p[0] for p in pipelines.values()}},
+                runners={"orb": keypoint_baseline("orb"), "akaze": keypoint_baseline("akaze")},
+                orb_sk=keypoint_baseline("orb"))
+
+
+def _scene_worker(seed: int) -> list[tuple]:
+    """Every method on scene ``seed``: (method, right, missed, false alarms, pose errors,
+    seconds, difficulty) each."""
+    c = _CTX
+    img, truth = generate(seed)
+    out = []
+    for meth in c["methods"]:
+        t0 = time.perf_counter()
+        if meth in c["pipelines"]:
+            feats, search, fit = c["pipelines"][meth]
+            found = detect(img, c["preps"][feats], features=feats, method=search, min_fit=fit)
+        elif meth in c["runners"]:
+            found = c["runners"][meth](img, c["lib"])
+        elif meth == "skimage-ransac":
+            found = c["orb_sk"](img, c["lib"], use_skimage=True)
+        else:
+            found = grid_baselines(img, c["lib"], chamfer=meth == "chamfer")
+        dt = time.perf_counter() - t0
+        sc = score(found, truth, c["lib"])
+        out.append((meth, sc["tp"], sc["fn"], sc["fp"], sc["errors"], dt, truth.difficulty))
+    return out
 
 
 def _report(tab, methods):
