@@ -278,3 +278,18 @@ def test_pond_shows_progress_on_a_terminal_only(tmp_path, capsys, monkeypatch):
     assert main(args) == 0
     err = capsys.readouterr().err
     assert "labels: step 1," in err and err.endswith("\n")
+
+
+def test_pond_auto_takes_labels_for_vt_with_max_order_and_planes_without(tmp_path, capsys):
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps({"points": [[1, 1], [5, 6], [7, 2], [3, 8]], "shape": [10, 10]}))
+    base = ["pond", str(src), "--pes", "16", "--json", "--products", "vt2", "--mem-bits",
+            "65536"]
+    assert main([*base, "--metric", "chessboard", "--max-order", "1"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["stats"]["algorithm"] == "labels"
+    assert main([*base, "--metric", "chessboard"]) == 0
+    assert json.loads(capsys.readouterr().out)["stats"]["algorithm"] == "planes"
+    assert main([*base, "--metric", "octagonal", "--max-order", "1"]) == 0
+    doc2 = json.loads(capsys.readouterr().out)
+    assert doc2["stats"]["algorithm"] == "planes"

@@ -166,12 +166,28 @@ def _check(args, n: int, shape, products) -> None:
                             f"steps need {need / 2**30:.1f} GiB; the limit is "
                             f"{LIMITS['frame_bytes'] / 2**30:.1f} GiB (use fewer points, a "
                             f"smaller image or a --horizon)")
-    if needs_waves(products, labels=args.algorithm == "labels"):
+    if needs_waves(products, labels=_uses_labels(args, n, shape, products)):
         need = 4 * n * rows * cols
         if need > LIMITS["frame_bytes"]:
             raise UserError(f"--products {','.join(products)}: the arrival array of {n} "
                             f"waves on {rows}x{cols} needs {need / 2**30:.1f} GiB; the limit "
                             f"is {LIMITS['frame_bytes'] / 2**30:.1f} GiB")
+
+
+def _uses_labels(args, n: int, shape, products) -> bool:
+    """Whether the run takes the label algorithm: asked for, or with ``auto`` where
+    ``run`` would take it (``--max-order``, chessboard or city-block, the lists fit in
+    ``--mem-bits``) and no product or picture needs the wave planes."""
+    from host.pebble_pond import labels
+    from host.pebble_pond.catalogue import needs_waves
+
+    if args.algorithm != "auto":
+        return args.algorithm == "labels"
+    if args.max_order is None or args.metric not in labels.NEIGHBOURS or args.multipass or \
+            args.frames is not None or needs_waves(products, labels=True):
+        return False
+    return labels.memory_needed(n, shape, max_order=args.max_order, horizon=args.horizon,
+                                metric=args.metric) <= args.mem_bits
 
 
 def cmd_pond(args) -> int:
@@ -199,13 +215,14 @@ def cmd_pond(args) -> int:
     products = parse_products(args.products) if args.products else []
     _check(args, n, shape, products)
     fmt = _message_format(args.format, n, shape, args.horizon)
-    waves = needs_waves(products, labels=args.algorithm == "labels")
+    algorithm = "labels" if _uses_labels(args, n, shape, products) else args.algorithm
+    waves = needs_waves(products, labels=algorithm == "labels")
     progress = _Progress()
     result = run(points, shape, metric=args.metric, pes=args.pes, mem_bits=args.mem_bits,
                  horizon=args.horizon if args.horizon or not waves else sum(shape),
                  frames=args.frames is not None and not waves, arrival=waves,
                  multipass=args.multipass, max_order=args.max_order,
-                 algorithm=args.algorithm, progress=progress)
+                 algorithm=algorithm, progress=progress)
     progress.done()
     if waves and args.frames is not None:
         frames_result = run(points, shape, metric=args.metric, pes=args.pes,
