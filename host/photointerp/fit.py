@@ -222,3 +222,51 @@ def refine_pose(model: Model, pose: Pose, region, *, iterations: int = 15) -> Po
         if np.abs(step[:2]).max() < 0.01 and np.abs(step[2:]).max() < 1e-4:
             break
     return Pose(float(x), float(y), float(theta), float(math.exp(logs)))
+
+
+def _moments(mask: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """Centroid (x, y), principal-axis angle (radians) and pixel count of a mask."""
+    r, c = np.nonzero(mask)
+    x, y = c - c.mean(), r - r.mean()
+    angle = 0.5 * math.atan2(2.0 * float((x * y).mean()),
+                             float((x * x).mean() - (y * y).mean()))
+    return np.array([c.mean(), r.mean()]), angle, float(len(r))
+
+
+def moment_poses(model: Model, region) -> list[Pose]:
+    """The two poses that put a model's centroid on a region's and its principal axis
+    along the region's (facing either way), at the scale of equal areas.  A start for
+    :func:`refine_pose` where there are no feature pairs.
+
+    Parameters
+    ----------
+    model : Model
+    region : (mask, (row, column))
+        As for :func:`silhouette_iou`.
+
+    Returns
+    -------
+    list of Pose
+
+    Examples
+    --------
+    >>> m = Model("bar", {"a": [[-10, -3], [10, -3], [10, 3], [-10, 3]]})
+    >>> mask = np.zeros((30, 40), bool); mask[5:25, 17:23] = True     # upright
+    >>> p = moment_poses(m, (mask, (0, 0)))[0]
+    >>> round(p.x, 1), round(p.y, 1), round(abs(p.theta), 2), round(p.scale, 2)
+    (19.5, 14.5, 1.57, 1.0)
+    """
+    mask, (r0, c0) = region
+    cr, ar, nr = _moments(mask)
+    mm, off = model.mask(scale=4.0, margin=2)
+    cm, am, nm = _moments(mm)
+    cm = (cm + 0.5 - off) / 4.0     # model units (a pixel is in when its centre is on
+    #                                 a left or lower edge, not a right or upper one)
+    scale = math.sqrt(nr / (nm / 16.0))
+    out = []
+    for theta in (ar - am, ar - am + math.pi):
+        theta = math.atan2(math.sin(theta), math.cos(theta))
+        c, s = math.cos(theta), math.sin(theta)
+        t = cr + np.array([c0, r0], float) - scale * np.array([c * cm[0] - s * cm[1], s * cm[0] + c * cm[1]])
+        out.append(Pose(float(t[0]), float(t[1]), theta, scale))
+    return out

@@ -25,7 +25,7 @@ import numpy as np
 
 from host.errors import UserError
 from host.matching.mrm import FeatureSet, Match, match
-from host.photointerp.fit import outline_misfit, refine_pose, silhouette_iou
+from host.photointerp.fit import moment_poses, outline_misfit, refine_pose, silhouette_iou
 from host.photointerp.regionfeatures import check_kind, concat, model_features, region_features
 from host.photointerp.segment import segment
 from host.scenes.models import Model, Pose, load_library
@@ -128,6 +128,16 @@ MIN_FIT = 0.7
 #: MAX_MISFIT of its outline lies more than MISFIT_PX off its region's edge (outside it,
 #: or inside it where no other detection of the region is; :func:`outline_misfit`).
 MAX_MISFIT = 0.18
+#: A model whose rendering at a region's scale has at most FEW_FEATURES skeleton features
+#: (a small vehicle's bare axis: two ends and a branch) cannot pay for a transform and its
+#: name in the MRM; with the silhouette check, a region the MRM explains by nothing is
+#: tried with such models by their silhouette alone (:func:`_silhouette_only`), kept when
+#: the IoU is at least SILHOUETTE_ONLY_FIT and at most SILHOUETTE_ONLY_MISFIT of its
+#: outline is off the region's edge (stricter than the checks after the MRM: there are
+#: no matched features to back the hypothesis).
+FEW_FEATURES = 3
+SILHOUETTE_ONLY_FIT = 0.85
+SILHOUETTE_ONLY_MISFIT = 0.06
 
 
 @dataclass
@@ -330,7 +340,36 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
         area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
+    if not out and opts["min_fit"] is not None:
+        alone = _silhouette_only(lib, area, opts)
+        if alone is not None:
+            out.append((alone[0], None, left, math.nan, len(fs) * opts["s_a"], *alone[1:]))
     return out
+
+
+def _silhouette_only(lib: _Library, area: float, opts: dict):
+    """((model, scale, 0), fit, pose) of the best fitting model of those with at most
+    :data:`FEW_FEATURES` features at the scale of the region's area, placed by the
+    region's moments (:func:`moment_poses`) and fitted to its edge (:func:`refine_pose`);
+    None when the best has an IoU under :data:`SILHOUETTE_ONLY_FIT` or more than
+    :data:`SILHOUETTE_ONLY_MISFIT` of its outline off the region's edge."""
+    lo, hi = opts["scale"]
+    best = None
+    for name, model in lib.models.items():
+        s = math.sqrt(area / lib.areas[name])
+        g = min(SCALES, key=lambda x: abs(math.log(x / s)))
+        if not lo <= s <= hi or len(lib.features.get((name, g, 0.0), ())) > FEW_FEATURES:
+            continue
+        for start in moment_poses(model, opts["region"]):
+            pose = refine_pose(model, start, opts["region"])
+            fit = silhouette_iou(model, pose, opts["region"])
+            if best is None or fit > best[1]:
+                best = ((name, g, 0.0), fit, pose)
+    if best is None or best[1] < SILHOUETTE_ONLY_FIT:
+        return None
+    misfit = outline_misfit([lib.models[best[0][0]]], [best[2]], opts["region"],
+                            opts["image_shape"])[0]
+    return best if misfit <= SILHOUETTE_ONLY_MISFIT else None
 
 
 def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
@@ -486,7 +525,7 @@ def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
     found = Detections()
     for k, fs in enumerate(region_sets, start=1):
         area = float((seg.labels[seg.regions[k - 1]] == k).sum())
-        if len(fs) >= 3:
+        if len(fs) >= 3 or opts["min_fit"] is not None:
             box = seg.regions[k - 1]
             region = (seg.labels[box] == k, (box[0].start, box[1].start))
             found.extend(_region_detections(
@@ -501,7 +540,7 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
     out = []
     for key, m, left, bits, nobits, fit, pose in _explain_region(lib, fs, area, opts):
         name, g, r = key
-        pairs = [(i, int(left[d])) for i, d in m.pairs]
+        pairs = [] if m is None else [(i, int(left[d])) for i, d in m.pairs]
         if pose is None:
             mxy = lib.features[key].xy[[i for i, _ in pairs]]
             sxy = fs.xy[[d for _, d in pairs]]

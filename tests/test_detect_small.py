@@ -1,0 +1,69 @@
+"""Small objects in the pipeline: models found by their silhouette alone
+(host.photointerp.pipeline FEW_FEATURES, moment_poses)."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+from host.photointerp import detect
+from host.photointerp import pipeline as pl
+from host.photointerp.evaluate import outline_error
+from host.photointerp.fit import moment_poses, refine_pose
+from host.scenes import fill_polygons, load_library
+from host.scenes.models import Model, Pose
+
+
+def _scene(model, pose, seed=3, shape=(160, 180)):
+    """A blurred, noisy scene with one object (grey 225) on a flat ground (95)."""
+    polys = [pose.apply(np.asarray(q, float)) for q in model.parts.values()]
+    cov = fill_polygons(shape, polys)
+    img = ndimage.gaussian_filter(95.0 + 130.0 * cov, 0.8)
+    img += np.random.default_rng(seed).normal(0, 3, shape)
+    return np.clip(np.round(img), 0, 255).astype(np.uint8)
+
+
+TRUCK_POSE = Pose(80.0, 70.0, 0.6, 0.72)
+
+
+def test_small_fuel_truck_has_too_few_features_for_the_mrm():
+    lib = pl.prepare_library()
+    assert len(lib.features["fuel-truck", 0.72, 0.0]) <= pl.FEW_FEATURES
+    truck = load_library()["fuel-truck"]
+    assert [d.model for d in detect(_scene(truck, TRUCK_POSE), max_misfit=None,
+                                    min_fit=None)] == []
+
+
+def test_small_fuel_truck_is_found_by_its_silhouette():
+    truck = load_library()["fuel-truck"]
+    found = detect(_scene(truck, TRUCK_POSE))
+    assert [d.model for d in found] == ["fuel-truck"]
+    d = found[0]
+    assert d.pairs == [] and math.isnan(d.bits)
+    assert d.fit >= pl.SILHOUETTE_ONLY_FIT and d.misfit <= pl.SILHOUETTE_ONLY_MISFIT
+    assert outline_error(truck, d.pose, TRUCK_POSE) < 1.0
+
+
+def test_without_the_silhouette_fallback_the_small_truck_is_missed(monkeypatch):
+    truck = load_library()["fuel-truck"]
+    monkeypatch.setattr(pl, "FEW_FEATURES", 0)
+    assert detect(_scene(truck, TRUCK_POSE)) == []
+
+
+@pytest.mark.parametrize("stretch", [(1.4, 1.0), (1.0, 0.65)])
+def test_stretched_truck_is_not_a_fuel_truck(stretch):
+    truck = load_library()["fuel-truck"]
+    fake = Model("distractor", {k: v * list(stretch) for k, v in truck.parts.items()})
+    assert [d.model for d in detect(_scene(fake, TRUCK_POSE))] == []
+
+
+def test_moment_poses_start_refine_pose_near_the_truth():
+    truck = load_library()["fuel-truck"]
+    truth = Pose(60.0, 50.0, -2.2, 0.8)
+    polys = [truth.apply(np.asarray(q, float)) for q in truck.parts.values()]
+    mask = fill_polygons((100, 120), polys) > 0.5
+    errs = [outline_error(truck, refine_pose(truck, p, (mask, (0, 0))), truth)
+            for p in moment_poses(truck, (mask, (0, 0)))]
+    assert len(errs) == 2
+    assert min(errs) < 0.5 < max(errs)          # one faces the right way, one not
