@@ -267,6 +267,7 @@ def moment_poses(model: Model, region) -> list[Pose]:
     for theta in (ar - am, ar - am + math.pi):
         theta = math.atan2(math.sin(theta), math.cos(theta))
         c, s = math.cos(theta), math.sin(theta)
-        t = cr + np.array([c0, r0], float) - scale * np.array([c * cm[0] - s * cm[1], s * cm[0] + c * cm[1]])
+        turned = np.array([c * cm[0] - s * cm[1], s * cm[0] + c * cm[1]])
+        t = cr + np.array([c0, r0], float) - scale * turned
         out.append(Pose(float(t[0]), float(t[1]), theta, scale))
     return out
