@@ -67,3 +67,12 @@ def test_moment_poses_start_refine_pose_near_the_truth():
             for p in moment_poses(truck, (mask, (0, 0)))]
     assert len(errs) == 2
     assert min(errs) < 0.5 < max(errs)          # one faces the right way, one not
+
+
+@pytest.mark.parametrize("fit,misfit,ok", [
+    (0.9, 0.17, True), (0.9, 0.19, False), (0.79, 0.09, True), (0.79, 0.11, False),
+    (0.8, 0.15, True), (0.72, 0.0, True)])
+def test_outline_check_is_stricter_on_weak_fits(fit, misfit, ok):
+    d = pl.Detection("light", Pose(0.0, 0.0, 0.0, 1.0), 1.0, [], fit=fit, misfit=misfit)
+    assert pl.outline_ok(d, pl.MAX_MISFIT) is ok
+    assert pl.outline_ok(d, 0.05) is (misfit <= 0.05)

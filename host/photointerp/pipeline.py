@@ -128,6 +128,11 @@ MIN_FIT = 0.7
 #: MAX_MISFIT of its outline lies more than MISFIT_PX off its region's edge (outside it,
 #: or inside it where no other detection of the region is; :func:`outline_misfit`).
 MAX_MISFIT = 0.18
+#: ... and a detection whose IoU is under WEAK_FIT must have at most WEAK_FIT_MISFIT of
+#: its outline off the edge: a partly hidden or merged object fits loosely but keeps its
+#: seen outline on the edge; a wrong model that fits loosely has its outline across it.
+WEAK_FIT = 0.8
+WEAK_FIT_MISFIT = 0.1
 #: A model whose rendering at a region's scale has at most FEW_FEATURES skeleton features
 #: (a small vehicle's bare axis: two ends and a branch) cannot pay for a transform and its
 #: name in the MRM; with the silhouette check, a region the MRM explains by nothing is
@@ -552,5 +557,20 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                                 opts["region"], opts["image_shape"])
         for d, f in zip(out, misfit):
             d.misfit = f
-        out = [d for d in out if d.misfit <= opts["max_misfit"]]
+        out = [d for d in out if outline_ok(d, opts["max_misfit"])]
     return out
+
+
+def outline_ok(d: Detection, max_misfit: float) -> bool:
+    """The outline check of a detection with its ``fit`` and ``misfit``: at most
+    ``max_misfit`` of the outline off the region's edge, and at most
+    :data:`WEAK_FIT_MISFIT` when the IoU is under :data:`WEAK_FIT`.
+
+    Examples
+    --------
+    >>> d = Detection("light", Pose(0.0, 0.0, 0.0, 1.0), 1.0, [], fit=0.9, misfit=0.15)
+    >>> outline_ok(d, 0.18), outline_ok(Detection(**{**d.__dict__, "fit": 0.75}), 0.18)
+    (True, False)
+    """
+    return d.misfit <= max_misfit and (d.fit >= WEAK_FIT or d.misfit <= min(WEAK_FIT_MISFIT,
+                                                                          max_misfit))
