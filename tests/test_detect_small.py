@@ -76,3 +76,11 @@ def test_outline_check_is_stricter_on_weak_fits(fit, misfit, ok):
     d = pl.Detection("light", Pose(0.0, 0.0, 0.0, 1.0), 1.0, [], fit=fit, misfit=misfit)
     assert pl.outline_ok(d, pl.MAX_MISFIT) is ok
     assert pl.outline_ok(d, 0.05) is (misfit <= 0.05)
+
+
+@pytest.mark.parametrize("fit,misfit,ok", [
+    (0.9, 0.05, True), (0.84, 0.0, False), (0.9, 0.07, False), (0.95, 0.12, False)])
+def test_renderings_of_few_features_are_held_to_the_silhouette_only_checks(fit, misfit, ok):
+    d = pl.Detection("fuel-truck", Pose(0.0, 0.0, 0.0, 1.0), 1.0, [], fit=fit, misfit=misfit)
+    assert pl.outline_ok(d, pl.MAX_MISFIT, few=True) is ok
+    assert pl.outline_ok(d, pl.MAX_MISFIT) is True

@@ -542,9 +542,10 @@ def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
 def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                        ) -> list[Detection]:
     """The objects found in region ``k`` (features ``fs``, the scene's from ``start``)."""
-    out = []
+    out, few = [], []
     for key, m, left, bits, nobits, fit, pose in _explain_region(lib, fs, area, opts):
         name, g, r = key
+        few.append(len(lib.features.get(key, ())) <= FEW_FEATURES)
         pairs = [] if m is None else [(i, int(left[d])) for i, d in m.pairs]
         if pose is None:
             mxy = lib.features[key].xy[[i for i, _ in pairs]]
@@ -557,20 +558,27 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                                 opts["region"], opts["image_shape"])
         for d, f in zip(out, misfit):
             d.misfit = f
-        out = [d for d in out if outline_ok(d, opts["max_misfit"])]
+        out = [d for d, f in zip(out, few) if outline_ok(d, opts["max_misfit"], f)]
     return out
 
 
-def outline_ok(d: Detection, max_misfit: float) -> bool:
+def outline_ok(d: Detection, max_misfit: float, few: bool = False) -> bool:
     """The outline check of a detection with its ``fit`` and ``misfit``: at most
     ``max_misfit`` of the outline off the region's edge, and at most
-    :data:`WEAK_FIT_MISFIT` when the IoU is under :data:`WEAK_FIT`.
+    :data:`WEAK_FIT_MISFIT` when the IoU is under :data:`WEAK_FIT`; with ``few`` (a
+    rendering of at most :data:`FEW_FEATURES` features, or none: the silhouette is the
+    evidence), the IoU at least :data:`SILHOUETTE_ONLY_FIT` and at most
+    :data:`SILHOUETTE_ONLY_MISFIT` off the edge.
 
     Examples
     --------
     >>> d = Detection("light", Pose(0.0, 0.0, 0.0, 1.0), 1.0, [], fit=0.9, misfit=0.15)
     >>> outline_ok(d, 0.18), outline_ok(Detection(**{**d.__dict__, "fit": 0.75}), 0.18)
     (True, False)
+    >>> outline_ok(d, 0.18, few=True)
+    False
     """
+    if few and (d.fit < SILHOUETTE_ONLY_FIT or d.misfit > SILHOUETTE_ONLY_MISFIT):
+        return False
     return d.misfit <= max_misfit and (d.fit >= WEAK_FIT or d.misfit <= min(WEAK_FIT_MISFIT,
                                                                           max_misfit))
