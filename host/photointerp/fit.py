@@ -76,7 +76,7 @@ def outline_misfit(models: list, poses: list, region, image_shape) -> list[float
     out = []
     for j, (m, p) in enumerate(zip(models, poses)):
         q = p.apply(outline_points(m))
-        seen = ((q >= 1) & (q <= np.array(image_shape[::-1], float) - 2)).all(axis=1)
+        seen = _seen(q, image_shape)
         at = [q[seen, 1] - shift[1], q[seen, 0] - shift[0]]
         r = ndimage.map_coordinates(sdf, at, order=1, mode="nearest")
         others = np.zeros(reg.shape, bool)
@@ -90,9 +90,29 @@ def outline_misfit(models: list, poses: list, region, image_shape) -> list[float
     return out
 
 
-def silhouette_iou(model: Model, pose: Pose, region) -> float:
+def _in_image(shape, shift, image_shape) -> np.ndarray:
+    """Which pixels of a frame (pixel (0, 0) at image position ``shift``) are in the image
+    (all when ``image_shape`` is None)."""
+    if image_shape is None:
+        return np.ones(shape, bool)
+    rows = np.arange(shape[0]) + shift[1]
+    cols = np.arange(shape[1]) + shift[0]
+    return ((rows >= 0) & (rows < image_shape[0]))[:, None] & \
+        ((cols >= 0) & (cols < image_shape[1]))[None, :]
+
+
+def _seen(q: np.ndarray, image_shape) -> np.ndarray:
+    """Which image points (x, y) lie inside the image, a pixel clear of its border."""
+    if image_shape is None:
+        return np.ones(len(q), bool)
+    return ((q >= 1) & (q <= np.array(image_shape[::-1], float) - 2)).all(axis=1)
+
+
+def silhouette_iou(model: Model, pose: Pose, region, image_shape=None) -> float:
     """IoU of a model's silhouette at ``pose`` with a region's pixels near it (within
-    4 px of it, so that other objects merged into the region do not count).
+    4 px of it, so that other objects merged into the region do not count); with
+    ``image_shape``, only the part of the silhouette inside the image counts (an object
+    cut by the border is not penalised for its part outside).
 
     Parameters
     ----------
@@ -100,6 +120,7 @@ def silhouette_iou(model: Model, pose: Pose, region) -> float:
     pose : Pose
     region : (mask, (row, column))
         The region's pixels in its bounding box and the box's image position.
+    image_shape : (rows, columns), optional
 
     Returns
     -------
@@ -111,11 +132,15 @@ def silhouette_iou(model: Model, pose: Pose, region) -> float:
     >>> mask = np.zeros((30, 30), bool); mask[10:20, 10:20] = True
     >>> [round(silhouette_iou(m, Pose(c, c, 0.0, 1.0), (mask, (0, 0))), 2) for c in (14.5, 15)]
     [1.0, 0.81]
+    >>> cut = np.zeros((30, 30), bool); cut[0:5, 10:20] = True      # half above the image
+    >>> [round(silhouette_iou(m, Pose(14.5, -0.5, 0.0, 1.0), (cut, (0, 0)), s), 2)
+    ...  for s in (None, (30, 30))]
+    [0.5, 1.0]
     """
     from scipy import ndimage
 
     reg, shift = _padded(region)
-    sil = _silhouette(model, pose, reg.shape, shift)
+    sil = _silhouette(model, pose, reg.shape, shift) & _in_image(reg.shape, shift, image_shape)
     near = reg & ndimage.binary_dilation(sil, iterations=4)
     union = np.count_nonzero(sil | near)
     return float(np.count_nonzero(sil & reg) / union) if union else 0.0
@@ -167,14 +192,16 @@ def outline_points(model: Model, step: float = 0.5) -> np.ndarray:
     return _OUTLINES[key]
 
 
-def refine_pose(model: Model, pose: Pose, region, *, iterations: int = 15) -> Pose:
+def refine_pose(model: Model, pose: Pose, region, *, iterations: int = 15,
+                image_shape=None) -> Pose:
     """A pose fitted to a region's outline.
 
     Gauss-Newton on the signed distance from the region's edge (bilinear, zero on the
     pixels' borders) at the model's outline points: each step moves the pose (translation,
     angle, log scale) to bring the points onto the edge, counting only the points within
     2.5 times the median distance (at least 1.5 px), so parts of the outline that are
-    hidden or merged with other objects do not pull.
+    hidden or merged with other objects do not pull; with ``image_shape``, the points
+    outside the image do not count either.
 
     Parameters
     ----------
@@ -184,6 +211,7 @@ def refine_pose(model: Model, pose: Pose, region, *, iterations: int = 15) -> Po
     region : (mask, (row, column))
         As for :func:`silhouette_iou`.
     iterations : int
+    image_shape : (rows, columns), optional
 
     Returns
     -------
@@ -211,7 +239,10 @@ def refine_pose(model: Model, pose: Pose, region, *, iterations: int = 15) -> Po
         at = [q[:, 1] - shift[1], q[:, 0] - shift[0]]
         r = ndimage.map_coordinates(sdf, at, order=1, mode="nearest")
         gy, gx = (ndimage.map_coordinates(g, at, order=1, mode="nearest") for g in grads)
-        keep = np.abs(r) <= max(2.5 * float(np.median(np.abs(r))), 1.5)
+        seen = _seen(q, image_shape)
+        if not seen.any():
+            break
+        keep = seen & (np.abs(r) <= max(2.5 * float(np.median(np.abs(r[seen]))), 1.5))
         if keep.sum() < max(4, len(src) // 3):
             break
         d = q - [x, y]

@@ -366,8 +366,8 @@ def _silhouette_only(lib: _Library, area: float, opts: dict):
         if not lo <= s <= hi or len(lib.features.get((name, g, 0.0), ())) > FEW_FEATURES:
             continue
         for start in moment_poses(model, opts["region"]):
-            pose = refine_pose(model, start, opts["region"])
-            fit = silhouette_iou(model, pose, opts["region"])
+            pose = refine_pose(model, start, opts["region"], image_shape=opts["image_shape"])
+            fit = silhouette_iou(model, pose, opts["region"], opts["image_shape"])
             if best is None or fit > best[1]:
                 best = ((name, g, 0.0), fit, pose)
     if best is None or best[1] < SILHOUETTE_ONLY_FIT:
@@ -386,7 +386,8 @@ def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     if opts["min_fit"] is None:
         return (*cands[0], math.nan, None)
     near = [c for c in cands if c[2] <= cands[0][2] + VERIFY_BITS]
-    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"]) for c in near]
+    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"], opts["image_shape"])
+            for c in near]
     ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= opts["min_fit"]]
     if not ok:
         return None
@@ -394,20 +395,21 @@ def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     return (*near[-k], *fits[-k])
 
 
-def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool
-                    ) -> tuple[float, Pose]:
+def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool,
+                    image_shape) -> tuple[float, Pose]:
     """(IoU, pose) of a hypothesis: the pose of its pairs or, with ``refine``, that pose
-    fitted to the region's outline (:func:`refine_pose`) when the fit is better."""
+    fitted to the region's outline (:func:`refine_pose`) when the fit is better (the
+    silhouette's part outside the image not counted)."""
     key, m, _ = cand
     name, g, r = key
     mxy = lib.features[key].xy[[i for i, _ in m.pairs]]
     sxy = sub.xy[[d for _, d in m.pairs]]
     pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g, rotation=r)
     model = lib.models[name]
-    fit = silhouette_iou(model, pose, region)
+    fit = silhouette_iou(model, pose, region, image_shape)
     if refine:
-        better = refine_pose(model, pose, region)
-        fit2 = silhouette_iou(model, better, region)
+        better = refine_pose(model, pose, region, image_shape=image_shape)
+        fit2 = silhouette_iou(model, better, region, image_shape)
         if fit2 > fit:
             return fit2, better
     return fit, pose
