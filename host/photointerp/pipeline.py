@@ -13,6 +13,10 @@ match's pose, covers the region's pixels around it with an IoU of at least ``min
 holds no further object.  Without it (``min_fit=None``) a wrong model that explains more
 of a region's features than the right one (a hangar's rectangle has 5 to 7 skeleton
 features, an aircraft 13) wins and is a false alarm.
+
+A model whose rendering at a region's scale has too few skeleton features for the MRM to
+pay for a transform (:data:`FEW_FEATURES`: a small vehicle's bare axis) is sought by its
+silhouette alone in a region the MRM explains by nothing, under stricter checks.
 """
 
 from __future__ import annotations
@@ -43,10 +47,11 @@ class Detection:
         Model coordinates -> image pixels (x = column, y = row); ``pose.apply(xy)``.
     bits : float
         Representation size of the region's features with this model (transform and name
-        bits included).
+        bits included); NaN for a model found by its silhouette alone (see
+        :data:`FEW_FEATURES`).
     pairs : list of (int, int)
         (model feature, scene feature) correspondences; scene indices refer to
-        ``Detections.scene_features``.
+        ``Detections.scene_features`` (empty for a model found by its silhouette alone).
     no_model_bits : float
         The size of the same features with no model.
     region : int
