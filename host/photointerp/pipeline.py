@@ -13,6 +13,10 @@ match's pose, covers the region's pixels around it with an IoU of at least ``min
 holds no further object.  Without it (``min_fit=None``) a wrong model that explains more
 of a region's features than the right one (a hangar's rectangle has 5 to 7 skeleton
 features, an aircraft 13) wins and is a false alarm.
+
+A model whose rendering at a region's scale has too few skeleton features for the MRM to
+pay for a transform (:data:`FEW_FEATURES`: a small vehicle's bare axis) is sought by its
+silhouette alone in a region the MRM explains by nothing, under stricter checks.
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ import numpy as np
 
 from host.errors import UserError
 from host.matching.mrm import FeatureSet, Match, match
-from host.photointerp.fit import outline_misfit, refine_pose, silhouette_iou
+from host.photointerp.fit import moment_poses, outline_misfit, refine_pose, silhouette_iou
 from host.photointerp.regionfeatures import check_kind, concat, model_features, region_features
 from host.photointerp.segment import segment
 from host.scenes.models import Model, Pose, load_library
@@ -43,10 +47,11 @@ class Detection:
         Model coordinates -> image pixels (x = column, y = row); ``pose.apply(xy)``.
     bits : float
         Representation size of the region's features with this model (transform and name
-        bits included).
+        bits included); NaN for a model found by its silhouette alone (see
+        :data:`FEW_FEATURES`).
     pairs : list of (int, int)
         (model feature, scene feature) correspondences; scene indices refer to
-        ``Detections.scene_features``.
+        ``Detections.scene_features`` (empty for a model found by its silhouette alone).
     no_model_bits : float
         The size of the same features with no model.
     region : int
@@ -128,6 +133,21 @@ MIN_FIT = 0.7
 #: MAX_MISFIT of its outline lies more than MISFIT_PX off its region's edge (outside it,
 #: or inside it where no other detection of the region is; :func:`outline_misfit`).
 MAX_MISFIT = 0.18
+#: ... and a detection whose IoU is under WEAK_FIT must have at most WEAK_FIT_MISFIT of
+#: its outline off the edge: a partly hidden or merged object fits loosely but keeps its
+#: seen outline on the edge; a wrong model that fits loosely has its outline across it.
+WEAK_FIT = 0.8
+WEAK_FIT_MISFIT = 0.1
+#: A model whose rendering at a region's scale has at most FEW_FEATURES skeleton features
+#: (a small vehicle's bare axis: two ends and a branch) cannot pay for a transform and its
+#: name in the MRM; with the silhouette check, a region the MRM explains by nothing is
+#: tried with such models by their silhouette alone (:func:`_silhouette_only`), kept when
+#: the IoU is at least SILHOUETTE_ONLY_FIT and at most SILHOUETTE_ONLY_MISFIT of its
+#: outline is off the region's edge (stricter than the checks after the MRM: there are
+#: no matched features to back the hypothesis).
+FEW_FEATURES = 3
+SILHOUETTE_ONLY_FIT = 0.85
+SILHOUETTE_ONLY_MISFIT = 0.06
 
 
 @dataclass
@@ -330,7 +350,36 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
         area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
+    if not out and opts["min_fit"] is not None:
+        alone = _silhouette_only(lib, area, opts)
+        if alone is not None:
+            out.append((alone[0], None, left, math.nan, len(fs) * opts["s_a"], *alone[1:]))
     return out
+
+
+def _silhouette_only(lib: _Library, area: float, opts: dict):
+    """((model, scale, 0), fit, pose) of the best fitting model of those with at most
+    :data:`FEW_FEATURES` features at the scale of the region's area, placed by the
+    region's moments (:func:`moment_poses`) and fitted to its edge (:func:`refine_pose`);
+    None when the best has an IoU under :data:`SILHOUETTE_ONLY_FIT` or more than
+    :data:`SILHOUETTE_ONLY_MISFIT` of its outline off the region's edge."""
+    lo, hi = opts["scale"]
+    best = None
+    for name, model in lib.models.items():
+        s = math.sqrt(area / lib.areas[name])
+        g = min(SCALES, key=lambda x: abs(math.log(x / s)))
+        if not lo <= s <= hi or len(lib.features.get((name, g, 0.0), ())) > FEW_FEATURES:
+            continue
+        for start in moment_poses(model, opts["region"]):
+            pose = refine_pose(model, start, opts["region"], image_shape=opts["image_shape"])
+            fit = silhouette_iou(model, pose, opts["region"], opts["image_shape"])
+            if best is None or fit > best[1]:
+                best = ((name, g, 0.0), fit, pose)
+    if best is None or best[1] < SILHOUETTE_ONLY_FIT:
+        return None
+    misfit = outline_misfit([lib.models[best[0][0]]], [best[2]], opts["region"],
+                            opts["image_shape"])[0]
+    return best if misfit <= SILHOUETTE_ONLY_MISFIT else None
 
 
 def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
@@ -342,7 +391,8 @@ def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     if opts["min_fit"] is None:
         return (*cands[0], math.nan, None)
     near = [c for c in cands if c[2] <= cands[0][2] + VERIFY_BITS]
-    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"]) for c in near]
+    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"], opts["image_shape"])
+            for c in near]
     ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= opts["min_fit"]]
     if not ok:
         return None
@@ -350,20 +400,21 @@ def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     return (*near[-k], *fits[-k])
 
 
-def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool
-                    ) -> tuple[float, Pose]:
+def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool,
+                    image_shape) -> tuple[float, Pose]:
     """(IoU, pose) of a hypothesis: the pose of its pairs or, with ``refine``, that pose
-    fitted to the region's outline (:func:`refine_pose`) when the fit is better."""
+    fitted to the region's outline (:func:`refine_pose`) when the fit is better (the
+    silhouette's part outside the image not counted)."""
     key, m, _ = cand
     name, g, r = key
     mxy = lib.features[key].xy[[i for i, _ in m.pairs]]
     sxy = sub.xy[[d for _, d in m.pairs]]
     pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g, rotation=r)
     model = lib.models[name]
-    fit = silhouette_iou(model, pose, region)
+    fit = silhouette_iou(model, pose, region, image_shape)
     if refine:
-        better = refine_pose(model, pose, region)
-        fit2 = silhouette_iou(model, better, region)
+        better = refine_pose(model, pose, region, image_shape=image_shape)
+        fit2 = silhouette_iou(model, better, region, image_shape)
         if fit2 > fit:
             return fit2, better
     return fit, pose
@@ -486,7 +537,7 @@ def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
     found = Detections()
     for k, fs in enumerate(region_sets, start=1):
         area = float((seg.labels[seg.regions[k - 1]] == k).sum())
-        if len(fs) >= 3:
+        if len(fs) >= 3 or opts["min_fit"] is not None:
             box = seg.regions[k - 1]
             region = (seg.labels[box] == k, (box[0].start, box[1].start))
             found.extend(_region_detections(
@@ -498,10 +549,11 @@ def _match_regions(lib, seg, region_sets: list, opts: dict) -> Detections:
 def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                        ) -> list[Detection]:
     """The objects found in region ``k`` (features ``fs``, the scene's from ``start``)."""
-    out = []
+    out, few = [], []
     for key, m, left, bits, nobits, fit, pose in _explain_region(lib, fs, area, opts):
         name, g, r = key
-        pairs = [(i, int(left[d])) for i, d in m.pairs]
+        few.append(len(lib.features.get(key, ())) <= FEW_FEATURES)
+        pairs = [] if m is None else [(i, int(left[d])) for i, d in m.pairs]
         if pose is None:
             mxy = lib.features[key].xy[[i for i, _ in pairs]]
             sxy = fs.xy[[d for _, d in pairs]]
@@ -513,5 +565,27 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                                 opts["region"], opts["image_shape"])
         for d, f in zip(out, misfit):
             d.misfit = f
-        out = [d for d in out if d.misfit <= opts["max_misfit"]]
+        out = [d for d, f in zip(out, few) if outline_ok(d, opts["max_misfit"], f)]
     return out
+
+
+def outline_ok(d: Detection, max_misfit: float, few: bool = False) -> bool:
+    """The outline check of a detection with its ``fit`` and ``misfit``: at most
+    ``max_misfit`` of the outline off the region's edge, and at most
+    :data:`WEAK_FIT_MISFIT` when the IoU is under :data:`WEAK_FIT`; with ``few`` (a
+    rendering of at most :data:`FEW_FEATURES` features, or none: the silhouette is the
+    evidence), the IoU at least :data:`SILHOUETTE_ONLY_FIT` and at most
+    :data:`SILHOUETTE_ONLY_MISFIT` off the edge.
+
+    Examples
+    --------
+    >>> d = Detection("light", Pose(0.0, 0.0, 0.0, 1.0), 1.0, [], fit=0.9, misfit=0.15)
+    >>> outline_ok(d, 0.18), outline_ok(Detection(**{**d.__dict__, "fit": 0.75}), 0.18)
+    (True, False)
+    >>> outline_ok(d, 0.18, few=True)
+    False
+    """
+    if few and (d.fit < SILHOUETTE_ONLY_FIT or d.misfit > SILHOUETTE_ONLY_MISFIT):
+        return False
+    return d.misfit <= max_misfit and (d.fit >= WEAK_FIT or d.misfit <= min(WEAK_FIT_MISFIT,
+                                                                          max_misfit))
