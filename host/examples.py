@@ -124,6 +124,19 @@ def points_json() -> list[list[int]]:
     return [[int(c % 24), int(c // 24)] for c in sorted(cells)]
 
 
+def many_json() -> dict:
+    """The 1000 random points on 1024x1024 that ``many.json`` holds (the label program's
+    example in docs/pebble_pond.md).
+
+    >>> doc = many_json()
+    >>> len(doc["points"]), doc["shape"]
+    (1000, [1024, 1024])
+    """
+    rng = np.random.default_rng(0)
+    cells = rng.choice(1024 * 1024, size=1000, replace=False)
+    return {"points": [[int(c % 1024), int(c // 1024)] for c in cells], "shape": [1024, 1024]}
+
+
 def _model_and_scene() -> tuple[np.ndarray, np.ndarray]:
     from host.matching.demo import build
 
@@ -162,6 +175,8 @@ def _files() -> dict[str, tuple[str, Callable[[Path], None]]]:
                        text(ERODE3_ASM)),
         "points.json": ("12 points (x, y) on a 16x24 image, for ais5000 pond",
                         text(json.dumps(points_json()) + "\n")),
+        "many.json": ("1000 points on 1024x1024, for ais5000 pond --algorithm labels",
+                      text(json.dumps(many_json()) + "\n")),
         "model.png": ("the horse at half size, dark on light: a model for ais5000 match",
                       model),
         "scene.png": ("the horse rotated, scaled, occluded, among coins: a scene", scene),

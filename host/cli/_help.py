@@ -59,6 +59,7 @@ EXAMPLES_DESCRIPTION = "\n".join([
     "tri.json     three points of a triangle on 16x16, for docs/pebble_pond.md",
     "erode3.asm   the language reference's first example, 3x3 square erosion",
     "points.json  12 points (x, y) on a 16x24 image, for ais5000 pond",
+    "many.json    1000 points on 1024x1024, for ais5000 pond --algorithm labels",
     "model.png    the horse at half size, dark on light: a model for ais5000 match",
     "scene.png    the horse rotated, scaled, occluded, among coins: a scene",
 ])
