@@ -113,9 +113,20 @@ def euclid_section(seed: int, quick: bool) -> None:
               f"{equal} |")
 
 
+def _random_sets(seed: int, sets: int) -> tuple[list, list]:
+    """``sets`` random sets of 50-100 points on 256x256 (set k from seed + k) and their
+    Euclidean GG(0..2)."""
+    from host.pebble_pond.euclidean import euclidean_gabriel_graphs
+
+    cases = []
+    for k in range(sets):
+        rng = np.random.default_rng(seed + k)
+        cases.append(random_points(int(rng.integers(50, 101)), (256, 256), seed + k))
+    return cases, [euclidean_gabriel_graphs(c, (256, 256)) for c in cases]
+
+
 def schedules_section(seed: int, quick: bool) -> None:
     """Mean Jaccard of GG(0..2) per schedule, and its cost per step on the array."""
-    from host.pebble_pond.euclidean import euclidean_gabriel_graphs
     from host.pebble_pond.schedules import PATTERNS, schedule_meeting_step, schedule_tau
 
     sets = 4 if quick else 12
@@ -124,12 +135,7 @@ def schedules_section(seed: int, quick: bool) -> None:
     print("| schedule | period | on the array | mean Jaccard GG(0..2) | worst set | "
           "cycles / step (64 points, 256x256) | steps to the last meeting |")
     print("|---|---|---|---|---|---|---|")
-    cases = []
-    for k in range(sets):
-        rng = np.random.default_rng(seed + k)
-        n = int(rng.integers(50, 101))
-        cases.append(random_points(n, (256, 256), seed + k))
-    eus = [euclidean_gabriel_graphs(c, (256, 256)) for c in cases]
+    cases, eus = _random_sets(seed, sets)
     probe = random_points(64, (256, 256), seed + sets)
     for metric, pat in PATTERNS.items():
         print(f"  {metric} ...", file=sys.stderr)
@@ -155,7 +161,6 @@ def schedules_section(seed: int, quick: bool) -> None:
 
 def fine_section(seed: int, quick: bool) -> None:
     """Mean Jaccard of GG(0..2) against the Euclidean ones on finer lattices."""
-    from host.pebble_pond.euclidean import euclidean_gabriel_graphs
     from host.pebble_pond.schedules import fine_lattice_gabriel_graphs
 
     sets = 4 if quick else 12
@@ -164,11 +169,7 @@ def fine_section(seed: int, quick: bool) -> None:
     print("| schedule | lattice | a step grows | on the array | mean Jaccard GG(0..2) | "
           "worst set | PEs and pixels for 256x256 |")
     print("|---|---|---|---|---|---|---|")
-    cases = []
-    for k in range(sets):
-        rng = np.random.default_rng(seed + k)
-        cases.append(random_points(int(rng.integers(50, 101)), (256, 256), seed + k))
-    eus = [euclidean_gabriel_graphs(c, (256, 256)) for c in cases]
+    cases, eus = _random_sets(seed, sets)
     for metric in ("octagonal", "octagonal-5of12", "hexadecagonal"):
         for scale in (1, 2, 4):
             print(f"  {metric} x{scale} ...", file=sys.stderr)

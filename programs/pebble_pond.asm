@@ -30,9 +30,14 @@
 .param NPAIRS
 .param HORIZON
 .param METRIC            ; 0 octagonal square first, 1 octagonal cross first, 2 chessboard, 3 city-block,
-                         ; 4 the periodic pattern in PAT (bit (t-1) mod PLEN: 1 square, 0 cross)
+                         ; 4 the periodic pattern in PAT (entry (t-1) mod PLEN: the element code,
+                         ; 0 cross, 1 square, 2 h, 3 v, 4 d, 5 a, 6 k1, 7 k2, 8 k3, 9 k4)
 .param PLEN, 1           ; METRIC 4: the pattern's period
 .param PATROWS, 1        ; METRIC 4: rows of the packed table PAT
+.param PATBITS, 1        ; METRIC 4: bits of an entry of PAT (1: squares and crosses only)
+.param SEG, 0            ; 1: the pattern has segment elements (codes 2-9): two zero guard rows
+                         ; between planes (the knight moves k2, k4 read rows y +- 2) and the
+                         ; band of rows y - 2t .. y + 2t (not PACKED)
 .param MYBITS            ; bits of a row number (ROWS - 1)
 .param MXBITS            ; bits of a column number (COLS - 1)
 .param PROWS             ; rows of a packed pair table: ceil(NPAIRS / COLS), at least 1
@@ -56,7 +61,10 @@
                          ; row p in each group the byte my of its image's pair p (ldx reads
                          ; each image's row my); ROWS <= 256
 
-.equ STRIDE, ROWS + 1    ; planes share one zero guard row
+.equ STRIDE, ROWS + 1 + SEG ; planes share one zero guard row (two with SEG)
+.rept SEG
+.plane WPAD, 1           ; SEG: a second zero guard row above the first plane
+.endr
 .plane WAVES, NSRC * STRIDE - 1
 .equ WAVES_END, WAVES + NSRC * STRIDE
 .plane ONEHOT, COLS      ; row c: 1 in PE c only
@@ -66,7 +74,7 @@
 .plane SRCY, SROWS * MYBITS
 .plane PT, PROWS * TBITS * MODE + 1 - MODE
 .plane FROZEN, SROWS     ; 1 bit per source: its wave is no longer needed, skip its dilation
-.plane PAT, PATROWS      ; METRIC 4: the element of each step of the period
+.plane PAT, PATROWS * PATBITS ; METRIC 4: the element of each step of the period
 .rept PACKED             ; planes of a packed run only (none otherwise)
 .plane SRCY2, SROWS * MYBITS ; each plane's highest source row
 .plane MASKS, IMAGES     ; row j: 1 in the columns of image j
@@ -107,6 +115,72 @@ same_row:
         li   r11, ONEHOT
         addi r10, r10, 1
 same_row:
+.endm
+
+; A <- A moved by NL columns towards higher x (NL left reads), NR towards lower x
+.macro SHIFT NL, NR
+.rept NL
+        ld   a, left
+.endr
+.rept NR
+        ld   a, right
+.endr
+.endm
+
+; SEG lookahead of the segment +-(ex, ey), ey = EY > 0, ex = UL - UR: B <- row my of wave i
+; (at r2) dilated, A <- that of wave j (at r3), then to look_test.  A row's pixel x takes
+; rows my - ey at x - ex and my + ey at x + ex.  C changes; D (the one-hot row) does not.
+.macro LOOKSEG EY, UL, UR
+        ld   a, [r2 - EY]
+        SHIFT UL, UR
+        ld   c, a
+        ld   a, [r2 + EY]
+        SHIFT UR, UL
+        or   c, a, c
+        or   b, c, [r2]
+        ld   a, [r3 - EY]
+        SHIFT UL, UR
+        ld   c, a
+        ld   a, [r3 + EY]
+        SHIFT UR, UL
+        or   c, a, c
+        or   a, c, [r3]
+        b    look_test
+.endm
+
+; SEG dilation in place by +-(ex, 1), ex = UL - UR, of rows r1 .. r3 - 1 (B: old row y-1)
+.macro DILSEG1 UL, UR
+        ld   b, [r1 - 1]
+row1:   ld   a, [r1 + 1]            ; old row y+1 at x + ex
+        SHIFT UR, UL
+        ld   c, a
+        ld   a, b                   ; old row y-1 at x - ex
+        SHIFT UL, UR
+        ld   b, [r1]                ; old row y (row y-1 of the next row)
+        lut  a, 0xfe, a, b, c
+        st   [r1], a
+        addi r1, r1, 1
+        blt  r1, r3, row1
+        ret
+.endm
+
+; SEG dilation in place by +-(ex, 2) (B, C: old rows y-2, y-1)
+.macro DILSEG2 UL, UR
+        ld   b, [r1 - 2]
+        ld   c, [r1 - 1]
+row2:   ld   a, [r1 + 2]            ; old row y+2 at x + ex
+        SHIFT UR, UL
+        ld   d, a
+        ld   a, b                   ; old row y-2 at x - ex
+        SHIFT UL, UR
+        or   d, a, d
+        ld   b, c
+        ld   c, [r1]                ; old row y
+        or   a, c, d
+        st   [r1], a
+        addi r1, r1, 1
+        blt  r1, r3, row2
+        ret
 .endm
 
 start:  edge 1                      ; the one-hot rows: a 1 enters at PE 0, moves right
@@ -192,7 +266,7 @@ due_done:
         mov  r6, r11
         ret
 
-; r14 <- 1 when step t dilates by the square, 0 by the cross
+; r14 <- 1 when step t dilates by the square, 0 by the cross (METRIC 4: the element code)
 kind:   li   r0, METRIC
         li   r14, 1
         beq  r0, 2, kind_done
@@ -221,7 +295,7 @@ kind_col:
         b    kind_col
 kind_read:
         ld   d, [r11]
-        READBITS r14, PAT, 1, PATROWS
+        READBITS r14, PAT, PATBITS, PATROWS
         ret
 
 ; --- the pair tests of step t ---------------------------------------------------------
@@ -254,6 +328,9 @@ pair_entry:
         READBITS r8, PMY, MYBITS, PROWS
         add  r2, r5, r8
         add  r3, r6, r8
+.rept SEG
+        bge  r14, 2, look_seg
+.endr
         beq  r14, 0, look_cross
         ld   a, [r2 - 1]            ; square: rows my-1, my, my+1, then left and right
         or   a, a, [r2]
@@ -273,6 +350,35 @@ look_cross:
         lut  a, 0xfe, left, a, right
         or   a, a, [r3 - 1]
         or   a, a, [r3 + 1]
+look_seg:                           ; SEG: a segment element: row my dilated, from rows my +- ey
+.rept SEG                           ; (a label outside .rept: the label of its first word)
+        beq  r14, 2, look_h
+        beq  r14, 3, look_v
+        beq  r14, 4, look_d
+        beq  r14, 5, look_a
+        beq  r14, 6, look_k1
+        beq  r14, 7, look_k2
+        beq  r14, 8, look_k3
+look_k4:                ; +-(1, -2): as (-1, 2)
+        LOOKSEG 2, 0, 1
+look_h: ld   a, [r2]                ; +-(1, 0): row my with left and right
+        lut  b, 0xfe, left, a, right
+        ld   a, [r3]
+        lut  a, 0xfe, left, a, right
+        b    look_test
+look_v:
+        LOOKSEG 1, 0, 0
+look_d:
+        LOOKSEG 1, 1, 0
+look_a:                ; +-(1, -1): as (-1, 1)
+        LOOKSEG 1, 0, 1
+look_k1:
+        LOOKSEG 1, 2, 0
+look_k2:
+        LOOKSEG 2, 1, 0
+look_k3:                ; +-(2, -1): as (-2, 1)
+        LOOKSEG 1, 0, 2
+.endr
 look_test:
         and  a, a, b
 .rept PACKED
@@ -445,11 +551,17 @@ dilate_skip:
 ; dilate the wave of a source at row r1 whose plane starts at r2, rows y-t .. y+t only
 ; (r1, r3, r4 change; r2 does not)
 dilate: sub  r3, r1, r12            ; lo = y - t, at least 0
+.rept SEG
+        sub  r3, r3, r12            ; SEG: y - 2t (a knight move climbs 2 rows)
+.endr
         bge  r3, 0, lo_ok
         li   r3, 0
 lo_ok:
 .rept 1 - PACKED
         add  r4, r1, r12            ; hi = y + t, at most ROWS - 1
+.endr
+.rept SEG
+        add  r4, r4, r12            ; SEG: y + 2t
 .endr
 .rept PACKED
         add  r4, r4, r12            ; packed: hi = highest y + t
@@ -460,6 +572,9 @@ hi_ok:  add  r1, r2, r3             ; r1: address of row lo
         add  r3, r2, r4
         addi r3, r3, 1              ; r3: one past row hi
         addi r4, r3, -2             ; groups of three rows while r1 < r4
+.rept SEG
+        bge  r14, 2, segment
+.endr
         beq  r14, 0, cross
         ld   b, [r1 - 1]            ; square: B = old row y-1, C = old row y
         ld   c, [r1]
@@ -523,3 +638,35 @@ cross1: ld   a, [r1]
         blt  r1, r3, cross1
 cross_done:
         ret
+
+; --- SEG: dilation by a segment element (code r14 >= 2), rows r1 .. r3 - 1 -------------
+segment:                            ; (a label outside .rept: the label of its first word)
+.rept SEG
+        beq  r14, 2, seg_h
+        beq  r14, 3, seg_v
+        beq  r14, 4, seg_d
+        beq  r14, 5, seg_a
+        beq  r14, 6, seg_k1
+        beq  r14, 7, seg_k2
+        beq  r14, 8, seg_k3
+seg_k4:                ; +-(1, -2): as (-1, 2)
+        DILSEG2 0, 1
+seg_h:  ld   a, [r1]                ; +-(1, 0): each row with its left and right
+        lut  a, 0xfe, left, a, right
+        st   [r1], a
+        addi r1, r1, 1
+        blt  r1, r3, seg_h
+        ret
+seg_v:
+        DILSEG1 0, 0
+seg_d:
+        DILSEG1 1, 0
+seg_a:                ; +-(1, -1): as (-1, 1)
+        DILSEG1 0, 1
+seg_k1:
+        DILSEG1 2, 0
+seg_k2:
+        DILSEG2 1, 0
+seg_k3:                ; +-(2, -1): as (-2, 1)
+        DILSEG1 0, 2
+.endr

@@ -26,7 +26,7 @@ POND_LIMITS = {"points": 20000, "pair_points": 3000, "rows": 8192, "cols": 8192,
                "file_bytes": 64 << 20, "frame_bytes": 1 << 30}
 #: the keys of :data:`host.pebble_pond.METRICS`, in order
 POND_METRICS = ("octagonal", "octagonal-cross-first", "chessboard", "city-block",
-                "octagonal-2of5", "octagonal-5of12")
+                "octagonal-2of5", "octagonal-5of12", "hexadecagonal-x2", "hexadecagonal-x4")
 #: :data:`host.pebble_pond.catalogue.PRODUCTS`
 POND_PRODUCTS = {
     "gabriel": "GG(k): the edges whose midpoint at most k other waves covered (messages)",

@@ -38,6 +38,31 @@ PROGRAM = "pebble_pond"
 MAX_HORIZON = 1 << 22
 
 
+def _pattern(metric: str) -> tuple[str, int, int]:
+    """(schedule, METRIC code, SEG) of a schedule the program runs on its lattice: the
+    report's four by their codes, any other periodic schedule by its pattern table (SEG 1
+    when it has segment elements); UserError for a name that is neither."""
+    from host.pebble_pond.schedules import PATTERNS
+
+    if metric in METRIC_CODES:
+        return metric, METRIC_CODES[metric], 0
+    if metric not in PATTERNS:
+        check_metric(metric)
+        raise UserError(f"the metric {metric!r} spreads on a finer lattice: run() scales it")
+    return metric, 4, int(any(e not in ("square", "cross") for e in PATTERNS[metric]))
+
+
+def _on_lattice(metric: str, shape) -> tuple[str, tuple[int, int]]:
+    """A fine-lattice metric's schedule and the shape of its lattice (with the margin);
+    any other metric and shape unchanged."""
+    from host.pebble_pond.schedules import MARGIN, fine_shape, lattice_of
+
+    base, scale = lattice_of(metric)
+    if scale == 1:
+        return metric, tuple(shape)
+    return base, fine_shape(shape, scale, MARGIN)
+
+
 def _bits(v: int) -> int:
     return max(1, int(v).bit_length())
 
@@ -65,8 +90,10 @@ def memory_needed(n: int, shape, *, entries: int | None = None,
     >>> memory_needed(3, (16, 16))
     100
     """
+    metric, shape = _on_lattice(metric, shape)
+    seg = _pattern(metric)[2]
     p = _layout(n, shape, entries)
-    waves = p["NSRC"] * (p["ROWS"] + 1) - 1 + 2
+    waves = p["NSRC"] * (p["ROWS"] + 1 + seg) - 1 + 2 + 3 * seg
     tables = (p["COLS"] + 2) + (p["PROWS"] + 2) + (p["PROWS"] * p["MYBITS"] + 2) + \
         (p["PROWS"] * p["MXBITS"] + 2) + (p["SROWS"] * p["MYBITS"] + 2)
     pt = p["PROWS"] * _tbits(shape) if entries is not None else 1
@@ -74,11 +101,12 @@ def memory_needed(n: int, shape, *, entries: int | None = None,
 
 
 def _pattern_rows(metric: str, cols: int) -> int:
-    if METRIC_CODES.get(metric) != 4:
+    _, code, seg = _pattern(metric)
+    if code != 4:
         return 1
     from host.pebble_pond.schedules import PATTERNS
 
-    return -(-len(PATTERNS[metric]) // cols)
+    return -(-len(PATTERNS[metric]) // cols) * (4 if seg else 1)
 
 
 def max_sources(shape, mem_bits: int = 32768, *, metric: str = "octagonal") -> int:
@@ -118,16 +146,19 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     >>> program_for(3, (16, 16), metric="octagonal-2of5").params["PLEN"]
     5
     """
+    metric, shape = _on_lattice(metric, shape)
     p = _layout(n, shape, entries if entries is not None else
                 (cross * (n - cross) if cross else None))
     p["CROSS"] = int(cross)
     p["NOCOUNT"] = int(not count)
-    p["METRIC"] = METRIC_CODES[check_metric(metric)]
+    metric, p["METRIC"], seg = _pattern(metric)
     if p["METRIC"] == 4:
         from host.pebble_pond.schedules import PATTERNS
 
         p["PLEN"] = len(PATTERNS[metric])
         p["PATROWS"] = -(-p["PLEN"] // p["COLS"])
+        if seg:
+            p.update(SEG=1, PATBITS=4)
     p["HORIZON"] = -1 if horizon is None else int(horizon)
     p["STEPSYNC"] = int(step_sync)
     p["RUNOUT"] = int(run_out and horizon is not None)
@@ -239,8 +270,14 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
                            frames or arrival or multipass):
         return labels.run_labels(points, shape, metric, 2 if max_order is None else max_order,
                                  horizon, pes, mem_bits, max_cycles, progress)
-    out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
-                      multipass, progress, arrival)
+    from host.pebble_pond.schedules import FINE_METRICS
+
+    if metric in FINE_METRICS:
+        out = _run_fine(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                        multipass, progress, arrival)
+    else:
+        out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+                          multipass, progress, arrival)
     if max_order is not None:
         out.messages = [m for m in out.messages if m.waves <= max_order]
         out.stats["max_order"] = int(max_order)
@@ -298,6 +335,35 @@ def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycle
                       progress or (lambda line: None))
 
 
+def _run_fine(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
+              multipass, progress, arrival) -> PondResult:
+    """A fine-lattice metric: the sources at ``scale * (x, y)`` plus the margin, the waves
+    of its segment schedule on that lattice, the messages back on the image (frames and
+    arrival read at the image's pixels)."""
+    from host.pebble_pond.schedules import MARGIN, lattice_of
+
+    xy, (rows, cols) = as_points(points, shape)
+    base, scale = lattice_of(metric)
+    fine = _on_lattice(metric, (rows, cols))[1]
+    if fine[1] > pes:
+        raise UserError(f"metric {metric} spreads the waves on a lattice {scale} times finer "
+                        f"than the image's: a {rows}x{cols} image takes {fine[1]} PEs ({scale} "
+                        f"a column and a margin of {MARGIN} on each side) but the array has "
+                        f"{pes}")
+    out = _run_planes(xy * scale + MARGIN, fine, base, horizon, pes, mem_bits, frames,
+                      max_cycles, multipass, progress, arrival)
+    out.messages = [_message(xy, m.t, m.i, m.j, m.waves) for m in out.messages]
+    out.points, out.shape, out.metric = xy, (rows, cols), metric
+    ys = slice(MARGIN, MARGIN + scale * rows, scale)
+    xs = slice(MARGIN, MARGIN + scale * cols, scale)
+    if out.frames is not None:
+        out.frames = np.ascontiguousarray(out.frames[..., ys, xs])
+    if out.arrival is not None:
+        out.arrival = np.ascontiguousarray(out.arrival[..., ys, xs])
+    out.stats["lattice"] = {"scale": scale, "margin": MARGIN, "shape": list(fine)}
+    return out
+
+
 def _message(xy, t, i, j, waves) -> Message:
     dx = int(xy[j, 0] - xy[i, 0])
     dy = int(xy[j, 1] - xy[i, 1])
@@ -321,7 +387,7 @@ class _Pass:
         xy = self.xy
         n = len(xy)
         self.prog = prog
-        self.stride = rows + 1
+        self.stride = rows + 1 + prog.params.get("SEG", 0)
         self.waves0 = prog.planes["WAVES"].address
         try:
             m = Machine(pes=self.pes, mem_bits=self.mem_bits)
@@ -332,12 +398,12 @@ class _Pass:
             row = np.zeros((1, cols), dtype=bool)
             row[0, x] = True
             m.write_plane(self.waves0 + k * self.stride + int(y), row)
-        if prog.params["METRIC"] == 4:  # one bit per step of the period: 1 = square
-            from host.pebble_pond.schedules import PATTERNS
+        if prog.params["METRIC"] == 4:  # the element code of each step of the period
+            from host.pebble_pond.schedules import ELEMENT_CODES, PATTERNS
 
             _write_packed(m, prog.planes["PAT"].address,
-                          [int(e == "square") for e in PATTERNS[self.metric]], 1,
-                          prog.params["PATROWS"], cols)
+                          [ELEMENT_CODES[e] for e in PATTERNS[self.metric]],
+                          prog.params["PATBITS"], prog.params["PATROWS"], cols)
         _write_packed(m, prog.planes["SRCY"].address, xy[:, 1] if n else np.zeros(1, np.int64),
                       prog.params["MYBITS"], prog.params["SROWS"], cols)
         self.machine = m

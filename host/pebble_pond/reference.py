@@ -26,6 +26,12 @@ METRICS = {
                       "octagon's is 0.414)",
     "octagonal-5of12": "octagonal, 5 squares in 12 steps: cross, square, cross, square, cross, "
                        "square, cross, cross, square, cross, square, cross, ...",
+    "hexadecagonal-x2": "16-gon waves (segments h, v, d, a and the knight moves) on a lattice "
+                        "2 times finer than the image's: a step grows a wave by about half a "
+                        "pixel; #-wave counted at the exact midpoint",
+    "hexadecagonal-x4": "16-gon waves on a lattice 4 times finer than the image's: a step "
+                        "grows a wave by about a quarter of a pixel (closest to the Euclidean "
+                        "disc; 4 PEs a column on the array)",
 }
 
 
@@ -85,16 +91,18 @@ def check_metric(metric: str) -> str:
 
 
 def schedule(metric: str, steps: int) -> list[str]:
-    """The structuring element of steps 1..steps: a list of ``"square"`` / ``"cross"``.
+    """The structuring element of steps 1..steps: a list of ``"square"`` / ``"cross"``
+    (or of the segment elements of ``host.pebble_pond.schedules.ELEMENTS``; a fine-lattice
+    metric's steps are those of its schedule on the fine lattice).
 
     >>> schedule("octagonal", 4)
     ['square', 'cross', 'square', 'cross']
     """
     check_metric(metric)
     if metric not in _CLOSED_FORMS:
-        from host.pebble_pond.schedules import element_of_step
+        from host.pebble_pond.schedules import element_of_step, lattice_of
 
-        return [element_of_step(metric, t) for t in range(1, steps + 1)]
+        return [element_of_step(lattice_of(metric)[0], t) for t in range(1, steps + 1)]
     out = []
     for t in range(1, steps + 1):
         if metric == "chessboard":
@@ -120,9 +128,10 @@ def tau(dx, dy, metric: str = "octagonal"):
     """
     check_metric(metric)
     if metric not in _CLOSED_FORMS:
-        from host.pebble_pond.schedules import schedule_tau
+        from host.pebble_pond.schedules import lattice_of, schedule_tau
 
-        return schedule_tau(dx, dy, metric)
+        base, scale = lattice_of(metric)
+        return schedule_tau(scale * np.asarray(dx), scale * np.asarray(dy), base)
     adx, ady = np.abs(dx), np.abs(dy)
     m = np.maximum(adx, ady)
     s = adx + ady
@@ -147,9 +156,10 @@ def meeting_step(dx, dy, metric: str = "octagonal"):
     """
     check_metric(metric)
     if metric not in _CLOSED_FORMS:
-        from host.pebble_pond.schedules import schedule_meeting_step
+        from host.pebble_pond.schedules import lattice_of, schedule_meeting_step
 
-        return schedule_meeting_step(dx, dy, metric)
+        base, scale = lattice_of(metric)
+        return schedule_meeting_step(scale * np.asarray(dx), scale * np.asarray(dy), base)
     adx, ady = np.abs(dx), np.abs(dy)
     hm = -(-np.maximum(adx, ady) // 2)
     hs = -(-(adx + ady) // 2)
@@ -260,8 +270,9 @@ def reference_messages(points, shape=None, *, metric: str = "octagonal",
     shape : (rows, cols)
         The image shape (optional for an image).
     metric : str
-        ``"octagonal"`` (square first, default), ``"octagonal-cross-first"``,
-        ``"chessboard"`` or ``"city-block"``.
+        One of :data:`METRICS`: ``"octagonal"`` (square first, default),
+        ``"octagonal-cross-first"``, ``"chessboard"``, ``"city-block"``, ... (a fine-lattice
+        metric's t counts the steps on its fine lattice).
     horizon : int, optional
         Keep only the messages with ``t <= horizon`` (default: every pair).
 
@@ -290,11 +301,21 @@ def reference_messages(points, shape=None, *, metric: str = "octagonal",
     mx = (xy[ii, 0] + xy[jj, 0]) // 2
     my = (xy[ii, 1] + xy[jj, 1]) // 2
     out = []
-    # waves: for every pair, the other sources r with tau(midpoint - p_r) <= t - 1
+    from host.pebble_pond.schedules import lattice_of, schedule_tau
+
+    base, scale = lattice_of(metric)
+    # waves: for every pair, the other sources r with tau(midpoint - p_r) <= t - 1; on a
+    # fine lattice (even scale) the midpoint is exact: scale/2 * (p_i + p_j - 2 p_r)
     chunk = max(1, 4_000_000 // max(n, 1))
     for lo in range(0, len(ii), chunk):
         sl = slice(lo, lo + chunk)
-        reach = tau(mx[sl, None] - xy[None, :, 0], my[sl, None] - xy[None, :, 1], metric)
+        if scale > 1:
+            h = scale // 2
+            reach = schedule_tau(
+                h * (xy[ii[sl], 0, None] + xy[jj[sl], 0, None] - 2 * xy[None, :, 0]),
+                h * (xy[ii[sl], 1, None] + xy[jj[sl], 1, None] - 2 * xy[None, :, 1]), base)
+        else:
+            reach = tau(mx[sl, None] - xy[None, :, 0], my[sl, None] - xy[None, :, 1], metric)
         covered = reach <= (t[sl, None] - 1)
         rows = np.arange(len(covered))
         covered[rows, ii[sl]] = False

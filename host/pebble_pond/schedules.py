@@ -53,10 +53,47 @@ PATTERNS: dict[str, tuple[str, ...]] = {
 }
 
 
-#: The schedules the array program runs (3x3 squares and crosses only); the others are
-#: host-side closed forms (their segment elements have no array kernel).
+#: The schedules of squares and crosses: the array runs them on the image's own lattice.
 ARRAY_METRICS = ("octagonal", "octagonal-cross-first", "chessboard", "city-block",
                  "octagonal-2of5", "octagonal-5of12")
+
+#: Metrics whose waves spread on a lattice finer than the image's: name -> (schedule,
+#: scale).  Source (x, y) sits at ``scale * (x, y)``; for an even scale the midpoint of two
+#: sources is a lattice point, where the #-wave count is taken.  The array runs them with
+#: segment elements (a wave plane of the fine lattice plus a margin of :data:`MARGIN`).
+FINE_METRICS: dict[str, tuple[str, int]] = {
+    "hexadecagonal-x2": ("hexadecagonal", 2),
+    "hexadecagonal-x4": ("hexadecagonal", 4),
+}
+
+#: Pixels of margin around a fine lattice on the array: a wave of segment elements clipped
+#: to a rectangle with this margin equals the closed-form ball inside the image (tested;
+#: the 16-gon's knight moves need 3, the segment octagon 1).
+MARGIN = 3
+
+#: The code of each element in the array program's pattern table (PAT).
+ELEMENT_CODES = {"cross": 0, "square": 1, "h": 2, "v": 3, "d": 4, "a": 5,
+                 "k1": 6, "k2": 7, "k3": 8, "k4": 9}
+
+
+def lattice_of(metric: str) -> tuple[str, int]:
+    """The schedule a metric's waves follow and the lattice scale they spread on.
+
+    >>> lattice_of("octagonal"), lattice_of("hexadecagonal-x4")
+    (('octagonal', 1), ('hexadecagonal', 4))
+    """
+    return FINE_METRICS.get(metric, (metric, 1))
+
+
+def fine_shape(shape, scale: int, margin: int = 0) -> tuple[int, int]:
+    """The shape of the fine lattice holding every ``scale * (x, y)`` of a ``shape`` image,
+    with ``margin`` pixels all round.
+
+    >>> fine_shape((3, 5), 4, 3)
+    (15, 23)
+    """
+    rows, cols = shape
+    return (scale * (rows - 1) + 1 + 2 * margin, scale * (cols - 1) + 1 + 2 * margin)
 
 
 def support(element: str) -> np.ndarray:
