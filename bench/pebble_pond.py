@@ -11,11 +11,17 @@ Prints markdown tables (for docs/benchmarks_pond.md):
 4. (``--only euclid``) side by side: the Euclidean GG(0..2) from scipy.spatial.Delaunay plus
    exact emptiness tests, the brute-force reference and the array: wall times, ratios and
    agreement;
-5. (``--only schedules``) every schedule (and the host-only hexadecagonal ones): mean
-   Jaccard of GG(0..2) against the Euclidean ones and the cycles per step on the array;
+5. (``--only schedules``) every schedule on the image's lattice (the 16-gon ones there from
+   host closed forms): mean Jaccard of GG(0..2) against the Euclidean ones and the cycles per
+   step on the array;
 6. (``--only fine``) schedules on a lattice 1, 2 and 4 times finer than the image's (waves
    growing a half or a quarter pixel a step, the midpoint exact): mean Jaccard of GG(0..2)
-   against the Euclidean ones (host closed forms).
+   against the Euclidean ones; the 16-gon's also on the array (metrics hexadecagonal-x2
+   and -x4, multi-pass): cycles per step and pass, hardware and wall time, and whether its
+   graphs equal the host's closed forms;
+7. (``--only labels``) the one-pass label program (``bench/pond_labels.py``'s tables: 1000
+   points on 1024x1024 under 10 s, exact; against the planes program and Euclidean;
+   10,000 points on 2048x2048 unless --quick).
 Evaluation seeds are drawn at run time (or given with --seed) and printed.
 Each case is run once warm (the numba executor is compiled and the program assembled by a
 small run first).  Progress goes to stderr.
@@ -154,35 +160,61 @@ def schedules_section(seed: int, quick: bool) -> None:
             where = "yes"
         else:
             cost = "- | -"
-            where = "no (segment elements: no array kernel)"
+            where = "no: on the image's lattice a midpoint is not always a lattice point " \
+                    "(on a finer lattice, yes: see Finer lattices)"
         print(f"| {metric} | {len(pat)} | {where} | {np.mean(per_set):.4f} | "
               f"{min(per_set):.4f} | {cost} |")
 
 
 def fine_section(seed: int, quick: bool) -> None:
-    """Mean Jaccard of GG(0..2) against the Euclidean ones on finer lattices."""
-    from host.pebble_pond.schedules import fine_lattice_gabriel_graphs
+    """Mean Jaccard of GG(0..2) against the Euclidean ones on finer lattices; the 16-gon's
+    on the array too (metrics hexadecagonal-x2, -x4): cost, and the graphs equal to the
+    host's closed forms."""
+    from host.pebble_pond.schedules import MARGIN, fine_lattice_gabriel_graphs, fine_shape
 
     sets = 4 if quick else 12
     print(f"\n## Finer lattices against the Euclidean GG(0..2): {sets} random sets of 50-100 "
           f"points on 256x256, seeds {seed}..{seed + sets - 1}\n")
     print("| schedule | lattice | a step grows | on the array | mean Jaccard GG(0..2) | "
-          "worst set | PEs and pixels for 256x256 |")
-    print("|---|---|---|---|---|---|---|")
+          "worst set | PEs and pixels for 256x256 | array: cycles / step (all passes) | "
+          "array: steps, "
+          "passes | array: hardware s (10 MHz) | array: emulator wall s | array = host |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     cases, eus = _random_sets(seed, sets)
     for metric in ("octagonal", "octagonal-5of12", "hexadecagonal"):
         for scale in (1, 2, 4):
             print(f"  {metric} x{scale} ...", file=sys.stderr)
-            per_set = []
-            for c, eu in zip(cases, eus):
+            on_array = metric if scale == 1 and metric in METRICS else \
+                f"{metric}-x{scale}" if f"{metric}-x{scale}" in METRICS else None
+            per_set, cost = [], []
+            for n_set, (c, eu) in enumerate(zip(cases, eus)):
                 dig = fine_lattice_gabriel_graphs(c, (256, 256), metric=metric, scale=scale)
                 per_set.append(np.mean([graph_agreement(dig[k], eu[k])["jaccard"]
                                         for k in range(3)]))
-            where = "yes" if scale == 1 and metric in METRICS else "no (host closed forms)"
-            side = 256 * scale - scale + 1
-            print(f"| {metric} | x{scale} | about 1/{scale} px | {where} | "
-                  f"{np.mean(per_set):.4f} | {min(per_set):.4f} | {side} PEs, "
-                  f"{side * side:,} pixels |")
+                if on_array:
+                    pes = -(-fine_shape((256, 256), scale, MARGIN if scale > 1 else 0)[1]
+                            // 8) * 8
+                    print(f"    {on_array} set {n_set + 1}/{sets} on {pes} PEs", file=sys.stderr)
+                    t0 = time.perf_counter()
+                    r = run(c, (256, 256), metric=on_array, pes=pes, multipass=True)
+                    wall = time.perf_counter() - t0
+                    same = all(gabriel_graph(r.messages, q) == dig[q] for q in range(3))
+                    cost.append((r.stats["cycles"], r.stats["steps"], r.stats["passes"],
+                                 r.stats["hw_s"], wall, same))
+            where = f"yes ({on_array})" if on_array else "no (host closed forms)"
+            side = fine_shape((256, 256), scale, MARGIN if on_array and scale > 1 else 0)[1]
+            row = (f"| {metric} | x{scale} | about 1/{scale} px | {where} | "
+                   f"{np.mean(per_set):.4f} | {min(per_set):.4f} | {side} PEs, "
+                   f"{side * side:,} pixels |")
+            if cost:
+                cyc, steps, passes, hw, wall, same = map(np.array, zip(*cost))
+                row += (f" {np.sum(cyc) / np.sum(steps):,.0f} | {np.mean(steps):.0f}, "
+                        f"{np.mean(passes):.1f} | {np.mean(hw):.1f} (max {np.max(hw):.1f}) | "
+                        f"{np.mean(wall):.1f} (max {np.max(wall):.1f}) | "
+                        f"{'yes' if same.all() else f'NO ({int((~same).sum())} sets)'} |")
+            else:
+                row += " - | - | - | - | - |"
+            print(row)
 
 
 def _host_only_jaccards(xy, eu, metric, tau_fn, meet_fn) -> list[float]:
@@ -212,7 +244,8 @@ def main(argv=None) -> int:
                     "(default: all)")
     ap.add_argument("--no-quality", action="store_true", help="skip the GG(k) comparison "
                     "(default: run it)")
-    ap.add_argument("--only", choices=("all", "speed", "euclid", "schedules", "fine"),
+    ap.add_argument("--only", choices=("all", "speed", "euclid", "schedules", "fine",
+                                       "labels"),
                     default="all",
                     help="run one section (default: all)")
     ap.add_argument("--seed", type=int, default=None,
@@ -229,9 +262,25 @@ def main(argv=None) -> int:
         schedules_section(seed + 100, args.quick)
     if args.only in ("all", "fine"):
         fine_section(seed + 200, args.quick)
+    if args.only in ("all", "labels"):
+        labels_section(seed + 300, args.quick)
     if args.only in ("all", "speed"):
         speed_section(args)
     return 0
+
+
+def labels_section(seed: int, quick: bool) -> None:
+    """The one-pass label program's targets: ``bench/pond_labels.py``'s tables, here."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).with_name("pond_labels.py")
+    spec = importlib.util.spec_from_file_location("pond_labels", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    print(f"\n## One pass by label propagation (bench/pond_labels.py, seed {seed})\n")
+    mod.main(["--seed", str(seed), *(["--quick"] if quick else [])])
 
 
 def speed_section(args) -> None:

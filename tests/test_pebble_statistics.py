@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from host.errors import UserError
 from host.pebble_pond import (
+    METRICS,
     as_points,
     decode,
     encode,
@@ -150,6 +151,21 @@ def test_any_format_decodes_what_it_encodes_and_exposes_its_slices(fm, cls):
     assert decode(bits, fmt) == (msg, cls)
     assert int(bits[fmt.slices()["i"]], 2) == msg.i and bits[fmt.slices()["class"]] == str(cls)
     assert MessageFormat.parse(fmt.spec()) == fmt
+
+
+@given(pond_point_sets(min_points=2, max_points=6, max_rows=40, max_cols=40),
+       st.sampled_from(sorted(METRICS)))
+def test_the_format_fitted_for_a_metric_holds_every_message_of_it(case, metric):
+    from host.pebble_pond import encode, reference_messages
+
+    points, shape = case
+    fmt = MessageFormat.fit(len(points), shape, metric=metric)
+    for m in reference_messages(points, shape, metric=metric):
+        encode(m, 0, fmt=fmt)            # raises UserError when a field overflows
+    # and the pair of opposite corners, whose meeting step is the largest on the image
+    far = [(0, 0), (shape[1] - 1, shape[0] - 1)]
+    top = max(m.t for m in reference_messages(far, shape, metric=metric))
+    assert top < 2 ** fmt.t
 
 
 def test_the_fitted_format_holds_1000_points_on_1024x1024():

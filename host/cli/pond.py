@@ -104,13 +104,13 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_pond)
 
 
-def _message_format(text: str, n: int, shape, horizon):
+def _message_format(text: str, n: int, shape, horizon, metric: str | None = None):
     from host.pebble_pond.formats import REPORT_FORMAT, MessageFormat
 
     if text == "report":
         return REPORT_FORMAT
     if text == "auto":
-        return MessageFormat.fit(n, shape, horizon=horizon)
+        return MessageFormat.fit(n, shape, horizon=horizon, metric=metric)
     return MessageFormat.parse(text)
 
 
@@ -214,7 +214,7 @@ def cmd_pond(args) -> int:
     n = int(points.sum()) if points.dtype == bool else len(points)
     products = parse_products(args.products) if args.products else []
     _check(args, n, shape, products)
-    fmt = _message_format(args.format, n, shape, args.horizon)
+    fmt = _message_format(args.format, n, shape, args.horizon, args.metric)
     algorithm = "labels" if _uses_labels(args, n, shape, products) else args.algorithm
     waves = needs_waves(products, labels=algorithm == "labels")
     progress = _Progress()

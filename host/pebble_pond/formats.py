@@ -134,16 +134,27 @@ class MessageFormat:
         return cls(**widths)
 
     @classmethod
-    def fit(cls, n: int, shape, *, horizon: int | None = None) -> MessageFormat:
+    def fit(cls, n: int, shape, *, horizon: int | None = None,
+            metric: str | None = None) -> MessageFormat:
         """The narrowest format for ``n`` sources on ``shape``, never narrower than the
         report's: i, j hold n - 1, x, y the image, t the horizon (default: the largest
-        meeting step of any metric, ceil((rows + cols - 2) / 2)), waves n - 2.
+        meeting step on the image, of ``metric`` when given, else of the report's four
+        metrics, ceil((rows + cols - 2) / 2)), waves n - 2.
 
         >>> MessageFormat.fit(3, (16, 16)) == MessageFormat()
         True
+        >>> MessageFormat.fit(3, (200, 200), metric="hexadecagonal-x4").t
+        10
         """
         rows, cols = int(shape[0]), int(shape[1])
         top = horizon if horizon is not None else (rows + cols - 1) // 2  # city-block's worst
+        if horizon is None and metric is not None:
+            # a meeting step grows with a gauge of the offset: its largest over the image
+            # is at a corner of the rectangle of offsets
+            from host.pebble_pond.reference import meeting_step
+
+            top = max(int(meeting_step(dx, dy, metric))
+                      for dx, dy in ((cols - 1, rows - 1), (cols - 1, 0), (0, rows - 1)))
         return cls(t=max(7, _bits(top)), i=max(4, _bits(n - 1)), j=max(4, _bits(n - 1)),
                    x=max(7, _bits(cols - 1)), y=max(7, _bits(rows - 1)),
                    waves=max(4, _bits(max(n - 2, 0))), theta=8)

@@ -7,7 +7,9 @@ points, so the wave is the set of lattice points v with ``|<u, v>| <= H_t(u)`` f
 normals u of all the elements' edges, where ``H_t(u)`` adds up the elements' support
 values ``max_e <u, e>``.  That gives the reach step ``tau`` and the meeting step (the waves
 of sources v apart overlap once v lies in the doubled wave) in closed form, for any
-schedule.  The simulation (``host.pebble_pond.waves``) and the array agree (tested).
+schedule.  The simulation (``host.pebble_pond.waves``) and the array agree (tested); the
+array runs the squares and crosses on the image's lattice and the 16-gon on lattices 2 and 4
+times finer (:data:`FINE_METRICS`).
 
 Elements: ``square`` (3x3), ``cross`` (3x3 plus-shape), and the segments ``h`` (x +- 1),
 ``v`` (y +- 1), ``d`` (+-(1, 1)), ``a`` (+-(1, -1)) and the knight segments ``k1`` +-(2, 1),
@@ -165,7 +167,9 @@ def fine_lattice_gabriel_graphs(points, shape=None, *, metric: str = "hexadecago
     lattice point, so the #-wave count is taken at the exact midpoint.  The same as
     :func:`host.pebble_pond.gabriel_graph` of
     ``reference_messages(scale * points, (scale * rows, scale * cols), metric=metric)``
-    (tested); host closed forms only (the array runs the image's own lattice).
+    for the array's schedules, and of the messages of the fine-lattice metrics
+    (:data:`FINE_METRICS`, which the array runs) for the 16-gon (tested); any other
+    schedule and scale from host closed forms.
 
     >>> sorted(fine_lattice_gabriel_graphs([(0, 0), (4, 0), (2, 1)], (3, 5))[0])
     [(0, 2), (1, 2)]
