@@ -160,8 +160,8 @@ def schedules_section(seed: int, quick: bool) -> None:
             where = "yes"
         else:
             cost = "- | -"
-            where = "no: on the image's lattice a midpoint is not always a lattice point " \
-                    "(on a finer lattice, yes: see Finer lattices)"
+            where = "no (segment elements: the array runs them on finer lattices, " \
+                    "where every midpoint is a lattice point: hexadecagonal-x2, -x4)"
         print(f"| {metric} | {len(pat)} | {where} | {np.mean(per_set):.4f} | "
               f"{min(per_set):.4f} | {cost} |")
 
