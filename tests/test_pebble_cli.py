@@ -293,3 +293,35 @@ def test_pond_auto_takes_labels_for_vt_with_max_order_and_planes_without(tmp_pat
     assert main([*base, "--metric", "octagonal", "--max-order", "1"]) == 0
     doc2 = json.loads(capsys.readouterr().out)
     assert doc2["stats"]["algorithm"] == "planes"
+
+
+def test_a_fine_lattice_metric_covers_the_image_for_vt_and_takes_its_longer_horizon(
+        tmp_path, capsys):
+    from host.pebble_pond import as_points, higher_order_voronoi, tau
+    from host.pebble_pond.reference import cover_step
+    from host.pebble_pond.structures import voronoi_regions
+
+    pts = [[0, 0], [9, 2], [4, 7], [11, 8], [2, 5]]
+    src = tmp_path / "pts.json"
+    src.write_text(json.dumps(pts))
+    metric = "hexadecagonal-x4"
+    assert main(["pond", str(src), "--shape", "9x12", "--metric", metric, "--products", "vt2",
+                 "--json", "--pes", "64"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    xy, _ = as_points(pts, (9, 12))
+    yy, xx = np.mgrid[0:9, 0:12]
+    closed = higher_order_voronoi(np.stack([tau(xx - x, yy - y, metric) for x, y in xy]), 2)
+    idx, names = voronoi_regions(closed)
+    assert doc["products"]["vt2"]["labels"] == idx.tolist()
+    assert doc["products"]["vt2"]["regions"] == [list(r) for r in names]
+    assert doc["messages"] == [m.as_dict() for m in reference_messages(pts, (9, 12),
+                                                                       metric=metric)]
+    # the waves of the finer lattice take longer to cover the image than rows + cols steps
+    cover = cover_step((9, 12), metric)
+    assert cover > 21
+    assert main(["pond", str(src), "--shape", "9x12", "--metric", metric, "--horizon",
+                 str(cover), "--pes", "64"]) == 0
+    capsys.readouterr()
+    assert main(["pond", str(src), "--shape", "9x12", "--metric", metric, "--horizon",
+                 str(cover + 1), "--pes", "64"]) == 2
+    _one_line_error(capsys, f"--horizon must be 1..{cover} on a 9x12 image")

@@ -142,9 +142,12 @@ def _check(args, n: int, shape, products) -> None:
         raise UserError(f"--k must be 0 or more, not {args.k}")
     if not 1 <= args.pes <= LIMITS["cols"]:
         raise UserError(f"--pes must be 1..{LIMITS['cols']}, not {args.pes}")
-    if args.horizon is not None and not 1 <= args.horizon <= rows + cols:
-        raise UserError(f"--horizon must be 1..{rows + cols} on a {rows}x{cols} image (by "
-                        f"then every wave covers it), not {args.horizon}")
+    from host.pebble_pond.reference import cover_step, last_meeting_step
+
+    cover = max(rows + cols, cover_step(shape, args.metric))
+    if args.horizon is not None and not 1 <= args.horizon <= cover:
+        raise UserError(f"--horizon must be 1..{cover} on a {rows}x{cols} image (by "
+                        f"then every {args.metric} wave covers it), not {args.horizon}")
     if not 1 <= args.mem_bits <= 1 << 23:
         raise UserError(f"--mem-bits must be 1..{1 << 23}, not {args.mem_bits}")
     from host.cli import check_machine_size
@@ -158,7 +161,7 @@ def _check(args, n: int, shape, products) -> None:
             raise UserError(f"{out}: the folder {Path(out).parent} does not exist")
     if args.frames is not None and Path(args.frames).suffix.lower() not in (".gif", ".png"):
         raise UserError(f"--frames {args.frames}: the name must end in .gif or .png")
-    steps = args.horizon or (rows + cols) // 2 + 2
+    steps = args.horizon or max((rows + cols) // 2, last_meeting_step(shape, args.metric)) + 2
     if args.frames is not None:
         need = steps * n * rows * cols
         if need > LIMITS["frame_bytes"]:
@@ -218,8 +221,11 @@ def cmd_pond(args) -> int:
     algorithm = "labels" if _uses_labels(args, n, shape, products) else args.algorithm
     waves = needs_waves(products, labels=algorithm == "labels")
     progress = _Progress()
+    from host.pebble_pond.reference import cover_step
+
     result = run(points, shape, metric=args.metric, pes=args.pes, mem_bits=args.mem_bits,
-                 horizon=args.horizon if args.horizon or not waves else sum(shape),
+                 horizon=args.horizon if args.horizon or not waves else
+                 max(sum(shape), cover_step(shape, args.metric)),
                  frames=args.frames is not None and not waves, arrival=waves,
                  multipass=args.multipass, max_order=args.max_order,
                  algorithm=algorithm, progress=progress)

@@ -295,7 +295,9 @@ def _check_options(metric: str, algorithm: str, max_order: int | None) -> None:
 
 
 def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
-                multipass, progress, arrival) -> PondResult:
+                multipass, progress, arrival, view=None) -> PondResult:
+    """``view``: (function, shape) applied to every frame as it is read (a fine lattice's
+    frames kept at the image's pixels only)."""
     xy, (rows, cols) = as_points(points, shape)
     n = len(xy)
     if cols > pes:
@@ -307,9 +309,12 @@ def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycle
     need = memory_needed(n, (rows, cols), metric=metric)
     if need <= mem_bits:
         ps = _Pass(xy, (rows, cols), metric, pes, mem_bits, max_cycles)
-        acc = _Arrival(n, (rows, cols)) if arrival else None
+        acc = _Arrival(n, (rows, cols) if view is None else view[1]) if arrival else None
         if acc is not None:
             ps.on_frame = acc.add
+        if view is not None:
+            keep, cut = ps.on_frame, view[0]
+            ps.on_frame = lambda waves: keep(cut(waves))
         events = ps.meetings(horizon=horizon, frames=frames or arrival)
         messages = [_message(xy, t, i, j, w) for t, i, j, w in events]
         stats = ps.stats(passes=1, mem_bits_used=need, sources=n,
@@ -350,16 +355,13 @@ def _run_fine(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
                         f"than the image's: a {rows}x{cols} image takes {fine[1]} PEs ({scale} "
                         f"a column and a margin of {MARGIN} on each side) but the array has "
                         f"{pes}")
-    out = _run_planes(xy * scale + MARGIN, fine, base, horizon, pes, mem_bits, frames,
-                      max_cycles, multipass, progress, arrival)
-    out.messages = [_message(xy, m.t, m.i, m.j, m.waves) for m in out.messages]
-    out.points, out.shape, out.metric = xy, (rows, cols), metric
     ys = slice(MARGIN, MARGIN + scale * rows, scale)
     xs = slice(MARGIN, MARGIN + scale * cols, scale)
-    if out.frames is not None:
-        out.frames = np.ascontiguousarray(out.frames[..., ys, xs])
-    if out.arrival is not None:
-        out.arrival = np.ascontiguousarray(out.arrival[..., ys, xs])
+    out = _run_planes(xy * scale + MARGIN, fine, base, horizon, pes, mem_bits, frames,
+                      max_cycles, multipass, progress, arrival,
+                      view=(lambda w: np.ascontiguousarray(w[..., ys, xs]), (rows, cols)))
+    out.messages = [_message(xy, m.t, m.i, m.j, m.waves) for m in out.messages]
+    out.points, out.shape, out.metric = xy, (rows, cols), metric
     out.stats["lattice"] = {"scale": scale, "margin": MARGIN, "shape": list(fine)}
     return out
 

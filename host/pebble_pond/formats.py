@@ -149,12 +149,9 @@ class MessageFormat:
         rows, cols = int(shape[0]), int(shape[1])
         top = horizon if horizon is not None else (rows + cols - 1) // 2  # city-block's worst
         if horizon is None and metric is not None:
-            # a meeting step grows with a gauge of the offset: its largest over the image
-            # is at a corner of the rectangle of offsets
-            from host.pebble_pond.reference import meeting_step
+            from host.pebble_pond.reference import last_meeting_step
 
-            top = max(int(meeting_step(dx, dy, metric))
-                      for dx, dy in ((cols - 1, rows - 1), (cols - 1, 0), (0, rows - 1)))
+            top = last_meeting_step((rows, cols), metric)
         return cls(t=max(7, _bits(top)), i=max(4, _bits(n - 1)), j=max(4, _bits(n - 1)),
                    x=max(7, _bits(cols - 1)), y=max(7, _bits(rows - 1)),
                    waves=max(4, _bits(max(n - 2, 0))), theta=8)

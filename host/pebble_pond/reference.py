@@ -172,6 +172,34 @@ def meeting_step(dx, dy, metric: str = "octagonal"):
     return np.maximum(hm, (2 * hs + 2) // 3)
 
 
+def _corners(shape):
+    rows, cols = int(shape[0]), int(shape[1])
+    return np.array([cols - 1, cols - 1, 0]), np.array([rows - 1, 0, rows - 1])
+
+
+def cover_step(shape, metric: str = "octagonal") -> int:
+    """The step by which every wave covers the whole ``shape`` image, wherever its source.
+
+    The reach step grows with a gauge of the offset, so its largest value over the image is
+    at a corner of the rectangle of offsets.
+
+    >>> cover_step((16, 24)), cover_step((16, 24), "city-block")
+    (25, 38)
+    """
+    dx, dy = _corners(shape)
+    return int(np.max(tau(dx, dy, metric)))
+
+
+def last_meeting_step(shape, metric: str = "octagonal") -> int:
+    """The largest meeting step any two sources in a ``shape`` image can have.
+
+    >>> last_meeting_step((16, 24), "city-block")
+    19
+    """
+    dx, dy = _corners(shape)
+    return int(np.max(meeting_step(dx, dy, metric)))
+
+
 def theta_degrees(dx: int, dy: int) -> int:
     """The angle of the edge (dx, dy) to the vertical axis, whole degrees in 0..179.
 
