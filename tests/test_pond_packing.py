@@ -235,6 +235,7 @@ def test_too_many_sources_for_memory_in_one_image_is_a_user_error():
 @pytest.mark.parametrize("call", [
     lambda: run_many([], (4, 4)),
     lambda: run_many([[(0, 0)]], (4, 4), metric="hexadecagonal"),
+    lambda: run_many([[(0, 0)]], (4, 4), metric="hexadecagonal-x4"),
     lambda: run_many([[(0, 0)]], (4, 4), horizon=0),
     lambda: run_many([[(0, 0), (0, 0)]], (4, 4), pes=8),
     lambda: run_many([[(0, 0)]], None, pes=8),

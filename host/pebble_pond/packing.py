@@ -275,6 +275,12 @@ def run_many(point_sets: Sequence, shape=None, *, metric: str = "octagonal",
 
 def _validate(point_sets, shape, metric, horizon, pes, mem_bits):
     if metric not in METRIC_CODES:
+        from host.pebble_pond.schedules import FINE_METRICS
+
+        if metric in FINE_METRICS:
+            raise UserError(f"run_many packs the metrics of the image's own lattice "
+                            f"({', '.join(METRIC_CODES)}); {metric} spreads on a finer "
+                            f"lattice: run() each image")
         raise UserError(f"unknown metric {metric!r} for the array; choose one of "
                         f"{', '.join(METRIC_CODES)}")
     sets = list(point_sets)
