@@ -131,3 +131,14 @@ def test_the_array_gives_the_reference_messages_for_every_image_class(gen):
     assert pc.resolve_source("auto") == "array"
     assert pc.messages_for_images(classes, source="array") == \
         pc.messages_for_images(classes, source="reference")
+
+
+def test_a_fine_lattice_metric_gives_the_reference_messages_one_image_at_a_time():
+    classes = pc.triangles(2, seed=11)
+    seen = []
+    got = pc.messages_for_images(classes, source="array", metric="hexadecagonal-x2",
+                                 progress=lambda done, total: seen.append((done, total)))
+    assert got == pc.messages_for_images(classes, source="reference",
+                                         metric="hexadecagonal-x2")
+    assert got != pc.messages_for_images(classes, source="reference")   # another metric
+    assert seen == [(k + 1, len(classes)) for k in range(len(classes))]

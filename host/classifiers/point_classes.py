@@ -441,7 +441,8 @@ def messages_for_images(classes: ImageClasses, *, source: str = "auto",
     source : {"reference", "array", "auto"}
         See :func:`image_messages`.  On the array every image is run by one call of
         :func:`host.pebble_pond.run_many`: the images packed side by side across the PEs,
-        as many per machine run as fit (the messages are those of one run per image).
+        as many per machine run as fit (the messages are those of one run per image); a
+        fine-lattice metric runs one image at a time.
     metric : str
     progress : callable(done, total), optional
         Called after every image (reference) or every packed machine run (array).
@@ -467,9 +468,18 @@ def messages_for_images(classes: ImageClasses, *, source: str = "auto",
         raise UserError("no images")
     if resolve_source(source) == "array":
         from host import pebble_pond
+        from host.pebble_pond.schedules import FINE_METRICS
 
-        results = pebble_pond.run_many(classes.points, classes.shape, metric=metric,
-                                       horizon=classes.horizon, progress=progress)
+        if metric in FINE_METRICS:  # a finer lattice: not packed, one run an image
+            results = []
+            for k, p in enumerate(classes.points):
+                results.append(pebble_pond.run(p, classes.shape, metric=metric,
+                                               horizon=classes.horizon))
+                if progress is not None:
+                    progress(k + 1, len(classes))
+        else:
+            results = pebble_pond.run_many(classes.points, classes.shape, metric=metric,
+                                           horizon=classes.horizon, progress=progress)
         h = classes.horizon
         return [[pebble_pond.encode(m, int(c)) for m in r.messages if h is None or m.t <= h]
                 for r, c in zip(results, classes.labels)]
