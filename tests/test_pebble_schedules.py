@@ -229,3 +229,13 @@ def test_the_report_metrics_keep_their_program():
     assert program_for(3, (16, 16), metric="hexadecagonal-x2").params["SEG"] == 1
     assert len(program_for(3, (16, 16), metric="hexadecagonal-x2")) > \
         len(program_for(3, (16, 16)))
+
+
+@pytest.mark.parametrize("metric", sorted(METRICS))
+def test_memory_needed_is_what_the_assembled_program_takes(metric):
+    from host.pebble_pond import memory_needed, program_for
+
+    for n in (1, 2, 5, 17):
+        for shape in ((1, 1), (7, 9), (30, 20)):
+            assert memory_needed(n, shape, metric=metric) == \
+                program_for(n, shape, metric=metric).mem_required
