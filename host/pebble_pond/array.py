@@ -27,6 +27,14 @@ from host.pebble_pond.reference import (
     check_metric,
     theta_degrees,
 )
+from host.pebble_pond.schedules import (
+    ELEMENT_CODES,
+    FINE_METRICS,
+    MARGIN,
+    PATTERNS,
+    fine_shape,
+    lattice_of,
+)
 
 #: The METRIC parameter of the program for each schedule.
 METRIC_CODES = {"octagonal": 0, "octagonal-cross-first": 1, "chessboard": 2, "city-block": 3,
@@ -42,8 +50,6 @@ def _pattern(metric: str) -> tuple[str, int, int]:
     """(schedule, METRIC code, SEG) of a schedule the program runs on its lattice: the
     report's four by their codes, any other periodic schedule by its pattern table (SEG 1
     when it has segment elements); UserError for a name that is neither."""
-    from host.pebble_pond.schedules import PATTERNS
-
     if metric in METRIC_CODES:
         return metric, METRIC_CODES[metric], 0
     if metric not in PATTERNS:
@@ -55,8 +61,6 @@ def _pattern(metric: str) -> tuple[str, int, int]:
 def _on_lattice(metric: str, shape) -> tuple[str, tuple[int, int]]:
     """A fine-lattice metric's schedule and the shape of its lattice (with the margin);
     any other metric and shape unchanged."""
-    from host.pebble_pond.schedules import MARGIN, fine_shape, lattice_of
-
     base, scale = lattice_of(metric)
     if scale == 1:
         return metric, tuple(shape)
@@ -104,8 +108,6 @@ def _pattern_rows(metric: str, cols: int) -> int:
     _, code, seg = _pattern(metric)
     if code != 4:
         return 1
-    from host.pebble_pond.schedules import PATTERNS
-
     return -(-len(PATTERNS[metric]) // cols) * (4 if seg else 1)
 
 
@@ -153,8 +155,6 @@ def program_for(n: int, shape, *, metric: str = "octagonal", horizon: int | None
     p["NOCOUNT"] = int(not count)
     metric, p["METRIC"], seg = _pattern(metric)
     if p["METRIC"] == 4:
-        from host.pebble_pond.schedules import PATTERNS
-
         p["PLEN"] = len(PATTERNS[metric])
         p["PATROWS"] = -(-p["PLEN"] // p["COLS"])
         if seg:
@@ -270,14 +270,14 @@ def run(points, shape=None, *, metric: str = "octagonal", horizon: int | None = 
                            frames or arrival or multipass):
         return labels.run_labels(points, shape, metric, 2 if max_order is None else max_order,
                                  horizon, pes, mem_bits, max_cycles, progress)
-    from host.pebble_pond.schedules import FINE_METRICS
+    out = (_run_fine if metric in FINE_METRICS else _run_planes)(
+        points, shape, metric, horizon, pes, mem_bits, frames, max_cycles, multipass,
+        progress, arrival)
+    return _up_to_order(out, max_order)
 
-    if metric in FINE_METRICS:
-        out = _run_fine(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
-                        multipass, progress, arrival)
-    else:
-        out = _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
-                          multipass, progress, arrival)
+
+def _up_to_order(out: PondResult, max_order: int | None) -> PondResult:
+    """A planes run's messages of pairs of order <= max_order (all without one)."""
     if max_order is not None:
         out.messages = [m for m in out.messages if m.waves <= max_order]
         out.stats["max_order"] = int(max_order)
@@ -336,8 +336,10 @@ def _run_planes(points, shape, metric, horizon, pes, mem_bits, frames, max_cycle
                         f"but a PE has {mem_bits}: at most {fit} sources fit in one pass "
                         f"(one wave plane of {rows + 1} bits each); multipass=True "
                         f"(--multipass) splits them into groups")
-    return _multipass(xy, (rows, cols), metric, horizon, pes, mem_bits, max_cycles, fit,
-                      progress or (lambda line: None))
+    from host.pebble_pond.multipass import run_multipass
+
+    return run_multipass(xy, (rows, cols), metric, horizon, pes, mem_bits, max_cycles, fit,
+                         progress or (lambda line: None))
 
 
 def _run_fine(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
@@ -345,8 +347,6 @@ def _run_fine(points, shape, metric, horizon, pes, mem_bits, frames, max_cycles,
     """A fine-lattice metric: the sources at ``scale * (x, y)`` plus the margin, the waves
     of its segment schedule on that lattice, the messages back on the image (frames and
     arrival read at the image's pixels)."""
-    from host.pebble_pond.schedules import MARGIN, lattice_of
-
     xy, (rows, cols) = as_points(points, shape)
     base, scale = lattice_of(metric)
     fine = _on_lattice(metric, (rows, cols))[1]
@@ -401,8 +401,6 @@ class _Pass:
             row[0, x] = True
             m.write_plane(self.waves0 + k * self.stride + int(y), row)
         if prog.params["METRIC"] == 4:  # the element code of each step of the period
-            from host.pebble_pond.schedules import ELEMENT_CODES, PATTERNS
-
             _write_packed(m, prog.planes["PAT"].address,
                           [ELEMENT_CODES[e] for e in PATTERNS[self.metric]],
                           prog.params["PATBITS"], prog.params["PATROWS"], cols)
@@ -526,118 +524,12 @@ class _Arrival:
         return self.a
 
 
-def _multipass(xy, shape, metric, horizon, pes, mem_bits, max_cycles, fit,
-               progress) -> PondResult:
-    """More sources than one pass holds: groups of g sources.  A meeting pass loads two
-    groups and finds the meetings of the pairs not found yet (a wave is frozen once its
-    pairs have all met); a count pass loads one group and probes the midpoints of all pairs
-    at the step before their meeting (the pair's own sources taken off through the port).
-    Every t and every count comes from the array."""
-    n = len(xy)
-    g = fit // 2
-    if g < 1:
-        raise UserError(f"not even two sources fit in PE memory on a {shape[0]}x{shape[1]} "
-                        f"image")
-    groups = _spatial_groups(xy, g)
-    found: dict[tuple[int, int], list] = {}   # (i, j) -> [t, waves, set of groups counted]
-    done: set[int] = set()                    # groups whose own pairs have been tested
-    total = _Pass(xy[:0], shape, metric, pes, mem_bits, max_cycles)
-    passes = 0
-    ng = len(groups)
-    for a in range(ng):
-        for b in range(a + 1, ng):
-            ids = np.concatenate([groups[a], groups[b]])
-            sub = xy[ids]
-            # once both groups' own pairs are done, test only the pairs across them
-            cross = len(groups[a]) if (a in done and b in done) else 0
-            ii, jj = _pairs(len(ids), cross)
-            active = np.array([_pair(ids[p], ids[q]) not in found
-                               for p, q in zip(ii, jj)], dtype=np.int64)
-            done.update((a, b))
-            if not active.any():
-                continue
-            progress(f"meeting pass: groups {a} and {b} of {ng} ({int(active.sum())} pairs)")
-            ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
-            for t, p, q, _ in ps.meetings(horizon=horizon, active=active, cross=cross,
-                                          count=False):
-                found[_pair(ids[p], ids[q])] = [t, 0, set()]
-            _accumulate(total, ps)
-            passes += 1
-    # count passes: every group not yet counted for a pair
-    for c in range(ng):
-        todo = sorted(((v[0], pair) for pair, v in found.items() if c not in v[2]))
-        if not todo:
-            continue
-        sub = xy[groups[c]]
-        local = {int(g_): k for k, g_ in enumerate(groups[c])}
-        t = np.array([e[0] for e in todo], dtype=np.int64)
-        pairs = [e[1] for e in todo]
-        exclude = [[local[s_] for s_ in pair if s_ in local] for pair in pairs]
-        my = np.array([(xy[i, 1] + xy[j, 1]) // 2 for i, j in pairs], dtype=np.int64)
-        mx = np.array([(xy[i, 0] + xy[j, 0]) // 2 for i, j in pairs], dtype=np.int64)
-        room = _max_entries(len(sub), shape, mem_bits, metric)
-        if room < 1:
-            raise UserError(f"a count pass of {len(sub)} sources does not fit in {mem_bits} "
-                            f"bits of PE memory")
-        for lo in range(0, len(t), room):  # as many midpoints per pass as the tables hold
-            sl = slice(lo, lo + room)
-            progress(f"count pass: group {c} of {ng} ({len(t[sl])} midpoints)")
-            ps = _Pass(sub, shape, metric, pes, mem_bits, max_cycles)
-            for pair, w in zip(pairs[sl], ps.counts(t[sl], my[sl], mx[sl], exclude[sl])):
-                found[pair][1] += w
-                found[pair][2].add(c)
-            _accumulate(total, ps)
-            passes += 1
-    messages = [_message(xy, v[0], i, j, v[1]) for (i, j), v in found.items()]
-    stats = total.stats(passes=passes, groups=ng, group_size=g, sources=n,
-                        pairs=n * (n - 1) // 2, pes=pes,
-                        mem_bits_used=memory_needed(min(2 * g, n), shape, metric=metric))
-    return PondResult(arrival_order(messages), xy, shape, metric, stats)
-
-
 def _pairs(n: int, cross: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """The pairs a pass tests, in the program's order: all i < j, or (i < c <= j) i-major."""
     if cross:
         ii, jj = np.meshgrid(np.arange(cross), np.arange(cross, n), indexing="ij")
         return ii.ravel(), jj.ravel()
     return np.triu_indices(n, k=1)
-
-
-def _pair(a, b) -> tuple[int, int]:
-    return (int(a), int(b)) if a < b else (int(b), int(a))
-
-
-def _spatial_groups(xy, g: int) -> list[np.ndarray]:
-    """Split the ids into groups of at most g that are compact in the image (Z order), so
-    that a meeting pass of two nearby groups ends early: its last pair meets sooner."""
-    x = xy[:, 0].astype(np.int64)
-    y = xy[:, 1].astype(np.int64)
-    key = np.zeros(len(xy), dtype=np.int64)
-    for b in range(16):
-        key |= ((x >> b) & 1) << (2 * b) | ((y >> b) & 1) << (2 * b + 1)
-    order = np.argsort(key, kind="stable")
-    return [np.sort(order[k:k + g]) for k in range(0, len(xy), g)]
-
-
-def _max_entries(n: int, shape, mem_bits: int, metric: str = "octagonal") -> int:
-    lo, hi = 0, 1 << 22
-    while lo < hi:
-        mid = (lo + hi + 1) // 2
-        if memory_needed(n, shape, entries=mid, metric=metric) <= mem_bits:
-            lo = mid
-        else:
-            hi = mid - 1
-    return lo
-
-
-def _accumulate(total: _Pass, ps: _Pass) -> None:
-    total.cycles += ps.cycles
-    total.io_cycles += ps.io_cycles
-    total.instructions += ps.instructions
-    total.syncs += ps.syncs
-    total.wall += ps.wall
-    total.steps = max(total.steps, ps.steps)
-    total.prog = ps.prog
 
 
 def _is_step_sync(prog: Program, pc: int) -> bool:
