@@ -159,18 +159,22 @@ def _rotated_template(model, pose0):
 
 
 def _pipeline(name: str) -> tuple:
-    """(features, MRM search, min_fit) of a pipeline row FEATURES[-SEARCH][-sizeonly]:
-    the search defaults to approximate, ``sizeonly`` drops the silhouette check."""
+    """(features, MRM search, min_fit, edge method) of a pipeline row
+    FEATURES[-popeye][-SEARCH][-sizeonly]: the search defaults to approximate,
+    ``sizeonly`` drops the silhouette check, ``popeye`` takes the edge features by the
+    Popeye steps (default: Canny and Hough)."""
     feats, *rest = name.split("-")
-    search, fit = "approximate", MIN_FIT
+    search, fit, edges = "approximate", MIN_FIT, "hough"
     for tok in rest:
         if tok in ("exact", "approximate", "global"):
             search = tok
         elif tok == "sizeonly":
             fit = None
+        elif tok == "popeye" and feats != "skeleton":
+            edges = tok
         else:
             raise SystemExit(f"unknown pipeline row {name!r}")
-    return feats, search, fit
+    return feats, search, fit, edges
 
 
 def main(argv=None) -> int:
@@ -180,8 +184,9 @@ def main(argv=None) -> int:
                     help="first seed (default: drawn at random from [10**6, 2**31))")
     ap.add_argument("--methods", default="skeleton,edges,both,orb,akaze,skimage-ransac,"
                     "template,chamfer", help="comma-separated methods; a pipeline row "
-                    "FEATURES[-global|-exact][-sizeonly] uses that MRM search and, with "
-                    "sizeonly, no silhouette check (default %(default)s)")
+                    "FEATURES[-popeye][-global|-exact][-sizeonly] uses the Popeye edge "
+                    "features, that MRM search and, with sizeonly, no silhouette check "
+                    "(default %(default)s)")
     ap.add_argument("--per-scene", action="store_true",
                     help="print every scene's result per method, the bad runs with the "
                     "good (default: the summary table only)")
@@ -235,8 +240,8 @@ def _init_worker(methods: list[str]) -> None:
     pipelines = {m: _pipeline(m) for m in methods
                  if m.split("-", 1)[0] in ("skeleton", "edges", "both")}
     _CTX.update(methods=methods, lib=load_library(), pipelines=pipelines,
-                preps={k: prepare_library("default", k) for k in
-                       {p[0] for p in pipelines.values()}},
+                preps={(k, e): prepare_library("default", k, edges=e) for k, e in
+                       {(p[0], p[3]) for p in pipelines.values()}},
                 runners={"orb": keypoint_baseline("orb"), "akaze": keypoint_baseline("akaze")},
                 orb_sk=keypoint_baseline("orb"))
 
@@ -250,8 +255,9 @@ def _scene_worker(seed: int) -> list[tuple]:
     for meth in c["methods"]:
         t0 = time.perf_counter()
         if meth in c["pipelines"]:
-            feats, search, fit = c["pipelines"][meth]
-            found = detect(img, c["preps"][feats], features=feats, method=search, min_fit=fit)
+            feats, search, fit, edges = c["pipelines"][meth]
+            found = detect(img, c["preps"][feats, edges], features=feats, method=search,
+                           min_fit=fit, edges=edges)
         elif meth in c["runners"]:
             found = c["runners"][meth](img, c["lib"])
         elif meth == "skimage-ransac":

@@ -124,6 +124,7 @@ def test_cli_detect_writes_files(tmp_path):
 @pytest.mark.slow      # two subprocesses, each importing the emulator (~15 s here)
 @pytest.mark.parametrize("args", [["detect", "/nonexistent.png"],
                                   ["detect", "IMG", "--features", "corners"],
+                                  ["detect", "IMG", "--edges", "sobel"],
                                   ["detect", "IMG", "--library", "/nonexistent"],
                                   ["detect", "IMG", "--truth", "/nonexistent.json"],
                                   ["detect", "IMG", "--min-fit", "2"],
@@ -154,7 +155,9 @@ def test_cli_detect_passes_the_outline_options_through(tmp_path, capsys):
     path = tmp_path / "s.npy"
     np.save(path, img)
     for extra, kw in [([], {}), (["--no-refine", "--max-misfit", "none"],
-                                 {"refine": False, "max_misfit": None})]:
+                                 {"refine": False, "max_misfit": None}),
+                      (["--features", "edges", "--edges", "popeye"],
+                       {"features": "edges", "edges": "popeye"})]:
         assert main(["detect", str(path), "--library", str(folder), "--json", *extra]) == 0
         got = json.loads(capsys.readouterr().out)["detections"]
         want = detect(load_array(str(path)), load_library(str(folder)), **kw)

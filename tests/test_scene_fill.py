@@ -128,6 +128,7 @@ def test_a_bad_supersample_is_a_user_error():
     "host.scenes.models", "host.scenes.render", "host.scenes.truth",
     "host.scenes.build_library", "host.photointerp.pipeline", "host.photointerp.segment",
     "host.photointerp.regionfeatures", "host.photointerp.evaluate", "host.photointerp.plot",
+    "host.photointerp.renderings", "host.photointerp.popeye",
 ])
 def test_docstring_examples_hold(name):
     result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)

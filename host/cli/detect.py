@@ -22,6 +22,10 @@ def register(sub) -> None:
                    "(default %(default)s)")
     p.add_argument("--features", choices=("skeleton", "edges", "both"), default="skeleton",
                    help="features per region (default %(default)s)")
+    p.add_argument("--edges", choices=("hough", "popeye"), default="hough",
+                   help="edge features (with --features edges or both): Canny and Hough "
+                   "segments, or the report's Popeye steps with the filter and the "
+                   "thinning on the array (default %(default)s)")
     p.add_argument("--truth", metavar="TRUTH.json", help="ground truth: score the "
                    "detections (default: no score)")
     p.add_argument("--plot", metavar="OUT.png", help="draw the detections (default: no "
@@ -85,9 +89,9 @@ def cmd_detect(args) -> int:
     models = load_library(args.library)
     found = detect(image, models, features=args.features, method=args.method,
                    min_fit=args.min_fit, refine=not args.no_refine,
-                   max_misfit=args.max_misfit)
+                   max_misfit=args.max_misfit, edges=args.edges)
     sc = score(found, truth, models) if truth is not None else None
-    result = {"image": args.image, "features": args.features,
+    result = {"image": args.image, "features": args.features, "edges": args.edges,
               "detections": [d.as_dict() for d in found],
               "stats": {k: v for k, v in found.stats.items()},
               "score": ({k: sc[k] for k in ("tp", "fn", "fp", "ignored", "errors")}

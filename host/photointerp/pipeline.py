@@ -23,16 +23,24 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from host.errors import UserError
 from host.matching.mrm import FeatureSet, Match, match
 from host.photointerp.fit import moment_poses, outline_misfit, refine_pose, silhouette_iou
-from host.photointerp.regionfeatures import check_kind, concat, model_features, region_features
+from host.photointerp.regionfeatures import check_kind, concat, region_features
+from host.photointerp.renderings import (  # noqa: F401 (the pipeline's names, kept here)
+                                         ROTATIONS,
+                                         SCALE_WINDOW,
+                                         SCALES,
+                                         _Library,
+                                         prepare_library,
+                                         prepared,
+)
 from host.photointerp.segment import segment
-from host.scenes.models import Model, Pose, load_library
+from host.scenes.models import Pose
 
 
 @dataclass
@@ -112,15 +120,6 @@ class Detections(list):
         self.scene_features = scene_features
 
 
-#: Scales at which the models are rendered and their features extracted (ratio 1.2);
-#: each rendering is matched within SCALE_WINDOW of its scale.
-SCALES = (0.6, 0.72, 0.86, 1.03, 1.24, 1.49, 1.79)
-SCALE_WINDOW = 1.12
-#: Angles (radians) at which the models are rendered too.  The array's skeleton (Zhang
-#: and Suen's thinning) is not rotation invariant: an axis-aligned rectangle thins to a
-#: bare axis, one turned by 10-60 degrees (but 45) keeps a branch to each corner, so a
-#: hangar's skeleton has 3 to 7 features at 0 degrees and 27 at 20.
-ROTATIONS = (0.0, math.radians(20.0))
 #: A rendering is tried on a region whose area is at most AREA_RANGE[1] times its own
 #: and whose area left unexplained (less the objects found in it) at least AREA_RANGE[0].
 AREA_RANGE = (0.45, 1.3)
@@ -148,47 +147,6 @@ WEAK_FIT_MISFIT = 0.1
 FEW_FEATURES = 3
 SILHOUETTE_ONLY_FIT = 0.85
 SILHOUETTE_ONLY_MISFIT = 0.06
-
-
-@dataclass
-class _Library:
-    models: dict
-    #: features and offsets of each rendering, keyed by (model name, scale, rotation)
-    features: dict = field(default_factory=dict)
-    offsets: dict = field(default_factory=dict)
-    #: each model's silhouette area at scale 1 (computed once: it rasterises)
-    areas: dict = field(default_factory=dict)
-
-
-def _rotated(model: Model, angle: float) -> Model:
-    """The model turned by ``angle`` radians about its origin."""
-    if angle == 0.0:
-        return model
-    c, s = math.cos(angle), math.sin(angle)
-    rot = np.array([[c, -s], [s, c]])
-    return Model(model.name, {k: np.asarray(v) @ rot.T for k, v in model.parts.items()},
-                 category=model.category, description=model.description)
-
-
-def _library(library, features: str, rotations=ROTATIONS) -> _Library:
-    if isinstance(library, _Library):
-        return library
-    if isinstance(library, str) or hasattr(library, "__fspath__") or isinstance(library, dict):
-        models = load_library(library)
-    else:
-        raise UserError("library must be a library name, a folder or a mapping of names "
-                        "to models, polygons or silhouettes")
-    lib = _Library(models, areas={name: m.area() for name, m in models.items()})
-    for name, m in models.items():
-        for r in rotations:
-            turned = _rotated(m, r)
-            for g in SCALES:
-                try:
-                    fs, off = model_features(turned, features, scale=g)
-                except UserError:
-                    continue
-                lib.features[name, g, r], lib.offsets[name, g, r] = fs, off
-    return lib
 
 
 def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0,
@@ -268,38 +226,6 @@ def similarity_lsq(src, dst) -> Pose:
     z = np.vdot(da, db) / max(np.vdot(da, da).real, 1e-12)
     t = bm - z * am
     return Pose(float(t.real), float(t.imag), float(math.atan2(z.imag, z.real)), float(abs(z)))
-
-
-_LIB_CACHE: dict = {}
-
-
-def prepare_library(library="default", features: str = "skeleton") -> _Library:
-    """Load a library and extract its models' features once (reusable across scenes).
-
-    Parameters
-    ----------
-    library : str, os.PathLike or mapping
-        See :func:`host.scenes.load_library`.
-    features : {"skeleton", "edges", "both"}
-
-    Returns
-    -------
-    object
-        Pass it to :func:`detect` as ``library``.
-
-    Examples
-    --------
-    >>> lib = prepare_library("default", "skeleton")
-    >>> len(lib.models) >= 8
-    True
-    """
-    check_kind(features)
-    if isinstance(library, str):
-        key = (library, features)
-        if key not in _LIB_CACHE:
-            _LIB_CACHE[key] = _library(library, features)
-        return _LIB_CACHE[key]
-    return _library(library, features)
 
 
 def _cap(fs: FeatureSet, n: int) -> FeatureSet:
@@ -434,7 +360,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
            max_features: int = 60, min_area: int = 40, level: float | None = None,
            method: str = "approximate", prescreen: int = 40, seed: int = 0,
            min_fit: float | None = MIN_FIT, refine: bool = True,
-           max_misfit: float | None = MAX_MISFIT) -> Detections:
+           max_misfit: float | None = MAX_MISFIT, edges: str = "hough") -> Detections:
     """Find the library's objects in a grey-level aerial image.
 
     Steps: contrast enhancement, a threshold, the opening and the skeleton on the array
@@ -475,6 +401,8 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     max_misfit : float or None
         With the check, the largest fraction of a detection's outline off its region's
         edge (:func:`outline_misfit`, :data:`MAX_MISFIT`); None: no outline check.
+    edges : {"hough", "popeye"}
+        Edge extractor for "edges" and "both" (:data:`~.regionfeatures.EDGE_METHODS`).
 
     Returns
     -------
@@ -492,13 +420,10 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     """
     t0 = time.perf_counter()
     _check_options(features, scale, method, min_fit, max_misfit)
-    lib = prepare_library(library, features) if not isinstance(library, _Library) else library
-    t1 = time.perf_counter()
-    seg = segment(image, level=level, min_area=min_area)
-    t2 = time.perf_counter()
-    region_sets = _region_sets(seg, features, seed, max_features)
-    scene = concat(region_sets, None)
-    t3 = time.perf_counter()
+    lib, t1 = prepared(library, features, edges), time.perf_counter()
+    seg, t2 = segment(image, level=level, min_area=min_area), time.perf_counter()
+    region_sets = _region_sets(seg, features, seed, max_features, edges)
+    scene, t3 = concat(region_sets, None), time.perf_counter()
     found = _match_regions(lib, seg, region_sets, dict(
         scale=scale, max_instances=max_instances, transform_bits=transform_bits, s_a=s_a,
         method=method, prescreen=prescreen, seed=seed, min_fit=min_fit, refine=refine,
@@ -525,9 +450,9 @@ def _check_options(features: str, scale, method: str, min_fit, max_misfit) -> No
         raise UserError(f"method must be 'exact', 'approximate' or 'global', got {method!r}")
 
 
-def _region_sets(seg, features: str, seed: int, max_features: int) -> list:
+def _region_sets(seg, features: str, seed: int, max_features: int, edges: str) -> list:
     """The features of every region of the segmentation, at most ``max_features`` each."""
-    return [_cap(region_features(seg, k, features, seed=seed), max_features)
+    return [_cap(region_features(seg, k, features, seed=seed, edges=edges), max_features)
             for k in range(1, len(seg.regions) + 1)]
 
 

@@ -10,10 +10,15 @@ from scipy import ndimage
 from host.errors import UserError
 from host.matching.features import ATTRIBUTES, edge_features, graph_features, skeleton_graph
 from host.matching.mrm import FeatureSet
+from host.photointerp.popeye import edge_plane, popeye_features
 from host.photointerp.segment import Segmentation
 from host.scenes.models import Model
 
 FEATURE_KINDS = ("skeleton", "edges", "both")
+#: The edge features' extractors: ``hough`` (Canny edges and probabilistic Hough segments,
+#: on the host) and ``popeye`` (the report's Popeye steps, the filter and the thinning on
+#: the array: :mod:`host.photointerp.popeye`).
+EDGE_METHODS = ("hough", "popeye")
 #: Edge extraction settings (the objects are small: short segments, small gaps).
 EDGE_OPTIONS: dict = dict(sigma=1.2, line_length=7, line_gap=2, hough_threshold=6, join=3.0)
 MIN_BRANCH = 4.0
@@ -45,6 +50,24 @@ def check_kind(features: str) -> str:
         raise UserError(f"features must be one of {', '.join(FEATURE_KINDS)}, got "
                         f"{features!r}")
     return features
+
+
+def check_edges(edges: str) -> str:
+    """``edges`` if it is one of :data:`EDGE_METHODS`.
+
+    Raises
+    ------
+    UserError
+        Another value.
+
+    Examples
+    --------
+    >>> check_edges("popeye")
+    'popeye'
+    """
+    if edges not in EDGE_METHODS:
+        raise UserError(f"edges must be one of {', '.join(EDGE_METHODS)}, got {edges!r}")
+    return edges
 
 
 def empty_features() -> FeatureSet:
@@ -113,12 +136,15 @@ def _box(sl, shape, margin=MARGIN):
     return slice(y0, y1), slice(x0, x1)
 
 
-def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0) -> FeatureSet:
+def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0,
+                    edges: str = "hough") -> FeatureSet:
     """The features of region ``k`` (1-based label) in image coordinates.
 
     ``skeleton``: the graph of the region's skeleton (computed on the array); ``edges``:
-    Canny edges, Hough segments and their vertices in the region (the grey image masked to
-    the region grown by three pixels); ``both``: the union.
+    segments and their vertices in the region grown by three pixels, with ``edges="hough"``
+    from Canny edges and Hough segments of the grey image masked to it, with
+    ``edges="popeye"`` by the Popeye steps from the scene's edge plane (computed on the
+    array once per segmentation: :func:`scene_edges`); ``both``: the union.
 
     Parameters
     ----------
@@ -127,6 +153,7 @@ def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0) 
     features : {"skeleton", "edges", "both"}
     seed : int
         Seed of the probabilistic Hough transform.
+    edges : {"hough", "popeye"}
 
     Returns
     -------
@@ -146,11 +173,54 @@ def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0) 
         out.append(_graph_fs(seg.skeleton[sl] & own, (sl[1].start, sl[0].start)))
     if features in ("edges", "both"):
         grown = ndimage.binary_dilation(own, iterations=3)
+        if edges == "popeye":
+            plane = scene_edges(seg)[sl] & grown
+            out.append(concat([popeye_features(plane)], [(sl[1].start, sl[0].start)]))
+            return concat(out)
         crop = seg.enhanced[sl]
         outside = float(np.median(crop[~grown])) if (~grown).any() else seg.level - 40
         masked = np.where(grown, crop, outside)
         out.append(_edges_fs(masked, (sl[1].start, sl[0].start), seed))
     return concat(out)
+
+
+def scene_edges(seg: Segmentation) -> np.ndarray:
+    """The Popeye edge plane of a segmentation's enhanced image, computed on the array the
+    first time (its cycles added to ``seg.stats``: ``edge_cycles`` and ``cycles``).
+
+    The gradient threshold is a fraction of the contrast between the ground (the median
+    grey level) and the segmentation's object level (:func:`edge_plane`).
+
+    Parameters
+    ----------
+    seg : Segmentation
+
+    Returns
+    -------
+    (H, W) bool array
+
+    Examples
+    --------
+    >>> from host.photointerp.segment import segment
+    >>> img = np.full((48, 64), 90, np.uint8); img[10:22, 10:34] = 220
+    >>> seg = segment(img); plane = scene_edges(seg)
+    >>> bool(plane[10:22, 10:34].any()), seg.stats["edge_cycles"] > 0
+    (True, True)
+    """
+    if seg.edges is None:
+        plane, st = edge_plane(seg.enhanced, ground=float(np.median(seg.enhanced)),
+                               level=seg.level, pes=seg.stats.get("pes"))
+        seg.edges = plane
+        seg.stats["edge_cycles"] = st["cycles"]
+        seg.stats["cycles"] = seg.stats.get("cycles", 0) + st["cycles"]
+    return seg.edges
+
+
+#: The grey levels of a model's rendering (ground, object): the edge threshold of a
+#: rendering sits at the middle.
+RENDER_GREYS = (90.0, 220.0)
+#: A rendering's edge plane is computed on a grid of whole blocks of this many pixels.
+RENDER_BLOCK = 32
 
 
 def _edges_fs(img: np.ndarray, offset, seed: int) -> FeatureSet:
@@ -164,12 +234,14 @@ _MODEL_CACHE: dict = {}
 
 
 def model_features(model: Model, features: str, *, scale: float = 1.0,
-                   pes: int | None = None) -> tuple[FeatureSet, np.ndarray]:
+                   pes: int | None = None, edges: str = "hough"
+                   ) -> tuple[FeatureSet, np.ndarray]:
     """A model's features, extracted the same way as a scene's, and its pixel offset.
 
     The model is rendered at ``scale`` (pixels per model unit), opened and skeletonised on
     the emulated array like a scene region (``skeleton``), and its grey rendering gives the
-    edge features (``edges``).  Cached per model, kind and scale.
+    edge features (``edges``, by the ``edges`` method).  Cached per model, kind, method and
+    scale.
 
     Parameters
     ----------
@@ -177,6 +249,7 @@ def model_features(model: Model, features: str, *, scale: float = 1.0,
     features : {"skeleton", "edges", "both"}
     scale : float
     pes : int, optional
+    edges : {"hough", "popeye"}
 
     Returns
     -------
@@ -196,7 +269,7 @@ def model_features(model: Model, features: str, *, scale: float = 1.0,
 
     from host import morphology
 
-    key = (json.dumps(model.to_json(), sort_keys=True), features, scale)
+    key = (json.dumps(model.to_json(), sort_keys=True), features, scale, edges)
     if key in _MODEL_CACHE:
         return _MODEL_CACHE[key]
     mask, off = model.mask(scale=scale, margin=8)
@@ -207,8 +280,19 @@ def model_features(model: Model, features: str, *, scale: float = 1.0,
         skel = np.asarray(morphology.skeletonize(plane, pes=npes), bool)
         out.append(_graph_fs(skel, (0.0, 0.0)))
     if features in ("edges", "both"):
-        img = ndimage.gaussian_filter(np.where(mask, 220.0, 90.0), 1.0)
-        out.append(_edges_fs(img, (0.0, 0.0), 0))
+        ground, obj = RENDER_GREYS
+        img = ndimage.gaussian_filter(np.where(mask, obj, ground), 1.0)
+        if edges == "popeye":
+            # padded with ground to whole blocks of rows and PEs: a few array programs
+            # serve every rendering (a program is assembled for its number of rows)
+            rows, cols = (-(-n // RENDER_BLOCK) * RENDER_BLOCK for n in img.shape)
+            padded = np.pad(img, ((0, rows - img.shape[0]), (0, cols - img.shape[1])),
+                            constant_values=ground)
+            plane, _ = edge_plane(padded, ground=ground, level=(ground + obj) / 2,
+                                  pes=pes or cols)
+            out.append(popeye_features(plane[:img.shape[0], :img.shape[1]]))
+        else:
+            out.append(_edges_fs(img, (0.0, 0.0), 0))
     fs = concat(out)
     if len(fs) < 2:
         raise UserError(f"model {model.name!r}: only {len(fs)} {features} feature(s) at "

@@ -31,7 +31,11 @@ class Segmentation:
         Bounding boxes of the regions, label k at index k - 1.
     stats : dict
         ``cycles`` (compute cycles on the array), ``opening_cycles``,
-        ``skeleton_cycles``, ``io_cycles``.
+        ``skeleton_cycles``, ``io_cycles``, ``pes``; ``edge_cycles`` once the Popeye
+        edge plane is computed.
+    edges : (H, W) bool array or None
+        The Popeye edge plane (:func:`host.photointerp.regionfeatures.scene_edges`),
+        computed when first asked for.
     """
 
     enhanced: np.ndarray
@@ -41,6 +45,7 @@ class Segmentation:
     labels: np.ndarray
     regions: list
     stats: dict = field(default_factory=dict)
+    edges: np.ndarray | None = None
 
 
 def grey(image) -> np.ndarray:
@@ -148,7 +153,8 @@ def segment(image, *, level: float | None = None, smooth: float = 1.0,
     lev = object_level(enh) if level is None else float(level)
     plane = enh > lev
     npes = pes or max(8, math.ceil(img.shape[1] / 8) * 8)
-    stats = {"cycles": 0, "io_cycles": 0, "opening_cycles": 0, "skeleton_cycles": 0}
+    stats = {"cycles": 0, "io_cycles": 0, "opening_cycles": 0, "skeleton_cycles": 0,
+             "pes": npes}
     if opening:
         plane, st = morphology.opening(plane, opening, pes=npes, return_stats=True)
         plane = np.asarray(plane, bool)
