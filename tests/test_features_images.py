@@ -5,8 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 from skimage import data, transform
 from skimage.morphology import skeletonize as skimage_skeletonize
+from skimage.morphology import thin
 
 from host.errors import UserError
 from host.matching.features import (
@@ -122,6 +124,28 @@ def test_a_plus_shaped_skeleton_has_one_junction_of_degree_four():
     np.testing.assert_allclose(angles, [0, np.pi / 2, np.pi, 3 * np.pi / 2], atol=0.05)
     lengths = fs.attributes[~node, fs.attribute_names.index("length")]
     np.testing.assert_allclose(lengths, 8, atol=0.6)
+
+
+@pytest.mark.parametrize("shape", ["square", "disc"])
+def test_a_closed_loop_is_one_node_and_one_branch_back_to_it(shape):
+    """A loop with no junction and no end (a ring's skeleton, an object's outline) used to
+    lose its branch: the walk ends beside the start pixel, which is no junction."""
+    yy, xx = np.mgrid[:24, :26]
+    if shape == "square":
+        solid = (abs(yy - 11.5) <= 8) & (abs(xx - 12.5) <= 8)
+        perimeter = 4 * 16.0
+    else:
+        solid = (yy - 11.5) ** 2 + (xx - 12.5) ** 2 <= 64
+        perimeter = 2 * np.pi * 8
+    plane = thin(solid & ~ndimage.binary_erosion(solid))    # an 8-connected outline
+    g = skeleton_graph(plane, min_branch=0)
+    assert len(g.nodes) == 1 and len(g.branches) == 1
+    a, b, path = g.branches[0]
+    assert a == b == 0
+    length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+    assert abs(length - perimeter) < 0.15 * perimeter
+    fs = graph_features(g.nodes, g.branches)
+    assert fs.kinds.count("branch") == 1
 
 
 def test_short_spurs_are_pruned():

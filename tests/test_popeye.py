@@ -146,6 +146,20 @@ def test_a_rectangle_outline_with_a_break_becomes_four_segments(w, h, side, wher
     assert all(np.min(np.hypot(*(verts - c).T)) <= 1.5 for c in corners)
 
 
+@given(st.integers(10, 30), st.integers(10, 24))
+def test_a_closed_outline_with_no_junction_is_four_segments_too(w, h):
+    """An object's clean outline is a loop with no node (a regression: the loop's branch
+    was lost and a rendering had no edge features)."""
+    solid = np.zeros((h + 6, w + 6), bool)
+    solid[3:h + 3, 3:w + 3] = True
+    p = thin(solid & ~ndimage.binary_erosion(solid))
+    fs = popeye_features(p)
+    assert fs.kinds.count("segment") == 4 and fs.kinds.count("vertex") == 4
+    seg = np.array([k == "segment" for k in fs.kinds])
+    lengths = np.sort(fs.attributes[seg, fs.attribute_names.index("length")])
+    assert np.allclose(lengths, sorted([w - 1, w - 1, h - 1, h - 1]), atol=2.0)
+
+
 def test_fit_segments_of_an_empty_plane_is_empty_and_features_too():
     assert len(fit_segments(np.zeros((5, 5), bool)).segs) == 0
     assert len(popeye_features(np.zeros((5, 5), bool))) == 0

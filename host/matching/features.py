@@ -208,9 +208,11 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
                     if (dx or dy) and (x + dx, y + dy) in pix]
 
         ends = [p for p in pix if len(inside_neighbours(p)) <= 1]
+        loop = None
         if not ends:                                  # a closed loop: cut it at one pixel
             start = min(pix)
-            node_of[start[1], start[0]] = len(nodes)
+            loop = len(nodes)
+            node_of[start[1], start[0]] = loop
             nodes.append((float(start[0]), float(start[1])))
             ends = [start]
         path = _walk(ends[0], pix, inside_neighbours)
@@ -230,7 +232,9 @@ def _graph_once(skel: np.ndarray) -> SkeletonGraph:
             return best
 
         a = node_at(path[0])
-        b = node_at(path[-1], other=a if len(path) == 1 else None)
+        # a loop's walk ends beside its start: the branch returns to the loop's node
+        b = loop if loop is not None else node_at(path[-1], other=a if len(path) == 1
+                                                  else None)
         if a is None or b is None or (a == b and len(path) < 3):
             continue
         pts = np.array(path, dtype=float)

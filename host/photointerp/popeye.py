@@ -14,9 +14,10 @@ thresholded at a fraction of the object contrast, and the thinning is
    segment leaves it), or, failing that, to the first segment its extension meets within
    ``gap`` pixels (that segment is split there): the breaks a low-contrast stretch of
    edge, noise or a partial occlusion leave;
-3. *simplify*: vertices closer than 1.5 pixels are merged, a vertex joining two segments
-   that turn by less than ``straight`` degrees is removed (the two become one), and spurs
-   (a segment to a free end) shorter than ``min_segment`` pixels are dropped.
+3. *simplify*: a segment shorter than :data:`MERGE` pixels is contracted to one vertex, a
+   vertex joining two segments that turn by less than ``straight`` degrees is removed
+   (the two become one), and spurs (a segment to a free end) shorter than
+   ``min_segment`` pixels are dropped.
 
 The features are those of :func:`host.matching.features.edge_features`: vertices (degree,
 directions of the segments) and segments (midpoint, length, slope), so they mix with the
@@ -39,7 +40,7 @@ from host.matching.mrm import FeatureSet
 #: spur kept (px).
 POPEYE_OPTIONS: dict = dict(fraction=0.5, tolerance=1.5, gap=6.0, straight=20.0,
                             min_segment=3.0)
-#: Vertices closer than this (px) are one.
+#: A segment shorter than this (px) is contracted to one vertex.
 MERGE = 1.5
 
 
