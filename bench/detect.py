@@ -1,12 +1,12 @@
 """Photointerpretation on generated scenes: this pipeline against OpenCV/scikit-image baselines.
 
 Side by side on the same held-out scenes (seeds drawn at random unless --seed-start is
-given; printed): the MRM pipeline with skeleton, edge and both features; ORB and AKAZE
-keypoints + BFMatcher + cv2.estimateAffinePartial2D (RANSAC) per model; rotated and scaled
-cv2.matchTemplate; chamfer matching on cv2.distanceTransform of edges;
-skimage.measure.ransac with a similarity model over ORB putative pairs.  Precision, recall,
-pose (outline) error, false alarms on empty scenes and time per scene, per method and
-difficulty.
+given; printed): the MRM pipeline with skeleton, edge (the Popeye steps; and Canny/Hough)
+and both features; ORB and AKAZE keypoints + BFMatcher + cv2.estimateAffinePartial2D
+(RANSAC) per model; rotated and scaled cv2.matchTemplate; chamfer matching on
+cv2.distanceTransform of edges; skimage.measure.ransac with a similarity model over ORB
+putative pairs.  Precision, recall, pose (outline) error, false alarms on empty scenes and
+time per scene, per method and difficulty.
 
     PYTHONPATH=. python bench/detect.py --scenes 200
     PYTHONPATH=. python bench/detect.py --scenes 20 --methods skeleton,edges,both --per-scene
@@ -160,17 +160,17 @@ def _rotated_template(model, pose0):
 
 def _pipeline(name: str) -> tuple:
     """(features, MRM search, min_fit, edge method) of a pipeline row
-    FEATURES[-popeye][-SEARCH][-sizeonly]: the search defaults to approximate,
-    ``sizeonly`` drops the silhouette check, ``popeye`` takes the edge features by the
-    Popeye steps (default: Canny and Hough)."""
+    FEATURES[-hough][-SEARCH][-sizeonly]: the search defaults to approximate,
+    ``sizeonly`` drops the silhouette check, ``hough`` takes the edge features from Canny
+    edges and Hough segments (default: the Popeye steps)."""
     feats, *rest = name.split("-")
-    search, fit, edges = "approximate", MIN_FIT, "hough"
+    search, fit, edges = "approximate", MIN_FIT, "popeye"
     for tok in rest:
         if tok in ("exact", "approximate", "global"):
             search = tok
         elif tok == "sizeonly":
             fit = None
-        elif tok == "popeye" and feats != "skeleton":
+        elif tok in ("hough", "popeye") and feats != "skeleton":
             edges = tok
         else:
             raise SystemExit(f"unknown pipeline row {name!r}")
@@ -182,11 +182,11 @@ def main(argv=None) -> int:
     ap.add_argument("--scenes", type=int, default=20, help="scenes (default 20)")
     ap.add_argument("--seed-start", type=int, default=None,
                     help="first seed (default: drawn at random from [10**6, 2**31))")
-    ap.add_argument("--methods", default="skeleton,edges,both,orb,akaze,skimage-ransac,"
-                    "template,chamfer", help="comma-separated methods; a pipeline row "
-                    "FEATURES[-popeye][-global|-exact][-sizeonly] uses the Popeye edge "
-                    "features, that MRM search and, with sizeonly, no silhouette check "
-                    "(default %(default)s)")
+    ap.add_argument("--methods", default="skeleton,edges,both,edges-hough,orb,akaze,"
+                    "skimage-ransac,template,chamfer", help="comma-separated methods; a "
+                    "pipeline row FEATURES[-hough][-global|-exact][-sizeonly] uses the "
+                    "Canny/Hough edge features, that MRM search and, with sizeonly, no "
+                    "silhouette check (default %(default)s)")
     ap.add_argument("--per-scene", action="store_true",
                     help="print every scene's result per method, the bad runs with the "
                     "good (default: the summary table only)")

@@ -195,9 +195,9 @@ def test_detect_with_popeye_edges_finds_the_object_and_reports_its_cycles():
 
 def test_bad_edge_method_and_a_library_prepared_for_other_features_are_refused():
     img, _ = generate(5, size=(96, 96), objects=1, clutter=0, difficulty="easy")
-    with pytest.raises(UserError, match="edges must be one of hough, popeye"):
+    with pytest.raises(UserError, match="edges must be one of popeye, hough"):
         detect(img, features="edges", edges="sobel")
     lib = prepare_library("default", "skeleton")
-    with pytest.raises(UserError, match="prepared for skeleton/hough features, not "
+    with pytest.raises(UserError, match="prepared for skeleton features, not "
                        "edges/popeye"):
         detect(img, lib, features="edges", edges="popeye")

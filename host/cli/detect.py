@@ -22,10 +22,10 @@ def register(sub) -> None:
                    "(default %(default)s)")
     p.add_argument("--features", choices=("skeleton", "edges", "both"), default="skeleton",
                    help="features per region (default %(default)s)")
-    p.add_argument("--edges", choices=("hough", "popeye"), default="hough",
-                   help="edge features (with --features edges or both): Canny and Hough "
-                   "segments, or the report's Popeye steps with the filter and the "
-                   "thinning on the array (default %(default)s)")
+    p.add_argument("--edges", choices=("popeye", "hough"), default="popeye",
+                   help="edge features (with --features edges or both): the report's "
+                   "Popeye steps, the filter and the thinning on the array, or Canny and "
+                   "Hough segments (default %(default)s)")
     p.add_argument("--truth", metavar="TRUTH.json", help="ground truth: score the "
                    "detections (default: no score)")
     p.add_argument("--plot", metavar="OUT.png", help="draw the detections (default: no "

@@ -30,7 +30,7 @@ import numpy as np
 from host.errors import UserError
 from host.matching.mrm import FeatureSet, Match, match
 from host.photointerp.fit import moment_poses, outline_misfit, refine_pose, silhouette_iou
-from host.photointerp.regionfeatures import check_kind, concat, region_features
+from host.photointerp.regionfeatures import DEFAULT_EDGES, check_kind, concat, region_features
 from host.photointerp.renderings import (  # noqa: F401 (the pipeline's names, kept here)
                                          ROTATIONS,
                                          SCALE_WINDOW,
@@ -360,7 +360,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
            max_features: int = 60, min_area: int = 40, level: float | None = None,
            method: str = "approximate", prescreen: int = 40, seed: int = 0,
            min_fit: float | None = MIN_FIT, refine: bool = True,
-           max_misfit: float | None = MAX_MISFIT, edges: str = "hough") -> Detections:
+           max_misfit: float | None = MAX_MISFIT, edges: str = DEFAULT_EDGES) -> Detections:
     """Find the library's objects in a grey-level aerial image.
 
     Steps: contrast enhancement, a threshold, the opening and the skeleton on the array
@@ -401,7 +401,7 @@ def detect(image, library="default", *, features: str = "skeleton", s_a: float =
     max_misfit : float or None
         With the check, the largest fraction of a detection's outline off its region's
         edge (:func:`outline_misfit`, :data:`MAX_MISFIT`); None: no outline check.
-    edges : {"hough", "popeye"}
+    edges : {"popeye", "hough"}
         Edge extractor for "edges" and "both" (:data:`~.regionfeatures.EDGE_METHODS`).
 
     Returns

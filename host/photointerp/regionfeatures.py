@@ -15,10 +15,11 @@ from host.photointerp.segment import Segmentation
 from host.scenes.models import Model
 
 FEATURE_KINDS = ("skeleton", "edges", "both")
-#: The edge features' extractors: ``hough`` (Canny edges and probabilistic Hough segments,
-#: on the host) and ``popeye`` (the report's Popeye steps, the filter and the thinning on
-#: the array: :mod:`host.photointerp.popeye`).
-EDGE_METHODS = ("hough", "popeye")
+#: The edge features' extractors: ``popeye`` (the default: the report's Popeye steps, the
+#: filter and the thinning on the array: :mod:`host.photointerp.popeye`) and ``hough``
+#: (Canny edges and probabilistic Hough segments, on the host).
+EDGE_METHODS = ("popeye", "hough")
+DEFAULT_EDGES = "popeye"
 #: Edge extraction settings (the objects are small: short segments, small gaps).
 EDGE_OPTIONS: dict = dict(sigma=1.2, line_length=7, line_gap=2, hough_threshold=6, join=3.0)
 MIN_BRANCH = 4.0
@@ -137,14 +138,14 @@ def _box(sl, shape, margin=MARGIN):
 
 
 def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0,
-                    edges: str = "hough") -> FeatureSet:
+                    edges: str = DEFAULT_EDGES) -> FeatureSet:
     """The features of region ``k`` (1-based label) in image coordinates.
 
     ``skeleton``: the graph of the region's skeleton (computed on the array); ``edges``:
-    segments and their vertices in the region grown by three pixels, with ``edges="hough"``
-    from Canny edges and Hough segments of the grey image masked to it, with
-    ``edges="popeye"`` by the Popeye steps from the scene's edge plane (computed on the
-    array once per segmentation: :func:`scene_edges`); ``both``: the union.
+    segments and their vertices in the region grown by three pixels, with ``edges="popeye"``
+    by the Popeye steps from the scene's edge plane (computed on the array once per
+    segmentation: :func:`scene_edges`), with ``edges="hough"`` from Canny edges and Hough
+    segments of the grey image masked to it; ``both``: the union.
 
     Parameters
     ----------
@@ -153,7 +154,7 @@ def region_features(seg: Segmentation, k: int, features: str, *, seed: int = 0,
     features : {"skeleton", "edges", "both"}
     seed : int
         Seed of the probabilistic Hough transform.
-    edges : {"hough", "popeye"}
+    edges : {"popeye", "hough"}
 
     Returns
     -------
@@ -234,7 +235,7 @@ _MODEL_CACHE: dict = {}
 
 
 def model_features(model: Model, features: str, *, scale: float = 1.0,
-                   pes: int | None = None, edges: str = "hough"
+                   pes: int | None = None, edges: str = DEFAULT_EDGES
                    ) -> tuple[FeatureSet, np.ndarray]:
     """A model's features, extracted the same way as a scene's, and its pixel offset.
 
@@ -249,7 +250,7 @@ def model_features(model: Model, features: str, *, scale: float = 1.0,
     features : {"skeleton", "edges", "both"}
     scale : float
     pes : int, optional
-    edges : {"hough", "popeye"}
+    edges : {"popeye", "hough"}
 
     Returns
     -------

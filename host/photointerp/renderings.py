@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from host.errors import UserError
-from host.photointerp.regionfeatures import check_edges, check_kind, model_features
+from host.photointerp.regionfeatures import DEFAULT_EDGES, check_edges, check_kind, model_features
 from host.scenes.models import Model, load_library
 
 #: Scales at which the models are rendered and their features extracted (ratio 1.2);
@@ -32,13 +32,13 @@ class _Library:
     #: each model's silhouette area at scale 1 (computed once: it rasterises)
     areas: dict = field(default_factory=dict)
     #: the feature kind and edge method the renderings' features were extracted with
-    kind: tuple = ("skeleton", "hough")
+    kind: tuple = ("skeleton",)
 
 
-def library_kind(features: str, edges: str) -> tuple[str, str]:
-    """The (features, edge method) a library is prepared for (the edge method does not
+def library_kind(features: str, edges: str) -> tuple[str, ...]:
+    """The features (and edge method) a library is prepared for (the edge method does not
     matter to skeleton features)."""
-    return features, ("hough" if features == "skeleton" else edges)
+    return (features,) if features == "skeleton" else (features, edges)
 
 
 def _rotated(model: Model, angle: float) -> Model:
@@ -51,7 +51,8 @@ def _rotated(model: Model, angle: float) -> Model:
                  category=model.category, description=model.description)
 
 
-def _library(library, features: str, rotations=ROTATIONS, edges: str = "hough") -> _Library:
+def _library(library, features: str, rotations=ROTATIONS, edges: str = DEFAULT_EDGES
+             ) -> _Library:
     if isinstance(library, _Library):
         return library
     if isinstance(library, str) or hasattr(library, "__fspath__") or isinstance(library, dict):
@@ -77,7 +78,7 @@ _LIB_CACHE: dict = {}
 
 
 def prepare_library(library="default", features: str = "skeleton", *,
-                    edges: str = "hough") -> _Library:
+                    edges: str = DEFAULT_EDGES) -> _Library:
     """Load a library and extract its models' features once (reusable across scenes).
 
     Parameters
@@ -85,7 +86,7 @@ def prepare_library(library="default", features: str = "skeleton", *,
     library : str, os.PathLike or mapping
         See :func:`host.scenes.load_library`.
     features : {"skeleton", "edges", "both"}
-    edges : {"hough", "popeye"}
+    edges : {"popeye", "hough"}
         The edge features' extractor (:data:`host.photointerp.regionfeatures.EDGE_METHODS`).
 
     Returns
@@ -120,8 +121,8 @@ def prepared(library, features: str, edges: str) -> _Library:
 
     Examples
     --------
-    >>> prepared(prepare_library(), "skeleton", "hough").kind
-    ('skeleton', 'hough')
+    >>> prepared(prepare_library(), "skeleton", "popeye").kind
+    ('skeleton',)
     """
     check_edges(edges)
     lib = library if isinstance(library, _Library) else prepare_library(library, features,
