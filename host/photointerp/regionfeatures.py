@@ -26,49 +26,30 @@ MIN_BRANCH = 4.0
 MARGIN = 4
 
 
+def _one_of(value: str, allowed: tuple, name: str) -> str:
+    if value not in allowed:
+        raise UserError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+    return value
+
+
 def check_kind(features: str) -> str:
-    """``features`` if it is one of :data:`FEATURE_KINDS`.
-
-    Parameters
-    ----------
-    features : str
-
-    Returns
-    -------
-    str
-
-    Raises
-    ------
-    UserError
-        Another value.
+    """``features`` if it is one of :data:`FEATURE_KINDS` (else a UserError).
 
     Examples
     --------
     >>> check_kind("edges")
     'edges'
     """
-    if features not in FEATURE_KINDS:
-        raise UserError(f"features must be one of {', '.join(FEATURE_KINDS)}, got "
-                        f"{features!r}")
-    return features
+    return _one_of(features, FEATURE_KINDS, "features")
 
 
 def check_edges(edges: str) -> str:
-    """``edges`` if it is one of :data:`EDGE_METHODS`.
+    """``edges`` if it is one of :data:`EDGE_METHODS` (else a UserError).
 
-    Raises
-    ------
-    UserError
-        Another value.
-
-    Examples
-    --------
     >>> check_edges("popeye")
     'popeye'
     """
-    if edges not in EDGE_METHODS:
-        raise UserError(f"edges must be one of {', '.join(EDGE_METHODS)}, got {edges!r}")
-    return edges
+    return _one_of(edges, EDGE_METHODS, "edges")
 
 
 def empty_features() -> FeatureSet:
