@@ -108,6 +108,44 @@ def _seen(q: np.ndarray, image_shape) -> np.ndarray:
     return ((q >= 1) & (q <= np.array(image_shape[::-1], float) - 2)).all(axis=1)
 
 
+def overlap(model: Model, pose: Pose, others, region) -> float:
+    """The fraction of a model's silhouette at ``pose`` covered by the silhouettes of
+    ``others`` ((model, pose) pairs) in a region's frame.
+
+    Parameters
+    ----------
+    model : Model
+    pose : Pose
+    others : sequence of (Model, Pose)
+    region : (mask, (row, column))
+        As for :func:`silhouette_iou` (the frame only).
+
+    Returns
+    -------
+    float
+        0 when ``others`` is empty or the silhouette has no pixel.
+
+    Examples
+    --------
+    >>> m = Model("sq", {"a": [[-5, -5], [5, -5], [5, 5], [-5, 5]]})
+    >>> mask = np.zeros((30, 40), bool)
+    >>> a, b = Pose(14.5, 14.5, 0.0, 1.0), Pose(19.5, 14.5, 0.0, 1.0)
+    >>> round(overlap(m, a, [(m, b)], (mask, (0, 0))), 2), overlap(m, a, [], (mask, (0, 0)))
+    (0.5, 0.0)
+    """
+    if not others:
+        return 0.0
+    reg, shift = _padded(region)
+    sil = _silhouette(model, pose, reg.shape, shift)
+    n = np.count_nonzero(sil)
+    if not n:
+        return 0.0
+    taken = np.zeros_like(sil)
+    for m, p in others:
+        taken |= _silhouette(m, p, reg.shape, shift)
+    return float(np.count_nonzero(sil & taken) / n)
+
+
 def silhouette_iou(model: Model, pose: Pose, region, image_shape=None) -> float:
     """IoU of a model's silhouette at ``pose`` with a region's pixels near it (within
     4 px of it, so that other objects merged into the region do not count); with

@@ -29,15 +29,15 @@ import numpy as np
 
 from host.errors import UserError
 from host.matching.mrm import FeatureSet, Match, match
-from host.photointerp.fit import moment_poses, outline_misfit, refine_pose, silhouette_iou
+from host.photointerp.fit import moment_poses, outline_misfit, overlap, refine_pose, silhouette_iou
 from host.photointerp.regionfeatures import DEFAULT_EDGES, check_kind, concat, region_features
 from host.photointerp.renderings import (  # noqa: F401 (the pipeline's names, kept here)
-                                         ROTATIONS,
-                                         SCALE_WINDOW,
-                                         SCALES,
-                                         _Library,
-                                         prepare_library,
-                                         prepared,
+    ROTATIONS,
+    SCALE_WINDOW,
+    SCALES,
+    _Library,
+    prepare_library,
+    prepared,
 )
 from host.photointerp.segment import segment
 from host.scenes.models import Pose
@@ -249,6 +249,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
     # after each object the area left for the next is the region's less what was
     # explained: a small object merged with a large one is tried once the large is found
     area_left = area
+    opts = dict(opts, placed=[])
     while len(out) < opts["max_instances"] and len(left) >= 3:
         keys = [(n, g, r) for (n, g, r) in scales
                 if AREA_RANGE[0] * area_left <= lib.areas[n] * g * g <= AREA_RANGE[1] * area]
@@ -256,7 +257,7 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             break
         sub = fs.subset(left)
         no_model = len(sub) * opts["s_a"]
-        cands = []
+        cands, weak = [], []
         for key in keys:
             try:
                 m = match(lib.features[key], sub, s_a=opts["s_a"], method=opts["method"],
@@ -266,40 +267,94 @@ def _explain_region(lib: _Library, fs: FeatureSet, area: float, opts: dict):
             size = m.bits + opts["transform_bits"] + name_bits
             if size < no_model and m.n_matched >= 3:
                 cands.append((key, m, size))
-        if not cands:
-            break
-        chosen = _choose(lib, sub, cands, opts)
+            elif m.n_matched >= 2:
+                weak.append((key, m, size))
+        strict = False
+        chosen = _choose(lib, sub, cands, opts) if cands else None
+        if chosen is None and opts["min_fit"] is not None and weak:
+            chosen = _choose_weak(lib, sub, weak, opts)
+            strict = True
         if chosen is None:
             break
         key, m, size, fit, pose = chosen
-        out.append((key, m, left.copy(), size, no_model, fit, pose))
+        out.append((key, m, left.copy(), size, no_model, fit, pose, strict))
+        if pose is not None:
+            opts["placed"].append((lib.models[key[0]], pose))
         area_left = max(0.0, area_left - lib.areas[key[0]] * key[1] ** 2)
         used = {d for _, d in m.pairs}
         left = np.array([x for q, x in enumerate(left) if q not in used], dtype=int)
     if not out and opts["min_fit"] is not None:
         alone = _silhouette_only(lib, area, opts)
         if alone is not None:
-            out.append((alone[0], None, left, math.nan, len(fs) * opts["s_a"], *alone[1:]))
+            out.append((alone[0], None, left, math.nan, len(fs) * opts["s_a"], *alone[1:],
+                        True))
     return out
 
 
-def _silhouette_only(lib: _Library, area: float, opts: dict):
+#: Hypotheses that match two or more features but do not pay for their transform and
+#: name (a hangar's 5 skeleton features, a region merged with another object) are tried
+#: by their silhouette when nothing pays: the WEAK_TRIES least sizes of each model, kept
+#: under the checks of a silhouette-only detection (:func:`_choose_weak`).
+WEAK_TRIES = 3
+
+
+#: A hypothesis whose silhouette lies more than MAX_OVERLAP on the silhouettes of the
+#: objects already found in its region is not another object (the same one again).
+MAX_OVERLAP = 0.75
+
+
+def _free(lib: _Library, key: tuple, pose: Pose, opts: dict) -> bool:
+    """Whether a hypothesis's pose keeps the scale of its rendering (within twice
+    :data:`SCALE_WINDOW`: fitting a pose to the region's edge may not stretch it) and its
+    silhouette overlaps the region's objects found so far by at most
+    :data:`MAX_OVERLAP`."""
+    if abs(math.log(pose.scale / key[1])) > 2 * math.log(SCALE_WINDOW):
+        return False
+    placed = opts.get("placed", ())
+    return not placed or overlap(lib.models[key[0]], pose, placed,
+                                 opts["region"]) <= MAX_OVERLAP
+
+
+def _choose_weak(lib: _Library, sub: FeatureSet, weak: list, opts: dict):
+    """Of the hypotheses that match two or more features but do not pay for their
+    transform and name, the best fitting of each model's :data:`WEAK_TRIES` least sizes
+    (as :func:`_choose` returns it), when its IoU is at least
+    :data:`SILHOUETTE_ONLY_FIT` (None otherwise); the outline check of a silhouette-only
+    detection follows in :func:`_region_detections`."""
+    weak.sort(key=lambda c: c[2])
+    per_model: dict = {}
+    for c in weak:
+        per_model.setdefault(c[0][0], []).append(c)
+    best: tuple | None = None
+    best_fit = SILHOUETTE_ONLY_FIT
+    for c in [c for cs in per_model.values() for c in cs[:WEAK_TRIES]]:
+        fit, pose = _silhouette_fit(lib, sub, c, opts["region"], opts["refine"],
+                                    opts["image_shape"])
+        if fit >= best_fit and (best is None or fit > best_fit) and _free(lib, c[0], pose,
+                                                                           opts):
+            best, best_fit = (*c, fit, pose), fit
+    return best
+
+
+def _silhouette_only(lib: _Library, area: float, opts: dict, every: bool = False):
     """((model, scale, 0), fit, pose) of the best fitting model of those with at most
-    :data:`FEW_FEATURES` features at the scale of the region's area, placed by the
-    region's moments (:func:`moment_poses`) and fitted to its edge (:func:`refine_pose`);
-    None when the best has an IoU under :data:`SILHOUETTE_ONLY_FIT` or more than
-    :data:`SILHOUETTE_ONLY_MISFIT` of its outline off the region's edge."""
+    :data:`FEW_FEATURES` features at the scale of the region's area (``every``: of all
+    models), placed by the region's moments (:func:`moment_poses`) and fitted to its edge
+    (:func:`refine_pose`); None when the best has an IoU under
+    :data:`SILHOUETTE_ONLY_FIT` or more than :data:`SILHOUETTE_ONLY_MISFIT` of its
+    outline off the region's edge."""
     lo, hi = opts["scale"]
     best = None
     for name, model in lib.models.items():
         s = math.sqrt(area / lib.areas[name])
         g = min(SCALES, key=lambda x: abs(math.log(x / s)))
-        if not lo <= s <= hi or len(lib.features.get((name, g, 0.0), ())) > FEW_FEATURES:
+        if not lo <= s <= hi or (not every and len(lib.features.get((name, g, 0.0), ()))
+                                  > FEW_FEATURES):
             continue
         for start in moment_poses(model, opts["region"]):
             pose = refine_pose(model, start, opts["region"], image_shape=opts["image_shape"])
             fit = silhouette_iou(model, pose, opts["region"], opts["image_shape"])
-            if best is None or fit > best[1]:
+            if (best is None or fit > best[1]) and _free(lib, (name, g, 0.0), pose, opts):
                 best = ((name, g, 0.0), fit, pose)
     if best is None or best[1] < SILHOUETTE_ONLY_FIT:
         return None
@@ -319,7 +374,8 @@ def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     near = [c for c in cands if c[2] <= cands[0][2] + VERIFY_BITS]
     fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"], opts["image_shape"])
             for c in near]
-    ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= opts["min_fit"]]
+    ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= opts["min_fit"]
+          and _free(lib, near[k][0], f[1], opts)]
     if not ok:
         return None
     _, k = max(ok)
@@ -475,9 +531,9 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
                        ) -> list[Detection]:
     """The objects found in region ``k`` (features ``fs``, the scene's from ``start``)."""
     out, few = [], []
-    for key, m, left, bits, nobits, fit, pose in _explain_region(lib, fs, area, opts):
+    for key, m, left, bits, nobits, fit, pose, strict in _explain_region(lib, fs, area, opts):
         name, g, r = key
-        few.append(len(lib.features.get(key, ())) <= FEW_FEATURES)
+        few.append(strict or len(lib.features.get(key, ())) <= FEW_FEATURES)
         pairs = [] if m is None else [(i, int(left[d])) for i, d in m.pairs]
         if pose is None:
             mxy = lib.features[key].xy[[i for i, _ in pairs]]
@@ -491,6 +547,15 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
         for d, f in zip(out, misfit):
             d.misfit = f
         out = [d for d, f in zip(out, few) if outline_ok(d, opts["max_misfit"], f)]
+    if not out and opts["min_fit"] is not None and opts["max_misfit"] is not None:
+        # nothing kept: the region may still be one object the features did not find
+        alone = _silhouette_only(lib, area, opts, every=True)
+        if alone is not None:
+            (name, _g, _r), fit, pose = alone
+            d = Detection(name, pose, math.nan, [], len(fs) * opts["s_a"], k, fit)
+            d.misfit = outline_misfit([lib.models[name]], [pose], opts["region"],
+                                      opts["image_shape"])[0]
+            out.append(d)
     return out
 
 

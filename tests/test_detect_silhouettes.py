@@ -1,0 +1,67 @@
+"""Hypotheses the MRM proposes but cannot pay for, checked by their silhouette: a small
+vehicle or a hangar whose few skeleton features do not pay for a transform and a name is
+found when its silhouette fits; the same object is not found twice in a region, and a
+pose fitted to the region's edge may not leave its rendering's scale."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy import ndimage
+
+from host.photointerp import detect, outline_error
+from host.photointerp import pipeline as P
+from host.photointerp.fit import overlap
+from host.scenes import Pose, fill_polygons, load_library
+
+LIB = load_library()
+
+
+def _scene(placed, shape=(200, 200), seed=0):
+    """A plain scene: ground 70, objects 190, blurred, with a little noise."""
+    polys = [pose.apply(np.asarray(q, float)) for name, pose in placed
+             for q in LIB[name].parts.values()]
+    img = 70.0 + 120.0 * np.clip(fill_polygons(shape, polys), 0, 1)
+    img = ndimage.gaussian_filter(img, 1.0)
+    img += np.random.default_rng(seed).normal(0, 3, shape)
+    return np.clip(img, 0, 255).astype(np.uint8)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,theta,scale", [
+    ("fuel-truck", -2.12, 1.27),      # its 5 skeleton features do not pay for a transform
+    ("fuel-truck", -2.27, 1.58),
+])
+def test_an_object_whose_features_do_not_pay_is_found_by_its_silhouette(name, theta, scale):
+    pose = Pose(100.0, 100.0, theta, scale)
+    found = detect(_scene([(name, pose)]), "default")
+    right = [d for d in found if d.model == name
+             and outline_error(LIB[name], d.pose, pose) < 3.0]
+    assert len(right) == 1, [(d.model, d.pose) for d in found]
+    assert len(found) == 1
+
+
+@given(st.floats(-math.pi, math.pi), st.floats(0.6, 1.6), st.floats(-3, 3), st.floats(-3, 3))
+def test_overlap_is_one_on_itself_and_zero_far_away(theta, scale, dx, dy):
+    mask = np.zeros((120, 160), bool)
+    region = (mask, (0, 0))
+    m = LIB["fuel-truck"]
+    a = Pose(60.0 + dx, 60.0 + dy, theta, scale)
+    assert overlap(m, a, [(m, a)], region) == 1.0
+    assert overlap(m, a, [(m, Pose(140.0, 60.0, theta, scale))], region) == 0.0
+    assert overlap(m, a, [], region) == 0.0
+
+
+def test_a_hypothesis_is_refused_off_its_renderings_scale_or_on_an_object_found():
+    mask = np.zeros((120, 160), bool)
+    lib = P.prepared("default", "skeleton", "popeye")
+    opts = {"region": (mask, (0, 0)), "placed": []}
+    key = ("fuel-truck", 1.49, 0.0)
+    assert P._free(lib, key, Pose(60.0, 60.0, 0.3, 1.49), opts)
+    assert not P._free(lib, key, Pose(60.0, 60.0, 0.3, 1.49 * 1.3), opts)   # > 1.12^2
+    assert not P._free(lib, key, Pose(60.0, 60.0, 0.3, 1.49 / 1.3), opts)
+    opts["placed"] = [(LIB["fuel-truck"], Pose(61.0, 60.0, 0.3, 1.49))]
+    assert not P._free(lib, key, Pose(60.0, 60.0, 0.3, 1.49), opts)       # the same again
+    assert P._free(lib, key, Pose(60.0, 90.0, 0.3, 1.49), opts)           # beside it
