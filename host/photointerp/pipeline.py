@@ -16,7 +16,12 @@ features, an aircraft 13) wins and is a false alarm.
 
 A model whose rendering at a region's scale has too few skeleton features for the MRM to
 pay for a transform (:data:`FEW_FEATURES`: a small vehicle's bare axis) is sought by its
-silhouette alone in a region the MRM explains by nothing, under stricter checks.
+silhouette alone in a region the MRM explains by nothing, under stricter checks.  The same
+checks keep a hypothesis that matches features but does not pay (:data:`WEAK_TRIES`: a
+hangar seen along the image axes, an object merged with another) when its silhouette at
+the pose of its pairs fits, and try every model's silhouette in a region where nothing
+is kept.  A hypothesis's pose may not leave its rendering's scale, nor lie on an object
+already found in its region (:data:`MAX_OVERLAP`).
 """
 
 from __future__ import annotations
