@@ -35,19 +35,34 @@ def test_small_fuel_truck_has_too_few_features_for_the_mrm():
                                     min_fit=None)] == []
 
 
-def test_small_fuel_truck_is_found_by_its_silhouette():
-    truck = load_library()["fuel-truck"]
-    found = detect(_scene(truck, TRUCK_POSE))
+def _found_by_its_silhouette(found, truck):
     assert [d.model for d in found] == ["fuel-truck"]
     d = found[0]
-    assert d.pairs == [] and math.isnan(d.bits)
     assert d.fit >= pl.SILHOUETTE_ONLY_FIT and d.misfit <= pl.SILHOUETTE_ONLY_MISFIT
     assert outline_error(truck, d.pose, TRUCK_POSE) < 1.0
+    return d
 
 
-def test_without_the_silhouette_fallback_the_small_truck_is_missed(monkeypatch):
+def test_small_fuel_truck_is_found_by_its_silhouette():
+    # by a hypothesis that matches features but does not pay (pairs, under the
+    # silhouette-only limits) or by its silhouette alone (no pairs)
     truck = load_library()["fuel-truck"]
-    monkeypatch.setattr(pl, "FEW_FEATURES", 0)
+    d = _found_by_its_silhouette(detect(_scene(truck, TRUCK_POSE)), truck)
+    assert d.pairs == [] or len(d.pairs) < 3 or d.bits >= d.no_model_bits
+
+
+def test_without_the_hypotheses_that_do_not_pay_it_is_found_by_its_silhouette_alone(
+        monkeypatch):
+    truck = load_library()["fuel-truck"]
+    monkeypatch.setattr(pl, "WEAK_TRIES", 0)
+    d = _found_by_its_silhouette(detect(_scene(truck, TRUCK_POSE)), truck)
+    assert d.pairs == [] and math.isnan(d.bits)
+
+
+def test_without_the_silhouette_fallbacks_the_small_truck_is_missed(monkeypatch):
+    truck = load_library()["fuel-truck"]
+    monkeypatch.setattr(pl, "WEAK_TRIES", 0)
+    monkeypatch.setattr(pl, "_silhouette_only", lambda *a, **k: None)
     assert detect(_scene(truck, TRUCK_POSE)) == []
 
 
