@@ -330,15 +330,8 @@ def _choose_weak(lib: _Library, sub: FeatureSet, weak: list, opts: dict):
     per_model: dict = {}
     for c in weak:
         per_model.setdefault(c[0][0], []).append(c)
-    best: tuple | None = None
-    best_fit = SILHOUETTE_ONLY_FIT
-    for c in [c for cs in per_model.values() for c in cs[:WEAK_TRIES]]:
-        fit, pose = _silhouette_fit(lib, sub, c, opts["region"], opts["refine"],
-                                    opts["image_shape"])
-        if fit >= best_fit and (best is None or fit > best_fit) and _free(lib, c[0], pose,
-                                                                           opts):
-            best, best_fit = (*c, fit, pose), fit
-    return best
+    tries = [c for cs in per_model.values() for c in cs[:WEAK_TRIES]]
+    return _best_fitting(lib, sub, tries, SILHOUETTE_ONLY_FIT, opts)
 
 
 def _silhouette_only(lib: _Library, area: float, opts: dict, every: bool = False):
@@ -377,14 +370,22 @@ def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
     if opts["min_fit"] is None:
         return (*cands[0], math.nan, None)
     near = [c for c in cands if c[2] <= cands[0][2] + VERIFY_BITS]
+    return _best_fitting(lib, sub, near, opts["min_fit"], opts)
+
+
+def _best_fitting(lib: _Library, sub: FeatureSet, cands: list, least_fit: float,
+                  opts: dict):
+    """Of ``cands``, the one whose silhouette at its (refined) pose fits the region best,
+    with an IoU of at least ``least_fit`` and a pose :func:`_free` admits (the first of
+    equal fits), with its fit and pose; None when none does."""
     fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"], opts["image_shape"])
-            for c in near]
-    ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= opts["min_fit"]
-          and _free(lib, near[k][0], f[1], opts)]
+            for c in cands]
+    ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= least_fit
+          and _free(lib, cands[k][0], f[1], opts)]
     if not ok:
         return None
     _, k = max(ok)
-    return (*near[-k], *fits[-k])
+    return (*cands[-k], *fits[-k])
 
 
 def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool,
