@@ -65,3 +65,42 @@ def test_a_hypothesis_is_refused_off_its_renderings_scale_or_on_an_object_found(
     opts["placed"] = [(LIB["fuel-truck"], Pose(61.0, 60.0, 0.3, 1.49))]
     assert not P._free(lib, key, Pose(60.0, 60.0, 0.3, 1.49), opts)       # the same again
     assert P._free(lib, key, Pose(60.0, 90.0, 0.3, 1.49), opts)           # beside it
+
+
+def test_an_object_lying_on_one_found_is_judged_without_it():
+    # a fighter whose tail lies on a hangar: the hangar's pixels near the fighter counted
+    # against it (IoU 0.71-0.80), now they count for neither (IoU at least 0.85)
+    hangar = Pose(96.0, 120.0, math.radians(-162), 1.32)
+    for dx, dy in [(0, 0), (2, 3), (-3, 2), (0, 6)]:
+        fighter = Pose(126.0 + dx, 61.0 + dy, math.radians(62), 1.01)
+        found = detect(_scene([("hangar", hangar), ("fighter", fighter)], shape=(210, 200)),
+                       "default")
+        right = {d.model: d for d in found if outline_error(
+            LIB[d.model], d.pose, hangar if d.model == "hangar" else fighter) < 3.0}
+        assert set(right) == {"hangar", "fighter"} and len(found) == 2, found
+        assert right["fighter"].fit >= 0.85, (dx, dy, right["fighter"].fit)
+
+
+@pytest.mark.slow
+def test_a_fighter_on_a_hangar_in_a_generated_scene_is_found():
+    # its left wing tip is lost to the threshold, so its outline is 14 % off the region's
+    # edge: with the hangar's pixels counted against it (IoU 0.74) it was refused
+    from host.scenes import generate
+
+    image, truth = generate(5039)
+    found = detect(image, "default")
+    fighter = next(o for o in truth.objects if o.model == "fighter")
+    assert any(d.model == "fighter" and outline_error(LIB["fighter"], d.pose, fighter.pose)
+               < 3.0 for d in found), found
+
+
+@pytest.mark.slow
+def test_a_refused_detection_excuses_no_outline_of_another():
+    # a look-alike taken for two hangars: the second was refused, but the first kept the
+    # misfit computed with the second's silhouette excusing its outline (a false alarm)
+    from host.scenes import generate
+
+    image, truth = generate(5034)
+    found = detect(image, "default")
+    assert not [d for d in found if d.model == "hangar"], found
+    assert not any(o.model == "hangar" for o in truth.objects)

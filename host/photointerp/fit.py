@@ -146,11 +146,14 @@ def overlap(model: Model, pose: Pose, others, region) -> float:
     return float(np.count_nonzero(sil & taken) / n)
 
 
-def silhouette_iou(model: Model, pose: Pose, region, image_shape=None) -> float:
+def silhouette_iou(model: Model, pose: Pose, region, image_shape=None,
+                   others=()) -> float:
     """IoU of a model's silhouette at ``pose`` with a region's pixels near it (within
     4 px of it, so that other objects merged into the region do not count); with
     ``image_shape``, only the part of the silhouette inside the image counts (an object
-    cut by the border is not penalised for its part outside).
+    cut by the border is not penalised for its part outside); the pixels of the
+    silhouettes of ``others`` (objects already found in the region) count for neither
+    (an object lying on another, or beside it, is judged on the pixels left).
 
     Parameters
     ----------
@@ -159,6 +162,7 @@ def silhouette_iou(model: Model, pose: Pose, region, image_shape=None) -> float:
     region : (mask, (row, column))
         The region's pixels in its bounding box and the box's image position.
     image_shape : (rows, columns), optional
+    others : sequence of (Model, Pose)
 
     Returns
     -------
@@ -174,11 +178,25 @@ def silhouette_iou(model: Model, pose: Pose, region, image_shape=None) -> float:
     >>> [round(silhouette_iou(m, Pose(14.5, -0.5, 0.0, 1.0), (cut, (0, 0)), s), 2)
     ...  for s in (None, (30, 30))]
     [0.5, 1.0]
+
+    Two squares side by side, one already found: the other is judged without it.
+
+    >>> two = np.zeros((30, 40), bool); two[10:20, 10:30] = True
+    >>> a, b = Pose(14.5, 14.5, 0.0, 1.0), Pose(24.5, 14.5, 0.0, 1.0)
+    >>> round(silhouette_iou(m, b, (two, (0, 0))), 2), silhouette_iou(m, b, (two, (0, 0)),
+    ...                                                               others=[(m, a)])
+    (0.71, 1.0)
     """
     from scipy import ndimage
 
     reg, shift = _padded(region)
     sil = _silhouette(model, pose, reg.shape, shift) & _in_image(reg.shape, shift, image_shape)
+    if others:
+        taken = np.zeros_like(sil)
+        for m, p in others:
+            taken |= _silhouette(m, p, reg.shape, shift)
+        sil &= ~taken
+        reg = reg & ~taken
     near = reg & ndimage.binary_dilation(sil, iterations=4)
     union = np.count_nonzero(sil | near)
     return float(np.count_nonzero(sil & reg) / union) if union else 0.0

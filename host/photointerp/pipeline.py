@@ -378,8 +378,8 @@ def _best_fitting(lib: _Library, sub: FeatureSet, cands: list, least_fit: float,
     """Of ``cands``, the one whose silhouette at its (refined) pose fits the region best,
     with an IoU of at least ``least_fit`` and a pose :func:`_free` admits (the first of
     equal fits), with its fit and pose; None when none does."""
-    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"], opts["image_shape"])
-            for c in cands]
+    fits = [_silhouette_fit(lib, sub, c, opts["region"], opts["refine"], opts["image_shape"],
+                            opts.get("placed", ())) for c in cands]
     ok = [(f[0], -k) for k, f in enumerate(fits) if f[0] >= least_fit
           and _free(lib, cands[k][0], f[1], opts)]
     if not ok:
@@ -389,20 +389,21 @@ def _best_fitting(lib: _Library, sub: FeatureSet, cands: list, least_fit: float,
 
 
 def _silhouette_fit(lib: _Library, sub: FeatureSet, cand: tuple, region, refine: bool,
-                    image_shape) -> tuple[float, Pose]:
+                    image_shape, placed=()) -> tuple[float, Pose]:
     """(IoU, pose) of a hypothesis: the pose of its pairs or, with ``refine``, that pose
     fitted to the region's outline (:func:`refine_pose`) when the fit is better (the
-    silhouette's part outside the image not counted)."""
+    silhouette's part outside the image and the silhouettes of the objects ``placed`` in
+    the region before it not counted)."""
     key, m, _ = cand
     name, g, r = key
     mxy = lib.features[key].xy[[i for i, _ in m.pairs]]
     sxy = sub.xy[[d for _, d in m.pairs]]
     pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g, rotation=r)
     model = lib.models[name]
-    fit = silhouette_iou(model, pose, region, image_shape)
+    fit = silhouette_iou(model, pose, region, image_shape, placed)
     if refine:
         better = refine_pose(model, pose, region, image_shape=image_shape)
-        fit2 = silhouette_iou(model, better, region, image_shape)
+        fit2 = silhouette_iou(model, better, region, image_shape, placed)
         if fit2 > fit:
             return fit2, better
     return fit, pose
@@ -547,12 +548,18 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
             pose = pose_of(m, lib.offsets[key], (mxy, sxy), scale=g, rotation=r)
         out.append(Detection(name, pose, float(bits), [(i, int(start + d)) for i, d in pairs],
                              float(nobits), k, fit))
-    if out and opts["min_fit"] is not None and opts["max_misfit"] is not None:
+    while out and opts["min_fit"] is not None and opts["max_misfit"] is not None:
+        # an outline inside the region is excused only by a detection that is kept:
+        # once one is refused, the others are checked again without it
         misfit = outline_misfit([lib.models[d.model] for d in out], [d.pose for d in out],
                                 opts["region"], opts["image_shape"])
         for d, f in zip(out, misfit):
             d.misfit = f
-        out = [d for d, f in zip(out, few) if outline_ok(d, opts["max_misfit"], f)]
+        ok = [outline_ok(d, opts["max_misfit"], f) for d, f in zip(out, few)]
+        if all(ok):
+            break
+        out = [d for d, k in zip(out, ok) if k]
+        few = [f for f, k in zip(few, ok) if k]
     if not out and opts["min_fit"] is not None and opts["max_misfit"] is not None:
         # nothing kept: the region may still be one object the features did not find
         alone = _silhouette_only(lib, area, opts, every=True)
