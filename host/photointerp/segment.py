@@ -85,11 +85,12 @@ def object_level(enhanced: np.ndarray) -> float:
     """The threshold between the ground and the bright objects.
 
     The ground is the bulk of an aerial scene and the objects its bright tail: the level
-    is the median plus the larger of 2.8 times the ground's spread and 45 % of the way to
-    the 99.9th percentile.  The ground's spread is the smaller of the distances from the
-    median to the 90th and to the 10th percentile: objects covering more than a tenth of
-    the image pull the 90th percentile up to their own grey, but not the 10th, so the
-    level stays between the ground and the objects however much of the image they cover.
+    is the median plus the larger of 5.3 times the ground's spread and 45 % of the way to
+    the 99.9th percentile.  The ground's spread is the smaller of the median's distances
+    to the two quartiles (5.3 times it is 2.8 times the distance to the 90th percentile
+    on a Gaussian ground): bright objects over a quarter of the image pull the upper
+    quartile up to their grey and dark runways over a quarter pull the lower one down,
+    but not both, so the level stays between the ground and the objects.
 
     Parameters
     ----------
@@ -104,13 +105,16 @@ def object_level(enhanced: np.ndarray) -> float:
     >>> img = np.full((40, 40), 100.0); img[10:13, 10:20] = 220
     >>> 100 < object_level(img) < 220
     True
-    >>> img[:20] = 220                 # half the image is one object
+    >>> img[:18] = 220                 # 45 % of the image is one object
+    >>> 100 < object_level(img) < 220
+    True
+    >>> img[32:] = 20                  # and a fifth is a dark runway
     >>> 100 < object_level(img) < 220
     True
     """
-    p10, p50, p90, p999 = np.percentile(enhanced, [10, 50, 90, 99.9])
-    spread = min(p90 - p50, p50 - p10)
-    return float(p50 + max(2.8 * spread, 0.45 * (p999 - p50), 4.0))
+    p25, p50, p75, p999 = np.percentile(enhanced, [25, 50, 75, 99.9])
+    spread = min(p75 - p50, p50 - p25)
+    return float(p50 + max(5.3 * spread, 0.45 * (p999 - p50), 4.0))
 
 
 def segment(image, *, level: float | None = None, smooth: float = 1.0,
