@@ -104,3 +104,30 @@ def test_a_refused_detection_excuses_no_outline_of_another():
     found = detect(image, "default")
     assert not [d for d in found if d.model == "hangar"], found
     assert not any(o.model == "hangar" for o in truth.objects)
+
+
+@pytest.mark.slow
+def test_a_hangar_merged_with_an_object_not_found_is_found():
+    # a hangar (IoU 0.96) merged with a border-cut airliner that is not found: 7 % of its
+    # outline lies inside the region, at the junction, none outside; a detection its
+    # features do not back allowed 6 % in all, now 9 % when at most 2 % is outside
+    from host.scenes import generate
+
+    image, truth = generate(5055)
+    found = detect(image, "default")
+    hangar = next(o for o in truth.objects if o.model == "hangar")
+    right = [d for d in found if d.model == "hangar"
+             and outline_error(LIB["hangar"], d.pose, hangar.pose) < 3.0]
+    assert right, found
+    assert right[0].misfit > P.SILHOUETTE_ONLY_MISFIT >= right[0].misfit_outside
+
+
+def test_the_junction_allowance_needs_a_close_fit_and_an_outline_inside():
+    ok = P._few_ok
+    assert ok(P.SILHOUETTE_ONLY_FIT, 0.0, P.SILHOUETTE_ONLY_MISFIT)
+    assert not ok(P.SILHOUETTE_ONLY_FIT - 0.01, 0.0, 0.0)
+    assert ok(P.JUNCTION_FIT, 0.0, P.JUNCTION_MISFIT)
+    assert not ok(P.JUNCTION_FIT - 0.01, 0.0, P.JUNCTION_MISFIT)
+    assert not ok(0.99, P.JUNCTION_OUTSIDE + 0.01, P.JUNCTION_MISFIT)
+    assert not ok(0.99, 0.0, P.JUNCTION_MISFIT + 0.01)
+    assert not ok(0.99, float("nan"), P.JUNCTION_MISFIT)   # the whole misfit outside

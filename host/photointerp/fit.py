@@ -41,12 +41,14 @@ def _silhouette(model: Model, pose: Pose, shape, shift) -> np.ndarray:
     return fill_polygons(shape, polys) > 0.5
 
 
-def outline_misfit(models: list, poses: list, region, image_shape) -> list[float]:
+def outline_misfit(models: list, poses: list, region, image_shape,
+                   split: bool = False) -> list:
     """For each of a region's detections, the fraction of its outline off the region's
     edge: outline points more than :data:`MISFIT_PX` outside the region, plus those as
     far inside it and not within 3 px of another of the region's detections (points
     outside the image are not counted).  A right pose of a visible object has its outline
     on the edge, except where the object is merged with another that is found too.
+    With ``split``, each is the pair (outside, inside) of the two parts.
 
     Parameters
     ----------
@@ -55,10 +57,11 @@ def outline_misfit(models: list, poses: list, region, image_shape) -> list[float
     region : (mask, (row, column))
         As for :func:`silhouette_iou`.
     image_shape : (rows, columns)
+    split : bool
 
     Returns
     -------
-    list of float
+    list of float, or of (float, float) with ``split``
 
     Examples
     --------
@@ -67,6 +70,9 @@ def outline_misfit(models: list, poses: list, region, image_shape) -> list[float
     >>> f = outline_misfit([m], [Pose(14.5, 14.5, 0.0, 1.0)], (mask, (0, 0)), (30, 40))
     >>> [round(x, 2) for x in f]
     [0.17]
+    >>> [tuple(round(x, 2) for x in f) for f in outline_misfit(
+    ...     [m], [Pose(14.5, 14.5, 0.0, 1.0)], (mask, (0, 0)), (30, 40), split=True)]
+    [(0.0, 0.17)]
     """
     from scipy import ndimage
 
@@ -85,8 +91,10 @@ def outline_misfit(models: list, poses: list, region, image_shape) -> list[float
                 others |= sil
         others = ndimage.binary_dilation(others, iterations=3) if len(sils) > 1 else others
         near = ndimage.map_coordinates(others.astype(float), at, order=0, mode="constant") > 0.5
-        bad = (r > MISFIT_PX) | ((r < -MISFIT_PX) & ~near)
-        out.append(float(bad.sum() / max(len(r), 1)))
+        n = max(len(r), 1)
+        outside = float(np.count_nonzero(r > MISFIT_PX) / n)
+        inside = float(np.count_nonzero((r < -MISFIT_PX) & ~near) / n)
+        out.append((outside, inside) if split else outside + inside)
     return out
 
 

@@ -75,6 +75,8 @@ class Detection:
     misfit : float
         Fraction of the outline at ``pose`` off the region's edge (the outline check of
         :func:`detect`, :func:`outline_misfit`; NaN when it was not made).
+    misfit_outside : float
+        The part of ``misfit`` outside the region (the rest is inside it).
 
     Examples
     --------
@@ -91,6 +93,7 @@ class Detection:
     region: int = 0
     fit: float = math.nan
     misfit: float = math.nan
+    misfit_outside: float = math.nan
 
     @property
     def saving(self) -> float:
@@ -152,6 +155,13 @@ WEAK_FIT_MISFIT = 0.1
 FEW_FEATURES = 3
 SILHOUETTE_ONLY_FIT = 0.85
 SILHOUETTE_ONLY_MISFIT = 0.06
+#: ... or, when the IoU is at least JUNCTION_FIT, at most JUNCTION_MISFIT off the edge
+#: of which at most JUNCTION_OUTSIDE outside the region: an outline inside the region is
+#: where the object meets another merged with it that is not found (the junction), an
+#: outline outside is on the ground.
+JUNCTION_FIT = 0.9
+JUNCTION_MISFIT = 0.09
+JUNCTION_OUTSIDE = 0.02
 
 
 def pose_of(m: Match, offset, pairs_xy=None, scale: float = 1.0,
@@ -356,9 +366,9 @@ def _silhouette_only(lib: _Library, area: float, opts: dict, every: bool = False
                 best = ((name, g, 0.0), fit, pose)
     if best is None or best[1] < SILHOUETTE_ONLY_FIT:
         return None
-    misfit = outline_misfit([lib.models[best[0][0]]], [best[2]], opts["region"],
-                            opts["image_shape"])[0]
-    return best if misfit <= SILHOUETTE_ONLY_MISFIT else None
+    outside, inside = outline_misfit([lib.models[best[0][0]]], [best[2]], opts["region"],
+                                     opts["image_shape"], split=True)[0]
+    return best if _few_ok(best[1], outside, outside + inside) else None
 
 
 def _choose(lib: _Library, sub: FeatureSet, cands: list, opts: dict):
@@ -552,9 +562,9 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
         # an outline inside the region is excused only by a detection that is kept:
         # once one is refused, the others are checked again without it
         misfit = outline_misfit([lib.models[d.model] for d in out], [d.pose for d in out],
-                                opts["region"], opts["image_shape"])
-        for d, f in zip(out, misfit):
-            d.misfit = f
+                                opts["region"], opts["image_shape"], split=True)
+        for d, (outside, inside) in zip(out, misfit):
+            d.misfit, d.misfit_outside = outside + inside, outside
         ok = [outline_ok(d, opts["max_misfit"], f) for d, f in zip(out, few)]
         if all(ok):
             break
@@ -566,8 +576,9 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
         if alone is not None:
             (name, _g, _r), fit, pose = alone
             d = Detection(name, pose, math.nan, [], len(fs) * opts["s_a"], k, fit)
-            d.misfit = outline_misfit([lib.models[name]], [pose], opts["region"],
-                                      opts["image_shape"])[0]
+            outside, inside = outline_misfit([lib.models[name]], [pose], opts["region"],
+                                             opts["image_shape"], split=True)[0]
+            d.misfit, d.misfit_outside = outside + inside, outside
             out.append(d)
     return out
 
@@ -577,8 +588,8 @@ def outline_ok(d: Detection, max_misfit: float, few: bool = False) -> bool:
     ``max_misfit`` of the outline off the region's edge, and at most
     :data:`WEAK_FIT_MISFIT` when the IoU is under :data:`WEAK_FIT`; with ``few`` (a
     rendering of at most :data:`FEW_FEATURES` features, or none: the silhouette is the
-    evidence), the IoU at least :data:`SILHOUETTE_ONLY_FIT` and at most
-    :data:`SILHOUETTE_ONLY_MISFIT` off the edge.
+    evidence), the checks of :func:`_few_ok` (``misfit_outside``: the part outside the
+    region).
 
     Examples
     --------
@@ -588,7 +599,27 @@ def outline_ok(d: Detection, max_misfit: float, few: bool = False) -> bool:
     >>> outline_ok(d, 0.18, few=True)
     False
     """
-    if few and (d.fit < SILHOUETTE_ONLY_FIT or d.misfit > SILHOUETTE_ONLY_MISFIT):
+    if few and not _few_ok(d.fit, d.misfit_outside, d.misfit):
         return False
     return d.misfit <= max_misfit and (d.fit >= WEAK_FIT or d.misfit <= min(WEAK_FIT_MISFIT,
                                                                           max_misfit))
+
+
+def _few_ok(fit: float, outside: float, misfit: float) -> bool:
+    """The silhouette and outline checks of a detection its features do not back: an
+    IoU of at least :data:`SILHOUETTE_ONLY_FIT` and at most
+    :data:`SILHOUETTE_ONLY_MISFIT` of the outline off the edge, or an IoU of at least
+    :data:`JUNCTION_FIT` and at most :data:`JUNCTION_MISFIT` off it, of which at most
+    :data:`JUNCTION_OUTSIDE` outside the region (NaN ``outside``: the whole misfit).
+
+    Examples
+    --------
+    >>> _few_ok(0.9, 0.0, 0.05), _few_ok(0.93, 0.0, 0.08), _few_ok(0.93, 0.05, 0.08)
+    (True, True, False)
+    """
+    if fit < SILHOUETTE_ONLY_FIT:
+        return False
+    if misfit <= SILHOUETTE_ONLY_MISFIT:
+        return True
+    outside = misfit if math.isnan(outside) else outside
+    return fit >= JUNCTION_FIT and misfit <= JUNCTION_MISFIT and outside <= JUNCTION_OUTSIDE
