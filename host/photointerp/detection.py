@@ -21,7 +21,7 @@ class Detection:
     bits : float
         Representation size of the region's features with this model (transform and name
         bits included); NaN for a model found by its silhouette alone (see
-        :data:`FEW_FEATURES`).
+        :data:`~host.photointerp.pipeline.FEW_FEATURES`).
     pairs : list of (int, int)
         (model feature, scene feature) correspondences; scene indices refer to
         ``Detections.scene_features`` (empty for a model found by its silhouette alone).
@@ -31,10 +31,12 @@ class Detection:
         The region (1-based label) it was found in.
     fit : float
         IoU of the model's silhouette at ``pose`` with the region's pixels near it (the
-        silhouette check of :func:`detect`; NaN when it was not made).
+        silhouette check of :func:`~host.photointerp.pipeline.detect`; NaN when it was
+        not made).
     misfit : float
         Fraction of the outline at ``pose`` off the region's edge (the outline check of
-        :func:`detect`, :func:`outline_misfit`; NaN when it was not made).
+        :func:`~host.photointerp.pipeline.detect`,
+        :func:`~host.photointerp.fit.outline_misfit`; NaN when it was not made).
     misfit_outside : float
         The part of ``misfit`` outside the region (the rest is inside it).
 

@@ -487,8 +487,8 @@ def _region_detections(lib, fs, area: float, opts: dict, k: int, start: int
         ok = [outline_ok(d, opts["max_misfit"], f) for d, f in zip(out, few)]
         if all(ok):
             break
-        out = [d for d, k in zip(out, ok) if k]
-        few = [f for f, k in zip(few, ok) if k]
+        out = [d for d, keep in zip(out, ok) if keep]
+        few = [f for f, keep in zip(few, ok) if keep]
     if not out and opts["min_fit"] is not None and opts["max_misfit"] is not None:
         # nothing kept: the region may still be one object the features did not find
         alone = _silhouette_only(lib, area, opts, every=True)
