@@ -89,8 +89,9 @@ def object_level(enhanced: np.ndarray) -> float:
     the 99.9th percentile.  The ground's spread is the smaller of the median's distances
     to the two quartiles (5.3 times it is 2.8 times the distance to the 90th percentile
     on a Gaussian ground): bright objects over a quarter of the image pull the upper
-    quartile up to their grey and dark runways over a quarter pull the lower one down,
-    but not both, so the level stays between the ground and the objects.
+    quartile up to their grey, dark runways over a quarter pull the lower one down, and
+    the smaller distance keeps the level between the ground and the objects unless both
+    happen at once.
 
     Parameters
     ----------
